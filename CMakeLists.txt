@@ -1,0 +1,97 @@
+cmake_minimum_required(VERSION 3.25)
+project(mbtrack VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the renderer is the hot path and debug builds are ~20x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MBTRACK_NATIVE "Tune for this machine's CPU (-march=native); binaries are then not portable" OFF)
+option(MBTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MBTRACK_BUILD_TESTS "Build the unit tests" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+
+# Warnings are errors in project code only (not in third-party headers, which are SYSTEM).
+set(MBTRACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
+set(MBTRACK_OPT_FLAGS)
+if(MBTRACK_NATIVE)
+  list(APPEND MBTRACK_OPT_FLAGS -march=native)
+endif()
+if(MBTRACK_SANITIZE)
+  list(APPEND MBTRACK_OPT_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One static library per layer (src/<layer>/*.cc minus *_test.cc), linked to the layers below it,
+# so an include that points upward fails to link. Tests of a layer (src/<layer>/*_test.cc) go
+# into one GoogleTest binary per layer: mbtrack_<layer>_tests.
+function(mbtrack_add_layer layer)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cc)
+  file(GLOB tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*_test.cc)
+  if(tests)
+    list(REMOVE_ITEM sources ${tests})
+  endif()
+  if(sources)
+    add_library(mbtrack_${layer} STATIC ${sources})
+    target_include_directories(mbtrack_${layer} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+    target_compile_options(mbtrack_${layer} PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
+    target_link_libraries(mbtrack_${layer} PUBLIC ${ARG_DEPS})
+  else()  # a header-only layer
+    add_library(mbtrack_${layer} INTERFACE)
+    target_include_directories(mbtrack_${layer} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(mbtrack_${layer} INTERFACE ${ARG_DEPS})
+  endif()
+  if(MBTRACK_BUILD_TESTS AND tests)
+    add_executable(mbtrack_${layer}_tests ${tests})
+    target_compile_options(mbtrack_${layer}_tests PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
+    target_link_libraries(mbtrack_${layer}_tests PRIVATE mbtrack_${layer} mbtrack_testing GTest::gtest_main)
+    gtest_discover_tests(mbtrack_${layer}_tests DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS ${layer})
+  endif()
+endfunction()
+
+if(MBTRACK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_library(mbtrack_testing INTERFACE)
+  target_include_directories(mbtrack_testing INTERFACE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(mbtrack_testing INTERFACE
+                             MBTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+# Layers, bottom to top (see README "Architecture").
+mbtrack_add_layer(core DEPS Eigen3::Eigen TBB::tbb)
+mbtrack_add_layer(model DEPS mbtrack_core)
+mbtrack_add_layer(render DEPS mbtrack_model)
+mbtrack_add_layer(objective DEPS mbtrack_render)
+mbtrack_add_layer(optimize DEPS mbtrack_core)
+mbtrack_add_layer(physics DEPS mbtrack_optimize)
+mbtrack_add_layer(io DEPS mbtrack_objective mbtrack_physics nlohmann_json::nlohmann_json
+                  OpenCV::core OpenCV::imgproc
+                  OpenCV::imgcodecs OpenCV::videoio)
+mbtrack_add_layer(apps DEPS mbtrack_io CLI11::CLI11)
+
+add_executable(mbtrack ${PROJECT_SOURCE_DIR}/tools/mbtrack.cc)
+target_compile_options(mbtrack PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
+target_link_libraries(mbtrack PRIVATE mbtrack_apps)
+
+if(MBTRACK_BUILD_TESTS)
+  # End-to-end tests of the command-line tool (bad input, exit codes, outputs).
+  add_test(NAME cli_end_to_end
+           COMMAND ${CMAKE_COMMAND} -E env MBTRACK=$<TARGET_FILE:mbtrack>
+                   bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh)
+  set_tests_properties(cli_end_to_end PROPERTIES LABELS cli TIMEOUT 300)
+endif()

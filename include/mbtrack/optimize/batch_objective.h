@@ -4,22 +4,10 @@
 #pragma once
 
 #include <span>
-#include <string>
-#include <vector>
+
+#include "mbtrack/core/bounds.h"
 
 namespace mbtrack {
-
-/// Per-dimension box bounds, lower[i] <= upper[i].
-struct Bounds {
-  std::vector<double> lower;
-  std::vector<double> upper;
-
-  int dim() const { return static_cast<int>(lower.size()); }
-  /// Empty when valid, else a message naming the first bad dimension.
-  std::string Validate() const;
-  /// Same bounds in every one of `dim` dimensions.
-  static Bounds Uniform(int dim, double lo, double hi);
-};
 
 /// Scores populations; lower is better. Implementations may parallelise internally but must
 /// give the same scores whatever the thread count.

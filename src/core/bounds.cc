@@ -1,4 +1,4 @@
-#include "mbtrack/optimize/batch_objective.h"
+#include "mbtrack/core/bounds.h"
 
 #include <cmath>
 
@@ -18,6 +18,11 @@ std::string Bounds::Validate() const {
 
 Bounds Bounds::Uniform(int dim, double lo, double hi) {
   return {std::vector<double>(dim, lo), std::vector<double>(dim, hi)};
+}
+
+void Bounds::Append(const Bounds& other) {
+  lower.insert(lower.end(), other.lower.begin(), other.lower.end());
+  upper.insert(upper.end(), other.upper.begin(), other.upper.end());
 }
 
 }  // namespace mbtrack

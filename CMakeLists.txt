@@ -24,9 +24,11 @@ find_package(TBB REQUIRED)
 
 # Warnings are errors in project code only (not in third-party headers, which are SYSTEM).
 set(MBTRACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
-set(MBTRACK_OPT_FLAGS)
+# No errno from sqrt and no FP traps: lets the pixel loops vectorise; IEEE results are unchanged.
+set(MBTRACK_OPT_FLAGS -fno-math-errno -fno-trapping-math)
 if(MBTRACK_NATIVE)
   list(APPEND MBTRACK_OPT_FLAGS -march=native)
+  add_compile_definitions(MBTRACK_NATIVE)
 endif()
 if(MBTRACK_SANITIZE)
   list(APPEND MBTRACK_OPT_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -1,0 +1,374 @@
+#include "mbtrack/render/tile_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+// Pixel loops are written for auto-vectorisation (no branches, selects instead) and compiled
+// twice on x86-64: for the baseline and for x86-64-v3 (AVX2 + FMA), picked at load time, so
+// binaries stay portable without -march=native.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(MBTRACK_NATIVE)
+#define MBTRACK_SIMD_CLONES __attribute__((target_clones("default", "arch=x86-64-v3")))
+#else
+#define MBTRACK_SIMD_CLONES
+#endif
+
+namespace mbtrack {
+namespace {
+
+using Quadratic = PreparedPrimitive::Quadratic;
+using Affine = PreparedPrimitive::Affine;
+
+// An affine vector field f(u, v) = c + du * u + dv * v over box-relative pixels.
+struct AffineField {
+  Eigen::Vector3d c, du, dv;
+};
+
+// Sum over components i of sign[i] * f_i(u, v)^2, as a Quadratic.
+Quadratic SignedSquares(const AffineField& f, const Eigen::Vector3d& sign) {
+  double xx = 0, xy = 0, yy = 0, x = 0, y = 0, c = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double s = sign[i], a = f.c[i], bu = f.du[i], bv = f.dv[i];
+    xx += s * bu * bu;
+    xy += 2 * s * bu * bv;
+    yy += s * bv * bv;
+    x += 2 * s * a * bu;
+    y += 2 * s * a * bv;
+    c += s * a * a;
+  }
+  return {float(xx), float(xy), float(yy), float(x), float(y), float(c)};
+}
+
+Quadratic Add(const Quadratic& p, const Quadratic& q) {
+  return {p.xx + q.xx, p.xy + q.xy, p.yy + q.yy, p.x + q.x, p.y + q.y, p.c + q.c};
+}
+
+// Dot product of a constant vector with an affine field, weighted by sign.
+Affine SignedDot(const Eigen::Vector3d& w, const AffineField& f, const Eigen::Vector3d& sign) {
+  const Eigen::Vector3d ws = w.cwiseProduct(sign);
+  return {float(ws.dot(f.du)), float(ws.dot(f.dv)), float(ws.dot(f.c))};
+}
+
+Affine Component(const AffineField& f, int i) {
+  return {float(f.du[i]), float(f.dv[i]), float(f.c[i])};
+}
+
+AffineField Cross(const Eigen::Vector3d& w, const AffineField& f) {
+  return {w.cross(f.c), w.cross(f.du), w.cross(f.dv)};
+}
+
+// Pixel-coordinate extent [lo, hi] of the projection of the (possibly flat) ellipsoid
+// centre + linear * unit ball, from its dual conic: the lines u = const tangent to it satisfy
+// C00 - 2 u C02 + u^2 C22 = 0 (likewise for v).
+struct Extent {
+  double u0, u1, v0, v1;
+};
+
+Extent ProjectedEllipsoidExtent(const Eigen::Matrix3d& linear, const Eigen::Vector3d& centre,
+                                const Intrinsics& k) {
+  Eigen::Matrix3d kmat;
+  kmat << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
+  const Eigen::Matrix3d dual =
+      kmat * (linear * linear.transpose() - centre * centre.transpose()) * kmat.transpose();
+  auto roots = [&](int i, double* lo, double* hi) {
+    const double a = dual(2, 2), b = dual(i, 2), c = dual(i, i);
+    const double s = std::sqrt(std::max(b * b - a * c, 0.0));
+    const double r0 = (b - s) / a, r1 = (b + s) / a;
+    *lo = std::min(r0, r1);
+    *hi = std::max(r0, r1);
+  };
+  Extent e;
+  roots(0, &e.u0, &e.u1);
+  roots(1, &e.v0, &e.v1);
+  return e;
+}
+
+Extent Union(const Extent& a, const Extent& b) {
+  return {std::min(a.u0, b.u0), std::max(a.u1, b.u1), std::min(a.v0, b.v0),
+          std::max(a.v1, b.v1)};
+}
+
+// Key of a hit at depth t, or background. Selects, not branches, so loops vectorise.
+inline std::uint32_t HitKey(bool hit, float t, std::uint32_t label) {
+  const std::uint32_t key = PackDepthLabel(t, label);
+  return hit ? key : kBackgroundKey;
+}
+
+MBTRACK_SIMD_CLONES
+void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  const int n = p.x1 - p.x0 + 1;
+  const std::uint32_t label = p.label;
+  const float c = p.c;
+  for (int y = p.y0; y <= p.y1; ++y) {
+    const float v = float(y - p.y0);
+    const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
+    const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
+    std::uint32_t* __restrict row = keys + y * tile_width + p.x0;
+    for (int i = 0; i < n; ++i) {
+      const float u = float(i);
+      const float disc = (d2 * u + d1) * u + d0;
+      const float b = b1 * u + b0;
+      // Near root c / (sqrt(disc) - b): b < 0 for a primitive in front, so no cancellation.
+      const float t = c / (std::sqrt(std::max(disc, 0.0f)) - b);
+      row[i] = std::min(row[i], HitKey(disc >= 0.0f, t, label));
+    }
+  }
+}
+
+MBTRACK_SIMD_CLONES
+void RasterizeCone(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  const int n = p.x1 - p.x0 + 1;
+  const std::uint32_t label = p.label;
+  const float c = p.c, ox = p.origin[0], oy = p.origin[1], oz = p.origin[2];
+  const float taper_sq = p.taper_sq;
+  const bool capped = p.capped;
+  for (int y = p.y0; y <= p.y1; ++y) {
+    const float v = float(y - p.y0);
+    const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
+    const float a2 = p.a.xx, a1 = p.a.xy * v + p.a.x, a0 = (p.a.yy * v + p.a.y) * v + p.a.c;
+    const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
+    float dir1[3], dir0[3];
+    for (int k = 0; k < 3; ++k) {
+      dir1[k] = p.dir[k].x;
+      dir0[k] = p.dir[k].y * v + p.dir[k].c;
+    }
+    std::uint32_t* __restrict row = keys + y * tile_width + p.x0;
+    for (int i = 0; i < n; ++i) {
+      const float u = float(i);
+      const float disc = (d2 * u + d1) * u + d0;
+      const float a = (a2 * u + a1) * u + a0;
+      const float b = b1 * u + b0;
+      const float dz = dir1[2] * u + dir0[2];
+      // Stable roots of a t^2 + 2 b t + c: q = -(b + sign(b) sqrt(disc)), t = q / a, c / q.
+      const float s = std::sqrt(std::max(disc, 0.0f));
+      const float q = -(b + std::copysign(s, b));
+      const float t1 = q / a, t2 = c / q;
+      const float z1 = oz + t1 * dz, z2 = oz + t2 * dz;
+      const bool real = disc >= 0.0f;
+      const bool v1 = real && t1 > 0.0f && z1 >= 0.0f && z1 <= 1.0f;
+      const bool v2 = real && t2 > 0.0f && z2 >= 0.0f && z2 <= 1.0f;
+      float t = v1 ? (v2 ? std::min(t1, t2) : t1) : t2;
+      bool hit = v1 || v2;
+      if (capped) {
+        const float dx = dir1[0] * u + dir0[0], dy = dir1[1] * u + dir0[1];
+        const float tc0 = -oz / dz, tc1 = (1.0f - oz) / dz;
+        const float x0 = ox + tc0 * dx, y0 = oy + tc0 * dy;
+        const float x1 = ox + tc1 * dx, y1 = oy + tc1 * dy;
+        const bool h0 = tc0 > 0.0f && x0 * x0 + y0 * y0 <= 1.0f;
+        const bool h1 = tc1 > 0.0f && x1 * x1 + y1 * y1 <= taper_sq;
+        const float tc = h0 ? (h1 ? std::min(tc0, tc1) : tc0) : tc1;
+        const bool hc = h0 || h1;
+        t = hit ? (hc ? std::min(t, tc) : t) : tc;
+        hit = hit || hc;
+      }
+      row[i] = std::min(row[i], HitKey(hit, t, label));
+    }
+  }
+}
+
+MBTRACK_SIMD_CLONES
+void RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  const int n = p.x1 - p.x0 + 1;
+  const std::uint32_t label = p.label;
+  for (int y = p.y0; y <= p.y1; ++y) {
+    const float v = float(y - p.y0);
+    float dir1[3], dir0[3];
+    for (int k = 0; k < 3; ++k) {
+      dir1[k] = p.dir[k].x;
+      dir0[k] = p.dir[k].y * v + p.dir[k].c;
+    }
+    std::uint32_t* __restrict row = keys + y * tile_width + p.x0;
+    for (int i = 0; i < n; ++i) {
+      const float u = float(i);
+      float enter = 0.0f, exit = 3.0e38f;
+      for (int k = 0; k < 3; ++k) {  // slab test against -1 <= x_k <= 1
+        const float inv = 1.0f / (dir1[k] * u + dir0[k]);
+        const float ta = (-1.0f - p.origin[k]) * inv, tb = (1.0f - p.origin[k]) * inv;
+        enter = std::max(enter, std::min(ta, tb));
+        exit = std::min(exit, std::max(ta, tb));
+      }
+      row[i] = std::min(row[i], HitKey(enter > 0.0f && enter <= exit, enter, label));
+    }
+  }
+}
+
+}  // namespace
+
+bool EntirelyInFront(const Primitive& primitive, const Camera& camera) {
+  const Eigen::Affine3d cam_from_unit = camera.cam_from_world * primitive.world_from_unit;
+  const Eigen::Matrix3d& l = cam_from_unit.linear();
+  const Eigen::Vector3d& t = cam_from_unit.translation();
+  const Eigen::RowVector3d r = l.row(2);
+  double min_z = 0;
+  switch (primitive.kind) {
+    case PrimitiveKind::kEllipsoid:
+      min_z = t.z() - r.norm();
+      break;
+    case PrimitiveKind::kCone: {
+      const double lateral = r.head<2>().norm();
+      min_z = std::min(t.z() - lateral, t.z() + r.z() - primitive.taper * lateral);
+      break;
+    }
+    case PrimitiveKind::kBox:
+      min_z = t.z() - r.cwiseAbs().sum();
+      break;
+  }
+  return min_z >= kNearPlaneMm;
+}
+
+namespace {
+
+// Exact extent of the projection (the primitive must be entirely in front of the camera).
+Extent ExtentInFront(const Primitive& primitive, const Camera& camera) {
+  const Intrinsics& k = camera.intrinsics;
+  const Eigen::Affine3d cam_from_unit = camera.cam_from_world * primitive.world_from_unit;
+  const Eigen::Matrix3d& lc = cam_from_unit.linear();
+  const Eigen::Vector3d& pc = cam_from_unit.translation();
+  switch (primitive.kind) {
+    case PrimitiveKind::kEllipsoid:
+      return ProjectedEllipsoidExtent(lc, pc, k);
+    case PrimitiveKind::kCone: {
+      // The truncated cone is the convex hull of its two end disks: union of their extents.
+      Eigen::Matrix3d disk = lc;
+      disk.col(2).setZero();
+      return Union(ProjectedEllipsoidExtent(disk, pc, k),
+                   ProjectedEllipsoidExtent(disk * primitive.taper, pc + lc.col(2), k));
+    }
+    case PrimitiveKind::kBox: {
+      Extent e{1e300, -1e300, 1e300, -1e300};
+      for (int i = 0; i < 8; ++i) {
+        const Eigen::Vector3d corner(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+        const Eigen::Vector2d px = camera.ProjectCam(lc * corner + pc);
+        e = Union(e, {px.x(), px.x(), px.y(), px.y()});
+      }
+      return e;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+bool ProjectedBox(const Primitive& primitive, const Camera& camera, double box[4]) {
+  if (!EntirelyInFront(primitive, camera)) return false;
+  const Extent e = ExtentInFront(primitive, camera);
+  box[0] = e.u0;
+  box[1] = e.v0;
+  box[2] = e.u1;
+  box[3] = e.v1;
+  return e.u1 >= e.u0 && e.v1 >= e.v0;
+}
+
+bool ProjectedBox(std::span<const Primitive> primitives, const Camera& camera, double box[4]) {
+  bool any = false;
+  for (const Primitive& p : primitives) {
+    double b[4];
+    if (!ProjectedBox(p, camera, b)) continue;
+    if (!any) {
+      std::copy(b, b + 4, box);
+      any = true;
+    } else {
+      box[0] = std::min(box[0], b[0]);
+      box[1] = std::min(box[1], b[1]);
+      box[2] = std::max(box[2], b[2]);
+      box[3] = std::max(box[3], b[3]);
+    }
+  }
+  return any;
+}
+
+bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera,
+                      PreparedPrimitive* out) {
+  if (!EntirelyInFront(primitive, tile_camera)) return false;
+  const Intrinsics& k = tile_camera.intrinsics;
+  const Eigen::Affine3d cam_from_unit = tile_camera.cam_from_world * primitive.world_from_unit;
+  const Eigen::Matrix3d& lc = cam_from_unit.linear();
+  const Eigen::Vector3d& pc = cam_from_unit.translation();
+  const Extent e = ExtentInFront(primitive, tile_camera);
+  if (!(e.u1 >= e.u0 && e.v1 >= e.v0)) return false;  // also rejects NaN
+  const double lo_x = std::max(std::ceil(e.u0), 0.0), hi_x = std::min(std::floor(e.u1), k.width - 1.0);
+  const double lo_y = std::max(std::ceil(e.v0), 0.0), hi_y = std::min(std::floor(e.v1), k.height - 1.0);
+  if (lo_x > hi_x || lo_y > hi_y) return false;
+
+  PreparedPrimitive& p = *out;
+  p.kind = primitive.kind;
+  p.capped = primitive.capped;
+  p.label = primitive.label;
+  p.x0 = int(lo_x);
+  p.x1 = int(hi_x);
+  p.y0 = int(lo_y);
+  p.y1 = int(hi_y);
+
+  // Rays in unit-shape coordinates: origin o (the camera centre) plus t * D(u, v), where
+  // D = unit_from_cam * ((x - cx) / fx, (y - cy) / fy, 1) is affine in box-relative pixels.
+  const Eigen::Matrix3d li = lc.inverse();
+  const Eigen::Vector3d o = -li * pc;
+  AffineField d;
+  d.du = li.col(0) / k.fx;
+  d.dv = li.col(1) / k.fy;
+  d.c = li * Eigen::Vector3d((p.x0 - k.cx) / k.fx, (p.y0 - k.cy) / k.fy, 1.0);
+  for (int i = 0; i < 3; ++i) {
+    p.origin[i] = float(o[i]);
+    p.dir[i] = Component(d, i);
+  }
+  p.taper_sq = float(primitive.taper * primitive.taper);
+  const Eigen::Vector3d plus(1, 1, 1), minus(-1, -1, -1);
+  switch (primitive.kind) {
+    case PrimitiveKind::kEllipsoid:
+      // |o + t D|^2 = 1: b = o.D, c = |o|^2 - 1, disc = b^2 - |D|^2 c = |D|^2 - |o x D|^2.
+      p.b = SignedDot(o, d, plus);
+      p.c = float(o.squaredNorm() - 1.0);
+      p.disc = Add(SignedSquares(d, plus), SignedSquares(Cross(o, d), minus));
+      p.a = {};
+      break;
+    case PrimitiveKind::kCone: {
+      // x^2 + y^2 - (1 + k z)^2 = 0 with k = taper - 1 is a Minkowski form <w, w> with
+      // signature (+, +, -) on w = (x, y, 1 + k z). Along the ray w = e + t f with
+      // e = (ox, oy, 1 + k oz), f = (Dx, Dy, k Dz):  a = <f, f>, b = <e, f>, c = <e, e>, and
+      // b^2 - ac = g_x^2 + g_y^2 - g_z^2 with g = e x f (Euclidean cross product).
+      const double kk = primitive.taper - 1.0;
+      const Eigen::Vector3d e3(o.x(), o.y(), 1.0 + kk * o.z());
+      const Eigen::Vector3d scale(1, 1, kk), sig(1, 1, -1);
+      AffineField f{d.c.cwiseProduct(scale), d.du.cwiseProduct(scale), d.dv.cwiseProduct(scale)};
+      p.a = SignedSquares(f, sig);
+      p.b = SignedDot(e3, f, sig);
+      p.c = float(e3.x() * e3.x() + e3.y() * e3.y() - e3.z() * e3.z());
+      p.disc = SignedSquares(Cross(e3, f), sig);
+      break;
+    }
+    case PrimitiveKind::kBox:
+      p.a = p.disc = {};
+      p.b = {};
+      p.c = 0;
+      break;
+  }
+  return true;
+}
+
+void RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  switch (p.kind) {
+    case PrimitiveKind::kEllipsoid:
+      RasterizeEllipsoid(p, tile_width, keys);
+      break;
+    case PrimitiveKind::kCone:
+      RasterizeCone(p, tile_width, keys);
+      break;
+    case PrimitiveKind::kBox:
+      RasterizeBox(p, tile_width, keys);
+      break;
+  }
+}
+
+std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera,
+                        std::span<std::uint32_t> keys) {
+  std::fill(keys.begin(), keys.end(), kBackgroundKey);
+  std::int64_t tests = 0;
+  PreparedPrimitive prepared;
+  for (const Primitive& primitive : primitives) {
+    if (!PreparePrimitive(primitive, tile_camera, &prepared)) continue;
+    RasterizePrimitive(prepared, tile_camera.intrinsics.width, keys.data());
+    tests += std::int64_t(prepared.x1 - prepared.x0 + 1) * (prepared.y1 - prepared.y0 + 1);
+  }
+  return tests;
+}
+
+}  // namespace mbtrack

@@ -1,0 +1,141 @@
+#include "mbtrack/render/tile_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "mbtrack/model/hand_pose_sampling.h"
+#include "mbtrack/model/object_model.h"
+#include "mbtrack/render/reference_renderer.h"
+
+namespace mbtrack {
+namespace {
+
+Camera TestCamera(int size) {
+  Camera c;
+  c.intrinsics = {size, size, 1.2 * size, 1.2 * size, 0.5 * (size - 1), 0.5 * (size - 1)};
+  return c;
+}
+
+std::vector<std::uint32_t> Render(std::span<const Primitive> prims, const Camera& camera) {
+  std::vector<std::uint32_t> keys(camera.intrinsics.width * camera.intrinsics.height);
+  RenderTile(prims, camera, keys);
+  return keys;
+}
+
+TEST(TileRenderer, SphereDepthAtItsCentreIsTheNearPoint) {
+  Primitive sphere;
+  sphere.world_from_unit = Eigen::Translation3d(0, 0, 500) * Eigen::Scaling(20.0);
+  sphere.label = 7;
+  const Camera cam = TestCamera(65);  // the centre pixel (32, 32) looks down the axis
+  const auto keys = Render({&sphere, 1}, cam);
+  EXPECT_NEAR(KeyDepth(keys[32 * 65 + 32]), 480.0, 0.02);
+  EXPECT_EQ(KeyLabel(keys[32 * 65 + 32]), 7);
+  EXPECT_EQ(keys[0], kBackgroundKey);
+}
+
+TEST(TileRenderer, CappedCylinderSeenAlongItsAxisShowsItsCap) {
+  ObjectDecoder cylinder(ObjectShape::kCylinder);
+  const std::vector<double> p = {0, 0, 600, 1, 0, 0, 0, 30, 100};  // axis along camera z
+  Primitive prim;
+  cylinder.Decode(p, {&prim, 1});
+  const auto keys = Render({&prim, 1}, TestCamera(65));
+  EXPECT_NEAR(KeyDepth(keys[32 * 65 + 32]), 550.0, 0.02);
+  EXPECT_EQ(KeyLabel(keys[32 * 65 + 32]), cylinder.Labels()[0].label);
+}
+
+TEST(TileRenderer, BoxFaceDepth) {
+  ObjectDecoder box(ObjectShape::kCuboid);
+  const std::vector<double> p = {0, 0, 400, 1, 0, 0, 0, 50, 50, 60};
+  Primitive prim;
+  box.Decode(p, {&prim, 1});
+  const auto keys = Render({&prim, 1}, TestCamera(33));
+  EXPECT_NEAR(KeyDepth(keys[16 * 33 + 16]), 370.0, 0.02);
+}
+
+TEST(TileRenderer, PrimitivesBehindOrAcrossTheNearPlaneAreSkipped) {
+  Primitive sphere;
+  sphere.world_from_unit = Eigen::Translation3d(0, 0, 5) * Eigen::Scaling(20.0);
+  PreparedPrimitive prepared;
+  EXPECT_FALSE(PreparePrimitive(sphere, TestCamera(32), &prepared));
+  sphere.world_from_unit = Eigen::Translation3d(0, 0, -500) * Eigen::Scaling(20.0);
+  EXPECT_FALSE(PreparePrimitive(sphere, TestCamera(32), &prepared));
+}
+
+TEST(TileRenderer, ProjectedBoxIsTightForASphere) {
+  Primitive sphere;
+  sphere.world_from_unit = Eigen::Translation3d(100, 0, 1000) * Eigen::Scaling(50.0);
+  Camera cam = TestCamera(100);
+  double box[4];
+  ASSERT_TRUE(ProjectedBox(sphere, cam, box));
+  // Tangent lines from the camera centre: angle asin(r / d) around the centre direction.
+  const double d = std::hypot(100.0, 1000.0);
+  const double centre = std::atan2(100.0, 1000.0), half = std::asin(50.0 / d);
+  const double f = cam.intrinsics.fx, c = cam.intrinsics.cx;
+  EXPECT_NEAR(box[0], c + f * std::tan(centre - half), 1e-6);
+  EXPECT_NEAR(box[2], c + f * std::tan(centre + half), 1e-6);
+}
+
+// The acceptance test of the renderer: random valid hand poses (and objects), random cameras
+// zoomed on the hand, compared pixel by pixel with the double-precision brute-force reference.
+TEST(TileRenderer, MatchesTheReferenceOnRandomPosesAndCameras) {
+  Rng rng(2026);
+  HandDecoder hand{HandModel()};
+  std::int64_t pixels = 0, label_mismatch = 0, depth_checked = 0;
+  double max_depth_err = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Side side = trial % 2 ? Side::kLeft : Side::kRight;
+    HandDecoder decoder{HandModel(HandSpec::Default(), side)};
+    const double z = rng.Uniform(300, 2500);
+    const auto params =
+        RandomHandPose(rng, {rng.Uniform(-0.3, 0.3) * z, rng.Uniform(-0.3, 0.3) * z, z});
+    std::vector<Primitive> prims(kHandPrimitives);
+    decoder.Decode(params, prims);
+    if (trial % 3 == 0) {  // add an object near the hand
+      const ObjectShape shape = static_cast<ObjectShape>(trial / 3 % 3);
+      ObjectDecoder object(shape);
+      const Eigen::Quaterniond q = RandomRotation(rng);
+      std::vector<double> op = {params[0] + rng.Uniform(-60, 60), params[1] + rng.Uniform(-60, 60),
+                                params[2] + rng.Uniform(-60, 60), q.w(), q.x(), q.y(), q.z()};
+      for (int i = 0; i < object.num_shape_params(); ++i) op.push_back(rng.Uniform(15, 60));
+      Primitive extra;
+      object.Decode(op, {&extra, 1});
+      prims.push_back(extra);
+    }
+    Camera camera;
+    camera.intrinsics = {640, 480, rng.Uniform(450, 1100), rng.Uniform(450, 1100),
+                         rng.Uniform(300, 340), rng.Uniform(220, 260)};
+    double box[4];
+    ASSERT_TRUE(ProjectedBox(prims, camera, box));
+    const int tile = std::vector<int>{24, 48, 64, 96}[trial % 4];
+    const Camera tile_camera =
+        ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    const auto keys = Render(prims, tile_camera);
+    const ReferenceRendering ref = RenderReference(prims, tile_camera);
+    for (int y = 0; y < tile; ++y) {
+      for (int x = 0; x < tile; ++x) {
+        const std::uint32_t key = keys[y * tile + x];
+        ++pixels;
+        if (KeyLabel(key) != ref.label(x, y)) {
+          ++label_mismatch;
+          continue;
+        }
+        if (ref.label(x, y) == 0) continue;
+        ++depth_checked;
+        max_depth_err = std::max(max_depth_err, std::abs(KeyDepth(key) - ref.depth(x, y)));
+      }
+    }
+  }
+  const double agreement = 1.0 - double(label_mismatch) / pixels;
+  EXPECT_GE(agreement, 0.999) << label_mismatch << " of " << pixels << " labels differ";
+  EXPECT_GT(depth_checked, pixels / 5);  // the hand fills its tiles
+  EXPECT_LE(max_depth_err, 0.5);
+  RecordProperty("label_agreement", std::to_string(agreement));
+  RecordProperty("max_depth_error_mm", std::to_string(max_depth_err));
+  std::printf("label agreement %.6f (%lld of %lld differ), max depth error %.4f mm\n", agreement,
+              static_cast<long long>(label_mismatch), static_cast<long long>(pixels),
+              max_depth_err);
+}
+
+}  // namespace
+}  // namespace mbtrack

@@ -1,0 +1,61 @@
+// Pixel-wise comparison of a rendered tile with an observation tile, reduced to a few sums: the
+// "differentiation + reduction" stage of attachment E, fused behind the renderer.
+//
+// The sums are what attachment B's Eq. 2 needs:
+//   D = sum min(|o_d - r_d|, d_M) / (sum(o_s OR r_m) + eps)
+//       + lambda * (1 - 2 sum(o_s AND r_m) / (sum(o_s AND r_m) + sum(o_s OR r_m)))
+// with r_m = rendered hand pixel whose depth matches the observation within d_m, or whose
+// observation is missing. Depths are compared in the renderer's fixed point (2^-10 mm), so the
+// sums are exact integers: identical for any vectorisation, thread count or order.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mbtrack/core/image.h"
+#include "mbtrack/render/tile.h"
+
+namespace mbtrack {
+
+/// One view's observation resampled to tile resolution.
+struct ObservationTile {
+  int width = 0;
+  int height = 0;
+  std::vector<std::int32_t> depth;  // o_d in key fixed point (mm * kKeyStepsPerMm), 0 = none
+  std::vector<std::int32_t> skin;   // o_s: 1 = skin, 0 = not
+
+  /// From depth in mm (0 = missing) and a skin mask (nonzero = skin) of the same size.
+  static ObservationTile FromImages(const Image<float>& depth_mm, const Image<std::uint8_t>& skin);
+};
+
+/// Thresholds of the depth comparison (attachment B: d_m = 10 mm, d_M = 40 mm).
+struct TileComparisonOptions {
+  double match_mm = 10.0;  // d_m
+  double clamp_mm = 40.0;  // d_M
+
+  /// Empty when valid, else a message.
+  std::string Validate() const;
+};
+
+/// Sums over one tile (or, added up, over several views).
+struct TileSums {
+  double depth_diff_mm = 0;     // sum min(|o_d - r_d|, d_M), mm
+  std::int64_t skin_or_matched = 0;   // sum (o_s OR r_m)
+  std::int64_t skin_and_matched = 0;  // sum (o_s AND r_m)
+  std::int64_t rendered_skin = 0;     // pixels showing a skin (hand) label
+  std::int64_t observed_skin = 0;     // sum o_s
+
+  TileSums& operator+=(const TileSums& o);
+};
+
+/// Compares a rendered tile with an observation tile of the same size.
+TileSums CompareTile(const TileView& rendered, const ObservationTile& observed,
+                     const TileComparisonOptions& options);
+
+/// The first term of Eq. 2: clamped depth differences normalised by the union area, mm.
+double DepthTerm(const TileSums& s, double epsilon = 1e-6);
+/// The second term of Eq. 2 without lambda: 1 - Dice overlap of o_s and r_m, in [0, 1].
+double SkinTerm(const TileSums& s, double epsilon = 1e-6);
+
+}  // namespace mbtrack

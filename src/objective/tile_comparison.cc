@@ -1,0 +1,114 @@
+#include "mbtrack/objective/tile_comparison.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(MBTRACK_NATIVE)
+#define MBTRACK_SIMD_CLONES __attribute__((target_clones("default", "arch=x86-64-v3")))
+#else
+#define MBTRACK_SIMD_CLONES
+#endif
+
+namespace mbtrack {
+namespace {
+
+struct RowSums {
+  std::int32_t diff = 0, or_ = 0, and_ = 0, rendered = 0, observed = 0;
+};
+
+// One row, all-integer so that it vectorises and sums exactly.
+MBTRACK_SIMD_CLONES
+RowSums CompareRow(const std::uint32_t* __restrict keys, const std::int32_t* __restrict od,
+                   const std::int32_t* __restrict os, int n, std::int32_t match,
+                   std::int32_t clamp) {
+  std::int32_t diff_sum = 0, or_sum = 0, and_sum = 0, rendered_sum = 0, observed_sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::uint32_t key = keys[i];
+    const std::int32_t present = key != kBackgroundKey;
+    const std::int32_t rd = present ? static_cast<std::int32_t>(key >> 8) : 0;
+    const std::int32_t hand = present & ((key & 0x80u) == 0);
+    const std::int32_t diff = std::abs(od[i] - rd);
+    const std::int32_t matched = hand & ((od[i] == 0) | (diff < match));
+    diff_sum += std::min(diff, clamp);
+    or_sum += os[i] | matched;
+    and_sum += os[i] & matched;
+    rendered_sum += hand;
+    observed_sum += os[i];
+  }
+  return {diff_sum, or_sum, and_sum, rendered_sum, observed_sum};
+}
+
+}  // namespace
+
+ObservationTile ObservationTile::FromImages(const Image<float>& depth_mm,
+                                            const Image<std::uint8_t>& skin) {
+  if (depth_mm.width() != skin.width() || depth_mm.height() != skin.height()) {
+    throw std::invalid_argument("observation depth and skin images differ in size");
+  }
+  ObservationTile t;
+  t.width = depth_mm.width();
+  t.height = depth_mm.height();
+  const auto d = depth_mm.pixels();
+  const auto s = skin.pixels();
+  t.depth.resize(d.size());
+  t.skin.resize(s.size());
+  for (size_t i = 0; i < d.size(); ++i) {
+    const float z = d[i];
+    t.depth[i] = std::isfinite(z) && z > 0 ? static_cast<std::int32_t>(
+                                                 std::lround(std::min(z, kMaxKeyDepthMm) * kKeyStepsPerMm))
+                                           : 0;
+    t.skin[i] = s[i] != 0;
+  }
+  return t;
+}
+
+std::string TileComparisonOptions::Validate() const {
+  if (!(match_mm > 0 && std::isfinite(match_mm))) return "depth match threshold d_m must be > 0";
+  // 400 mm keeps a 4096-pixel row's fixed-point sum inside 32 bits.
+  if (!(clamp_mm >= match_mm && clamp_mm <= 400)) return "depth clamp d_M must be in [d_m, 400] mm";
+  return {};
+}
+
+TileSums& TileSums::operator+=(const TileSums& o) {
+  depth_diff_mm += o.depth_diff_mm;
+  skin_or_matched += o.skin_or_matched;
+  skin_and_matched += o.skin_and_matched;
+  rendered_skin += o.rendered_skin;
+  observed_skin += o.observed_skin;
+  return *this;
+}
+
+TileSums CompareTile(const TileView& rendered, const ObservationTile& observed,
+                     const TileComparisonOptions& options) {
+  if (rendered.width != observed.width || rendered.height != observed.height) {
+    throw std::invalid_argument("rendered tile and observation tile differ in size");
+  }
+  const auto match = static_cast<std::int32_t>(options.match_mm * kKeyStepsPerMm);
+  const auto clamp = static_cast<std::int32_t>(options.clamp_mm * kKeyStepsPerMm);
+  TileSums sums;
+  std::int64_t diff = 0;
+  for (int y = 0; y < rendered.height; ++y) {
+    const size_t offset = static_cast<size_t>(y) * rendered.width;
+    const RowSums r = CompareRow(rendered.keys.data() + offset, observed.depth.data() + offset,
+                                 observed.skin.data() + offset, rendered.width, match, clamp);
+    diff += r.diff;
+    sums.skin_or_matched += r.or_;
+    sums.skin_and_matched += r.and_;
+    sums.rendered_skin += r.rendered;
+    sums.observed_skin += r.observed;
+  }
+  sums.depth_diff_mm = static_cast<double>(diff) / kKeyStepsPerMm;
+  return sums;
+}
+
+double DepthTerm(const TileSums& s, double epsilon) {
+  return s.depth_diff_mm / (static_cast<double>(s.skin_or_matched) + epsilon);
+}
+
+double SkinTerm(const TileSums& s, double epsilon) {
+  const double a = static_cast<double>(s.skin_and_matched);
+  const double o = static_cast<double>(s.skin_or_matched);
+  return 1.0 - 2.0 * a / (a + o + epsilon);
+}
+
+}  // namespace mbtrack

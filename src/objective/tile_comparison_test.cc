@@ -1,0 +1,94 @@
+#include "mbtrack/objective/tile_comparison.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mbtrack/core/random.h"
+#include "mbtrack/model/primitive.h"
+
+namespace mbtrack {
+namespace {
+
+ObservationTile MakeObservation(int w, int h, std::vector<float> depth, std::vector<int> skin) {
+  Image<float> d(w, h);
+  Image<std::uint8_t> s(w, h);
+  for (int i = 0; i < w * h; ++i) {
+    d.pixels()[i] = depth[i];
+    s.pixels()[i] = static_cast<std::uint8_t>(skin[i]);
+  }
+  return ObservationTile::FromImages(d, s);
+}
+
+TEST(CompareTile, HandMadeTileGivesKnownSums) {
+  // 4 pixels: [hand at 500 vs obs 505 skin] [hand at 500 vs obs 600 skin]
+  //           [background vs obs 700, no skin] [hand at 800 vs missing obs, no skin]
+  const std::vector<std::uint32_t> keys = {PackDepthLabel(500, 3), PackDepthLabel(500, 3),
+                                           kBackgroundKey, PackDepthLabel(800, 5)};
+  const ObservationTile obs = MakeObservation(2, 2, {505, 600, 700, 0}, {1, 1, 0, 0});
+  const TileSums s = CompareTile({2, 2, keys}, obs, {});
+  // min(|diff|, 40): 5 + 40 + 40 (obs only) + 40 (render only)
+  EXPECT_NEAR(s.depth_diff_mm, 125.0, 1e-3);
+  // r_m: pixel 0 (within 10 mm) and pixel 3 (observation missing); o_s: pixels 0, 1.
+  EXPECT_EQ(s.skin_and_matched, 1);
+  EXPECT_EQ(s.skin_or_matched, 3);
+  EXPECT_EQ(s.rendered_skin, 3);
+  EXPECT_EQ(s.observed_skin, 2);
+  EXPECT_NEAR(DepthTerm(s), 125.0 / 3, 1e-4);  // epsilon in the denominator
+  EXPECT_NEAR(SkinTerm(s), 1.0 - 2.0 / 4, 1e-6);
+}
+
+TEST(CompareTile, ObjectPixelsAreNotSkin) {
+  const std::vector<std::uint32_t> keys = {PackDepthLabel(500, kNonSkinLabelBit | 1)};
+  const TileSums s = CompareTile({1, 1, keys}, MakeObservation(1, 1, {500}, {1}), {});
+  EXPECT_EQ(s.rendered_skin, 0);
+  EXPECT_EQ(s.skin_and_matched, 0);
+  EXPECT_NEAR(s.depth_diff_mm, 0.0, 1e-3);
+}
+
+// The vectorised integer kernel against a plain double-precision formula on random tiles.
+TEST(CompareTile, MatchesAScalarReferenceOnRandomTiles) {
+  Rng rng(99);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int w = 1 + static_cast<int>(rng.UniformInt(80)), h = 1 + static_cast<int>(rng.UniformInt(80));
+    std::vector<std::uint32_t> keys(w * h);
+    std::vector<float> depth(w * h);
+    std::vector<int> skin(w * h);
+    for (int i = 0; i < w * h; ++i) {
+      const double z = rng.Uniform(400, 600);
+      keys[i] = rng.Uniform() < 0.3 ? kBackgroundKey
+                                    : PackDepthLabel(float(z), rng.Uniform() < 0.9 ? 7 : 0x85);
+      depth[i] = rng.Uniform() < 0.2 ? 0.0f : float(z + rng.Normal(0, 20));
+      skin[i] = rng.Uniform() < 0.5;
+    }
+    const TileComparisonOptions opt{10, 40};
+    const ObservationTile obs = MakeObservation(w, h, depth, skin);
+    const TileSums s = CompareTile({w, h, keys}, obs, opt);
+    double diff = 0;
+    std::int64_t or_sum = 0, and_sum = 0;
+    for (int i = 0; i < w * h; ++i) {
+      const double rd = KeyDepth(keys[i]);
+      const double od = obs.depth[i] / double(kKeyStepsPerMm);
+      const bool hand = keys[i] != kBackgroundKey && !(KeyLabel(keys[i]) & kNonSkinLabelBit);
+      const bool matched = hand && (od == 0 || std::abs(od - rd) < opt.match_mm);
+      diff += std::min(std::abs(od - rd), opt.clamp_mm);
+      or_sum += skin[i] || matched;
+      and_sum += skin[i] && matched;
+    }
+    EXPECT_NEAR(s.depth_diff_mm, diff, 1e-3 * w * h / 1000 + 1e-2);
+    EXPECT_EQ(s.skin_or_matched, or_sum);
+    EXPECT_EQ(s.skin_and_matched, and_sum);
+  }
+}
+
+TEST(CompareTile, RejectsMismatchedSizesAndBadOptions) {
+  const std::vector<std::uint32_t> keys(4, kBackgroundKey);
+  EXPECT_THROW(CompareTile({2, 2, keys}, MakeObservation(1, 1, {0}, {0}), {}),
+               std::invalid_argument);
+  EXPECT_FALSE((TileComparisonOptions{10, 5}.Validate().empty()));
+  EXPECT_FALSE((TileComparisonOptions{-1, 40}.Validate().empty()));
+  EXPECT_FALSE((TileComparisonOptions{std::nan(""), 40}.Validate().empty()));
+}
+
+}  // namespace
+}  // namespace mbtrack

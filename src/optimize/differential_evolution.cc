@@ -30,12 +30,6 @@ int DrawIndexExcept(Rng* rng, int n, std::initializer_list<int> excluded) {
   }
 }
 
-// Row i of a row-major matrix (vector or span) with `d` columns.
-template <typename Matrix>
-auto Row(Matrix& matrix, int i, size_t d) {
-  return std::span(matrix).subspan(static_cast<size_t>(i) * d, d);
-}
-
 // Builds the DE/rand/1/bin trial for target i from `population` (n x d) into `trial` (d).
 // Draw order per trial, fixed for reproducibility: r1, r2, r3, the forced index, one uniform per
 // dimension for crossover, then one uniform per resampled component.
@@ -46,8 +40,9 @@ void BuildTrial(std::span<const double> population, int n, int i, double f, cons
   const int r2 = DrawIndexExcept(rng, n, {i, r1});
   const int r3 = DrawIndexExcept(rng, n, {i, r1, r2});
   const size_t forced = rng->UniformInt(d);
-  const std::span<const double> target = Row(population, i, d), base = Row(population, r1, d),
-                                a = Row(population, r2, d), b = Row(population, r3, d);
+  const std::span<const double> target = Candidate(population, i, d),
+                                base = Candidate(population, r1, d),
+                                a = Candidate(population, r2, d), b = Candidate(population, r3, d);
   for (size_t j = 0; j < d; ++j) {
     const bool take_mutant = rng->Uniform() < options.cr || j == forced;
     trial[j] = take_mutant ? base[j] + f * (a[j] - b[j]) : target[j];
@@ -117,7 +112,7 @@ OptimizeSummary MinimizeDifferentialEvolution(BatchObjective& objective, const B
   summary.evaluations = n;
   const auto best = std::min_element(scores.begin(), scores.end()) - scores.begin();
   summary.best_score = scores[best];
-  const std::span<const double> best_row = Row(population, static_cast<int>(best), d);
+  const std::span<const double> best_row = Candidate(population, static_cast<int>(best), d);
   summary.best.assign(best_row.begin(), best_row.end());
 
   auto end_generation = [&](int generation) {
@@ -133,7 +128,7 @@ OptimizeSummary MinimizeDifferentialEvolution(BatchObjective& objective, const B
   // Selection: ties go to the trial; the overall best changes only on strict improvement.
   auto select = [&](int i, std::span<const double> trial, double trial_score) {
     if (!(trial_score <= scores[i])) return;
-    std::copy(trial.begin(), trial.end(), Row(population, i, d).begin());
+    std::copy(trial.begin(), trial.end(), Candidate(population, i, d).begin());
     scores[i] = trial_score;
     if (trial_score < summary.best_score) {
       summary.best_score = trial_score;
@@ -159,12 +154,12 @@ OptimizeSummary MinimizeDifferentialEvolution(BatchObjective& objective, const B
       }
     } else {
       for (int i = 0; i < n; ++i) {
-        BuildTrial(population, n, i, f, bounds, options, &rng, Row(trials, i, d));
+        BuildTrial(population, n, i, f, bounds, options, &rng, Candidate(trials, i, d));
       }
       objective.Evaluate(trials, trial_scores);
       SanitizeScores(trial_scores);
       for (int i = 0; i < n; ++i) {
-        select(i, Row(trials, i, d), trial_scores[i]);
+        select(i, Candidate(trials, i, d), trial_scores[i]);
       }
     }
     summary.evaluations += n;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mbtrack/core/parallel.h"
+#include "mbtrack/optimize/population.h"
 #include "mbtrack/optimize/test_functions.h"
 
 namespace mbtrack {
@@ -219,7 +220,7 @@ TEST(DeTest, InitialPopulationIsUsedAndItsBestKept) {
   const int dim = 3, n = 6;
   TestFunctionObjective objective(TestFunction::kSphere, dim);
   DeOptions options = Options(DeVariant::kSerial, n, 5, 1);
-  options.initial_population.assign(n * dim, 0.5);
+  options.initial_population.assign(static_cast<size_t>(n) * dim, 0.5);
   for (int j = 0; j < dim; ++j) options.initial_population[2 * dim + j] = 0.0;  // the optimum
   std::vector<double> first_positions;
   options.on_generation = [&](const GenerationReport& report) {
@@ -291,8 +292,8 @@ TEST(DeTest, WithoutDitherFIsUsedAsIs) {
   for (int i = 0; i < n; ++i) {
     bool found = false;
     for (int k = 0; k < n; ++k) {
-      found = found || (final_positions[i * dim] == initial[k * dim] &&
-                        final_positions[i * dim + 1] == initial[k * dim + 1]);
+      const auto a = Candidate(final_positions, i, dim), b = Candidate(initial, k, dim);
+      found = found || std::equal(a.begin(), a.end(), b.begin());
     }
     EXPECT_TRUE(found) << "candidate " << i;
   }

@@ -32,10 +32,11 @@ TEST(PopulationTest, PerturbedPopulationKeepsCandidateZeroExactly) {
   EXPECT_EQ(ValidatePopulation(population, 40, bounds), "");  // clamped into the box
   bool moved = false, clamped = false;
   for (int i = 1; i < 40; ++i) {
-    moved = moved || population[i * 3] != center[0];
-    clamped = clamped || population[i * 3 + 1] == -1.0;
-    EXPECT_EQ(population[i * 3 + 2], center[2]);  // zero spread: untouched
-    EXPECT_LT(std::abs(population[i * 3] - center[0]), 0.05 * 6);
+    const auto candidate = Candidate(population, i, 3);
+    moved = moved || candidate[0] != center[0];
+    clamped = clamped || candidate[1] == -1.0;
+    EXPECT_EQ(candidate[2], center[2]);  // zero spread: untouched
+    EXPECT_LT(std::abs(candidate[0] - center[0]), 0.05 * 6);
   }
   EXPECT_TRUE(moved);
   EXPECT_TRUE(clamped);

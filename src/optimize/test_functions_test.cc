@@ -50,7 +50,7 @@ TEST(TestFunctionsTest, NamesBoundsAndErrors) {
 
 TEST(TestFunctionsTest, BatchScoresMatchSingleScoresForAnyThreadCount) {
   const int dim = 5, n = 100;
-  std::vector<double> params(n * dim);
+  std::vector<double> params(static_cast<size_t>(n) * dim);
   for (size_t k = 0; k < params.size(); ++k) params[k] = std::sin(0.37 * static_cast<double>(k));
   for (TestFunction function : kAll) {
     ThreadTeam team(2);

@@ -3,6 +3,7 @@
 // and the checks both optimizers apply to a problem and to a caller-given population.
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <string>
 #include <vector>
@@ -11,6 +12,12 @@
 #include "mbtrack/optimize/batch_objective.h"
 
 namespace mbtrack {
+
+/// Candidate i, a span of its d values, of a row-major population (a vector or a span).
+template <typename Population>
+auto Candidate(Population& population, int i, size_t d) {
+  return std::span(population).subspan(static_cast<size_t>(i) * d, d);
+}
 
 /// n candidates uniform in the bounds, n x bounds.dim() row-major; draws in row order.
 std::vector<double> UniformPopulation(const Bounds& bounds, int n, Rng* rng);

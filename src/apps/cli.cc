@@ -15,6 +15,7 @@ int RunCli(int argc, char** argv) {
   bench->require_subcommand(1);
 
   RegisterRenderCommands(&app, bench);
+  RegisterBenchOptimizeCommand(bench);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,190 @@
+// The physical explanation of ball observations (attachment D, Eq. 1): the scene properties and
+// initial state whose simulated throw, sampled at the observation times, best matches what was
+// observed, found by Differential Evolution.
+//
+// The score of a hypothesis is the mean back-projection error: the mean 3D distance (m) between
+// simulated and observed positions, or the mean pixel distance between the projections of the
+// simulated positions and the 2D observations, over all observations of all cameras.
+//
+// Search space (kBallFitDim = 15): initial position (3), velocity (3), angular velocity (3),
+// restitution β, friction α, linear and angular damping, Magnus coefficient per mass K/m, and
+// the inertia ratio I / (m r²). Mass is not observable (gravity does not depend on it, and m
+// enters the motion only through K/m and I/(m r²)), so it is fixed (BallFitOptions::mass_kg).
+// With 3D observations the initial position and velocity are searched in the table frame, in a
+// box around a ballistic fit of the first observations; with 2D observations they are searched
+// as image position and velocity of the earliest camera plus depth and depth rate, so the box
+// stays tight in the image without knowing the depth.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mbtrack/core/bounds.h"
+#include "mbtrack/core/parallel.h"
+#include "mbtrack/optimize/batch_objective.h"
+#include "mbtrack/optimize/differential_evolution.h"
+#include "mbtrack/optimize/optimize_summary.h"
+#include "mbtrack/physics/ball_model.h"
+#include "mbtrack/physics/ball_observations.h"
+#include "mbtrack/physics/ball_simulator.h"
+
+namespace mbtrack {
+
+/// Indices of the full parameter vector of a fit.
+enum BallFitIndex : int {
+  kFitPosition = 0,      // 3: table frame (m), or (u px, v px, depth m) for 2D fits.
+  kFitVelocity = 3,      // 3: m/s, or (u' px/s, v' px/s, depth' m/s) for 2D fits.
+  kFitSpin = 6,          // 3: rad/s.
+  kFitRestitution = 9,   // β.
+  kFitFriction = 10,     // α.
+  kFitLinearDamping = 11,
+  kFitAngularDamping = 12,
+  kFitMagnusPerMass = 13,  // K / m (1/rad).
+  kFitInertiaRatio = 14,   // I / (m r²).
+  kBallFitDim = 15,
+};
+
+/// Options and search ranges of a fit. The defaults suit a table-tennis ball filmed at 30 to
+/// 200 Hz as well as larger balls (set world.radius_m and mass_kg).
+struct BallFitOptions {
+  BallWorld world;
+  /// Paper D's DE: (N_G, N_H, F, CR, δ) = (300, 72, 0.9, 0.9, 1.5), its serial variant, and
+  /// reflection at the bounds (clamping piles trials up on the bounds, which F up to 2.4 makes
+  /// frequent; measured in docs/ball.md). The serial variant scores one trial per call, so only
+  /// the parallel variant spreads a generation over `threads`.
+  DeOptions de = [] {
+    DeOptions o;
+    o.bound_policy = DeBoundPolicy::kReflect;
+    return o;
+  }();
+  /// Continuation in time: the generations are split into this many stages whose horizons
+  /// double up to the last observation (1/8, 1/4, 1/2, all of it for 4 stages); each stage
+  /// starts from the previous one's population. The early stages fix the throw and the first
+  /// bounce before later bounces can pull the search into a wrong restitution. 1 is the paper's
+  /// single run on all observations.
+  int horizon_stages = 4;
+  int threads = 0;           // <= 0: all hardware threads.
+  double mass_kg = 0.0027;   // Fixed: not observable.
+  /// Known scene properties (the paper's "given physical world", Sec. 4.3-4.4): only the
+  /// initial state is searched.
+  std::optional<BallScene> known_scene;
+
+  /// 3D: the initial state is searched within 5 standard errors of a ballistic fit of the
+  /// first 0.15 s of observations, at least within the margins around it and at most within
+  /// max_position_margin_m and max_speed_m_s.
+  double position_margin_m = 0.1;
+  double max_position_margin_m = 1.5;
+  double velocity_margin_m_s = 1.0;
+  /// 2D: likewise in the image of the earliest camera, from a quadratic fit of its first pixels.
+  double pixel_margin = 10.0;
+  double max_pixel_margin = 200.0;
+  double pixel_velocity_margin_px_s = 100.0;
+  double max_pixel_speed_px_s = 5000.0;
+  double min_depth_m = 0.3;         // 2D: depth range along the first observation's ray,
+  double max_depth_m = 10.0;        // further cut to where the ray is inside the scene box.
+  /// 2D: where a throw can start (table frame, m; z at least the ball radius).
+  Eigen::Vector3d scene_box_lo_m{-3.0, -3.0, 0.0};
+  Eigen::Vector3d scene_box_hi_m{3.0, 3.0, 2.0};
+  double max_speed_m_s = 10.0;      // Per component (2D: of the depth rate).
+  double max_spin_rad_s = 300.0;    // Per component.
+  double min_restitution = 0.3;
+  double max_restitution = 1.0;
+  double max_linear_damping_per_s = 2.0;
+  double max_angular_damping_per_s = 3.0;
+  double max_magnus_per_mass = 0.02;  // |K/m|; about 0.005 for a table-tennis ball in air.
+  double min_inertia_ratio = 0.3;     // 0.4 solid sphere, 0.667 thin shell.
+  double max_inertia_ratio = 0.8;
+
+  /// Empty when valid, else a message naming the option.
+  std::string Validate() const;
+};
+
+/// Scores hypotheses of a fit; one instance per fit. Thread safety: Evaluate runs the batch on
+/// the ThreadTeam with one scratch buffer per thread; scores do not depend on the thread count.
+class BallFitObjective final : public BatchObjective {
+ public:
+  /// Fit to 3D observations. Throws std::invalid_argument on invalid options or observations.
+  BallFitObjective(const BallObservations3d& observations, const BallFitOptions& options,
+                   ThreadTeam* team);
+  /// Fit to 2D observations in one or more of `cameras` (observations[i].camera indexes them).
+  /// Throws std::invalid_argument on invalid input or an unknown camera index.
+  BallFitObjective(std::span<const BallObservations2d> observations,
+                   std::span<const BallCamera> cameras, const BallFitOptions& options,
+                   ThreadTeam* team);
+
+  int dim() const override { return static_cast<int>(free_.size()); }
+  void Evaluate(std::span<const double> params, std::span<double> scores) override;
+
+  /// The search box (dim() dimensions).
+  const Bounds& bounds() const { return bounds_; }
+  /// The throw a search vector stands for.
+  BallParams Decode(std::span<const double> x) const;
+  /// Mean back-projection error of a throw (m for 3D fits, px for 2D fits).
+  double MeanError(const BallParams& params) const;
+  /// "m" or "px".
+  const char* error_unit() const { return two_d_ ? "px" : "m"; }
+  /// Distinct observation times, ascending (where the simulation is sampled).
+  const std::vector<double>& times() const { return times_; }
+  /// Scores only the observations up to `end_s` from now on (+infinity: all of them).
+  void SetHorizon(double end_s);
+
+ private:
+  // One observation: which sample time, and the observed 3D point or pixel.
+  struct Target {
+    int time_index = 0;
+    int camera = -1;              // -1 for a 3D observation.
+    Eigen::Vector3d value;        // Position (m), or (u, v, 0) in pixels.
+  };
+  void Setup(const BallFitOptions& options, const Eigen::Vector3d& position_lo,
+             const Eigen::Vector3d& position_hi);
+  double Score(const BallParams& params, std::span<Eigen::Vector3d> positions) const;
+  // Targets, sorted by time, and sample times within the horizon: prefixes of both lists.
+  int active_targets_ = 0;
+  int active_times_ = 0;
+
+  BallWorld world_;
+  double mass_kg_ = 0.0;
+  bool two_d_ = false;
+  std::vector<BallCamera> cameras_;
+  int ray_camera_ = -1;                   // 2D: the camera whose ray carries the position.
+  Eigen::Isometry3d world_from_ray_cam_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d velocity_lo_;           // Search box of the initial velocity.
+  Eigen::Vector3d velocity_hi_;
+  std::vector<double> times_;             // (num_times)
+  std::vector<Target> targets_;           // (num_observations)
+  std::vector<int> free_;                 // Search index -> full index.
+  std::vector<double> full_defaults_;     // (kBallFitDim): values of the fixed dimensions.
+  Bounds bounds_;
+  ThreadTeam* team_;
+  std::vector<std::vector<Eigen::Vector3d>> scratch_;  // Per thread slot: (num_times).
+};
+
+/// The outcome of a fit.
+struct BallFitResult {
+  BallParams params;
+  OptimizeSummary summary;
+  double mean_observation_error = 0.0;  // In `error_unit`.
+  std::string error_unit;                // "m" or "px".
+  double fit_seconds = 0.0;
+  int bounces = 0;                       // Of the fitted throw, up to the last observation.
+
+  /// E.g. "ball fit: 0.0123 m mean error, 3 bounces, 21600 simulations in 0.91 s".
+  std::string OneLine() const;
+};
+
+/// Fits a throw to 3D observations. Throws std::invalid_argument on invalid input.
+BallFitResult FitBall3d(const BallObservations3d& observations, const BallFitOptions& options);
+
+/// Fits a throw to 2D observations in calibrated cameras. Throws std::invalid_argument on
+/// invalid input or an unknown camera index.
+BallFitResult FitBall2d(std::span<const BallObservations2d> observations,
+                        std::span<const BallCamera> cameras, const BallFitOptions& options);
+
+/// Mean distance (m) between two throws sampled at the `times_s` (ascending) where both have
+/// started: the paper's trajectory error.
+double MeanTrajectoryError(const BallWorld& world, const BallParams& a, const BallParams& b,
+                           std::span<const double> times_s);
+
+}  // namespace mbtrack

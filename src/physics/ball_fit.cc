@@ -1,0 +1,456 @@
+#include "mbtrack/physics/ball_fit.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+
+namespace mbtrack {
+namespace {
+
+using Eigen::Vector3d;
+
+// Pixel error of a hypothesis that puts the ball behind a camera: worse than any real miss.
+constexpr double kBehindCameraPx = 1e5;
+
+// The observations of the first kStartWindowS seconds (at least kStartMinSamples) bound the
+// initial state, to kStartSigmas standard errors of a polynomial fit of them.
+constexpr double kStartWindowS = 0.15;
+constexpr int kStartMinSamples = 6;
+constexpr double kStartSigmas = 5.0;
+
+// Value and rate of change of one coordinate at the first observation, with standard errors.
+struct StartFit {
+  double value = 0.0;
+  double rate = 0.0;
+  double value_sigma = std::numeric_limits<double>::infinity();
+  double rate_sigma = std::numeric_limits<double>::infinity();
+};
+
+// Number of first observations used by FitStart.
+int StartWindow(const std::vector<double>& times) {
+  const int n_all = static_cast<int>(times.size());
+  int n = 0;
+  while (n < n_all && (n < kStartMinSamples || times[n] <= times[0] + kStartWindowS)) ++n;
+  return n;
+}
+
+// Least-squares y(τ) = c0 + c1 τ (+ c2 τ² when `quadratic`), τ = t - t_first, over the first n
+// samples. With too few samples for residuals the standard errors stay infinite.
+StartFit FitStart(const std::vector<double>& times, int n, const std::function<double(int)>& y,
+                  bool quadratic) {
+  const int k = quadratic ? 3 : 2;
+  StartFit fit;
+  fit.value = y(0);
+  if (n <= k) return fit;
+  Eigen::MatrixXd a(n, k);
+  Eigen::VectorXd b(n);
+  for (int i = 0; i < n; ++i) {
+    const double tau = times[i] - times[0];
+    a(i, 0) = 1.0;
+    a(i, 1) = tau;
+    if (quadratic) a(i, 2) = tau * tau;
+    b[i] = y(i);
+  }
+  const Eigen::MatrixXd normal = a.transpose() * a;
+  const Eigen::VectorXd c = normal.ldlt().solve(a.transpose() * b);
+  const double sigma2 = (a * c - b).squaredNorm() / (n - k);
+  const Eigen::MatrixXd covariance = sigma2 * normal.inverse();
+  if (!c.allFinite() || !covariance.allFinite()) return fit;
+  fit.value = c[0];
+  fit.rate = c[1];
+  fit.value_sigma = std::sqrt(covariance(0, 0));
+  fit.rate_sigma = std::sqrt(covariance(1, 1));
+  return fit;
+}
+
+void ThrowIfInvalid(const std::string& msg, const char* what) {
+  if (!msg.empty()) throw std::invalid_argument(std::string(what) + ": " + msg);
+}
+
+}  // namespace
+
+std::string BallFitOptions::Validate() const {
+  if (auto msg = world.Validate(); !msg.empty()) return msg;
+  if (auto msg = de.Validate(); !msg.empty()) return msg;
+  if (!(mass_kg > 0) || !std::isfinite(mass_kg)) return "mass_kg must be positive";
+  if (known_scene) {
+    if (auto msg = known_scene->Validate(); !msg.empty()) return "known scene: " + msg;
+  }
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!(std::isfinite(position_margin_m) && position_margin_m >= 0)) {
+    return "position_margin_m must be >= 0";
+  }
+  if (horizon_stages < 1 || horizon_stages > de.generations) {
+    return "horizon_stages must be in [1, generations], got " + std::to_string(horizon_stages);
+  }
+  if (!(std::isfinite(velocity_margin_m_s) && velocity_margin_m_s >= 0)) {
+    return "velocity_margin_m_s must be >= 0";
+  }
+  if (!scene_box_lo_m.allFinite() || !scene_box_hi_m.allFinite() ||
+      (scene_box_hi_m - scene_box_lo_m).minCoeff() <= 0) {
+    return "scene box must be finite with lo < hi on every axis";
+  }
+  if (!(std::isfinite(max_position_margin_m) && max_position_margin_m >= position_margin_m)) {
+    return "max_position_margin_m must be >= position_margin_m";
+  }
+  if (!(std::isfinite(pixel_margin) && pixel_margin >= 0 && max_pixel_margin >= pixel_margin &&
+        std::isfinite(max_pixel_margin))) {
+    return "pixel margins must satisfy 0 <= pixel_margin <= max_pixel_margin";
+  }
+  if (!(std::isfinite(pixel_velocity_margin_px_s) && pixel_velocity_margin_px_s >= 0 &&
+        max_pixel_speed_px_s >= pixel_velocity_margin_px_s && std::isfinite(max_pixel_speed_px_s))) {
+    return "pixel velocity margins must satisfy 0 <= margin <= max_pixel_speed_px_s";
+  }
+  if (!positive(min_depth_m) || !(max_depth_m > min_depth_m) || !std::isfinite(max_depth_m)) {
+    return "depth range must satisfy 0 < min_depth_m < max_depth_m";
+  }
+  if (!positive(max_speed_m_s)) return "max_speed_m_s must be positive";
+  if (!(std::isfinite(max_spin_rad_s) && max_spin_rad_s >= 0)) return "max_spin_rad_s must be >= 0";
+  if (!(min_restitution >= 0 && max_restitution <= 1 && min_restitution <= max_restitution)) {
+    return "restitution range must lie in [0, 1]";
+  }
+  if (!(std::isfinite(max_linear_damping_per_s) && max_linear_damping_per_s >= 0) ||
+      !(std::isfinite(max_angular_damping_per_s) && max_angular_damping_per_s >= 0)) {
+    return "damping limits must be >= 0";
+  }
+  if (!(std::isfinite(max_magnus_per_mass) && max_magnus_per_mass >= 0)) {
+    return "max_magnus_per_mass must be >= 0";
+  }
+  if (!(min_inertia_ratio > 0 && max_inertia_ratio >= min_inertia_ratio &&
+        std::isfinite(max_inertia_ratio))) {
+    return "inertia ratio range must satisfy 0 < min <= max";
+  }
+  return {};
+}
+
+BallFitObjective::BallFitObjective(const BallObservations3d& observations,
+                                   const BallFitOptions& options, ThreadTeam* team)
+    : team_(team) {
+  ThrowIfInvalid(options.Validate(), "ball fit options");
+  ThrowIfInvalid(observations.Validate(), "3D observations");
+  times_ = observations.times_s;
+  for (size_t i = 0; i < times_.size(); ++i) {
+    targets_.push_back({static_cast<int>(i), -1, observations.positions_m[i]});
+  }
+  // The start is bounded by a ballistic least-squares fit of the first observations,
+  // x(t) = x0 + u0 t + g t² / 2, whose residuals set the scale of the bounds: noise, or a bounce
+  // inside the window, widens them, clean data narrows them.
+  const int n = StartWindow(times_);
+  const double g = options.world.gravity_m_s2;
+  Vector3d lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    const StartFit fit = FitStart(times_, n, [&](int i) {
+      const double tau = times_[i] - times_[0];
+      return observations.positions_m[i][a] + (a == 2 ? 0.5 * g * tau * tau : 0.0);
+    }, false);
+    const double position_margin = std::max(kStartSigmas * fit.value_sigma, options.position_margin_m);
+    const double velocity_margin = std::max(kStartSigmas * fit.rate_sigma, options.velocity_margin_m_s);
+    lo[a] = fit.value - std::min(position_margin, options.max_position_margin_m);
+    hi[a] = fit.value + std::min(position_margin, options.max_position_margin_m);
+    velocity_lo_[a] = std::clamp(fit.rate - velocity_margin, -options.max_speed_m_s, options.max_speed_m_s);
+    velocity_hi_[a] = std::clamp(fit.rate + velocity_margin, -options.max_speed_m_s, options.max_speed_m_s);
+  }
+  lo.z() = std::max(lo.z(), options.world.radius_m);
+  hi.z() = std::max(hi.z(), lo.z());
+  Setup(options, lo, hi);
+}
+
+BallFitObjective::BallFitObjective(std::span<const BallObservations2d> observations,
+                                   std::span<const BallCamera> cameras,
+                                   const BallFitOptions& options, ThreadTeam* team)
+    : two_d_(true), cameras_(cameras.begin(), cameras.end()), team_(team) {
+  ThrowIfInvalid(options.Validate(), "ball fit options");
+  if (observations.empty()) throw std::invalid_argument("2D fit needs at least one camera's observations");
+  for (size_t k = 0; k < cameras_.size(); ++k) {
+    ThrowIfInvalid(cameras_[k].Validate(), ("camera " + std::to_string(k)).c_str());
+  }
+  // Merge every camera's times into one ascending list of distinct sample times.
+  const BallObservations2d* earliest = nullptr;
+  for (const BallObservations2d& obs : observations) {
+    ThrowIfInvalid(obs.Validate(), ("2D observations of camera " + std::to_string(obs.camera)).c_str());
+    if (obs.camera >= static_cast<int>(cameras_.size())) {
+      throw std::invalid_argument("unknown camera index " + std::to_string(obs.camera) + ": " +
+                                  std::to_string(cameras_.size()) + " cameras are defined");
+    }
+    times_.insert(times_.end(), obs.times_s.begin(), obs.times_s.end());
+    if (earliest == nullptr || obs.times_s[0] < earliest->times_s[0]) earliest = &obs;
+  }
+  std::sort(times_.begin(), times_.end());
+  times_.erase(std::unique(times_.begin(), times_.end()), times_.end());
+  for (const BallObservations2d& obs : observations) {
+    for (size_t i = 0; i < obs.times_s.size(); ++i) {
+      const auto it = std::lower_bound(times_.begin(), times_.end(), obs.times_s[i]);
+      targets_.push_back({static_cast<int>(it - times_.begin()), obs.camera,
+                          Vector3d(obs.pixels[i].x(), obs.pixels[i].y(), 0.0)});
+    }
+  }
+  // The position is searched as (u, v, depth) on the earliest camera, the velocity as the image
+  // velocity (u', v') plus the depth rate; quadratic fits of the first pixels bound u, v, u', v'.
+  ray_camera_ = earliest->camera;
+  world_from_ray_cam_ = cameras_[ray_camera_].camera.cam_from_world.inverse();
+  const int n = StartWindow(earliest->times_s);
+  Vector3d lo, hi;
+  for (int a = 0; a < 2; ++a) {
+    const StartFit fit =
+        FitStart(earliest->times_s, n, [&](int i) { return earliest->pixels[i][a]; }, true);
+    const double margin = std::max(kStartSigmas * fit.value_sigma, options.pixel_margin);
+    const double rate_margin =
+        std::max(kStartSigmas * fit.rate_sigma, options.pixel_velocity_margin_px_s);
+    lo[a] = fit.value - std::min(margin, options.max_pixel_margin);
+    hi[a] = fit.value + std::min(margin, options.max_pixel_margin);
+    velocity_lo_[a] = fit.rate - std::min(rate_margin, options.max_pixel_speed_px_s);
+    velocity_hi_[a] = fit.rate + std::min(rate_margin, options.max_pixel_speed_px_s);
+  }
+  // Depths along the first observation's ray where the ball is inside the scene box.
+  const Camera& cam = cameras_[ray_camera_].camera;
+  const Eigen::Vector2d& uv = earliest->pixels[0];
+  const Vector3d centre = world_from_ray_cam_.translation();
+  const Vector3d ray = world_from_ray_cam_.linear() * cam.Unproject(uv.x(), uv.y(), 1.0);
+  double near = options.min_depth_m;
+  double far = options.max_depth_m;
+  const Vector3d box_lo = options.scene_box_lo_m.cwiseMax(Vector3d(-1e9, -1e9, options.world.radius_m));
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(ray[a]) < 1e-12) {
+      if (centre[a] < box_lo[a] || centre[a] > options.scene_box_hi_m[a]) far = -1.0;
+      continue;
+    }
+    const double t0 = (box_lo[a] - centre[a]) / ray[a];
+    const double t1 = (options.scene_box_hi_m[a] - centre[a]) / ray[a];
+    near = std::max(near, std::min(t0, t1));
+    far = std::min(far, std::max(t0, t1));
+  }
+  if (!(near < far)) {
+    throw std::invalid_argument("the ray of camera " + std::to_string(ray_camera_) +
+                                "'s first observation misses the scene box within the depth range");
+  }
+  lo.z() = near;
+  hi.z() = far;
+  velocity_lo_.z() = -options.max_speed_m_s;
+  velocity_hi_.z() = options.max_speed_m_s;
+  Setup(options, lo, hi);
+}
+
+void BallFitObjective::Setup(const BallFitOptions& options, const Vector3d& position_lo,
+                             const Vector3d& position_hi) {
+  world_ = options.world;
+  mass_kg_ = options.mass_kg;
+  Bounds full;
+  full.lower.assign(kBallFitDim, 0.0);
+  full.upper.assign(kBallFitDim, 0.0);
+  auto set = [&](int i, double lo, double hi) {
+    full.lower[i] = lo;
+    full.upper[i] = hi;
+  };
+  for (int a = 0; a < 3; ++a) {
+    set(kFitPosition + a, position_lo[a], position_hi[a]);
+    set(kFitVelocity + a, velocity_lo_[a], velocity_hi_[a]);
+    set(kFitSpin + a, -options.max_spin_rad_s, options.max_spin_rad_s);
+  }
+  set(kFitRestitution, options.min_restitution, options.max_restitution);
+  set(kFitFriction, -1.0, 1.0);
+  set(kFitLinearDamping, 0.0, options.max_linear_damping_per_s);
+  set(kFitAngularDamping, 0.0, options.max_angular_damping_per_s);
+  set(kFitMagnusPerMass, -options.max_magnus_per_mass, options.max_magnus_per_mass);
+  set(kFitInertiaRatio, options.min_inertia_ratio, options.max_inertia_ratio);
+
+  full_defaults_.assign(kBallFitDim, 0.0);
+  const int searched = options.known_scene ? kFitRestitution : kBallFitDim;
+  if (options.known_scene) {
+    const BallScene& s = *options.known_scene;
+    const double r = world_.radius_m;
+    mass_kg_ = s.mass_kg;
+    full_defaults_[kFitRestitution] = s.restitution;
+    full_defaults_[kFitFriction] = s.friction;
+    full_defaults_[kFitLinearDamping] = s.linear_damping_per_s;
+    full_defaults_[kFitAngularDamping] = s.angular_damping_per_s;
+    full_defaults_[kFitMagnusPerMass] = s.magnus_kg / s.mass_kg;
+    full_defaults_[kFitInertiaRatio] = s.inertia_kg_m2 / (s.mass_kg * r * r);
+  }
+  for (int i = 0; i < searched; ++i) {
+    free_.push_back(i);
+    bounds_.lower.push_back(full.lower[i]);
+    bounds_.upper.push_back(full.upper[i]);
+  }
+  ThrowIfInvalid(bounds_.Validate(), "ball fit bounds");
+  std::stable_sort(targets_.begin(), targets_.end(),
+                   [](const Target& a, const Target& b) { return a.time_index < b.time_index; });
+  SetHorizon(std::numeric_limits<double>::infinity());
+  scratch_.assign(std::max(1, team_->num_threads()), std::vector<Vector3d>(times_.size()));
+}
+
+void BallFitObjective::SetHorizon(double end_s) {
+  active_times_ = static_cast<int>(std::upper_bound(times_.begin(), times_.end(), end_s) - times_.begin());
+  active_times_ = std::max(active_times_, 1);
+  active_targets_ = 0;
+  while (active_targets_ < static_cast<int>(targets_.size()) &&
+         targets_[active_targets_].time_index < active_times_) {
+    ++active_targets_;
+  }
+}
+
+BallParams BallFitObjective::Decode(std::span<const double> x) const {
+  std::array<double, kBallFitDim> v;
+  std::copy(full_defaults_.begin(), full_defaults_.end(), v.begin());
+  for (size_t i = 0; i < free_.size(); ++i) v[free_[i]] = x[i];
+  BallParams p;
+  p.start_time_s = times_.front();
+  const Vector3d position(v[kFitPosition], v[kFitPosition + 1], v[kFitPosition + 2]);
+  const Vector3d velocity(v[kFitVelocity], v[kFitVelocity + 1], v[kFitVelocity + 2]);
+  if (two_d_) {
+    // (u, v, z) and (u', v', z') to camera coordinates: x = (u - cx) z / fx, so
+    // x' = (u' z + (u - cx) z') / fx, and likewise for y.
+    const Intrinsics& k = cameras_[ray_camera_].camera.intrinsics;
+    const double z = position.z();
+    const double dz = velocity.z();
+    const Vector3d p_in_cam((position.x() - k.cx) * z / k.fx, (position.y() - k.cy) * z / k.fy, z);
+    const Vector3d v_in_cam((velocity.x() * z + (position.x() - k.cx) * dz) / k.fx,
+                            (velocity.y() * z + (position.y() - k.cy) * dz) / k.fy, dz);
+    p.initial.position_m = world_from_ray_cam_ * p_in_cam;
+    p.initial.velocity_m_s = world_from_ray_cam_.linear() * v_in_cam;
+  } else {
+    p.initial.position_m = position;
+    p.initial.velocity_m_s = velocity;
+  }
+  p.initial.angular_velocity_rad_s = {v[kFitSpin], v[kFitSpin + 1], v[kFitSpin + 2]};
+  const double r = world_.radius_m;
+  p.scene.mass_kg = mass_kg_;
+  p.scene.inertia_kg_m2 = v[kFitInertiaRatio] * mass_kg_ * r * r;
+  p.scene.restitution = v[kFitRestitution];
+  p.scene.friction = v[kFitFriction];
+  p.scene.linear_damping_per_s = v[kFitLinearDamping];
+  p.scene.angular_damping_per_s = v[kFitAngularDamping];
+  p.scene.magnus_kg = v[kFitMagnusPerMass] * mass_kg_;
+  return p;
+}
+
+double BallFitObjective::Score(const BallParams& params,
+                               std::span<Eigen::Vector3d> positions) const {
+  SimulateBallPositions(world_, params, std::span(times_).first(active_times_),
+                        positions.first(active_times_));
+  double sum = 0.0;
+  for (const Target& target : std::span(targets_).first(active_targets_)) {
+    const Vector3d& p = positions[target.time_index];
+    if (target.camera < 0) {
+      sum += (p - target.value).norm();
+      continue;
+    }
+    const Camera& cam = cameras_[target.camera].camera;
+    const Vector3d p_in_cam = cam.cam_from_world * p;
+    if (p_in_cam.z() <= 1e-6) {
+      sum += kBehindCameraPx;
+      continue;
+    }
+    sum += (cam.ProjectCam(p_in_cam) - target.value.head<2>()).norm();
+  }
+  return sum / static_cast<double>(active_targets_);
+}
+
+void BallFitObjective::Evaluate(std::span<const double> params, std::span<double> scores) {
+  const int n = static_cast<int>(scores.size());
+  const size_t d = free_.size();
+  team_->ParallelFor(n, 1, [&](int begin, int end, int slot) {
+    std::vector<Vector3d>& positions = scratch_[slot];
+    for (int i = begin; i < end; ++i) {
+      scores[i] = Score(Decode(params.subspan(i * d, d)), positions);
+    }
+  });
+}
+
+double BallFitObjective::MeanError(const BallParams& params) const {
+  std::vector<Vector3d> positions(times_.size());
+  return Score(params, positions);
+}
+
+std::string BallFitResult::OneLine() const {
+  char line[200];
+  std::snprintf(line, sizeof line, "ball fit: %.4g %s mean error, %d bounces, %lld simulations in %.3f s",
+                mean_observation_error, error_unit.c_str(), bounces,
+                static_cast<long long>(summary.evaluations), fit_seconds);
+  return line;
+}
+
+namespace {
+
+BallFitResult RunFit(BallFitObjective& objective, const BallFitOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  BallFitResult result;
+  OptimizeSummary& total = result.summary;
+  const std::vector<double>& times = objective.times();
+  std::vector<double> population;  // Handed from stage to stage (population x dim).
+  const int stages = options.horizon_stages;
+  for (int stage = 0; stage < stages; ++stage) {
+    const bool last = stage + 1 == stages;
+    objective.SetHorizon(last ? std::numeric_limits<double>::infinity()
+                              : times.front() + (times.back() - times.front()) *
+                                                    std::ldexp(1.0, stage + 1 - stages));
+    DeOptions de = options.de;
+    // Stage k gets a share k + 1 of the generations: a longer horizon has more to fit.
+    const int total_weight = stages * (stages + 1) / 2;
+    const int done = options.de.generations * (stage * (stage + 1) / 2) / total_weight;
+    de.generations = last ? options.de.generations - done
+                          : options.de.generations * ((stage + 1) * (stage + 2) / 2) /
+                                    total_weight - done;
+    de.seed = options.de.seed + static_cast<std::uint64_t>(stage);
+    de.initial_population = population;
+    de.on_generation = [&](const GenerationReport& report) {
+      if (options.de.on_generation) options.de.on_generation(report);
+      if (report.generation + 1 == de.generations) {
+        population.assign(report.positions.begin(), report.positions.end());
+      }
+    };
+    const OptimizeSummary summary = MinimizeDifferentialEvolution(objective, objective.bounds(), de);
+    total.method = summary.method + (stages > 1 ? ", time continuation" : "");
+    total.best = summary.best;
+    total.best_score = summary.best_score;
+    total.evaluations += summary.evaluations;
+    total.generations += summary.generations;
+    total.best_per_generation.insert(total.best_per_generation.end(),
+                                     summary.best_per_generation.begin(),
+                                     summary.best_per_generation.end());
+  }
+  result.params = objective.Decode(total.best);
+  result.fit_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  total.seconds = result.fit_seconds;
+  result.mean_observation_error = objective.MeanError(result.params);
+  result.error_unit = objective.error_unit();
+  std::vector<Vector3d> positions(times.size());
+  result.bounces = SimulateBallPositions(options.world, result.params, times, positions);
+  return result;
+}
+
+}  // namespace
+
+BallFitResult FitBall3d(const BallObservations3d& observations, const BallFitOptions& options) {
+  ThreadTeam team(options.threads);
+  BallFitObjective objective(observations, options, &team);
+  return RunFit(objective, options);
+}
+
+BallFitResult FitBall2d(std::span<const BallObservations2d> observations,
+                        std::span<const BallCamera> cameras, const BallFitOptions& options) {
+  ThreadTeam team(options.threads);
+  BallFitObjective objective(observations, cameras, options, &team);
+  return RunFit(objective, options);
+}
+
+double MeanTrajectoryError(const BallWorld& world, const BallParams& a, const BallParams& b,
+                           std::span<const double> times_s) {
+  const double start = std::max(a.start_time_s, b.start_time_s);
+  const auto first = std::lower_bound(times_s.begin(), times_s.end(), start);
+  const std::span<const double> times(first, times_s.end());
+  if (times.empty()) return 0.0;
+  std::vector<Vector3d> pa(times.size()), pb(times.size());
+  SimulateBallPositions(world, a, times, pa);
+  SimulateBallPositions(world, b, times, pb);
+  double sum = 0.0;
+  for (size_t i = 0; i < times.size(); ++i) sum += (pa[i] - pb[i]).norm();
+  return sum / static_cast<double>(times.size());
+}
+
+}  // namespace mbtrack

@@ -1,0 +1,186 @@
+#include "mbtrack/physics/ball_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+#include "mbtrack/physics/ball_synth.h"
+
+namespace mbtrack {
+namespace {
+
+// A short noise-free scene keeps the fits of these tests well under a second.
+BallSynthScene ShortScene(std::uint64_t seed, double duration_s) {
+  BallSynthOptions o;
+  o.seed = seed;
+  o.duration_s = duration_s;
+  return SynthesizeBallScene(o);
+}
+
+BallFitOptions SmallBudget(int population, int generations) {
+  BallFitOptions o;
+  o.de.population = population;
+  o.de.generations = generations;
+  o.threads = 1;
+  return o;
+}
+
+TEST(BallFitObjective, ScoresDoNotDependOnTheThreadCount) {
+  const BallSynthScene scene = ShortScene(3, 2.0);
+  const BallFitOptions options;
+  ThreadTeam one(1), two(2);
+  BallFitObjective a(scene.observations3d, options, &one);
+  BallFitObjective b(scene.observations3d, options, &two);
+  ASSERT_EQ(a.dim(), kBallFitDim);
+  Rng rng(5);
+  const int n = 37;
+  std::vector<double> population(n * a.dim());
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < a.dim(); ++d) {
+      population[i * a.dim() + d] = rng.Uniform(a.bounds().lower[d], a.bounds().upper[d]);
+    }
+  }
+  std::vector<double> sa(n), sb(n);
+  a.Evaluate(population, sa);
+  b.Evaluate(population, sb);
+  EXPECT_EQ(sa, sb);
+}
+
+TEST(BallFitObjective, TruthScoresZeroOnCleanDataAndTheBoundsHoldIt) {
+  const BallSynthScene scene = ShortScene(4, 2.0);
+  ThreadTeam team(1);
+  BallFitObjective objective(scene.observations3d, BallFitOptions{}, &team);
+  EXPECT_LT(objective.MeanError(scene.truth), 1e-12);
+  // The start box comes from the data; the true initial state must be inside it.
+  const Bounds& b = objective.bounds();
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(scene.truth.initial.position_m[a], b.lower[kFitPosition + a]);
+    EXPECT_LE(scene.truth.initial.position_m[a], b.upper[kFitPosition + a]);
+    EXPECT_GE(scene.truth.initial.velocity_m_s[a], b.lower[kFitVelocity + a]);
+    EXPECT_LE(scene.truth.initial.velocity_m_s[a], b.upper[kFitVelocity + a]);
+  }
+}
+
+TEST(BallFitObjective, TwoDimensionalDecodingRoundTrips) {
+  const BallSynthScene scene = ShortScene(6, 2.0);
+  ThreadTeam team(1);
+  const std::vector<BallObservations2d> cam0 = {scene.observations2d[0]};
+  BallFitObjective objective(cam0, scene.cameras, BallFitOptions{}, &team);
+  EXPECT_STREQ(objective.error_unit(), "px");
+  // Encode the truth by hand: pixel, depth and their rates in camera 0.
+  const Camera& cam = scene.cameras[0].camera;
+  const Eigen::Vector3d p = cam.cam_from_world * scene.truth.initial.position_m;
+  const Eigen::Vector3d v = cam.cam_from_world.linear() * scene.truth.initial.velocity_m_s;
+  const Intrinsics& k = cam.intrinsics;
+  const double u = k.fx * p.x() / p.z() + k.cx;
+  const double w = k.fy * p.y() / p.z() + k.cy;
+  const double du = k.fx * (v.x() * p.z() - p.x() * v.z()) / (p.z() * p.z());
+  const double dv = k.fy * (v.y() * p.z() - p.y() * v.z()) / (p.z() * p.z());
+  std::vector<double> x = {u, w, p.z(), du, dv, v.z()};
+  const BallScene& s = scene.truth.scene;
+  const double r = scene.world.radius_m;
+  const Eigen::Vector3d& spin = scene.truth.initial.angular_velocity_rad_s;
+  x.insert(x.end(), {spin.x(), spin.y(), spin.z(), s.restitution, s.friction,
+                     s.linear_damping_per_s, s.angular_damping_per_s, s.magnus_kg / s.mass_kg,
+                     s.inertia_kg_m2 / (s.mass_kg * r * r)});
+  const BallParams decoded = objective.Decode(x);
+  EXPECT_LT((decoded.initial.position_m - scene.truth.initial.position_m).norm(), 1e-12);
+  EXPECT_LT((decoded.initial.velocity_m_s - scene.truth.initial.velocity_m_s).norm(), 1e-12);
+  EXPECT_LT(objective.MeanError(decoded), 1e-6);
+}
+
+TEST(BallFit, RecoversAThrowInAKnownWorldFrom3d) {
+  const BallSynthScene scene = ShortScene(2, 1.5);
+  BallFitOptions options = SmallBudget(40, 150);
+  options.known_scene = scene.truth.scene;
+  const BallFitResult fit = FitBall3d(scene.observations3d, options);
+  EXPECT_EQ(fit.summary.evaluations, 40 * 150);
+  EXPECT_EQ(fit.error_unit, "m");
+  EXPECT_LT(fit.mean_observation_error, 0.005);
+  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params,
+                                scene.truth_trajectory.times_s),
+            0.005);
+}
+
+TEST(BallFit, RecoversSceneAndThrowFromClean3d) {
+  const BallSynthScene scene = ShortScene(3, 2.0);
+  BallFitOptions options = SmallBudget(72, 300);  // Paper D's budget.
+  const BallFitResult fit = FitBall3d(scene.observations3d, options);
+  EXPECT_LT(fit.mean_observation_error, 0.01);
+  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params,
+                                scene.truth_trajectory.times_s),
+            0.01);
+  EXPECT_NEAR(fit.params.scene.restitution, scene.truth.scene.restitution, 0.05);
+}
+
+TEST(BallFit, RecoversThe3dThrowFromOneCameraInAKnownWorld) {
+  const BallSynthScene scene = ShortScene(6, 4.0);
+  BallFitOptions options = SmallBudget(72, 300);
+  options.known_scene = scene.truth.scene;
+  const std::vector<BallObservations2d> cam0 = {scene.observations2d[0]};
+  const BallFitResult fit = FitBall2d(cam0, scene.cameras, options);
+  EXPECT_EQ(fit.error_unit, "px");
+  EXPECT_LT(fit.mean_observation_error, 0.5);
+  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params,
+                                scene.truth_trajectory.times_s),
+            0.02);
+}
+
+TEST(BallFit, SameSeedSameRunForAnyThreadCount) {
+  const BallSynthScene scene = ShortScene(1, 1.0);
+  BallFitOptions options = SmallBudget(24, 40);
+  options.de.variant = DeVariant::kParallel;
+  const BallFitResult a = FitBall3d(scene.observations3d, options);
+  options.threads = 2;
+  const BallFitResult b = FitBall3d(scene.observations3d, options);
+  EXPECT_EQ(a.summary.best_per_generation, b.summary.best_per_generation);
+  EXPECT_EQ(a.summary.best, b.summary.best);
+  options.de.seed = 2;
+  const BallFitResult c = FitBall3d(scene.observations3d, options);
+  EXPECT_NE(a.summary.best, c.summary.best);
+}
+
+TEST(BallFit, SplitsTheGenerationsOverTheHorizonStages) {
+  const BallSynthScene scene = ShortScene(1, 1.0);
+  BallFitOptions options = SmallBudget(8, 23);
+  options.horizon_stages = 4;
+  const BallFitResult fit = FitBall3d(scene.observations3d, options);
+  EXPECT_EQ(fit.summary.generations, 23);
+  EXPECT_EQ(fit.summary.evaluations, 8 * 23);
+  EXPECT_EQ(fit.summary.best_per_generation.size(), 23u);
+  options.horizon_stages = 24;
+  EXPECT_THROW(FitBall3d(scene.observations3d, options), std::invalid_argument);
+}
+
+TEST(BallFit, BadInputIsRejectedWithAMessage) {
+  const BallSynthScene scene = ShortScene(1, 1.0);
+  const BallFitOptions options;
+  BallObservations3d one_row;
+  one_row.times_s = {0.0};
+  one_row.positions_m = {Eigen::Vector3d(0, 0, 1)};
+  try {
+    FitBall3d(one_row, options);
+    ADD_FAILURE() << "one row accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("at least 2"), std::string::npos) << e.what();
+  }
+  BallObservations3d unsorted = scene.observations3d;
+  std::swap(unsorted.times_s[3], unsorted.times_s[4]);
+  EXPECT_THROW(FitBall3d(unsorted, options), std::invalid_argument);
+  BallObservations2d unknown = scene.observations2d[0];
+  unknown.camera = 9;
+  try {
+    FitBall2d(std::vector<BallObservations2d>{unknown}, scene.cameras, options);
+    ADD_FAILURE() << "unknown camera accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown camera index 9"), std::string::npos);
+  }
+  BallFitOptions bad = options;
+  bad.min_depth_m = 5;
+  bad.max_depth_m = 1;
+  EXPECT_NE(bad.Validate().find("depth"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mbtrack

@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -50,6 +51,9 @@ std::string BenchOptimizeOptions::Validate() const {
     return "--generations must be at least 1 (got " + std::to_string(*generations) + ")";
   }
   if (seeds < 1) return "--seeds must be at least 1 (got " + std::to_string(seeds) + ")";
+  if (!(de_dither >= 0.0) || !std::isfinite(de_dither)) {
+    return "--dither must be finite and >= 0 (got " + std::to_string(de_dither) + ")";
+  }
   if (threads < 0)
     return "--threads must be >= 0, 0 = all cores (got " + std::to_string(threads) + ")";
   return {};
@@ -85,11 +89,13 @@ BenchOptimizeResult RunBenchOptimize(const BenchOptimizeOptions& options) {
 
   BenchOptimizeResult result;
   result.threads = team.num_threads();
-  result.setup = std::string(pso                                        ? "pso"
-                             : options.de_variant == DeVariant::kSerial ? "de serial"
-                                                                        : "de parallel") +
-                 " " + std::to_string(population) + " x " + std::to_string(generations) + " on " +
-                 std::string(TestFunctionName(options.function)) + ", dim " +
+  std::string method = "pso";
+  if (!pso) {
+    method = options.de_variant == DeVariant::kSerial ? "de serial" : "de parallel";
+    method += " (dither " + Format("%g", options.de_dither) + ")";
+  }
+  result.setup = method + " " + std::to_string(population) + " x " + std::to_string(generations) +
+                 " on " + std::string(TestFunctionName(options.function)) + ", dim " +
                  std::to_string(options.dim);
   const auto start = std::chrono::steady_clock::now();
   for (int seed = 1; seed <= options.seeds; ++seed) {
@@ -105,6 +111,7 @@ BenchOptimizeResult RunBenchOptimize(const BenchOptimizeOptions& options) {
       de_options.population = population;
       de_options.generations = generations;
       de_options.variant = options.de_variant;
+      de_options.dither = options.de_dither;
       de_options.seed = static_cast<std::uint64_t>(seed);
       summary = MinimizeDifferentialEvolution(objective, bounds, de_options);
     }
@@ -147,6 +154,9 @@ void RegisterBenchOptimizeCommand(CLI::App* bench) {
   cmd->add_option("--threads", args->options.threads, "Threads (0 = all cores)")
       ->capture_default_str();
   cmd->add_option("--variant", args->variant, "DE only: serial (paper D) or parallel")
+      ->capture_default_str();
+  cmd->add_option("--dither", args->options.de_dither,
+                  "DE only: half-width of the per-generation dither of F")
       ->capture_default_str();
   cmd->callback([args, particles, population, generations] {
     BenchOptimizeOptions options = args->options;

@@ -36,6 +36,8 @@ struct BenchOptimizeOptions {
   int threads = 0;
   /// DE only: serial (paper D) or parallel generations.
   DeVariant de_variant = DeVariant::kSerial;
+  /// DE only: half-width δ of the per-generation dither of F (paper D: 1.5).
+  double de_dither = DeOptions{}.dither;
 
   /// Empty when valid, else a message naming the offending command-line option.
   std::string Validate() const;

@@ -93,6 +93,49 @@ inline std::uint32_t HitKey(bool hit, float t, std::uint32_t label) {
   return hit ? key : kBackgroundKey;
 }
 
+// Pixels u in [0, n) of one row where the discriminant d2 u^2 + d1 u + d0 may be >= 0, as at
+// most two inclusive spans, widened by one pixel so float rounding never loses a pixel (the
+// per-pixel test still decides). Returns the number of spans.
+inline int RowSpans(float d2, float d1, float d0, int n, int spans[4]) {
+  const float delta = d1 * d1 - 4.0f * d2 * d0;
+  if (d2 == 0.0f || !(std::abs(delta) < 3.0e38f)) {  // degenerate: test the whole row
+    spans[0] = 0;
+    spans[1] = n - 1;
+    return 1;
+  }
+  if (delta < 0.0f) {  // no root: all in or all out
+    spans[0] = 0;
+    spans[1] = n - 1;
+    return d2 > 0.0f ? 1 : 0;
+  }
+  const float s = std::sqrt(delta);
+  const float q = -0.5f * (d1 + std::copysign(s, d1));
+  float r0 = q / d2, r1 = q != 0.0f ? d0 / q : r0;
+  if (r0 > r1) std::swap(r0, r1);
+  auto clamp = [n](float u) { return static_cast<int>(std::clamp(u, -1.0f, float(n))); };
+  int count = 0;
+  auto add = [&](int lo, int hi) {
+    lo = std::max(lo, 0);
+    hi = std::min(hi, n - 1);
+    if (lo <= hi) {
+      spans[2 * count] = lo;
+      spans[2 * count + 1] = hi;
+      ++count;
+    }
+  };
+  if (d2 < 0.0f) {  // inside between the roots
+    add(clamp(std::floor(r0)) - 1, clamp(std::ceil(r1)) + 1);
+  } else {  // inside outside the roots
+    add(0, clamp(std::ceil(r0)) + 1);
+    add(clamp(std::floor(r1)) - 1, n - 1);
+    if (count == 2 && spans[2] <= spans[1] + 1) {  // overlapping: merge
+      spans[1] = spans[3];
+      count = 1;
+    }
+  }
+  return count;
+}
+
 MBTRACK_SIMD_CLONES
 void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   const int n = p.x1 - p.x0 + 1;
@@ -103,7 +146,9 @@ void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_
     const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
     const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
     std::uint32_t* __restrict row = keys + y * tile_width + p.x0;
-    for (int i = 0; i < n; ++i) {
+    int spans[4];
+    if (RowSpans(d2, d1, d0, n, spans) == 0) continue;  // an ellipse: at most one span
+    for (int i = spans[0]; i <= spans[1]; ++i) {
       const float u = float(i);
       const float disc = (d2 * u + d1) * u + d0;
       const float b = b1 * u + b0;
@@ -114,54 +159,62 @@ void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_
   }
 }
 
-MBTRACK_SIMD_CLONES
-void RasterizeCone(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+// Lateral surface (and, if kCapped, end disks) of a unit truncated cone. Boolean logic uses
+// & and | rather than && and ||: no branches, so the loop vectorises.
+template <bool kCapped>
+inline void RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
   const float c = p.c, ox = p.origin[0], oy = p.origin[1], oz = p.origin[2];
   const float taper_sq = p.taper_sq;
-  const bool capped = p.capped;
   for (int y = p.y0; y <= p.y1; ++y) {
     const float v = float(y - p.y0);
     const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
     const float a2 = p.a.xx, a1 = p.a.xy * v + p.a.x, a0 = (p.a.yy * v + p.a.y) * v + p.a.c;
     const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
-    float dir1[3], dir0[3];
-    for (int k = 0; k < 3; ++k) {
-      dir1[k] = p.dir[k].x;
-      dir0[k] = p.dir[k].y * v + p.dir[k].c;
-    }
+    const float dx1 = p.dir[0].x, dx0 = p.dir[0].y * v + p.dir[0].c;
+    const float dy1 = p.dir[1].x, dy0 = p.dir[1].y * v + p.dir[1].c;
+    const float dz1 = p.dir[2].x, dz0 = p.dir[2].y * v + p.dir[2].c;
     std::uint32_t* __restrict row = keys + y * tile_width + p.x0;
-    for (int i = 0; i < n; ++i) {
+    int spans[4];
+    const int num_spans = RowSpans(d2, d1, d0, n, spans);
+    for (int span = 0; span < num_spans; ++span)
+    for (int i = spans[2 * span]; i <= spans[2 * span + 1]; ++i) {
       const float u = float(i);
       const float disc = (d2 * u + d1) * u + d0;
       const float a = (a2 * u + a1) * u + a0;
       const float b = b1 * u + b0;
-      const float dz = dir1[2] * u + dir0[2];
+      const float dz = dz1 * u + dz0;
       // Stable roots of a t^2 + 2 b t + c: q = -(b + sign(b) sqrt(disc)), t = q / a, c / q.
       const float s = std::sqrt(std::max(disc, 0.0f));
       const float q = -(b + std::copysign(s, b));
       const float t1 = q / a, t2 = c / q;
       const float z1 = oz + t1 * dz, z2 = oz + t2 * dz;
       const bool real = disc >= 0.0f;
-      const bool v1 = real && t1 > 0.0f && z1 >= 0.0f && z1 <= 1.0f;
-      const bool v2 = real && t2 > 0.0f && z2 >= 0.0f && z2 <= 1.0f;
-      float t = v1 ? (v2 ? std::min(t1, t2) : t1) : t2;
-      bool hit = v1 || v2;
-      if (capped) {
-        const float dx = dir1[0] * u + dir0[0], dy = dir1[1] * u + dir0[1];
+      const bool v1 = real & (t1 > 0.0f) & (z1 >= 0.0f) & (z1 <= 1.0f);
+      const bool v2 = real & (t2 > 0.0f) & (z2 >= 0.0f) & (z2 <= 1.0f);
+      const float big = 3.0e38f;
+      float t = std::min(v1 ? t1 : big, v2 ? t2 : big);
+      if constexpr (kCapped) {
+        const float dx = dx1 * u + dx0, dy = dy1 * u + dy0;
         const float tc0 = -oz / dz, tc1 = (1.0f - oz) / dz;
         const float x0 = ox + tc0 * dx, y0 = oy + tc0 * dy;
         const float x1 = ox + tc1 * dx, y1 = oy + tc1 * dy;
-        const bool h0 = tc0 > 0.0f && x0 * x0 + y0 * y0 <= 1.0f;
-        const bool h1 = tc1 > 0.0f && x1 * x1 + y1 * y1 <= taper_sq;
-        const float tc = h0 ? (h1 ? std::min(tc0, tc1) : tc0) : tc1;
-        const bool hc = h0 || h1;
-        t = hit ? (hc ? std::min(t, tc) : t) : tc;
-        hit = hit || hc;
+        const bool h0 = (tc0 > 0.0f) & (x0 * x0 + y0 * y0 <= 1.0f);
+        const bool h1 = (tc1 > 0.0f) & (x1 * x1 + y1 * y1 <= taper_sq);
+        t = std::min(t, std::min(h0 ? tc0 : big, h1 ? tc1 : big));
       }
-      row[i] = std::min(row[i], HitKey(hit, t, label));
+      row[i] = std::min(row[i], HitKey(t < big, t, label));
     }
+  }
+}
+
+MBTRACK_SIMD_CLONES
+void RasterizeCone(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  if (p.capped) {
+    RasterizeConeRows<true>(p, tile_width, keys);
+  } else {
+    RasterizeConeRows<false>(p, tile_width, keys);
   }
 }
 
@@ -169,6 +222,8 @@ MBTRACK_SIMD_CLONES
 void RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
+  const float ok[3] = {p.origin[0], p.origin[1], p.origin[2]};
+  const float lo[3] = {-1.0f, -1.0f, -1.0f};
   for (int y = p.y0; y <= p.y1; ++y) {
     const float v = float(y - p.y0);
     float dir1[3], dir0[3];
@@ -182,11 +237,11 @@ void RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* key
       float enter = 0.0f, exit = 3.0e38f;
       for (int k = 0; k < 3; ++k) {  // slab test against -1 <= x_k <= 1
         const float inv = 1.0f / (dir1[k] * u + dir0[k]);
-        const float ta = (-1.0f - p.origin[k]) * inv, tb = (1.0f - p.origin[k]) * inv;
+        const float ta = (lo[k] - ok[k]) * inv, tb = (1.0f - ok[k]) * inv;
         enter = std::max(enter, std::min(ta, tb));
         exit = std::min(exit, std::max(ta, tb));
       }
-      row[i] = std::min(row[i], HitKey(enter > 0.0f && enter <= exit, enter, label));
+      row[i] = std::min(row[i], HitKey((enter > 0.0f) & (enter <= exit), enter, label));
     }
   }
 }

@@ -26,6 +26,21 @@ double Median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+constexpr DeBoundPolicy kBoundPolicies[] = {DeBoundPolicy::kClamp, DeBoundPolicy::kReflect,
+                                            DeBoundPolicy::kResample};
+
+std::string BoundPolicyName(DeBoundPolicy policy) {
+  switch (policy) {
+    case DeBoundPolicy::kClamp:
+      return "clamp";
+    case DeBoundPolicy::kReflect:
+      return "reflect";
+    case DeBoundPolicy::kResample:
+      return "resample";
+  }
+  return "unknown";
+}
+
 }  // namespace
 
 std::optional<BenchAlgorithm> ParseBenchAlgorithm(std::string_view name) {
@@ -92,7 +107,8 @@ BenchOptimizeResult RunBenchOptimize(const BenchOptimizeOptions& options) {
   std::string method = "pso";
   if (!pso) {
     method = options.de_variant == DeVariant::kSerial ? "de serial" : "de parallel";
-    method += " (dither " + Format("%g", options.de_dither) + ")";
+    method += " (dither " + Format("%g", options.de_dither) + ", " +
+              BoundPolicyName(options.de_bound_policy) + ")";
   }
   result.setup = method + " " + std::to_string(population) + " x " + std::to_string(generations) +
                  " on " + std::string(TestFunctionName(options.function)) + ", dim " +
@@ -112,6 +128,7 @@ BenchOptimizeResult RunBenchOptimize(const BenchOptimizeOptions& options) {
       de_options.generations = generations;
       de_options.variant = options.de_variant;
       de_options.dither = options.de_dither;
+      de_options.bound_policy = options.de_bound_policy;
       de_options.seed = static_cast<std::uint64_t>(seed);
       summary = MinimizeDifferentialEvolution(objective, bounds, de_options);
     }
@@ -130,6 +147,7 @@ void RegisterBenchOptimizeCommand(CLI::App* bench) {
     std::string algorithm = "pso";
     std::string function = "sphere";
     std::string variant = "serial";
+    std::string bounds = "clamp";
     int population = 0;
     int generations = 0;
     BenchOptimizeOptions options;
@@ -158,6 +176,8 @@ void RegisterBenchOptimizeCommand(CLI::App* bench) {
   cmd->add_option("--dither", args->options.de_dither,
                   "DE only: half-width of the per-generation dither of F")
       ->capture_default_str();
+  cmd->add_option("--bounds", args->bounds, "DE only: clamp, reflect or resample out-of-box trials")
+      ->capture_default_str();
   cmd->callback([args, particles, population, generations] {
     BenchOptimizeOptions options = args->options;
     const std::optional<BenchAlgorithm> algorithm = ParseBenchAlgorithm(args->algorithm);
@@ -178,6 +198,14 @@ void RegisterBenchOptimizeCommand(CLI::App* bench) {
       throw std::invalid_argument("--variant: unknown DE variant '" + args->variant +
                                   "' (expected serial or parallel)");
     }
+    const auto* policy =
+        std::find_if(std::begin(kBoundPolicies), std::end(kBoundPolicies),
+                     [&](DeBoundPolicy p) { return BoundPolicyName(p) == args->bounds; });
+    if (policy == std::end(kBoundPolicies)) {
+      throw std::invalid_argument("--bounds: unknown bound policy '" + args->bounds +
+                                  "' (expected clamp, reflect or resample)");
+    }
+    options.de_bound_policy = *policy;
     if (particles->count() + population->count() > 0) options.population = args->population;
     if (generations->count() > 0) options.generations = args->generations;
     std::fputs(RunBenchOptimize(options).Report().c_str(), stdout);

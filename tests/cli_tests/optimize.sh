@@ -37,5 +37,7 @@ expect_fail optimize_bad_seeds "error: --seeds must be at least 1" \
   "$MBTRACK" bench optimize --seeds 0
 expect_fail optimize_bad_dither "error: --dither must be finite and >= 0" \
   "$MBTRACK" bench optimize --algorithm de --dither -1
+expect_fail optimize_bad_bounds "error: --bounds: unknown bound policy 'wrap'" \
+  "$MBTRACK" bench optimize --algorithm de --bounds wrap
 expect_fail optimize_particles_and_population "excludes" \
   "$MBTRACK" bench optimize --particles 8 --population 8

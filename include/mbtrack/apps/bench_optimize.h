@@ -38,6 +38,8 @@ struct BenchOptimizeOptions {
   DeVariant de_variant = DeVariant::kSerial;
   /// DE only: half-width δ of the per-generation dither of F (paper D: 1.5).
   double de_dither = DeOptions{}.dither;
+  /// DE only: treatment of trial components outside the box.
+  DeBoundPolicy de_bound_policy = DeOptions{}.bound_policy;
 
   /// Empty when valid, else a message naming the offending command-line option.
   std::string Validate() const;

@@ -140,6 +140,9 @@ BallSynthScene ObserveBallScene(const BallWorld& world, const BallParams& truth,
   scene.world = world;
   scene.truth = truth;
   scene.cameras = DefaultBallCameras(options.fps);
+  if (options.synchronized) {
+    for (BallCamera& cam : scene.cameras) cam.phase_s = 0.0;
+  }
   // A stream of its own for the noise, so the throw drawn from `seed` does not
   // depend on how many noise values were drawn.
   Rng rng(options.seed + 0x9e3779b97f4a7c15ULL);

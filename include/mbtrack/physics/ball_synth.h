@@ -25,6 +25,7 @@ struct BallSynthOptions {
   double noise_m = 0.0;       // σ of the Gaussian noise on each axis of the 3D observations.
   double noise_px = 0.0;      // σ of the Gaussian noise on each axis of the 2D observations.
   double fps = 100.0;         // Frame rate of every camera (and of the 3D observations).
+  bool synchronized = false;  // All cameras expose at once (else camera c lags by c / (4 fps)).
   /// No observations in [first, second] seconds (an occluder in front of every camera).
   std::optional<std::pair<double, double>> occlusion_s;
   double truth_rate_hz = 200.0;  // Sampling of the ground-truth trajectory.

@@ -1,0 +1,64 @@
+// The bouncing ball's files: observation CSVs, the camera list, and the JSON of a throw (fitted
+// or ground truth) with its trajectory.
+//
+// Formats (issue 5):
+// - 3D observations: CSV with header `t,x,y,z` (s, m, table frame); 2D observations: CSV
+//   `t,u,v` (s, px) per camera. Missing samples are absent rows; time increases strictly.
+// - Cameras: JSON list of {"width", "height", "fx", "fy", "cx", "cy", "cam_from_world": 4x4
+//   row-major (table frame in metres to camera in metres), "fps", optional "phase_s"}.
+// - A throw: JSON object with named keys, "position_m", "velocity_m_s",
+//   "angular_velocity_rad_s", "start_time_s", "restitution", "friction", "magnus" (K, kg),
+//   "linear_damping", "angular_damping", "mass_kg", "inertia_kg_m2", "world" {...}, plus a
+//   "trajectory" {"t", "position_m", "velocity_m_s", "angular_velocity_rad_s"} and "bounces".
+// Every reader throws std::runtime_error for a missing file and std::invalid_argument for bad
+// content, naming the file and the line or key.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "mbtrack/physics/ball_model.h"
+#include "mbtrack/physics/ball_observations.h"
+#include "mbtrack/physics/ball_simulator.h"
+
+namespace mbtrack {
+
+/// Reads a `t,x,y,z` CSV.
+BallObservations3d ReadBallObservations3d(const std::string& path);
+/// Writes a `t,x,y,z` CSV.
+void WriteBallObservations3d(const std::string& path, const BallObservations3d& observations);
+
+/// Reads a `t,u,v` CSV of camera `camera`.
+BallObservations2d ReadBallObservations2d(const std::string& path, int camera);
+/// Writes a `t,u,v` CSV.
+void WriteBallObservations2d(const std::string& path, const BallObservations2d& observations);
+
+/// Reads the camera list (at least one camera).
+std::vector<BallCamera> ReadBallCameras(const std::string& path);
+/// Writes the camera list.
+void WriteBallCameras(const std::string& path, const std::vector<BallCamera>& cameras);
+
+/// A throw as stored in fit and ground-truth files.
+struct BallThrowFile {
+  BallWorld world;
+  BallParams params;
+  BallTrajectory trajectory;  // May be empty when read from a file without one.
+  nlohmann::json extra;       // Other keys (e.g. "fit" statistics), kept as they are.
+};
+
+/// The JSON object of a throw (parameters with named keys, world, trajectory, bounces).
+nlohmann::json BallThrowToJson(const BallThrowFile& file);
+/// Parses a throw; `source` names the file in messages.
+BallThrowFile BallThrowFromJson(const nlohmann::json& j, const std::string& source);
+/// Reads a throw file.
+BallThrowFile ReadBallThrow(const std::string& path);
+/// Writes a throw file (pretty-printed).
+void WriteBallThrow(const std::string& path, const BallThrowFile& file);
+
+/// Parses a JSON file; throws std::runtime_error naming the file if missing or not JSON.
+nlohmann::json ReadBallJson(const std::string& path);
+/// Writes `text` to `path`; throws std::runtime_error naming the file on failure.
+void WriteTextFile(const std::string& path, const std::string& text);
+
+}  // namespace mbtrack

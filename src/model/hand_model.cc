@@ -30,17 +30,6 @@ HandSpec Scaled(const HandSpec& spec) {
   return s;
 }
 
-Primitive Ellipsoid(const Eigen::Affine3d& world_from_frame, const Eigen::Vector3d& centre_in_frame,
-                    const Eigen::Vector3d& semi_axes) {
-  Primitive p;
-  p.kind = PrimitiveKind::kEllipsoid;
-  Eigen::Affine3d local = Eigen::Affine3d::Identity();
-  local.translation() = centre_in_frame;
-  local.linear() = semi_axes.asDiagonal();
-  p.world_from_unit = world_from_frame * local;
-  return p;
-}
-
 Primitive SphereAt(const Eigen::Vector3d& centre, double r) {
   Primitive p;
   p.kind = PrimitiveKind::kEllipsoid;
@@ -80,16 +69,51 @@ const char* HandPrimitiveName(int i) {
 HandModel::HandModel(const HandSpec& spec, Side side) : side_(side) {
   if (auto msg = spec.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   spec_ = Scaled(spec);
+  for (int d = 0; d < kNumDigits; ++d) {
+    const DigitSpec& g = spec_.digits[d];
+    rest_rotation_[d] = Rz(-g.rest_abduction_rad) * Rx(g.rest_flexion_rad) * Ry(g.rest_twist_rad);
+  }
 }
+
+namespace {
+
+// frame = frame * Rx(angle), in place: columns y and z rotate about x.
+void RotateX(Eigen::Matrix3d* frame, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  const Eigen::Vector3d y = frame->col(1), z = frame->col(2);
+  frame->col(1) = c * y + s * z;
+  frame->col(2) = c * z - s * y;
+}
+
+// frame = frame * Rz(angle), in place.
+void RotateZ(Eigen::Matrix3d* frame, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  const Eigen::Vector3d x = frame->col(0), y = frame->col(1);
+  frame->col(0) = c * x + s * y;
+  frame->col(1) = c * y - s * x;
+}
+
+Primitive EllipsoidAt(const Eigen::Matrix3d& axes_frame, const Eigen::Vector3d& centre,
+                      const Eigen::Vector3d& semi_axes) {
+  Primitive p;
+  p.kind = PrimitiveKind::kEllipsoid;
+  p.world_from_unit.linear() = axes_frame * semi_axes.asDiagonal();
+  p.world_from_unit.translation() = centre;
+  return p;
+}
+
+}  // namespace
 
 void HandModel::Compute(std::span<const double> params, HandKinematics* out) const {
   const PalmSpec& palm = spec_.palm;
-  Eigen::Affine3d& world_from_hand = out->world_from_hand;
-  world_from_hand.setIdentity();
-  world_from_hand.translation() << params[kHandPosition], params[kHandPosition + 1],
-      params[kHandPosition + 2];
-  world_from_hand.linear() = RotationFromParams(params);
-  if (side_ == Side::kLeft) world_from_hand.linear().col(0) *= -1.0;  // mirror x
+  // Rotation-only arithmetic (3x3 frames and points), cheaper than chaining 4x4 transforms.
+  Eigen::Matrix3d hand_axes = RotationFromParams(params);
+  if (side_ == Side::kLeft) hand_axes.col(0) *= -1.0;  // mirror x
+  const Eigen::Vector3d origin(params[kHandPosition], params[kHandPosition + 1],
+                               params[kHandPosition + 2]);
+  out->world_from_hand.linear() = hand_axes;
+  out->world_from_hand.translation() = origin;
+  auto to_world = [&](const Eigen::Vector3d& p_in_hand) { return origin + hand_axes * p_in_hand; };
 
   auto& prims = out->primitives;
   auto& kp = out->keypoints;
@@ -98,16 +122,14 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
   // Palm: elliptic cylinder along y (cross-section axes x and z) and two ellipsoid caps whose
   // central cross-sections equal the cylinder's, so the cylinder's end disks stay inside them.
   {
-    const Eigen::Vector3d a(0, -palm.half_length_mm, 0), b(0, palm.half_length_mm, 0);
-    Primitive cyl = MakeSegmentCone(a, b, 1.0, 1.0, Eigen::Vector3d::UnitX() * palm.half_width_mm,
-                                    Eigen::Vector3d::UnitZ() * palm.half_thickness_mm);
-    cyl.world_from_unit = world_from_hand * cyl.world_from_unit;
-    prims[0] = cyl;
-    prims[1] = Ellipsoid(world_from_hand, b,
-                         {palm.half_width_mm, palm.top_cap_mm, palm.half_thickness_mm});
-    prims[2] = Ellipsoid(world_from_hand, a,
-                         {palm.half_width_mm, palm.bottom_cap_mm, palm.half_thickness_mm});
-    kp[0] = world_from_hand * Eigen::Vector3d(0, -palm.half_length_mm - palm.bottom_cap_mm, 0);
+    const Eigen::Vector3d a = to_world({0, -palm.half_length_mm, 0});
+    const Eigen::Vector3d b = to_world({0, palm.half_length_mm, 0});
+    prims[0] = MakeSegmentCone(a, b, 1.0, 1.0, hand_axes.col(0) * palm.half_width_mm,
+                               hand_axes.col(2) * palm.half_thickness_mm);
+    prims[1] = EllipsoidAt(hand_axes, b, {palm.half_width_mm, palm.top_cap_mm, palm.half_thickness_mm});
+    prims[2] =
+        EllipsoidAt(hand_axes, a, {palm.half_width_mm, palm.bottom_cap_mm, palm.half_thickness_mm});
+    kp[0] = to_world({0, -palm.half_length_mm - palm.bottom_cap_mm, 0});
     // Collision spheres across the palm: three near the knuckles, two near the wrist.
     const double r = palm.half_thickness_mm;
     const double xs = 0.55 * palm.half_width_mm;
@@ -115,7 +137,7 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
     const Eigen::Vector3d palm_centres[5] = {
         {-xs, yd, 0}, {0, yd, 0}, {xs, yd, 0}, {-0.35 * palm.half_width_mm, -yd, 0},
         {0.35 * palm.half_width_mm, -yd, 0}};
-    for (int i = 0; i < 5; ++i) spheres[i] = {world_from_hand * palm_centres[i], r};
+    for (int i = 0; i < 5; ++i) spheres[i] = {to_world(palm_centres[i]), r};
   }
 
   int prim = 3;
@@ -123,30 +145,27 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
     const DigitSpec& g = spec_.digits[d];
     const double* angle = &params[DigitParam(d)];
     // Joint frames: frame[k] is at joint k (base, then two more) with the segment along +y.
-    Eigen::Affine3d frame[3];
-    frame[0] = world_from_hand;
-    frame[0].translate(g.base_mm);
-    frame[0].rotate(Rz(-g.rest_abduction_rad) * Rx(g.rest_flexion_rad) * Ry(g.rest_twist_rad) *
-                    Rz(-angle[0]) * Rx(angle[1]));
-    for (int k = 1; k < 3; ++k) {
-      frame[k] = frame[k - 1];
-      frame[k].translate(Eigen::Vector3d(0, g.lengths_mm[k - 1], 0));
-      frame[k].rotate(Rx(angle[k + 1]));
-    }
+    Eigen::Matrix3d frame[3];
+    frame[0] = hand_axes * rest_rotation_[d];
+    RotateZ(&frame[0], -angle[0]);
+    RotateX(&frame[0], angle[1]);
     Eigen::Vector3d joint[4];
-    for (int k = 0; k < 3; ++k) joint[k] = frame[k].translation();
-    joint[3] = frame[2] * Eigen::Vector3d(0, g.lengths_mm[2], 0);
+    joint[0] = to_world(g.base_mm);
+    for (int k = 1; k < 3; ++k) {
+      joint[k] = joint[k - 1] + g.lengths_mm[k - 1] * frame[k - 1].col(1);
+      frame[k] = frame[k - 1];
+      RotateX(&frame[k], angle[k + 1]);
+    }
+    joint[3] = joint[2] + g.lengths_mm[2] * frame[2].col(1);
     for (int k = 0; k < 4; ++k) kp[1 + 4 * d + k] = joint[k];
 
     auto cone = [&](int k, double ra, double rb) {
-      return MakeSegmentCone(joint[k], joint[k + 1], ra, rb, frame[k].linear().col(0),
-                             frame[k].linear().col(2));
+      return MakeSegmentCone(joint[k], joint[k + 1], ra, rb, frame[k].col(0), frame[k].col(2));
     };
     const auto& r = g.radii_mm;
     auto lerp = [&](int k, double t) { return joint[k] + t * (joint[k + 1] - joint[k]); };
     if (d == 0) {  // thumb: metacarpal ellipsoid, 3 spheres, 2 cones
-      prims[prim++] = Ellipsoid(frame[0], {0, 0.5 * g.lengths_mm[0], 0},
-                                {r[0], 0.5 * g.lengths_mm[0], r[0]});
+      prims[prim++] = EllipsoidAt(frame[0], lerp(0, 0.5), {r[0], 0.5 * g.lengths_mm[0], r[0]});
       for (int k = 1; k < 4; ++k) prims[prim++] = SphereAt(joint[k], r[k]);
       prims[prim++] = cone(1, r[1], r[2]);
       prims[prim++] = cone(2, r[2], r[3]);

@@ -5,9 +5,10 @@
 
 // Pixel loops are written for auto-vectorisation (no branches, selects instead) and compiled
 // twice on x86-64: for the baseline and for x86-64-v3 (AVX2 + FMA), picked at load time, so
-// binaries stay portable without -march=native.
+// binaries stay portable without -march=native. `flatten` inlines every helper into each clone
+// (a helper left out of line would be compiled for the baseline only).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(MBTRACK_NATIVE)
-#define MBTRACK_SIMD_CLONES __attribute__((target_clones("default", "arch=x86-64-v3")))
+#define MBTRACK_SIMD_CLONES __attribute__((target_clones("default", "arch=x86-64-v3"), flatten))
 #else
 #define MBTRACK_SIMD_CLONES
 #endif
@@ -65,20 +66,22 @@ struct Extent {
 
 Extent ProjectedEllipsoidExtent(const Eigen::Matrix3d& linear, const Eigen::Vector3d& centre,
                                 const Intrinsics& k) {
-  Eigen::Matrix3d kmat;
-  kmat << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
-  const Eigen::Matrix3d dual =
-      kmat * (linear * linear.transpose() - centre * centre.transpose()) * kmat.transpose();
-  auto roots = [&](int i, double* lo, double* hi) {
-    const double a = dual(2, 2), b = dual(i, 2), c = dual(i, i);
-    const double s = std::sqrt(std::max(b * b - a * c, 0.0));
-    const double r0 = (b - s) / a, r1 = (b + s) / a;
+  // Only five entries of the dual conic K (L L^T - c c^T) K^T are needed; K is upper triangular.
+  auto m = [&](int i, int j) { return linear.row(i).dot(linear.row(j)) - centre[i] * centre[j]; };
+  const double m00 = m(0, 0), m11 = m(1, 1), m22 = m(2, 2), m02 = m(0, 2), m12 = m(1, 2);
+  const double c22 = m22;
+  const double c02 = k.fx * m02 + k.cx * m22, c12 = k.fy * m12 + k.cy * m22;
+  const double c00 = k.fx * k.fx * m00 + 2 * k.fx * k.cx * m02 + k.cx * k.cx * m22;
+  const double c11 = k.fy * k.fy * m11 + 2 * k.fy * k.cy * m12 + k.cy * k.cy * m22;
+  auto roots = [c22](double b, double c, double* lo, double* hi) {
+    const double s = std::sqrt(std::max(b * b - c22 * c, 0.0));
+    const double r0 = (b - s) / c22, r1 = (b + s) / c22;
     *lo = std::min(r0, r1);
     *hi = std::max(r0, r1);
   };
   Extent e;
-  roots(0, &e.u0, &e.u1);
-  roots(1, &e.v0, &e.v1);
+  roots(c02, c00, &e.u0, &e.u1);
+  roots(c12, c11, &e.v0, &e.v1);
   return e;
 }
 
@@ -136,6 +139,27 @@ inline int RowSpans(float d2, float d1, float d0, int n, int spans[4]) {
   return count;
 }
 
+constexpr int kLanes = 8;  // pixels per chunk: one AVX2 register of floats
+
+// Applies key(u) to box-relative pixels [lo, hi] of one tile row (box origin x0) in whole
+// chunks of kLanes pixels, so every pixel goes through the vector loop (spans are short: a
+// scalar remainder loop would cost more than the vector body). The last chunk is shifted left
+// to end inside the row; pixels it repeats get the same key again, which min() ignores.
+template <typename KeyFn>
+inline void DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, int lo, int hi,
+                     const KeyFn& key) {
+  if (tile_width < kLanes) {
+    for (int i = lo; i <= hi; ++i) tile_row[x0 + i] = std::min(tile_row[x0 + i], key(float(i)));
+    return;
+  }
+  for (int x = x0 + lo; x <= x0 + hi; x += kLanes) {
+    const int start = std::min(x, tile_width - kLanes);
+    const float u0 = float(start - x0);
+    std::uint32_t* __restrict out = tile_row + start;
+    for (int j = 0; j < kLanes; ++j) out[j] = std::min(out[j], key(u0 + float(j)));
+  }
+}
+
 MBTRACK_SIMD_CLONES
 void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   const int n = p.x1 - p.x0 + 1;
@@ -145,17 +169,15 @@ void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_
     const float v = float(y - p.y0);
     const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
     const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
-    std::uint32_t* __restrict row = keys + y * tile_width + p.x0;
     int spans[4];
     if (RowSpans(d2, d1, d0, n, spans) == 0) continue;  // an ellipse: at most one span
-    for (int i = spans[0]; i <= spans[1]; ++i) {
-      const float u = float(i);
+    DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[0], spans[1], [&](float u) {
       const float disc = (d2 * u + d1) * u + d0;
       const float b = b1 * u + b0;
       // Near root c / (sqrt(disc) - b): b < 0 for a primitive in front, so no cancellation.
       const float t = c / (std::sqrt(std::max(disc, 0.0f)) - b);
-      row[i] = std::min(row[i], HitKey(disc >= 0.0f, t, label));
-    }
+      return HitKey(disc >= 0.0f, t, label);
+    });
   }
 }
 
@@ -175,12 +197,7 @@ inline void RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::u
     const float dx1 = p.dir[0].x, dx0 = p.dir[0].y * v + p.dir[0].c;
     const float dy1 = p.dir[1].x, dy0 = p.dir[1].y * v + p.dir[1].c;
     const float dz1 = p.dir[2].x, dz0 = p.dir[2].y * v + p.dir[2].c;
-    std::uint32_t* __restrict row = keys + y * tile_width + p.x0;
-    int spans[4];
-    const int num_spans = RowSpans(d2, d1, d0, n, spans);
-    for (int span = 0; span < num_spans; ++span)
-    for (int i = spans[2 * span]; i <= spans[2 * span + 1]; ++i) {
-      const float u = float(i);
+    auto key = [&](float u) {
       const float disc = (d2 * u + d1) * u + d0;
       const float a = (a2 * u + a1) * u + a0;
       const float b = b1 * u + b0;
@@ -204,7 +221,12 @@ inline void RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::u
         const bool h1 = (tc1 > 0.0f) & (x1 * x1 + y1 * y1 <= taper_sq);
         t = std::min(t, std::min(h0 ? tc0 : big, h1 ? tc1 : big));
       }
-      row[i] = std::min(row[i], HitKey(t < big, t, label));
+      return HitKey(t < big, t, label);
+    };
+    int spans[4];
+    const int num_spans = RowSpans(d2, d1, d0, n, spans);
+    for (int span = 0; span < num_spans; ++span) {
+      DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[2 * span], spans[2 * span + 1], key);
     }
   }
 }
@@ -222,8 +244,7 @@ MBTRACK_SIMD_CLONES
 void RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
-  const float ok[3] = {p.origin[0], p.origin[1], p.origin[2]};
-  const float lo[3] = {-1.0f, -1.0f, -1.0f};
+  const float o[3] = {p.origin[0], p.origin[1], p.origin[2]};
   for (int y = p.y0; y <= p.y1; ++y) {
     const float v = float(y - p.y0);
     float dir1[3], dir0[3];
@@ -231,51 +252,44 @@ void RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* key
       dir1[k] = p.dir[k].x;
       dir0[k] = p.dir[k].y * v + p.dir[k].c;
     }
-    std::uint32_t* __restrict row = keys + y * tile_width + p.x0;
-    for (int i = 0; i < n; ++i) {
-      const float u = float(i);
+    DrawSpan(keys + y * tile_width, tile_width, p.x0, 0, n - 1, [&](float u) {
       float enter = 0.0f, exit = 3.0e38f;
       for (int k = 0; k < 3; ++k) {  // slab test against -1 <= x_k <= 1
         const float inv = 1.0f / (dir1[k] * u + dir0[k]);
-        const float ta = (lo[k] - ok[k]) * inv, tb = (1.0f - ok[k]) * inv;
+        const float ta = (-1.0f - o[k]) * inv, tb = (1.0f - o[k]) * inv;
         enter = std::max(enter, std::min(ta, tb));
         exit = std::min(exit, std::max(ta, tb));
       }
-      row[i] = std::min(row[i], HitKey((enter > 0.0f) & (enter <= exit), enter, label));
-    }
+      return HitKey((enter > 0.0f) & (enter <= exit), enter, label);
+    });
   }
 }
 
 }  // namespace
 
-bool EntirelyInFront(const Primitive& primitive, const Camera& camera) {
-  const Eigen::Affine3d cam_from_unit = camera.cam_from_world * primitive.world_from_unit;
-  const Eigen::Matrix3d& l = cam_from_unit.linear();
-  const Eigen::Vector3d& t = cam_from_unit.translation();
-  const Eigen::RowVector3d r = l.row(2);
-  double min_z = 0;
-  switch (primitive.kind) {
-    case PrimitiveKind::kEllipsoid:
-      min_z = t.z() - r.norm();
-      break;
-    case PrimitiveKind::kCone: {
-      const double lateral = r.head<2>().norm();
-      min_z = std::min(t.z() - lateral, t.z() + r.z() - primitive.taper * lateral);
-      break;
-    }
-    case PrimitiveKind::kBox:
-      min_z = t.z() - r.cwiseAbs().sum();
-      break;
-  }
-  return min_z >= kNearPlaneMm;
-}
-
 namespace {
 
+// Smallest camera depth over the primitive, given cam_from_unit.
+double MinDepth(const Primitive& primitive, const Eigen::Affine3d& cam_from_unit) {
+  const Eigen::RowVector3d r = cam_from_unit.linear().row(2);
+  const double z = cam_from_unit.translation().z();
+  switch (primitive.kind) {
+    case PrimitiveKind::kEllipsoid:
+      return z - r.norm();
+    case PrimitiveKind::kCone: {
+      const double lateral = r.head<2>().norm();
+      return std::min(z - lateral, z + r.z() - primitive.taper * lateral);
+    }
+    case PrimitiveKind::kBox:
+      return z - r.cwiseAbs().sum();
+  }
+  return 0;
+}
+
 // Exact extent of the projection (the primitive must be entirely in front of the camera).
-Extent ExtentInFront(const Primitive& primitive, const Camera& camera) {
+Extent ExtentInFront(const Primitive& primitive, const Eigen::Affine3d& cam_from_unit,
+                     const Camera& camera) {
   const Intrinsics& k = camera.intrinsics;
-  const Eigen::Affine3d cam_from_unit = camera.cam_from_world * primitive.world_from_unit;
   const Eigen::Matrix3d& lc = cam_from_unit.linear();
   const Eigen::Vector3d& pc = cam_from_unit.translation();
   switch (primitive.kind) {
@@ -303,9 +317,14 @@ Extent ExtentInFront(const Primitive& primitive, const Camera& camera) {
 
 }  // namespace
 
+bool EntirelyInFront(const Primitive& primitive, const Camera& camera) {
+  return MinDepth(primitive, camera.cam_from_world * primitive.world_from_unit) >= kNearPlaneMm;
+}
+
 bool ProjectedBox(const Primitive& primitive, const Camera& camera, double box[4]) {
-  if (!EntirelyInFront(primitive, camera)) return false;
-  const Extent e = ExtentInFront(primitive, camera);
+  const Eigen::Affine3d cam_from_unit = camera.cam_from_world * primitive.world_from_unit;
+  if (MinDepth(primitive, cam_from_unit) < kNearPlaneMm) return false;
+  const Extent e = ExtentInFront(primitive, cam_from_unit, camera);
   box[0] = e.u0;
   box[1] = e.v0;
   box[2] = e.u1;
@@ -333,12 +352,12 @@ bool ProjectedBox(std::span<const Primitive> primitives, const Camera& camera, d
 
 bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera,
                       PreparedPrimitive* out) {
-  if (!EntirelyInFront(primitive, tile_camera)) return false;
   const Intrinsics& k = tile_camera.intrinsics;
   const Eigen::Affine3d cam_from_unit = tile_camera.cam_from_world * primitive.world_from_unit;
+  if (MinDepth(primitive, cam_from_unit) < kNearPlaneMm) return false;
   const Eigen::Matrix3d& lc = cam_from_unit.linear();
   const Eigen::Vector3d& pc = cam_from_unit.translation();
-  const Extent e = ExtentInFront(primitive, tile_camera);
+  const Extent e = ExtentInFront(primitive, cam_from_unit, tile_camera);
   if (!(e.u1 >= e.u0 && e.v1 >= e.v0)) return false;  // also rejects NaN
   const double lo_x = std::max(std::ceil(e.u0), 0.0), hi_x = std::min(std::floor(e.u1), k.width - 1.0);
   const double lo_y = std::max(std::ceil(e.v0), 0.0), hi_y = std::min(std::floor(e.v1), k.height - 1.0);

@@ -87,6 +87,7 @@ class HandModel {
  private:
   HandSpec spec_;
   Side side_;
+  std::array<Eigen::Matrix3d, kNumDigits> rest_rotation_;  // digit base frame in the hand frame
 };
 
 /// The hand as a Decoder (37 primitives with labels label_base .. label_base + 36).

@@ -16,6 +16,7 @@ int RunCli(int argc, char** argv) {
 
   RegisterRenderCommands(&app, bench);
   RegisterBenchOptimizeCommand(bench);
+  RegisterBallCommands(&app);
 
   try {
     app.parse(argc, argv);

@@ -47,7 +47,7 @@ void DrawPanel(cv::Mat& img, const cv::Rect& area, const PlotPanel& panel) {
   };
   widen(x0, x1);
   widen(y0, y1);
-  const cv::Rect plot(area.x + 80, area.y + 34, area.width - 110, area.height - 84);
+  const cv::Rect plot(area.x + 80, area.y + 46, area.width - 110, area.height - 96);
   if (panel.equal_axes) {
     // Grow the tighter range so one data unit spans the same pixels on both axes.
     const double sx = (x1 - x0) / plot.width, sy = (y1 - y0) / plot.height;
@@ -87,11 +87,11 @@ void DrawPanel(cv::Mat& img, const cv::Rect& area, const PlotPanel& panel) {
   }
   cv::rectangle(img, plot, kInk, 1);
   // Titles.
-  cv::putText(img, panel.title, {plot.x, area.y + 22}, kFont, 0.55, kInk, 1, cv::LINE_AA);
+  cv::putText(img, panel.title, {plot.x, area.y + 18}, kFont, 0.5, kInk, 1, cv::LINE_AA);
   const cv::Size xl = cv::getTextSize(panel.x_label, kFont, 0.45, 1, nullptr);
   cv::putText(img, panel.x_label, {plot.x + plot.width / 2 - xl.width / 2, area.y + area.height - 12},
               kFont, 0.45, kInk, 1, cv::LINE_AA);
-  cv::putText(img, panel.y_label, {area.x + 6, plot.y - 8}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+  cv::putText(img, panel.y_label, {area.x + 6, plot.y - 10}, kFont, 0.45, kInk, 1, cv::LINE_AA);
   // Series, clipped to the plot box.
   for (const PlotSeries& s : panel.series) {
     const cv::Scalar colour(s.b, s.g, s.r);
@@ -114,22 +114,22 @@ void DrawPanel(cv::Mat& img, const cv::Rect& area, const PlotPanel& panel) {
       }
     }
   }
-  // Legend in the top-right corner of the plot box.
-  int row = 0;
-  for (const PlotSeries& s : panel.series) {
+  // Legend in one row above the plot box, right-aligned, so it never hides data.
+  int right = plot.x + plot.width;
+  for (auto it = panel.series.rbegin(); it != panel.series.rend(); ++it) {
+    const PlotSeries& s = *it;
     if (s.label.empty()) continue;
     const cv::Scalar colour(s.b, s.g, s.r);
     const cv::Size sz = cv::getTextSize(s.label, kFont, 0.42, 1, nullptr);
-    const int y = plot.y + 16 + 18 * row++;
-    const int x = plot.x + plot.width - sz.width - 40;
-    cv::rectangle(img, {x - 6, y - 12}, {plot.x + plot.width - 4, y + 5}, cv::Scalar(255, 255, 255),
-                  cv::FILLED);
+    const int y = plot.y - 10;
+    const int x = right - sz.width - 28;
     if (s.line) {
-      cv::line(img, {x, y - 4}, {x + 22, y - 4}, colour, 2, cv::LINE_AA);
+      cv::line(img, {x, y - 4}, {x + 20, y - 4}, colour, 2, cv::LINE_AA);
     } else {
-      cv::circle(img, {x + 11, y - 4}, 3, colour, cv::FILLED, cv::LINE_AA);
+      cv::circle(img, {x + 10, y - 4}, 3, colour, cv::FILLED, cv::LINE_AA);
     }
-    cv::putText(img, s.label, {x + 28, y}, kFont, 0.42, kInk, 1, cv::LINE_AA);
+    cv::putText(img, s.label, {x + 25, y}, kFont, 0.42, kInk, 1, cv::LINE_AA);
+    right = x - 14;
   }
 }
 

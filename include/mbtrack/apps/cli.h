@@ -14,5 +14,6 @@ int RunCli(int argc, char** argv);
 // Each command family registers its subcommands on the app (or on the `bench` group).
 void RegisterRenderCommands(CLI::App* app, CLI::App* bench);
 void RegisterBenchOptimizeCommand(CLI::App* bench);
+void RegisterBallCommands(CLI::App* app);
 
 }  // namespace mbtrack

@@ -1,0 +1,813 @@
+#include "mbtrack/apps/ball_command.h"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "mbtrack/apps/cli.h"
+#include "mbtrack/core/parallel.h"
+#include "mbtrack/io/ball_detect.h"
+#include "mbtrack/io/ball_files.h"
+#include "mbtrack/io/ball_plot.h"
+#include "mbtrack/physics/ball_fit.h"
+#include "mbtrack/physics/ball_synth.h"
+
+namespace mbtrack {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+std::string Fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+void MakeDirectories(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create folder");
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Rate of top-spin (rad/s) relative to the horizontal direction of travel: > 0 top-spin (the
+// top of the ball moves forwards), < 0 back-spin. For travel d, (ω × up) · d = ω_y d_x - ω_x d_y.
+double TopSpin(const BallState& s) {
+  const Eigen::Vector2d d = s.velocity_m_s.head<2>();
+  if (d.norm() < 1e-9) return 0.0;
+  const Eigen::Vector2d u = d.normalized();
+  return s.angular_velocity_rad_s.y() * u.x() - s.angular_velocity_rad_s.x() * u.y();
+}
+
+const char* SpinKind(double top_spin) { return top_spin >= 0 ? "top-spin" : "back-spin"; }
+
+// The state of a throw at time t (>= its start).
+BallState StateAt(const BallWorld& world, const BallParams& params, double t) {
+  const double times[] = {std::max(t, params.start_time_s)};
+  return SimulateBallTrajectory(world, params, times).states[0];
+}
+
+// The fitted or true trajectory over [start, end] at `rate_hz` (end included).
+BallTrajectory Sampled(const BallWorld& world, const BallParams& params, double end_s,
+                       double rate_hz) {
+  std::vector<double> times = UniformTimes(params.start_time_s, end_s, 1.0 / rate_hz);
+  if (times.back() < end_s - 1e-12) times.push_back(end_s);
+  return SimulateBallTrajectory(world, params, times);
+}
+
+PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<double> y,
+                  unsigned char r, unsigned char g, unsigned char b, bool line) {
+  PlotSeries s;
+  s.label = label;
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.r = r, s.g = g, s.b = b;
+  s.line = line;
+  return s;
+}
+
+// Panels x(t), y(t), z(t) and the top view of observed points, fitted and true trajectories.
+PlotFigure TrajectoryFigure(const std::string& title, const BallObservations3d* observed,
+                            const BallTrajectory& fitted, const BallTrajectory* truth) {
+  static const char* names[] = {"x", "y", "z"};
+  PlotFigure fig;
+  fig.columns = 2;
+  fig.panel_width = 700;
+  fig.panel_height = 330;
+  auto coord = [](const BallTrajectory& tr, int a) {
+    std::vector<double> v;
+    for (const BallState& s : tr.states) v.push_back(s.position_m[a]);
+    return v;
+  };
+  for (int a = 0; a < 4; ++a) {
+    PlotPanel panel;
+    const int ax = a < 3 ? -1 : 0;  // The fourth panel is the top view (x, y).
+    const int ay = a < 3 ? a : 1;
+    panel.title = a < 3 ? title + ": " + names[a] + "(t)" : title + ": top view";
+    panel.x_label = a < 3 ? "t (s)" : "x (m)";
+    panel.y_label = a < 3 ? std::string(names[a]) + " (m)" : "y (m)";
+    panel.equal_axes = a == 3;
+    auto xs = [&](const BallTrajectory& tr) { return ax < 0 ? tr.times_s : coord(tr, ax); };
+    if (observed != nullptr) {
+      std::vector<double> ox, oy;
+      for (size_t i = 0; i < observed->times_s.size(); ++i) {
+        ox.push_back(ax < 0 ? observed->times_s[i] : observed->positions_m[i][ax]);
+        oy.push_back(observed->positions_m[i][ay]);
+      }
+      panel.series.push_back(Series("observed", ox, oy, 30, 90, 200, false));
+    }
+    if (truth != nullptr) panel.series.push_back(Series("truth", xs(*truth), coord(*truth, ay), 40, 160, 40, true));
+    panel.series.push_back(Series("fitted", xs(fitted), coord(fitted, ay), 210, 40, 40, true));
+    fig.panels.push_back(panel);
+  }
+  return fig;
+}
+
+// The image-plane panel and u(t), v(t) of one camera: 2D observations vs projections.
+PlotFigure CameraFigure(const std::string& title, const BallCamera& cam,
+                        const BallObservations2d& observed, const BallTrajectory& fitted,
+                        const BallTrajectory* truth) {
+  auto project = [&](const BallTrajectory& tr, std::vector<double>* t, std::vector<double>* u,
+                     std::vector<double>* v) {
+    for (size_t i = 0; i < tr.states.size(); ++i) {
+      const Vector3d p = cam.camera.cam_from_world * tr.states[i].position_m;
+      if (p.z() <= 0) continue;
+      const Eigen::Vector2d uv = cam.camera.ProjectCam(p);
+      t->push_back(tr.times_s[i]);
+      u->push_back(uv.x());
+      v->push_back(uv.y());
+    }
+  };
+  std::vector<double> ot, ou, ov;
+  for (size_t i = 0; i < observed.times_s.size(); ++i) {
+    ot.push_back(observed.times_s[i]);
+    ou.push_back(observed.pixels[i].x());
+    ov.push_back(observed.pixels[i].y());
+  }
+  std::vector<double> ft, fu, fv, tt, tu, tv;
+  project(fitted, &ft, &fu, &fv);
+  if (truth != nullptr) project(*truth, &tt, &tu, &tv);
+  PlotFigure fig;
+  fig.columns = 1;
+  fig.panel_width = 900;
+  fig.panel_height = 330;
+  PlotPanel image{title + ": image of camera " + std::to_string(observed.camera), "u (px)", "v (px)", {}, true, true};
+  PlotPanel pu{title + ": u(t)", "t (s)", "u (px)", {}, false, false};
+  PlotPanel pv{title + ": v(t)", "t (s)", "v (px)", {}, false, true};
+  image.series.push_back(Series("observed", ou, ov, 30, 90, 200, false));
+  pu.series.push_back(Series("observed", ot, ou, 30, 90, 200, false));
+  pv.series.push_back(Series("observed", ot, ov, 30, 90, 200, false));
+  if (truth != nullptr) {
+    image.series.push_back(Series("truth", tu, tv, 40, 160, 40, true));
+    pu.series.push_back(Series("truth", tt, tu, 40, 160, 40, true));
+    pv.series.push_back(Series("truth", tt, tv, 40, 160, 40, true));
+  }
+  image.series.push_back(Series("fitted", fu, fv, 210, 40, 40, true));
+  pu.series.push_back(Series("fitted", ft, fu, 210, 40, 40, true));
+  pv.series.push_back(Series("fitted", ft, fv, 210, 40, 40, true));
+  fig.panels = {image, pu, pv};
+  return fig;
+}
+
+DeVariant ParseVariant(const std::string& name) {
+  if (name == "serial") return DeVariant::kSerial;
+  if (name == "parallel") return DeVariant::kParallel;
+  throw std::invalid_argument("--variant must be serial or parallel, got '" + name + "'");
+}
+
+// Mean distance between a trajectory's positions and a throw simulated at the same times.
+double TrajectoryError(const BallWorld& world, const BallParams& params,
+                       const BallTrajectory& reference, double from_s, double to_s) {
+  std::vector<double> times;
+  std::vector<Vector3d> expected;
+  for (size_t i = 0; i < reference.times_s.size(); ++i) {
+    const double t = reference.times_s[i];
+    if (t < params.start_time_s || t < from_s || t > to_s) continue;
+    times.push_back(t);
+    expected.push_back(reference.states[i].position_m);
+  }
+  if (times.empty()) throw std::invalid_argument("no ground-truth samples within the fitted time span");
+  std::vector<Vector3d> positions(times.size());
+  SimulateBallPositions(world, params, times, positions);
+  double sum = 0;
+  for (size_t i = 0; i < times.size(); ++i) sum += (positions[i] - expected[i]).norm();
+  return sum / static_cast<double>(times.size());
+}
+
+}  // namespace
+
+std::pair<double, double> ParseTimeWindow(const std::string& text) {
+  const size_t comma = text.find(',');
+  try {
+    if (comma == std::string::npos) throw std::invalid_argument("no comma");
+    size_t used0 = 0, used1 = 0;
+    const std::string a = text.substr(0, comma), b = text.substr(comma + 1);
+    const double t0 = std::stod(a, &used0), t1 = std::stod(b, &used1);
+    if (used0 != a.size() || used1 != b.size() || !std::isfinite(t0) || !std::isfinite(t1) ||
+        !(t0 < t1)) {
+      throw std::invalid_argument("bad numbers");
+    }
+    return {t0, t1};
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--occlude must be T0,T1 (seconds, T0 < T1), got '" + text + "'");
+  }
+}
+
+void RunBallSynth(const BallSynthCommandOptions& o, std::ostream& out) {
+  if (o.out_dir.empty()) throw std::invalid_argument("--out is required");
+  BallSynthOptions so;
+  so.seed = o.seed;
+  so.noise_m = o.noise_m;
+  so.noise_px = o.noise_px;
+  so.duration_s = o.duration_s;
+  so.fps = o.fps;
+  so.synchronized = o.synchronized;
+  if (!o.occlude.empty()) so.occlusion_s = ParseTimeWindow(o.occlude);
+  if (!(o.exposure_s >= 0 && std::isfinite(o.exposure_s))) {
+    throw std::invalid_argument("--exposure-s must be >= 0");
+  }
+  const BallSynthScene scene = SynthesizeBallScene(so);
+  MakeDirectories(o.out_dir);
+  const fs::path dir(o.out_dir);
+  WriteBallObservations3d((dir / "observations3d.csv").string(), scene.observations3d);
+  WriteBallCameras((dir / "cameras.json").string(), scene.cameras);
+  for (const BallObservations2d& obs : scene.observations2d) {
+    WriteBallObservations2d((dir / ("cam" + std::to_string(obs.camera) + ".csv")).string(), obs);
+  }
+  BallThrowFile gt{scene.world, scene.truth, scene.truth_trajectory, nlohmann::json::object()};
+  gt.extra["synth"] = {{"seed", o.seed}, {"noise_m", o.noise_m}, {"noise_px", o.noise_px},
+                       {"duration_s", o.duration_s}, {"fps", o.fps}};
+  if (so.occlusion_s) gt.extra["synth"]["occlusion_s"] = {so.occlusion_s->first, so.occlusion_s->second};
+  WriteBallThrow((dir / "groundtruth.json").string(), gt);
+  int frames = 0;
+  if (o.images) {
+    BallRenderOptions render;
+    render.radius_m = scene.world.radius_m;
+    for (size_t k = 0; k < scene.cameras.size(); ++k) {
+      const BallCamera& cam = scene.cameras[k];
+      const fs::path cam_dir = dir / "images" / ("cam" + std::to_string(k));
+      MakeDirectories(cam_dir.string());
+      for (int f = 0; cam.FrameTime(f) <= so.duration_s + 1e-12; ++f) {
+        // Nine instants over the exposure, centred on the frame time (one without blur).
+        std::vector<double> instants;
+        const int count = o.exposure_s > 0 ? 9 : 1;
+        for (int i = 0; i < count; ++i) {
+          const double offset = count > 1 ? o.exposure_s * (i / (count - 1.0) - 0.5) : 0.0;
+          instants.push_back(std::max(0.0, cam.FrameTime(f) + offset));
+        }
+        std::sort(instants.begin(), instants.end());
+        std::vector<Vector3d> positions(instants.size());
+        SimulateBallPositions(scene.world, scene.truth, instants, positions);
+        if (Occluded(so.occlusion_s, cam.FrameTime(f))) positions.clear();
+        char name[32];
+        std::snprintf(name, sizeof name, "%06d.png", f);
+        const std::string path = (cam_dir / name).string();
+        if (!cv::imwrite(path, RenderBallFrame(cam, positions, render))) {
+          throw std::runtime_error(path + ": cannot write image");
+        }
+        ++frames;
+      }
+    }
+  }
+  out << "wrote " << o.out_dir << ": " << scene.observations3d.times_s.size()
+      << " 3D observations, " << scene.cameras.size() << " cameras, "
+      << scene.truth_trajectory.bounces.size() << " bounces in " << o.duration_s << " s";
+  if (o.images) out << ", " << frames << " images";
+  out << "\n";
+}
+
+void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
+  const bool three_d = !o.observations.empty();
+  if (three_d == !o.observations2d.empty()) {
+    throw std::invalid_argument("give either --observations FILE.csv or --observations2d FILE.csv "
+                                "with --cameras and --camera");
+  }
+  if (o.out.empty()) throw std::invalid_argument("--out is required");
+  if (!(o.trajectory_rate_hz > 0 && o.trajectory_rate_hz <= 10000)) {
+    throw std::invalid_argument("--trajectory-rate-hz must be in (0, 10000]");
+  }
+  BallFitOptions fo;
+  fo.world.radius_m = o.radius_m;
+  fo.mass_kg = o.mass_kg;
+  fo.threads = o.threads;
+  fo.de.seed = o.seed;
+  fo.de.population = o.population;
+  fo.de.generations = o.generations;
+  fo.de.variant = ParseVariant(o.variant);
+  fo.horizon_stages = o.stages;
+  if (!o.scene.empty()) fo.known_scene = ReadBallThrow(o.scene).params.scene;
+  BallFitResult fit;
+  double last_time = 0.0;
+  if (three_d) {
+    const BallObservations3d obs = ReadBallObservations3d(o.observations);
+    last_time = obs.times_s.back();
+    fit = FitBall3d(obs, fo);
+  } else {
+    if (o.cameras.empty()) throw std::invalid_argument("--observations2d needs --cameras");
+    const std::vector<BallCamera> cameras = ReadBallCameras(o.cameras);
+    if (o.camera < 0 || o.camera >= static_cast<int>(cameras.size())) {
+      throw std::invalid_argument("unknown camera index " + std::to_string(o.camera) + ": " +
+                                  o.cameras + " defines " + std::to_string(cameras.size()) +
+                                  " cameras");
+    }
+    const std::vector<BallObservations2d> obs = {ReadBallObservations2d(o.observations2d, o.camera)};
+    last_time = obs[0].times_s.back();
+    fit = FitBall2d(obs, cameras, fo);
+  }
+  BallThrowFile file{fo.world, fit.params, Sampled(fo.world, fit.params, last_time, o.trajectory_rate_hz),
+                     nlohmann::json::object()};
+  file.extra["fit"] = {{"method", fit.summary.method},
+                       {"mean_observation_error", fit.mean_observation_error},
+                       {"unit", fit.error_unit},
+                       {"fit_seconds", fit.fit_seconds},
+                       {"evaluations", fit.summary.evaluations},
+                       {"generations", fit.summary.generations},
+                       {"population", o.population},
+                       {"horizon_stages", o.stages},
+                       {"threads", o.threads},
+                       {"seed", o.seed},
+                       {"bounces", fit.bounces},
+                       {"input", three_d ? o.observations : o.observations2d},
+                       {"top_spin_rad_s", TopSpin(fit.params.initial)}};
+  WriteBallThrow(o.out, file);
+  out << fit.OneLine() << "\n";
+  out << "restitution: " << fit.params.scene.restitution << "  friction: " << fit.params.scene.friction
+      << "  spin: " << SpinKind(TopSpin(fit.params.initial)) << " "
+      << Fmt("%.1f", TopSpin(fit.params.initial)) << " rad/s\n";
+  out << "fit_seconds: " << Fmt("%.3f", fit.fit_seconds) << "\n";
+  out << "mean_observation_error_" << fit.error_unit << ": " << Fmt("%.6g", fit.mean_observation_error)
+      << "\n";
+}
+
+void RunBallEval(const BallEvalCommandOptions& o, std::ostream& out) {
+  if (o.fit.empty() || o.groundtruth.empty()) {
+    throw std::invalid_argument("--fit and --groundtruth are required");
+  }
+  const BallThrowFile fit = ReadBallThrow(o.fit);
+  const BallThrowFile gt = ReadBallThrow(o.groundtruth);
+  if (gt.trajectory.times_s.empty()) {
+    throw std::invalid_argument(o.groundtruth + ": has no trajectory to compare with");
+  }
+  const double error = TrajectoryError(fit.world, fit.params, gt.trajectory,
+                                       -std::numeric_limits<double>::infinity(),
+                                       std::numeric_limits<double>::infinity());
+  // Spins are compared where the fit starts (the truth has decayed a little by then).
+  const BallState true_state = StateAt(gt.world, gt.params, fit.params.start_time_s);
+  const Vector3d& wt = true_state.angular_velocity_rad_s;
+  const Vector3d& wf = fit.params.initial.angular_velocity_rad_s;
+  const double angle = wt.norm() > 0 && wf.norm() > 0
+                           ? std::acos(std::clamp(wt.dot(wf) / (wt.norm() * wf.norm()), -1.0, 1.0)) * 180 / M_PI
+                           : 0.0;
+  out << "restitution: true " << gt.params.scene.restitution << " fitted " << fit.params.scene.restitution << "\n";
+  out << "friction: true " << gt.params.scene.friction << " fitted " << fit.params.scene.friction << "\n";
+  out << "top_spin_rad_s: true " << Fmt("%.1f", TopSpin(true_state)) << " (" << SpinKind(TopSpin(true_state))
+      << ") fitted " << Fmt("%.1f", TopSpin(fit.params.initial)) << " (" << SpinKind(TopSpin(fit.params.initial))
+      << ")\n";
+  out << "spin_kind_correct: " << (SpinKind(TopSpin(true_state)) == SpinKind(TopSpin(fit.params.initial)) ? "yes" : "no") << "\n";
+  out << "spin_angle_error_deg: " << Fmt("%.1f", angle) << "\n";
+  out << "spin_error_rad_s: " << Fmt("%.3f", (wf - wt).norm()) << "\n";
+  out << "mean_trajectory_error_m: " << Fmt("%.6f", error) << "\n";
+}
+
+void RunBallPlot(const BallPlotCommandOptions& o, std::ostream& out) {
+  if (o.fit.empty() || o.out.empty()) throw std::invalid_argument("--fit and --out are required");
+  const BallThrowFile fit = ReadBallThrow(o.fit);
+  if (fit.trajectory.times_s.empty()) throw std::invalid_argument(o.fit + ": has no trajectory");
+  std::optional<BallThrowFile> gt;
+  if (!o.groundtruth.empty()) gt = ReadBallThrow(o.groundtruth);
+  const BallTrajectory* truth = gt ? &gt->trajectory : nullptr;
+  if (!o.observations2d.empty()) {
+    if (o.cameras.empty()) throw std::invalid_argument("--observations2d needs --cameras");
+    const std::vector<BallCamera> cameras = ReadBallCameras(o.cameras);
+    if (o.camera < 0 || o.camera >= static_cast<int>(cameras.size())) {
+      throw std::invalid_argument("unknown camera index " + std::to_string(o.camera) + ": " +
+                                  o.cameras + " defines " + std::to_string(cameras.size()) + " cameras");
+    }
+    const BallObservations2d obs = ReadBallObservations2d(o.observations2d, o.camera);
+    WritePlotPng(o.out, CameraFigure("fit", cameras[o.camera], obs, fit.trajectory, truth));
+  } else {
+    std::optional<BallObservations3d> obs;
+    if (!o.observations.empty()) obs = ReadBallObservations3d(o.observations);
+    WritePlotPng(o.out, TrajectoryFigure("fit", obs ? &*obs : nullptr, fit.trajectory, truth));
+  }
+  out << "wrote " << o.out << "\n";
+}
+
+void RunBallDetect(const BallDetectCommandOptions& o, std::ostream& out) {
+  if (o.images.empty() || o.cameras.empty() || o.out_dir.empty()) {
+    throw std::invalid_argument("--images, --cameras and --out are required");
+  }
+  BallDetectOptions d;
+  d.hue_lo = o.hue_lo;
+  d.hue_hi = o.hue_hi;
+  d.min_saturation = o.min_saturation;
+  d.min_value = o.min_value;
+  d.min_circularity = o.min_circularity;
+  d.min_fill = o.min_fill;
+  const std::vector<BallCamera> cameras = ReadBallCameras(o.cameras);
+  const BallFolderDetections found = DetectBallInFolder(o.images, cameras, d);
+  MakeDirectories(o.out_dir);
+  const fs::path dir(o.out_dir);
+  for (const BallObservations2d& obs : found.per_camera) {
+    WriteBallObservations2d((dir / ("cam" + std::to_string(obs.camera) + ".csv")).string(), obs);
+    out << "camera " << obs.camera << ": " << obs.times_s.size() << " detections\n";
+  }
+  if (!found.triangulated.times_s.empty()) {
+    WriteBallObservations3d((dir / "observations3d.csv").string(), found.triangulated);
+  }
+  out << "images: " << found.images << "\n";
+  out << "detections: " << found.detections << "\n";
+  out << "rejected_by_shape: " << found.rejected_by_shape << "\n";
+  out << "triangulated: " << found.triangulated.times_s.size() << "\n";
+}
+
+namespace {
+
+// One fit of the experiments and what it scored.
+struct ExperimentRun {
+  std::string section;
+  int scene = 0;
+  int throw_index = 0;
+  double noise_m = 0.0;
+  int repetition = 0;
+  double trajectory_error_m = 0.0;
+  double window_error_m = 0.0;  // Occlusion: error inside the hidden window.
+  double observation_error = 0.0;
+  double fit_seconds = 0.0;
+  double true_top_spin = 0.0;
+  double fitted_top_spin = 0.0;
+  BallParams truth;
+  BallParams fitted;
+};
+
+struct MeanStd {
+  double mean = 0.0;
+  double std = 0.0;
+};
+
+MeanStd Stats(const std::vector<double>& v) {
+  MeanStd s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= static_cast<double>(v.size());
+  for (double x : v) s.std += (x - s.mean) * (x - s.mean);
+  s.std = std::sqrt(s.std / static_cast<double>(v.size()));
+  return s;
+}
+
+std::string Cm(const MeanStd& s) { return Fmt("%.2f", 100 * s.mean) + " ± " + Fmt("%.2f", 100 * s.std); }
+
+// A throw drawn from `rng` that bounces within `duration`.
+BallState BouncingThrow(const BallWorld& world, const BallScene& scene, double duration, Rng* rng) {
+  const std::vector<double> times = UniformTimes(0.0, duration, 0.01);
+  std::vector<Vector3d> positions(times.size());
+  for (;;) {
+    BallParams p;
+    p.scene = scene;
+    p.initial = RandomBallThrow(world, rng);
+    if (SimulateBallPositions(world, p, times, positions) > 0) return p.initial;
+  }
+}
+
+}  // namespace
+
+void RunBallExperiments(const BallExperimentsCommandOptions& o, std::ostream& out) {
+  if (o.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
+  if (o.generations < 4) throw std::invalid_argument("--generations must be >= 4");
+  const auto start_all = std::chrono::steady_clock::now();
+  MakeDirectories(o.out_dir);
+  const fs::path dir(o.out_dir);
+  const BallWorld world;
+  const double duration = 4.0;
+  const std::vector<double> noises = {0.0, 0.03, 0.05, 0.1, 0.2, 0.5};
+  const std::pair<double, double> window = {1.0, 2.0};
+  // 3 scene property vectors and 3 initial conditions, as in the paper (Sec. 4.1).
+  Rng rng(o.seed);
+  std::vector<BallScene> scenes;
+  std::vector<BallState> throws;
+  for (int i = 0; i < 3; ++i) scenes.push_back(RandomBallScene(world, &rng));
+  for (int j = 0; j < 3; ++j) throws.push_back(BouncingThrow(world, scenes[j], duration, &rng));
+  // Spin inference: a throw along +x with strong back-spin or top-spin (about -y or +y).
+  std::vector<BallState> spin_throws;
+  for (int j = 0; j < 6; ++j) {
+    BallState s = throws[j % 3];
+    s.velocity_m_s = {rng.Uniform(1.0, 1.8), rng.Uniform(-0.2, 0.2), rng.Uniform(0.0, 1.0)};
+    const double rate = rng.Uniform(80, 150);
+    s.angular_velocity_rad_s = {rng.Uniform(-10, 10), (j % 2 == 0 ? -1 : 1) * rate, rng.Uniform(-10, 10)};
+    spin_throws.push_back(s);
+  }
+
+  // Every fit of every section, as independent jobs.
+  struct Job {
+    std::string section;
+    int scene, throw_index, noise_index, repetition;
+  };
+  std::vector<Job> jobs;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      for (int n = 0; n < static_cast<int>(noises.size()); ++n) {
+        for (int r = 0; r < o.repetitions; ++r) jobs.push_back({"noise", i, j, n, r});
+      }
+      jobs.push_back({"camera_free", i, j, 0, 0});
+      jobs.push_back({"camera_known", i, j, 0, 0});
+      jobs.push_back({"occlusion_3d", i, j, 1, 0});
+      jobs.push_back({"occlusion_camera", i, j, 0, 0});
+    }
+  }
+  for (int j = 0; j < static_cast<int>(spin_throws.size()); ++j) {
+    jobs.push_back({"spin_free", j % 3, j, 0, 0});
+    jobs.push_back({"spin_known", j % 3, j, 0, 0});
+  }
+  std::vector<ExperimentRun> runs(jobs.size());
+  std::vector<BallTrajectory> truths(jobs.size());
+  std::vector<BallSynthScene> observed(jobs.size());
+  ThreadTeam team(o.threads);
+  out << "ball experiments: " << jobs.size() << " fits on " << team.num_threads() << " threads\n";
+  team.ParallelFor(static_cast<int>(jobs.size()), 1, [&](int begin, int end, int) {
+    for (int k = begin; k < end; ++k) {
+      const Job& job = jobs[k];
+      const bool spin = job.section.rfind("spin", 0) == 0;
+      BallParams truth;
+      truth.scene = scenes[job.scene];
+      truth.initial = spin ? spin_throws[job.throw_index] : throws[job.throw_index];
+      BallSynthOptions so;
+      so.seed = o.seed * 1000003 + static_cast<std::uint64_t>(k);
+      so.duration_s = duration;
+      so.noise_m = noises[job.noise_index];
+      if (job.section.rfind("occlusion", 0) == 0) so.occlusion_s = window;
+      const BallSynthScene scene = ObserveBallScene(world, truth, so);
+      BallFitOptions fo;
+      fo.threads = 1;
+      fo.de.generations = o.generations;
+      fo.de.seed = static_cast<std::uint64_t>(job.repetition) + 1;
+      const bool camera = job.section.find("camera") != std::string::npos || spin;
+      if (job.section.find("known") != std::string::npos || job.section == "occlusion_camera") {
+        fo.known_scene = truth.scene;
+      }
+      const std::vector<BallObservations2d> cam0 = {scene.observations2d[0]};
+      const BallFitResult fit =
+          camera ? FitBall2d(cam0, scene.cameras, fo) : FitBall3d(scene.observations3d, fo);
+      ExperimentRun& run = runs[k];
+      run.section = job.section;
+      run.scene = job.scene;
+      run.throw_index = job.throw_index;
+      run.noise_m = so.noise_m;
+      run.repetition = job.repetition;
+      run.trajectory_error_m = TrajectoryError(world, fit.params, scene.truth_trajectory, 0, duration);
+      run.window_error_m = so.occlusion_s ? TrajectoryError(world, fit.params, scene.truth_trajectory,
+                                                            window.first, window.second)
+                                          : 0.0;
+      run.observation_error = fit.mean_observation_error;
+      run.fit_seconds = fit.fit_seconds;
+      run.true_top_spin = TopSpin(StateAt(world, truth, fit.params.start_time_s));
+      run.fitted_top_spin = TopSpin(fit.params.initial);
+      run.truth = truth;
+      run.fitted = fit.params;
+      truths[k] = scene.truth_trajectory;
+      observed[k] = scene;
+    }
+  });
+  const double total_seconds = Seconds(start_all);
+
+  // runs.csv: every fit.
+  {
+    std::ostringstream csv;
+    csv << "section,scene,throw,noise_m,repetition,trajectory_error_m,window_error_m,"
+           "observation_error,fit_seconds,true_top_spin_rad_s,fitted_top_spin_rad_s\n";
+    for (const ExperimentRun& r : runs) {
+      csv << r.section << "," << r.scene << "," << r.throw_index << "," << r.noise_m << ","
+          << r.repetition << "," << r.trajectory_error_m << "," << r.window_error_m << ","
+          << r.observation_error << "," << r.fit_seconds << "," << r.true_top_spin << ","
+          << r.fitted_top_spin << "\n";
+    }
+    WriteTextFile((dir / "runs.csv").string(), csv.str());
+  }
+  auto select = [&](const std::string& section, auto pred) {
+    std::vector<const ExperimentRun*> v;
+    for (const ExperimentRun& r : runs) {
+      if (r.section == section && pred(r)) v.push_back(&r);
+    }
+    return v;
+  };
+  auto errors = [](const std::vector<const ExperimentRun*>& v, bool window_only = false) {
+    std::vector<double> e;
+    for (const ExperimentRun* r : v) e.push_back(window_only ? r->window_error_m : r->trajectory_error_m);
+    return e;
+  };
+  auto fit_times = [&]() {
+    std::vector<double> t;
+    for (const ExperimentRun& r : runs) t.push_back(r.fit_seconds);
+    return Stats(t);
+  }();
+
+  std::ostringstream md;
+  md << "# Bouncing-ball experiments (generated)\n\n"
+     << "Command: `mbtrack ball experiments --out " << o.out_dir << " --repetitions "
+     << o.repetitions << " --seed " << o.seed << " --threads " << team.num_threads()
+     << " --generations " << o.generations << "`\n\n"
+     << "Run time: " << Fmt("%.1f", total_seconds) << " s for " << runs.size() << " fits on "
+     << team.num_threads() << " threads (one thread per fit); one fit (72 x " << o.generations
+     << " simulations of a 4 s throw, serial DE) took " << Fmt("%.2f", fit_times.mean) << " ± "
+     << Fmt("%.2f", fit_times.std) << " s.\n\n"
+     << "Errors are the paper's metric: the mean Euclidean distance between the true and the "
+        "fitted 3D trajectory, sampled at 200 Hz over the 4 s throw, in cm (mean ± std over "
+        "runs).\n\n";
+
+  // Fig. 3a: error against noise, per scene vector and overall.
+  md << "## Trajectory error against observation noise (Fig. 3a)\n\n"
+     << "3 scene property vectors x 3 initial conditions x " << o.repetitions
+     << " repetitions per noise level; 3D observations at 100 Hz with Gaussian noise of the "
+        "given σ on each axis.\n\n| σ (m) | scene 1 | scene 2 | scene 3 | all |\n|---|---|---|---|---|\n";
+  PlotPanel noise_panel{"Trajectory error against observation noise (3D observations)", "noise sigma (m)",
+                        "mean trajectory error (m)", {}, false, false};
+  const unsigned char colours[4][3] = {{30, 90, 200}, {40, 160, 40}, {230, 140, 20}, {200, 30, 30}};
+  std::vector<PlotSeries> per_scene(4);
+  for (int s = 0; s < 4; ++s) {
+    per_scene[s].label = s < 3 ? "scene " + std::to_string(s + 1) : "all";
+    per_scene[s].r = colours[s][0], per_scene[s].g = colours[s][1], per_scene[s].b = colours[s][2];
+  }
+  for (double noise : noises) {
+    md << "| " << noise << " |";
+    for (int s = 0; s < 4; ++s) {
+      const MeanStd st = Stats(errors(select("noise", [&](const ExperimentRun& r) {
+        return r.noise_m == noise && (s == 3 || r.scene == s);
+      })));
+      md << " " << Cm(st) << " |";
+      per_scene[s].x.push_back(noise + (s - 1.5) * 0.004);  // Offsets keep error bars apart.
+      per_scene[s].y.push_back(st.mean);
+      per_scene[s].y_error.push_back(st.std);
+    }
+    md << "\n";
+  }
+  noise_panel.series = per_scene;
+  WritePlotPng((dir / "noise_error.png").string(), {{noise_panel}, 1, 900, 450});
+  md << "\n![error against noise](noise_error.png)\n\n";
+
+  // An example at σ = 0.1 m.
+  for (size_t k = 0; k < runs.size(); ++k) {
+    if (runs[k].section == "noise" && runs[k].noise_m == 0.1 && runs[k].repetition == 0) {
+      const BallTrajectory fitted = Sampled(world, runs[k].fitted, duration, 200);
+      WritePlotPng((dir / "example_noise_0.1.png").string(),
+                   TrajectoryFigure("sigma 0.1 m", &observed[k].observations3d, fitted, &truths[k]));
+      md << "Example, σ = 0.1 m (scene 1, throw 1): error " << Fmt("%.2f", 100 * runs[k].trajectory_error_m)
+         << " cm.\n\n![example fit](example_noise_0.1.png)\n\n";
+      break;
+    }
+  }
+
+  // Single camera.
+  md << "## 3D trajectory from one camera (Sec. 4.3)\n\n"
+     << "2D observations of camera 0 only (side view, 100 Hz, no noise), the 9 scene x throw "
+        "combinations. *Known world*: scene properties given, the initial state (9-D) is fitted, "
+        "as in the paper; *free*: all 15 parameters fitted.\n\n| fit | trajectory error (cm) | "
+        "worst (cm) | mean image error (px) |\n|---|---|---|---|\n";
+  for (const char* section : {"camera_known", "camera_free"}) {
+    const auto v = select(section, [](const ExperimentRun&) { return true; });
+    std::vector<double> e = errors(v), px;
+    for (const ExperimentRun* r : v) px.push_back(r->observation_error);
+    md << "| " << (std::string(section) == "camera_known" ? "known world" : "free") << " | "
+       << Cm(Stats(e)) << " | " << Fmt("%.2f", 100 * *std::max_element(e.begin(), e.end())) << " | "
+       << Fmt("%.2f", Stats(px).mean) << " |\n";
+  }
+  for (size_t k = 0; k < runs.size(); ++k) {
+    if (runs[k].section == "camera_known") {
+      const BallTrajectory fitted = Sampled(world, runs[k].fitted, duration, 200);
+      WritePlotPng((dir / "single_camera_image.png").string(),
+                   CameraFigure("one camera", observed[k].cameras[0], observed[k].observations2d[0],
+                                fitted, &truths[k]));
+      WritePlotPng((dir / "single_camera_3d.png").string(),
+                   TrajectoryFigure("from one camera", nullptr, fitted, &truths[k]));
+      md << "\n![single camera, image](single_camera_image.png)\n\n"
+         << "![single camera, recovered 3D](single_camera_3d.png)\n\n";
+      break;
+    }
+  }
+
+  // Occlusion.
+  md << "## Through an occlusion (Sec. 4.4)\n\n"
+     << "No observations in [" << window.first << ", " << window.second
+     << "] s. 3D: σ = 0.03 m, all parameters fitted. One camera: camera 0, no noise, known "
+        "world.\n\n| input | error over the throw (cm) | error inside the hidden window (cm) |\n"
+        "|---|---|---|\n";
+  for (const char* section : {"occlusion_3d", "occlusion_camera"}) {
+    const auto v = select(section, [](const ExperimentRun&) { return true; });
+    md << "| " << (std::string(section) == "occlusion_3d" ? "3D, σ = 0.03 m" : "camera 0 (2D)")
+       << " | " << Cm(Stats(errors(v))) << " | " << Cm(Stats(errors(v, true))) << " |\n";
+  }
+  for (size_t k = 0; k < runs.size(); ++k) {
+    if (runs[k].section == "occlusion_3d") {
+      const BallTrajectory fitted = Sampled(world, runs[k].fitted, duration, 200);
+      WritePlotPng((dir / "occlusion.png").string(),
+                   TrajectoryFigure("hidden in [1, 2] s", &observed[k].observations3d, fitted, &truths[k]));
+      md << "\n![occlusion](occlusion.png)\n\n";
+      break;
+    }
+  }
+
+  // Spin.
+  md << "## Spin from one camera (Sec. 4.5)\n\n"
+     << "Throws along +x with a strong back-spin or top-spin (80-150 rad/s about the horizontal "
+        "axis across the motion), 2D observations of camera 0 only, no noise. Top-spin rate = "
+        "(ω × up) · direction of travel, at the first observation.\n\n"
+     << "| throw | true (rad/s) | known world: fitted | free: fitted |\n|---|---|---|---|\n";
+  int correct_known = 0, correct_free = 0, spin_count = 0;
+  PlotPanel spin_panel{"Top-spin rate: true against fitted (one camera)", "true top-spin (rad/s)",
+                       "fitted top-spin (rad/s)", {}, true, false};
+  PlotSeries known_pts = Series("known world", {}, {}, 30, 90, 200, false);
+  PlotSeries free_pts = Series("free", {}, {}, 210, 40, 40, false);
+  for (int j = 0; j < static_cast<int>(spin_throws.size()); ++j) {
+    const auto known = select("spin_known", [&](const ExperimentRun& r) { return r.throw_index == j; });
+    const auto free = select("spin_free", [&](const ExperimentRun& r) { return r.throw_index == j; });
+    const double t = known[0]->true_top_spin;
+    ++spin_count;
+    correct_known += (known[0]->fitted_top_spin >= 0) == (t >= 0);
+    correct_free += (free[0]->fitted_top_spin >= 0) == (t >= 0);
+    known_pts.x.push_back(t);
+    known_pts.y.push_back(known[0]->fitted_top_spin);
+    free_pts.x.push_back(t);
+    free_pts.y.push_back(free[0]->fitted_top_spin);
+    md << "| " << j + 1 << " | " << Fmt("%.1f", t) << " (" << SpinKind(t) << ") | "
+       << Fmt("%.1f", known[0]->fitted_top_spin) << " | " << Fmt("%.1f", free[0]->fitted_top_spin)
+       << " |\n";
+  }
+  PlotSeries diagonal = Series("", {-160, 160}, {-160, 160}, 160, 160, 160, true);
+  spin_panel.series = {diagonal, known_pts, free_pts};
+  WritePlotPng((dir / "spin.png").string(), {{spin_panel}, 1, 700, 500});
+  md << "\nBack-spin vs top-spin recognised: known world " << correct_known << "/" << spin_count
+     << ", free " << correct_free << "/" << spin_count << ".\n\n![spin](spin.png)\n";
+  WriteTextFile((dir / "experiments.md").string(), md.str());
+  out << md.str();
+  out << "total_seconds: " << Fmt("%.1f", total_seconds) << "\n";
+}
+
+void RegisterBallCommands(CLI::App* app) {
+  CLI::App* ball = app->add_subcommand("ball", "Bouncing ball: physics-based estimation (paper D)");
+  ball->require_subcommand(1);
+
+  auto synth = std::make_shared<BallSynthCommandOptions>();
+  CLI::App* s = ball->add_subcommand("synth", "Random throw, cameras, observations and ground truth");
+  s->add_option("--out", synth->out_dir, "Output folder")->required();
+  s->add_option("--seed", synth->seed, "Random seed");
+  s->add_option("--noise-m", synth->noise_m, "Sigma of the 3D observation noise per axis (m)");
+  s->add_option("--noise-px", synth->noise_px, "Sigma of the 2D observation noise per axis (px)");
+  s->add_option("--duration-s", synth->duration_s, "Duration T of the throw (s)");
+  s->add_option("--fps", synth->fps, "Frame rate of every camera (Hz)");
+  s->add_flag("--sync", synth->synchronized, "Cameras expose simultaneously (default: out of phase)");
+  s->add_option("--occlude", synth->occlude, "No observations in T0,T1 (s)");
+  s->add_flag("--images", synth->images, "Also render images/cam<k>/<frame>.png");
+  s->add_option("--exposure-s", synth->exposure_s, "Exposure time of rendered images (motion blur)");
+  s->callback([synth] { RunBallSynth(*synth, std::cout); });
+
+  auto fit = std::make_shared<BallFitCommandOptions>();
+  CLI::App* f = ball->add_subcommand("fit", "Fit scene properties and initial state to observations");
+  f->add_option("--observations", fit->observations, "3D observations CSV (t,x,y,z)");
+  f->add_option("--observations2d", fit->observations2d, "2D observations CSV (t,u,v)");
+  f->add_option("--cameras", fit->cameras, "Cameras JSON (with --observations2d)");
+  f->add_option("--camera", fit->camera, "Index of the camera of --observations2d");
+  f->add_option("--out", fit->out, "Output FIT.json")->required();
+  f->add_option("--scene", fit->scene, "Throw JSON (e.g. groundtruth.json) whose scene properties are known");
+  f->add_option("--threads", fit->threads, "Threads (default all; used by --variant parallel)");
+  f->add_option("--seed", fit->seed, "DE seed");
+  f->add_option("--population", fit->population, "DE population N_H");
+  f->add_option("--generations", fit->generations, "DE generations N_G");
+  f->add_option("--variant", fit->variant, "DE variant: serial (paper D) or parallel");
+  f->add_option("--stages", fit->stages, "Time-continuation stages (1 = plain DE on all data)");
+  f->add_option("--radius-m", fit->radius_m, "Ball radius (m)");
+  f->add_option("--mass-kg", fit->mass_kg, "Ball mass (kg)");
+  f->add_option("--trajectory-rate-hz", fit->trajectory_rate_hz, "Sampling of the written trajectory");
+  f->callback([fit] { RunBallFit(*fit, std::cout); });
+
+  auto eval = std::make_shared<BallEvalCommandOptions>();
+  CLI::App* e = ball->add_subcommand("eval", "Trajectory and spin errors of a fit against ground truth");
+  e->add_option("--fit", eval->fit, "FIT.json")->required();
+  e->add_option("--groundtruth", eval->groundtruth, "groundtruth.json")->required();
+  e->callback([eval] { RunBallEval(*eval, std::cout); });
+
+  auto plot = std::make_shared<BallPlotCommandOptions>();
+  CLI::App* p = ball->add_subcommand("plot", "Observed vs fitted trajectory as PNG");
+  p->add_option("--fit", plot->fit, "FIT.json")->required();
+  p->add_option("--observations", plot->observations, "3D observations CSV");
+  p->add_option("--observations2d", plot->observations2d, "2D observations CSV");
+  p->add_option("--cameras", plot->cameras, "Cameras JSON");
+  p->add_option("--camera", plot->camera, "Camera index of --observations2d");
+  p->add_option("--groundtruth", plot->groundtruth, "groundtruth.json to draw too");
+  p->add_option("--out", plot->out, "Output PNG")->required();
+  p->callback([plot] { RunBallPlot(*plot, std::cout); });
+
+  auto detect = std::make_shared<BallDetectCommandOptions>();
+  CLI::App* d = ball->add_subcommand("detect", "Detect the ball in DIR/cam<k>/<frame>.png");
+  d->add_option("--images", detect->images, "Image folder")->required();
+  d->add_option("--cameras", detect->cameras, "Cameras JSON")->required();
+  d->add_option("--out", detect->out_dir, "Output folder for cam<k>.csv, observations3d.csv")->required();
+  d->add_option("--hue-lo", detect->hue_lo, "Hue window start (0-179)");
+  d->add_option("--hue-hi", detect->hue_hi, "Hue window end (0-179, wraps)");
+  d->add_option("--min-saturation", detect->min_saturation, "Minimum saturation (0-255)");
+  d->add_option("--min-value", detect->min_value, "Minimum value (0-255)");
+  d->add_option("--min-circularity", detect->min_circularity, "Minimum 4 pi A / P^2");
+  d->add_option("--min-fill", detect->min_fill, "Minimum area / enclosing circle area");
+  d->callback([detect] { RunBallDetect(*detect, std::cout); });
+
+  auto exp = std::make_shared<BallExperimentsCommandOptions>();
+  CLI::App* x = ball->add_subcommand("experiments", "Reproduce paper D's experiments");
+  x->add_option("--out", exp->out_dir, "Output folder (table, runs.csv, PNG plots)");
+  x->add_option("--repetitions", exp->repetitions, "Repetitions per noise level");
+  x->add_option("--seed", exp->seed, "Seed of scenes, throws and noise");
+  x->add_option("--threads", exp->threads, "Parallel fits (default all cores)");
+  x->add_option("--generations", exp->generations, "DE generations per fit");
+  x->callback([exp] { RunBallExperiments(*exp, std::cout); });
+}
+
+}  // namespace mbtrack

@@ -52,7 +52,7 @@ json ReadJsonFile(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open file");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax errors, and numbers out of double's range
     throw std::runtime_error(path + ": invalid JSON: " + e.what());
   }
 }

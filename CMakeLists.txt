@@ -78,10 +78,12 @@ endif()
 mbtrack_add_layer(core DEPS Eigen3::Eigen TBB::tbb)
 mbtrack_add_layer(model DEPS mbtrack_core)
 mbtrack_add_layer(render DEPS mbtrack_model)
-mbtrack_add_layer(objective DEPS mbtrack_render)
+mbtrack_add_layer(observe DEPS mbtrack_core OpenCV::core OpenCV::imgproc)
+mbtrack_add_layer(objective DEPS mbtrack_render mbtrack_observe)
 mbtrack_add_layer(optimize DEPS mbtrack_core)
+mbtrack_add_layer(track DEPS mbtrack_objective mbtrack_optimize)
 mbtrack_add_layer(physics DEPS mbtrack_optimize)
-mbtrack_add_layer(io DEPS mbtrack_objective mbtrack_physics nlohmann_json::nlohmann_json
+mbtrack_add_layer(io DEPS mbtrack_track mbtrack_physics nlohmann_json::nlohmann_json
                   OpenCV::core OpenCV::imgproc
                   OpenCV::imgcodecs OpenCV::videoio)
 mbtrack_add_layer(apps DEPS mbtrack_io CLI11::CLI11)

@@ -145,23 +145,27 @@ constexpr int kLanes = 8;  // pixels per chunk: one AVX2 register of floats
 // chunks of kLanes pixels, so every pixel goes through the vector loop (spans are short: a
 // scalar remainder loop would cost more than the vector body). The last chunk is shifted left
 // to end inside the row; pixels it repeats get the same key again, which min() ignores.
+// Returns the number of pixel tests.
 template <typename KeyFn>
-inline void DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, int lo, int hi,
+inline int DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, int lo, int hi,
                      const KeyFn& key) {
   if (tile_width < kLanes) {
     for (int i = lo; i <= hi; ++i) tile_row[x0 + i] = std::min(tile_row[x0 + i], key(float(i)));
-    return;
+    return hi - lo + 1;
   }
-  for (int x = x0 + lo; x <= x0 + hi; x += kLanes) {
+  int tests = 0;
+  for (int x = x0 + lo; x <= x0 + hi; x += kLanes, tests += kLanes) {
     const int start = std::min(x, tile_width - kLanes);
     const float u0 = float(start - x0);
     std::uint32_t* __restrict out = tile_row + start;
     for (int j = 0; j < kLanes; ++j) out[j] = std::min(out[j], key(u0 + float(j)));
   }
+  return tests;
 }
 
 MBTRACK_SIMD_CLONES
-void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+int RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  int tests = 0;
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
   const float c = p.c;
@@ -171,7 +175,7 @@ void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_
     const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
     int spans[4];
     if (RowSpans(d2, d1, d0, n, spans) == 0) continue;  // an ellipse: at most one span
-    DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[0], spans[1], [&](float u) {
+    tests += DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[0], spans[1], [&](float u) {
       const float disc = (d2 * u + d1) * u + d0;
       const float b = b1 * u + b0;
       // Near root c / (sqrt(disc) - b): b < 0 for a primitive in front, so no cancellation.
@@ -179,12 +183,14 @@ void RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_
       return HitKey(disc >= 0.0f, t, label);
     });
   }
+  return tests;
 }
 
 // Lateral surface (and, if kCapped, end disks) of a unit truncated cone. Boolean logic uses
 // & and | rather than && and ||: no branches, so the loop vectorises.
 template <bool kCapped>
-inline void RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  int tests = 0;
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
   const float c = p.c, ox = p.origin[0], oy = p.origin[1], oz = p.origin[2];
@@ -226,22 +232,22 @@ inline void RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::u
     int spans[4];
     const int num_spans = RowSpans(d2, d1, d0, n, spans);
     for (int span = 0; span < num_spans; ++span) {
-      DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[2 * span], spans[2 * span + 1], key);
+      tests += DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[2 * span],
+                        spans[2 * span + 1], key);
     }
   }
+  return tests;
 }
 
 MBTRACK_SIMD_CLONES
-void RasterizeCone(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
-  if (p.capped) {
-    RasterizeConeRows<true>(p, tile_width, keys);
-  } else {
-    RasterizeConeRows<false>(p, tile_width, keys);
-  }
+int RasterizeCone(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  return p.capped ? RasterizeConeRows<true>(p, tile_width, keys)
+                  : RasterizeConeRows<false>(p, tile_width, keys);
 }
 
 MBTRACK_SIMD_CLONES
-void RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+int RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  int tests = 0;
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
   const float o[3] = {p.origin[0], p.origin[1], p.origin[2]};
@@ -252,7 +258,7 @@ void RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* key
       dir1[k] = p.dir[k].x;
       dir0[k] = p.dir[k].y * v + p.dir[k].c;
     }
-    DrawSpan(keys + y * tile_width, tile_width, p.x0, 0, n - 1, [&](float u) {
+    tests += DrawSpan(keys + y * tile_width, tile_width, p.x0, 0, n - 1, [&](float u) {
       float enter = 0.0f, exit = 3.0e38f;
       for (int k = 0; k < 3; ++k) {  // slab test against -1 <= x_k <= 1
         const float inv = 1.0f / (dir1[k] * u + dir0[k]);
@@ -263,6 +269,7 @@ void RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* key
       return HitKey((enter > 0.0f) & (enter <= exit), enter, label);
     });
   }
+  return tests;
 }
 
 }  // namespace
@@ -418,18 +425,16 @@ bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera,
   return true;
 }
 
-void RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   switch (p.kind) {
     case PrimitiveKind::kEllipsoid:
-      RasterizeEllipsoid(p, tile_width, keys);
-      break;
+      return RasterizeEllipsoid(p, tile_width, keys);
     case PrimitiveKind::kCone:
-      RasterizeCone(p, tile_width, keys);
-      break;
+      return RasterizeCone(p, tile_width, keys);
     case PrimitiveKind::kBox:
-      RasterizeBox(p, tile_width, keys);
-      break;
+      return RasterizeBox(p, tile_width, keys);
   }
+  return 0;
 }
 
 std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera,
@@ -439,8 +444,7 @@ std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& til
   PreparedPrimitive prepared;
   for (const Primitive& primitive : primitives) {
     if (!PreparePrimitive(primitive, tile_camera, &prepared)) continue;
-    RasterizePrimitive(prepared, tile_camera.intrinsics.width, keys.data());
-    tests += std::int64_t(prepared.x1 - prepared.x0 + 1) * (prepared.y1 - prepared.y0 + 1);
+    tests += RasterizePrimitive(prepared, tile_camera.intrinsics.width, keys.data());
   }
   return tests;
 }

@@ -55,8 +55,8 @@ bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera,
                       PreparedPrimitive* out);
 
 /// Draws a prepared primitive into `keys` (tile_width x tile_height, row-major), keeping the
-/// nearer of old and new at each pixel.
-void RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys);
+/// nearer of old and new at each pixel. Returns the number of pixel tests.
+int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys);
 
 /// Pixel box [u0, u1] x [v0, v1] (continuous pixel coordinates) of a primitive's projection;
 /// false when it is not entirely in front of the camera.

@@ -84,3 +84,69 @@ TEST(HandTracker, TracksASyntheticSequenceFromGroundTruth) {
 
 }  // namespace
 }  // namespace mbtrack
+
+namespace mbtrack {
+namespace {
+
+TEST(HandTracker, InitializesAutomaticallyThenTracks) {
+  const HandModel model;
+  Camera camera;
+  HandTracker tracker(camera, model, HandTrackerOptions{}, 2);
+  double last_error = 0;
+  for (int f = 0; f < 10; ++f) {
+    const auto truth = MotionPose(f);
+    const HandTrackResult r = tracker.Track(RenderFrame(model, camera, truth));
+    ASSERT_TRUE(r.has_pose);
+    last_error = MeanKeypointError(r, model, truth);
+    if (f == 0) {
+      EXPECT_EQ(r.status, TrackStatus::kInitialized);
+      std::printf("after initialization: %.1f mm, objective %.2f\n", last_error, r.objective);
+    }
+  }
+  std::printf("after 10 frames: %.1f mm\n", last_error);
+  EXPECT_LT(last_error, 15.0);
+}
+
+TEST(HandTracker, ReportsEmptyFramesAndResumes) {
+  const HandModel model;
+  Camera camera;
+  HandTracker tracker(camera, model, HandTrackerOptions{}, 1);
+  tracker.SetPose(MotionPose(0));
+  HandFrame empty{Image<float>(640, 480, 0.0f), {}};
+  EXPECT_EQ(tracker.Track(empty).status, TrackStatus::kNoDepth);
+  HandFrame wall{Image<float>(640, 480, 0.0f), Image<std::uint8_t>(640, 480, 0)};
+  wall.depth_mm(10, 10) = 1500;  // depth, but no skin anywhere
+  EXPECT_EQ(tracker.Track(wall).status, TrackStatus::kNoHand);
+  // The hand comes back: the tracker initializes again.
+  const HandTrackResult r = tracker.Track(RenderFrame(model, camera, MotionPose(1)));
+  EXPECT_EQ(r.status, TrackStatus::kInitialized);
+  HandFrame wrong{Image<float>(320, 240, 0.0f), {}};
+  EXPECT_THROW(tracker.Track(wrong), std::invalid_argument);
+}
+
+TEST(HandTracker, SameSeedSameResultForAnyThreadCount) {
+  const HandModel model;
+  Camera camera;
+  std::vector<std::array<double, kHandParams>> results;
+  for (int threads : {1, 2}) {
+    HandTracker tracker(camera, model, HandTrackerOptions{}, threads);
+    tracker.SetPose(MotionPose(0));
+    results.push_back(tracker.Track(RenderFrame(model, camera, MotionPose(1))).params);
+  }
+  EXPECT_EQ(results[0], results[1]);
+}
+
+TEST(HandTracker, RejectsInvalidOptions) {
+  HandTrackerOptions o;
+  o.particles = 0;
+  EXPECT_THROW(HandTracker(Camera{}, HandModel{}, o), std::invalid_argument);
+  o = {};
+  o.tile = 1000;
+  EXPECT_FALSE(o.Validate().empty());
+  o = {};
+  o.objective.lambda = -1;
+  EXPECT_FALSE(o.Validate().empty());
+}
+
+}  // namespace
+}  // namespace mbtrack

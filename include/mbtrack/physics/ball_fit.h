@@ -164,6 +164,8 @@ class BallFitObjective final : public BatchObjective {
 /// The outcome of a fit.
 struct BallFitResult {
   BallParams params;
+  /// The stages' DE runs combined: evaluations and generations summed, best_per_generation
+  /// concatenated (each stage scores its own horizon, so the curve jumps between stages).
   OptimizeSummary summary;
   double mean_observation_error = 0.0;  // In `error_unit`.
   std::string error_unit;                // "m" or "px".

@@ -1,0 +1,91 @@
+// Per-frame hand poses as JSON lines: ground truth (`groundtruth.jsonl`) and tracker output
+// (`poses.jsonl`), for one hand or two.
+//
+// One JSON object per line. The one-hand form:
+//   {"frame": 12, "keypoints_mm": [[x, y, z] x 21], "params": [27 numbers],
+//    "objective": 0.41, "ms": 31.2, "status": "lost", "side": "left"}
+// where only "frame" and "keypoints_mm" are required ("side" defaults to right); the two-hand
+// form puts the hands in a list:
+//   {"frame": 12, "hands": [{"side": "left", "keypoints_mm": [...], "params": [...]},
+//                           {"side": "right", ...}], "objective": ..., "ms": ..., "status": ...}
+// A record with a "status" may carry no hand at all ({"frame": 3, "status": "no_hand"}).
+// Keypoints are in the camera frame (mm), in the common 21-point order (model/hand_model.h).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mbtrack/model/hand_model.h"
+
+namespace mbtrack {
+
+/// One hand in one frame.
+struct HandPoseRecord {
+  Side side = Side::kRight;
+  std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
+  std::vector<double> params;  // kHandParams values, or empty when not known
+};
+
+/// One frame: zero, one or two hands plus the tracker's bookkeeping.
+struct PoseRecord {
+  int frame = 0;
+  /// Empty only when `status` says why (e.g. "no_hand"); two hands are written in the "hands"
+  /// form, one hand in the one-hand form.
+  std::vector<HandPoseRecord> hands;
+  std::optional<double> objective;  // final objective value of the search
+  std::optional<double> ms;         // pose estimation time of this frame
+  /// Empty or "ok" when tracked; otherwise why the pose is not trustworthy ("lost", "no_hand",
+  /// "no_depth", ...). Evaluation counts such frames as failures.
+  std::string status;
+
+  /// True when the record claims a trustworthy pose (status empty or "ok").
+  bool tracked() const { return status.empty() || status == "ok"; }
+};
+
+/// Parses one record. `source` (e.g. "poses.jsonl:12") prefixes error messages. Throws
+/// std::invalid_argument for a missing or malformed field, a non-finite number, a hand count
+/// other than 0 (with a status), 1 or 2, or two hands of the same side.
+PoseRecord ParsePoseRecord(const nlohmann::json& j, const std::string& source);
+
+/// The JSON object of a record (the inverse of ParsePoseRecord).
+nlohmann::json PoseRecordToJson(const PoseRecord& record);
+
+/// Reads a JSON-lines file (blank lines are skipped) and returns its records sorted by frame.
+/// Throws std::runtime_error naming the file and line for an unreadable file, invalid JSON
+/// (NaN and Infinity are not JSON), a bad record, a repeated frame or a file without records.
+std::vector<PoseRecord> ReadPoseRecords(const std::string& path);
+
+/// Writes records one line at a time, flushing each, so a crash or a kill never loses a
+/// finished frame. Not thread-safe.
+class PoseRecordWriter {
+ public:
+  /// Creates (truncates) `path`; throws std::runtime_error naming it if it cannot be opened.
+  explicit PoseRecordWriter(const std::string& path);
+
+  /// Appends one line and flushes; throws std::runtime_error if the write fails.
+  void Write(const PoseRecord& record);
+  const std::string& path() const { return path_; }
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::string path_;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+};
+
+/// Writes all records (a convenience over PoseRecordWriter).
+void WritePoseRecords(const std::string& path, const std::vector<PoseRecord>& records);
+
+/// A one-hand record from a parameter vector: keypoints by forward kinematics of `model`
+/// (whose world frame must be the camera frame).
+PoseRecord MakePoseRecord(int frame, const HandModel& model, std::span<const double> params);
+
+}  // namespace mbtrack

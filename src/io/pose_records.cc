@@ -1,0 +1,190 @@
+#include "mbtrack/io/pose_records.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace mbtrack {
+namespace {
+
+using nlohmann::json;
+
+double FiniteNumber(const json& v, const std::string& what, const std::string& source) {
+  if (!v.is_number() || !std::isfinite(v.get<double>())) {
+    throw std::invalid_argument(source + ": " + what + " must be a finite number");
+  }
+  return v.get<double>();
+}
+
+Side ParseSide(const json& j, const std::string& source) {
+  if (!j.contains("side")) return Side::kRight;
+  const json& s = j.at("side");
+  if (s == "right") return Side::kRight;
+  if (s == "left") return Side::kLeft;
+  throw std::invalid_argument(source + ": \"side\" must be \"right\" or \"left\"");
+}
+
+HandPoseRecord ParseHand(const json& j, const std::string& source) {
+  if (!j.is_object()) throw std::invalid_argument(source + ": a hand must be a JSON object");
+  HandPoseRecord hand;
+  hand.side = ParseSide(j, source);
+  if (!j.contains("keypoints_mm")) throw std::invalid_argument(source + ": missing \"keypoints_mm\"");
+  const json& k = j.at("keypoints_mm");
+  if (!k.is_array() || k.size() != kHandKeypoints) {
+    throw std::invalid_argument(source + ": \"keypoints_mm\" must be a list of " +
+                                std::to_string(kHandKeypoints) + " [x, y, z] points");
+  }
+  for (int i = 0; i < kHandKeypoints; ++i) {
+    const std::string what = "\"keypoints_mm\"[" + std::to_string(i) + "]";
+    if (!k[i].is_array() || k[i].size() != 3) {
+      throw std::invalid_argument(source + ": " + what + " must be [x, y, z]");
+    }
+    for (int c = 0; c < 3; ++c) hand.keypoints_mm[i][c] = FiniteNumber(k[i][c], what, source);
+  }
+  if (j.contains("params")) {
+    const json& p = j.at("params");
+    if (!p.is_array() || p.size() != kHandParams) {
+      throw std::invalid_argument(source + ": \"params\" must have " + std::to_string(kHandParams) +
+                                  " numbers");
+    }
+    for (size_t i = 0; i < p.size(); ++i) {
+      hand.params.push_back(FiniteNumber(p[i], "\"params\"[" + std::to_string(i) + "]", source));
+    }
+  }
+  return hand;
+}
+
+json HandToJson(const HandPoseRecord& hand) {
+  json j = json::object();
+  json k = json::array();
+  for (const Eigen::Vector3d& p : hand.keypoints_mm) k.push_back({p.x(), p.y(), p.z()});
+  j["keypoints_mm"] = std::move(k);
+  if (!hand.params.empty()) j["params"] = hand.params;
+  return j;
+}
+
+}  // namespace
+
+PoseRecord ParsePoseRecord(const json& j, const std::string& source) {
+  if (!j.is_object()) throw std::invalid_argument(source + ": a record must be a JSON object");
+  PoseRecord r;
+  if (!j.contains("frame")) throw std::invalid_argument(source + ": missing \"frame\"");
+  const double frame = FiniteNumber(j.at("frame"), "\"frame\"", source);
+  if (frame != std::floor(frame) || frame < 0 || frame > 1e9) {
+    throw std::invalid_argument(source + ": \"frame\" must be a non-negative integer");
+  }
+  r.frame = static_cast<int>(frame);
+  if (j.contains("objective")) r.objective = FiniteNumber(j.at("objective"), "\"objective\"", source);
+  if (j.contains("ms")) r.ms = FiniteNumber(j.at("ms"), "\"ms\"", source);
+  if (j.contains("status")) {
+    if (!j.at("status").is_string()) throw std::invalid_argument(source + ": \"status\" must be a string");
+    r.status = j.at("status").get<std::string>();
+  }
+  if (j.contains("hands")) {
+    const json& hands = j.at("hands");
+    if (!hands.is_array() || hands.size() > 2) {
+      throw std::invalid_argument(source + ": \"hands\" must be a list of one or two hands");
+    }
+    for (size_t i = 0; i < hands.size(); ++i) {
+      const std::string src = source + " hands[" + std::to_string(i) + "]";
+      if (!hands[i].is_object() || !hands[i].contains("side")) {
+        throw std::invalid_argument(src + ": each hand needs a \"side\"");
+      }
+      r.hands.push_back(ParseHand(hands[i], src));
+    }
+    if (r.hands.size() == 2 && r.hands[0].side == r.hands[1].side) {
+      throw std::invalid_argument(source + ": the two hands must be one left and one right");
+    }
+  } else if (j.contains("keypoints_mm")) {
+    r.hands.push_back(ParseHand(j, source));
+  }
+  if (r.hands.empty() && r.status.empty()) {
+    throw std::invalid_argument(source + ": a record without \"keypoints_mm\" or \"hands\" needs a \"status\"");
+  }
+  return r;
+}
+
+json PoseRecordToJson(const PoseRecord& r) {
+  json j = json::object();
+  j["frame"] = r.frame;
+  if (r.hands.size() == 1) {
+    j.update(HandToJson(r.hands[0]));
+    if (r.hands[0].side == Side::kLeft) j["side"] = "left";
+  } else if (r.hands.size() > 1) {
+    json hands = json::array();
+    for (const HandPoseRecord& h : r.hands) {
+      json hj = HandToJson(h);
+      hj["side"] = SideName(h.side);
+      hands.push_back(std::move(hj));
+    }
+    j["hands"] = std::move(hands);
+  }
+  if (r.objective) j["objective"] = *r.objective;
+  if (r.ms) j["ms"] = *r.ms;
+  if (!r.status.empty()) j["status"] = r.status;
+  return j;
+}
+
+std::vector<PoseRecord> ReadPoseRecords(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::vector<PoseRecord> records;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string source = path + ":" + std::to_string(number);
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::exception& e) {
+      throw std::runtime_error(source + ": invalid JSON: " + e.what());
+    }
+    try {
+      records.push_back(ParsePoseRecord(j, source));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(e.what());
+    }
+  }
+  if (records.empty()) throw std::runtime_error(path + ": no pose records (empty file)");
+  std::stable_sort(records.begin(), records.end(),
+                   [](const PoseRecord& a, const PoseRecord& b) { return a.frame < b.frame; });
+  for (size_t i = 1; i < records.size(); ++i) {
+    if (records[i].frame == records[i - 1].frame) {
+      throw std::runtime_error(path + ": frame " + std::to_string(records[i].frame) +
+                               " appears more than once");
+    }
+  }
+  return records;
+}
+
+PoseRecordWriter::PoseRecordWriter(const std::string& path)
+    : path_(path), file_(std::fopen(path.c_str(), "w")) {
+  if (!file_) throw std::runtime_error(path + ": cannot open for writing");
+}
+
+void PoseRecordWriter::Write(const PoseRecord& record) {
+  const std::string line = PoseRecordToJson(record).dump() + "\n";
+  if (std::fwrite(line.data(), 1, line.size(), file_.get()) != line.size() ||
+      std::fflush(file_.get()) != 0) {
+    throw std::runtime_error(path_ + ": write failed");
+  }
+}
+
+void WritePoseRecords(const std::string& path, const std::vector<PoseRecord>& records) {
+  PoseRecordWriter writer(path);
+  for (const PoseRecord& r : records) writer.Write(r);
+}
+
+PoseRecord MakePoseRecord(int frame, const HandModel& model, std::span<const double> params) {
+  PoseRecord r;
+  r.frame = frame;
+  HandPoseRecord hand;
+  hand.side = model.side();
+  hand.keypoints_mm = model.Keypoints(params);
+  hand.params.assign(params.begin(), params.end());
+  r.hands.push_back(std::move(hand));
+  return r;
+}
+
+}  // namespace mbtrack

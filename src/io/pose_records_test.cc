@@ -1,0 +1,152 @@
+#include "mbtrack/io/pose_records.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace mbtrack {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("mbtrack_poses_" + name)).string();
+}
+
+HandPoseRecord MakeHand(Side side, double offset, bool with_params) {
+  HandPoseRecord h;
+  h.side = side;
+  for (int i = 0; i < kHandKeypoints; ++i) h.keypoints_mm[i] = {offset + i, -0.125 * i, 500.0 + i / 3.0};
+  if (with_params) {
+    const auto p = HandModel::OpenPalmPose({offset, 0, 500});
+    h.params.assign(p.begin(), p.end());
+  }
+  return h;
+}
+
+void ExpectSame(const PoseRecord& a, const PoseRecord& b) {
+  EXPECT_EQ(a.frame, b.frame);
+  EXPECT_EQ(a.objective, b.objective);
+  EXPECT_EQ(a.ms, b.ms);
+  EXPECT_EQ(a.status, b.status);
+  ASSERT_EQ(a.hands.size(), b.hands.size());
+  for (size_t h = 0; h < a.hands.size(); ++h) {
+    EXPECT_EQ(a.hands[h].side, b.hands[h].side);
+    EXPECT_EQ(a.hands[h].params, b.hands[h].params);
+    for (int i = 0; i < kHandKeypoints; ++i) EXPECT_EQ(a.hands[h].keypoints_mm[i], b.hands[h].keypoints_mm[i]);
+  }
+}
+
+TEST(PoseRecords, EveryFormRoundTripsExactly) {
+  std::vector<PoseRecord> records(5);
+  records[0].frame = 0;  // ground truth: keypoints and params
+  records[0].hands = {MakeHand(Side::kRight, 1.0 / 3.0, true)};
+  records[1].frame = 1;  // tracker output
+  records[1].hands = {MakeHand(Side::kRight, 2, true)};
+  records[1].objective = 0.4125;
+  records[1].ms = 31.7;
+  records[2].frame = 2;  // lost, still with the last estimate; a left hand
+  records[2].hands = {MakeHand(Side::kLeft, 3, false)};
+  records[2].status = "lost";
+  records[3].frame = 3;  // no hand at all
+  records[3].status = "no_hand";
+  records[4].frame = 4;  // two hands
+  records[4].hands = {MakeHand(Side::kLeft, 4, true), MakeHand(Side::kRight, 5, true)};
+  records[4].objective = 1.5;
+  const std::string path = TempPath("roundtrip.jsonl");
+  WritePoseRecords(path, records);
+  const std::vector<PoseRecord> back = ReadPoseRecords(path);
+  ASSERT_EQ(back.size(), records.size());
+  for (size_t i = 0; i < records.size(); ++i) ExpectSame(records[i], back[i]);
+  EXPECT_FALSE(back[2].tracked());
+  EXPECT_TRUE(back[1].tracked());
+  // The written forms are the documented ones.
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.find("\"hands\""), std::string::npos);
+  for (int i = 0; i < 4; ++i) std::getline(in, line);
+  EXPECT_NE(line.find("\"hands\""), std::string::npos);
+  EXPECT_NE(line.find("\"side\":\"left\""), std::string::npos);
+}
+
+TEST(PoseRecords, ReaderSortsByFrameAndSkipsBlankLines) {
+  const std::string path = TempPath("unsorted.jsonl");
+  PoseRecord a = MakePoseRecord(7, HandModel(), HandModel::OpenPalmPose({0, 0, 600}));
+  PoseRecord b = a;
+  b.frame = 2;
+  {
+    std::ofstream out(path);
+    out << PoseRecordToJson(a).dump() << "\n\n" << PoseRecordToJson(b).dump() << "\n   \n";
+  }
+  const auto back = ReadPoseRecords(path);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].frame, 2);
+  EXPECT_EQ(back[1].frame, 7);
+}
+
+TEST(PoseRecords, MakePoseRecordUsesForwardKinematics) {
+  const HandModel model;
+  const auto params = HandModel::OpenPalmPose({10, 20, 700});
+  const PoseRecord r = MakePoseRecord(3, model, params);
+  ASSERT_EQ(r.hands.size(), 1u);
+  EXPECT_EQ(r.hands[0].keypoints_mm[8], model.Keypoints(params)[8]);
+  EXPECT_EQ(r.hands[0].params.size(), static_cast<size_t>(kHandParams));
+}
+
+// Each bad line gives a runtime_error naming file:line and what is wrong.
+TEST(PoseRecords, BadLinesGiveClearErrors) {
+  PoseRecord record;
+  record.hands = {MakeHand(Side::kRight, 0, true)};  // keypoint 0 is [0.0, -0.0, 500.0]
+  const std::string good = PoseRecordToJson(record).dump();
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {replace("500.0", "NaN"), ":1: invalid JSON"},
+      {replace("500.0", "1e999"), ":1: invalid JSON"},
+      {replace("500.0", "\"500\""), "must be a finite number"},
+      {replace("\"frame\":0", "\"frame\":-1"), "non-negative integer"},
+      {replace("\"frame\":0", "\"frame\":1.5"), "non-negative integer"},
+      {replace("\"frame\":0,", ""), "missing \"frame\""},
+      {R"({"frame": 0, "keypoints_mm": [[1, 2, 3]]})", "list of 21"},
+      {R"({"frame": 0})", "needs a \"status\""},
+      {R"({"frame": 0, "hands": [{"keypoints_mm": []}]})", "needs a \"side\""},
+      {R"([1, 2])", "must be a JSON object"},
+      {replace("\"params\":[", "\"params\":[1,"), "\"params\" must have 27"},
+      {good + "\n" + good, "frame 0 appears more than once"},
+      {"", "no pose records"},
+  };
+  for (const auto& [text, message] : cases) {
+    const std::string path = TempPath("bad.jsonl");
+    std::ofstream(path) << text;
+    try {
+      ReadPoseRecords(path);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("bad.jsonl"), std::string::npos) << what;
+      EXPECT_NE(what.find(message), std::string::npos) << what << "\nwanted: " << message;
+    }
+  }
+  EXPECT_THROW(ReadPoseRecords(TempPath("missing.jsonl")), std::runtime_error);
+  EXPECT_THROW(PoseRecordWriter("/nonexistent/dir/p.jsonl"), std::runtime_error);
+}
+
+TEST(PoseRecords, TwoHandsOfOneSideAreRejected) {
+  PoseRecord r;
+  r.hands = {MakeHand(Side::kRight, 0, false), MakeHand(Side::kRight, 1, false)};
+  EXPECT_THROW(ParsePoseRecord(PoseRecordToJson(r), "x"), std::invalid_argument);
+}
+
+TEST(PoseRecords, WriterFlushesEveryLine) {
+  const std::string path = TempPath("flush.jsonl");
+  PoseRecordWriter writer(path);
+  writer.Write(MakePoseRecord(0, HandModel(), HandModel::OpenPalmPose({0, 0, 500})));
+  // Readable while the writer is still open: nothing waits in a buffer.
+  EXPECT_EQ(ReadPoseRecords(path).size(), 1u);
+}
+
+}  // namespace
+}  // namespace mbtrack

@@ -12,17 +12,14 @@
 // optionally DIR/rgb_1_0000001.png, numbered from 1; the intrinsics are NYU's fixed ones.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <string>
 
 #include "mbtrack/core/camera.h"
 #include "mbtrack/core/image.h"
+#include "mbtrack/observe/skin_model.h"  // Rgb8
 
 namespace mbtrack {
-
-/// An 8-bit colour pixel: r, g, b.
-using Rgb8 = std::array<std::uint8_t, 3>;
 
 enum class SequenceFormat { kMbtrack, kNyu };
 

@@ -1,0 +1,79 @@
+#include "mbtrack/observe/skin_detector.h"
+
+#include <gtest/gtest.h>
+
+namespace mbtrack {
+namespace {
+
+int Count(const Image<std::uint8_t>& m) {
+  int n = 0;
+  for (std::uint8_t v : m.pixels()) n += v != 0;
+  return n;
+}
+
+TEST(SkinDetector, HysteresisGrowsOnlyFromSeeds) {
+  Image<float> p(10, 3, 0.0f);
+  // Row 0: a weak run (0.3) touching a seed (0.9) at x = 2; row 2: a weak run without a seed.
+  for (int x = 0; x < 5; ++x) p(x, 0) = 0.3f;
+  p(2, 0) = 0.9f;
+  p(5, 1) = 0.3f;  // diagonal neighbour of (4, 0): joins by 8-connectivity
+  for (int x = 7; x < 10; ++x) p(x, 2) = 0.3f;
+  const Image<std::uint8_t> m = HysteresisThreshold(p, 0.15, 0.5);
+  EXPECT_EQ(Count(m), 6);
+  EXPECT_EQ(m(5, 1), 1);
+  EXPECT_EQ(m(8, 2), 0);
+}
+
+TEST(SkinDetector, LargestBlobAndDisc) {
+  Image<std::uint8_t> m(30, 30, 0);
+  for (int y = 2; y < 6; ++y)
+    for (int x = 2; x < 6; ++x) m(x, y) = 1;  // 16 pixels
+  for (int y = 10; y < 20; ++y)
+    for (int x = 10; x < 15; ++x) m(x, y) = 1;  // 50 pixels
+  const Image<std::uint8_t> big = KeepLargestBlob(m);
+  EXPECT_EQ(Count(big), 50);
+  EXPECT_EQ(big(3, 3), 0);
+  EXPECT_EQ(Count(KeepLargestBlob(Image<std::uint8_t>(5, 5, 0))), 0);
+
+  Image<std::uint8_t> dot(21, 21, 0);
+  dot(10, 10) = 1;
+  const Image<std::uint8_t> disc = DilateDisc(dot, 5);
+  EXPECT_EQ(disc(15, 10), 1);
+  EXPECT_EQ(disc(10, 5), 1);
+  EXPECT_EQ(disc(14, 14), 0);  // sqrt(32) > 5: outside the disc
+  EXPECT_NEAR(Count(disc), 3.14159 * 25, 12);
+  EXPECT_EQ(Count(DilateDisc(dot, 0)), 1);
+}
+
+TEST(SkinDetector, DetectsASkinPatchOnAWall) {
+  Image<Rgb8> img(60, 40, Rgb8{110, 120, 140});
+  Image<std::uint8_t> truth(60, 40, 0);
+  for (int y = 10; y < 30; ++y) {
+    for (int x = 20; x < 45; ++x) {
+      const double shade = 0.6 + 0.4 * (x - 20) / 25.0;
+      img(x, y) = {static_cast<std::uint8_t>(224 * shade), static_cast<std::uint8_t>(172 * shade),
+                   static_cast<std::uint8_t>(138 * shade)};
+      truth(x, y) = 1;
+    }
+  }
+  img(3, 3) = {224, 172, 138};  // an isolated skin-coloured pixel: removed as a small blob
+  SkinDetectorOptions o;
+  o.dilation_radius_px = 0;
+  const MaskAgreement a = CompareMasks(DetectSkin(DefaultSkinModel(), img, o), truth);
+  EXPECT_EQ(a.precision(), 1.0);
+  EXPECT_EQ(a.recall(), 1.0);
+  o.t_min = 0.9;
+  EXPECT_FALSE(o.Validate().empty());
+  EXPECT_THROW(DetectSkin(DefaultSkinModel(), img, o), std::invalid_argument);
+  EXPECT_THROW(CompareMasks(truth, Image<std::uint8_t>(2, 2)), std::invalid_argument);
+}
+
+TEST(SkinDetector, DarkPixelsAreNeverSkin) {
+  Image<Rgb8> img(2, 1, Rgb8{18, 12, 9});  // skin hue, luma 13
+  const SkinModel m = DefaultSkinModel();
+  EXPECT_EQ(SkinProbability(m, img, 20)(0, 0), 0.0f);
+  EXPECT_EQ(SkinProbability(m, img, 0)(0, 0), m.Probability(img(0, 0)));
+}
+
+}  // namespace
+}  // namespace mbtrack

@@ -17,6 +17,7 @@ int RunCli(int argc, char** argv) {
   RegisterRenderCommands(&app, bench);
   RegisterBenchOptimizeCommand(bench);
   RegisterBallCommands(&app);
+  RegisterTrackCommands(&app);
 
   try {
     app.parse(argc, argv);

@@ -64,6 +64,8 @@ std::string HandTrackerOptions::Validate() const {
   if (generations < 1 || generations > 10000) return "generations must be in [1, 10000]";
   if (tile < 16 || tile > 256) return "tile must be in [16, 256]";
   if (!(roi_margin >= 0 && roi_margin <= 2)) return "roi_margin must be in [0, 2]";
+  if (!(c1 >= 0 && c2 >= 0 && c1 + c2 > 4)) return "PSO needs c1, c2 >= 0 and c1 + c2 > 4";
+  if (randomize_every < 0) return "randomize_every must be >= 0";
   if (!(spread_position_mm >= 0) || !(spread_quaternion >= 0) || !(spread_angle_rad >= 0)) {
     return "perturbation spreads must be >= 0";
   }
@@ -119,6 +121,9 @@ std::array<double, kHandParams> HandTracker::Optimize(const std::vector<double>&
   pso.particles = options_.particles;
   pso.generations = generations;
   pso.seed = seed;
+  pso.c1 = options_.c1;
+  pso.c2 = options_.c2;
+  pso.randomize_every = options_.randomize_every;
   pso.initial_population = initial_population;
   for (int i = DigitParam(0); i < kHandParams; ++i) pso.randomize_dims.push_back(i);
   const OptimizeSummary summary = MinimizeParticleSwarm(*objective_, bounds, pso);

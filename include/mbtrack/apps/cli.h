@@ -15,5 +15,6 @@ int RunCli(int argc, char** argv);
 void RegisterRenderCommands(CLI::App* app, CLI::App* bench);
 void RegisterBenchOptimizeCommand(CLI::App* bench);
 void RegisterBallCommands(CLI::App* app);
+void RegisterTrackCommands(CLI::App* app);
 
 }  // namespace mbtrack

@@ -35,6 +35,9 @@ const char* TrackStatusName(TrackStatus status);
 struct HandTrackerOptions {
   int particles = 64;
   int generations = 25;
+  double c1 = 2.8;             // PSO cognitive component
+  double c2 = 1.3;             // PSO social component (c1 + c2 > 4)
+  int randomize_every = 3;     // partial randomization of the finger angles (0 = off)
   int tile = 64;               // side of the zoomed observation tile, pixels
   double roi_margin = 0.2;     // ROI = previous hand box enlarged by this fraction per side
   std::uint64_t seed = 1;

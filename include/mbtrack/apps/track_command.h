@@ -1,0 +1,48 @@
+// `mbtrack track`: single-hand tracking of a depth (+ colour) sequence, poses out as JSON lines,
+// an optional overlay video.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/track/hand_tracker.h"
+
+namespace mbtrack {
+
+enum class TrackInit { kAuto, kGroundTruth };
+
+struct TrackOptions {
+  std::string input_dir;
+  std::string format = "mbtrack";  // or "nyu"
+  std::string poses_path;          // output JSON lines
+  std::string overlay_path;        // optional: OUT.mp4 | OUT.avi | OUTDIR
+  std::string hand_spec_path;      // optional hand dimensions
+  std::string side = "right";
+  std::string skin_model_path;     // optional skin colour model (default: the built-in prior)
+  bool depth_only = false;         // ignore colour even when the sequence has it
+  SkinDetectorOptions skin;
+  TrackInit init = TrackInit::kAuto;
+  int threads = 0;
+  int max_frames = 0;  // 0 = all
+  HandTrackerOptions tracker;
+};
+
+struct TrackSummary {
+  int frames = 0;
+  int with_pose = 0;
+  int lost = 0;
+  int initializations = 0;
+  double estimation_seconds = 0;  // inside the tracker only
+  double total_seconds = 0;       // reading, tracking, writing
+  double frames_per_second() const { return frames / std::max(estimation_seconds, 1e-9); }
+  double end_to_end_frames_per_second() const { return frames / std::max(total_seconds, 1e-9); }
+};
+
+/// Tracks the sequence and writes one record per frame (frames without a pose carry a status).
+/// `progress(done, total)` is called after every frame when set.
+TrackSummary RunTrack(const TrackOptions& options,
+                      const std::function<void(int, int)>& progress = nullptr);
+
+}  // namespace mbtrack

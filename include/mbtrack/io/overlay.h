@@ -1,0 +1,47 @@
+// Overlay output: the fitted model drawn over the colour (or depth) image, so a user sees the
+// fit, written as a video (.mp4 / .avi through OpenCV's FFmpeg backend) or a folder of PNGs.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mbtrack/core/camera.h"
+#include "mbtrack/core/image.h"
+#include "mbtrack/io/image_io.h"
+#include "mbtrack/model/primitive.h"
+
+namespace mbtrack {
+
+/// One frame to draw.
+struct OverlayFrame {
+  const Image<std::array<std::uint8_t, 3>>* rgb = nullptr;  // background; null: depth shown
+  const Image<float>* depth_mm = nullptr;                   // used when rgb is null
+  std::span<const Primitive> primitives;                    // the fitted model (empty: none)
+  std::span<const Eigen::Vector3d> keypoints_mm;            // 21 keypoints, camera frame
+  std::string caption;                                      // e.g. "frame 12  tracked  E=3.2"
+};
+
+/// Writes overlay frames. Throws std::runtime_error naming the path if it cannot be opened.
+class OverlayWriter {
+ public:
+  /// `path` ending in .mp4 or .avi: a video at `fps`; anything else: a folder of
+  /// overlay_000000.png files (created).
+  OverlayWriter(const std::string& path, const Camera& camera, std::vector<Rgb> palette,
+                double fps = 30.0);
+  ~OverlayWriter();
+  OverlayWriter(const OverlayWriter&) = delete;
+  OverlayWriter& operator=(const OverlayWriter&) = delete;
+
+  void Write(const OverlayFrame& frame);
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Impl;
+  std::string path_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mbtrack

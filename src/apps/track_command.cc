@@ -1,0 +1,168 @@
+#include "mbtrack/apps/track_command.h"
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "mbtrack/apps/cli.h"
+#include "mbtrack/io/image_io.h"
+#include "mbtrack/io/json_io.h"
+#include "mbtrack/io/overlay.h"
+#include "mbtrack/io/pose_records.h"
+#include "mbtrack/io/sequence.h"
+#include "mbtrack/io/skin_model_io.h"
+#include "mbtrack/observe/skin_detector.h"
+
+namespace mbtrack {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+Side ParseSide(const std::string& s) {
+  if (s == "right") return Side::kRight;
+  if (s == "left") return Side::kLeft;
+  throw std::invalid_argument("--side must be right or left, got \"" + s + "\"");
+}
+
+}  // namespace
+
+TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>& progress) {
+  if (auto msg = o.tracker.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  if (o.poses_path.empty()) throw std::invalid_argument("--out is required");
+  const auto start = Clock::now();
+  const SequenceReader reader = SequenceReader::Open(o.input_dir, ParseSequenceFormat(o.format));
+  const HandSpec spec = o.hand_spec_path.empty()
+                            ? HandSpec::Default()
+                            : ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
+  const HandModel model(spec, ParseSide(o.side));
+  HandTracker tracker(reader.camera(), model, o.tracker, o.threads);
+  if (o.init == TrackInit::kGroundTruth) {
+    const std::string gt = reader.groundtruth_path();
+    if (gt.empty()) throw std::runtime_error(o.input_dir + ": --init groundtruth needs groundtruth.jsonl");
+    const std::vector<PoseRecord> records = ReadPoseRecords(gt);
+    if (records.empty() || records[0].hands.empty() || records[0].hands[0].params.size() != kHandParams) {
+      throw std::runtime_error(gt + ": the first record has no 27 hand parameters to start from");
+    }
+    tracker.SetPose(records[0].hands[0].params);
+  }
+  PoseRecordWriter writer(o.poses_path);
+  std::unique_ptr<OverlayWriter> overlay;
+  if (!o.overlay_path.empty()) {
+    overlay = std::make_unique<OverlayWriter>(o.overlay_path, reader.camera(),
+                                              LabelPalette(HandDecoder(model).Labels()));
+  }
+  const HandDecoder decoder(model);
+  std::vector<Primitive> prims(kHandPrimitives);
+  // Colour frames give the skin map o_s; without colour (or with --depth-only) depth alone
+  // segments the hand.
+  const bool use_color = reader.has_color() && !o.depth_only;
+  const SkinModel skin_model =
+      o.skin_model_path.empty() ? DefaultSkinModel() : ReadSkinModel(o.skin_model_path);
+
+  TrackSummary summary;
+  const int n = o.max_frames > 0 ? std::min(o.max_frames, reader.num_frames()) : reader.num_frames();
+  for (int i = 0; i < n; ++i) {
+    const SequenceFrame frame = reader.Read(i);
+    const auto t0 = Clock::now();
+    HandFrame input{frame.depth_mm, {}};
+    if (use_color) input.skin = DetectSkin(skin_model, frame.rgb, o.skin);
+    const HandTrackResult r = tracker.Track(input);
+    const double ms = 1000 * Seconds(t0, Clock::now());
+    summary.estimation_seconds += ms / 1000;
+    ++summary.frames;
+
+    PoseRecord record;
+    if (r.has_pose) {
+      record = MakePoseRecord(frame.index, model, r.params);
+      record.objective = r.objective;
+      ++summary.with_pose;
+    } else {
+      record.frame = frame.index;
+    }
+    record.ms = ms;
+    if (r.status == TrackStatus::kInitialized) ++summary.initializations;
+    if (r.status == TrackStatus::kLost) ++summary.lost;
+    if (r.status == TrackStatus::kLost || !r.has_pose) record.status = TrackStatusName(r.status);
+    writer.Write(record);
+
+    if (overlay) {
+      char caption[128];
+      std::snprintf(caption, sizeof caption, "frame %d  %s  E=%.2f  %.0f ms", frame.index,
+                    TrackStatusName(r.status), r.objective, ms);
+      if (r.has_pose) decoder.Decode(r.params, prims);
+      overlay->Write({frame.rgb.empty() ? nullptr : &frame.rgb, &frame.depth_mm,
+                      r.has_pose ? std::span<const Primitive>(prims) : std::span<const Primitive>(),
+                      r.has_pose ? std::span<const Eigen::Vector3d>(r.keypoints_mm)
+                                 : std::span<const Eigen::Vector3d>(),
+                      caption});
+    }
+    if (progress) progress(i + 1, n);
+  }
+  summary.total_seconds = Seconds(start, Clock::now());
+  return summary;
+}
+
+void RegisterTrackCommands(CLI::App* app) {
+  auto o = std::make_shared<TrackOptions>();
+  auto init = std::make_shared<std::string>("auto");
+  CLI::App* track = app->add_subcommand("track", "Track one hand through a depth (+ colour) sequence");
+  track->add_option("--input", o->input_dir, "Sequence folder")->required();
+  track->add_option("--out", o->poses_path, "Output poses, JSON lines")->required();
+  track->add_option("--format", o->format, "mbtrack | nyu");
+  track->add_option("--overlay", o->overlay_path, "Overlay video (.mp4/.avi) or folder of PNGs");
+  track->add_option("--particles", o->tracker.particles, "PSO particles");
+  track->add_option("--generations", o->tracker.generations, "PSO generations");
+  track->add_option("--threads", o->threads, "Threads (0 = all cores)");
+  track->add_option("--seed", o->tracker.seed, "Random seed");
+  track->add_option("--init", *init, "auto | groundtruth");
+  track->add_option("--tile", o->tracker.tile, "Observation tile side, pixels");
+  track->add_option("--side", o->side, "right | left");
+  track->add_option("--hand-spec", o->hand_spec_path, "Hand dimensions JSON");
+  track->add_option("--max-frames", o->max_frames, "Track only the first N frames");
+  track->add_option("--skin-model", o->skin_model_path, "Skin colour model JSON (default: built-in)");
+  track->add_flag("--depth-only", o->depth_only, "Ignore colour: segment the hand by depth");
+  track->add_option("--c1", o->tracker.c1, "PSO cognitive component");
+  track->add_option("--c2", o->tracker.c2, "PSO social component");
+  track->add_option("--randomize-every", o->tracker.randomize_every,
+                    "Partial randomization period, generations (0 = off)");
+  track->add_option("--lambda", o->tracker.objective.lambda, "Weight of the skin term (Eq. 2)");
+  track->add_option("--lambda-k", o->tracker.objective.lambda_k, "Weight of the finger penalty (Eq. 1)");
+  track->add_option("--dm", o->tracker.objective.depth.match_mm, "Depth match threshold d_m, mm");
+  track->add_option("--dM", o->tracker.objective.depth.clamp_mm, "Depth clamp d_M, mm");
+  track->add_option("--spread-position-mm", o->tracker.spread_position_mm, "Per-frame position spread");
+  track->add_option("--spread-quaternion", o->tracker.spread_quaternion, "Per-frame quaternion spread");
+  track->add_option("--spread-angle", o->tracker.spread_angle_rad, "Per-frame finger angle spread, rad");
+  track->add_option("--lost-objective", o->tracker.lost_objective, "Objective above which the hand is lost");
+  track->callback([o, init] {
+    if (*init == "auto") {
+      o->init = TrackInit::kAuto;
+    } else if (*init == "groundtruth") {
+      o->init = TrackInit::kGroundTruth;
+    } else {
+      throw std::invalid_argument("--init must be auto or groundtruth, got \"" + *init + "\"");
+    }
+    const bool tty = isatty(fileno(stderr));
+    const TrackSummary s = RunTrack(*o, [tty](int done, int total) {
+      if (!tty) return;
+      const int width = 30, filled = width * done / std::max(total, 1);
+      std::fprintf(stderr, "\r[%.*s%*s] %d/%d", filled, "##############################",
+                   width - filled, "", done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    });
+    std::printf("frames: %d\nframes_with_pose: %d\nlost: %d\ninitializations: %d\nposes: %s\n",
+                s.frames, s.with_pose, s.lost, s.initializations, o->poses_path.c_str());
+    if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
+    std::printf("end_to_end_frames_per_second: %.1f\nframes_per_second: %.1f\n",
+                s.end_to_end_frames_per_second(), s.frames_per_second());
+  });
+}
+
+}  // namespace mbtrack

@@ -18,9 +18,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Fast PNG compression: synthetic sequences are written at tens of frames per second and the
-// files are only ~20% larger than at OpenCV's default level.
-const std::vector<int> kPngParams = {cv::IMWRITE_PNG_COMPRESSION, 1};
+// OpenCV's fastest PNG setting (level 1, run-length strategy; also its default): synthetic
+// sequences are written at tens of frames per second, and stronger settings save little on
+// noisy images.
+const std::vector<int> kPngParams = {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE};
 
 cv::Mat ReadPng(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error(path + ": no such file");

@@ -1,0 +1,146 @@
+// Synthetic RGB-D hand sequences with ground truth (attachment B §3 and issue 3 §5): procedural
+// everyday hand motions rendered by the analytic renderer at full resolution, seen by a
+// Kinect-like sensor, written in the mbtrack sequence layout (io/sequence.h) with
+// groundtruth.jsonl and true hand masks.
+//
+// The sensor model (docs/data.md, "Synthetic sequences"), applied in this order to the rendered
+// scene depth: Gaussian depth noise; projector shadows (pixels the IR projector, `baseline_mm`
+// to the right of the camera, cannot see); a band of missing depth along depth discontinuities;
+// random dropouts; Kinect v1 disparity quantisation, z = f b / d with d rounded to
+// `disparity_step_px` (a depth step of z^2 step / (f b) ~ 2.9e-6 z^2 mm for f = 575.8 px,
+// b = 75 mm, step = 1/8 px); the working range. The colour image (registered to depth) shows
+// the hand in a skin tone, shaded by its surface normals, over a textured wall and desk; the
+// skin label flips of the paper are applied to it (flipped hand pixels take the background's
+// colour, flipped others a skin colour), so the skin detector sees them.
+//
+// Everything is deterministic for a seed, whatever the thread count: the motion is drawn first,
+// then each frame's noise comes from its own generator seeded in frame order.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mbtrack/core/camera.h"
+#include "mbtrack/core/image.h"
+#include "mbtrack/model/hand_model.h"
+#include "mbtrack/observe/skin_model.h"
+
+namespace mbtrack {
+
+/// Procedural motions; kEveryday strings the others together with smooth transitions.
+enum class HandMotion { kWaving, kPalmRotation, kFingers, kGrasp, kEveryday };
+/// "waving", "palm_rotation", "fingers", "grasp", "everyday".
+const char* HandMotionName(HandMotion motion);
+/// Inverse of HandMotionName; throws std::invalid_argument naming the choices.
+HandMotion ParseHandMotion(const std::string& name);
+
+/// What surrounds the hand: a wall 700 mm behind the hand's mean position and a desk 300 mm
+/// below it (both seen in depth and colour), or nothing (depth 0, a dark grey colour).
+enum class SynthScene { kWallAndDesk, kNone };
+
+/// Skin tones of the rendered hand, light to dark.
+enum class SkinTone { kLight, kMedium, kTan, kBrown, kDark };
+/// "light", "medium", "tan", "brown", "dark" and back (throws std::invalid_argument).
+const char* SkinToneName(SkinTone tone);
+SkinTone ParseSkinTone(const std::string& name);
+/// The tone's colour under full light.
+Rgb8 SkinToneColor(SkinTone tone);
+
+struct SynthOptions {
+  int frames = 100;
+  std::uint64_t seed = 1;
+  double fps = 30.0;
+  HandMotion motion = HandMotion::kEveryday;
+  Side side = Side::kRight;
+  /// Mean distance of the palm centre from the camera (0.5 to 2.5 m in the paper).
+  double distance_mm = 500.0;
+  /// Camera on the sphere of radius distance_mm around the hand's mean position: azimuth
+  /// rotates it to the right about the vertical, elevation lifts it; (0, 0) looks at the palm.
+  double view_azimuth_deg = 0.0;
+  double view_elevation_deg = 0.0;
+  Intrinsics intrinsics;  // Kinect v1 defaults (core/camera.h)
+  SynthScene scene = SynthScene::kWallAndDesk;
+  SkinTone skin_tone = SkinTone::kMedium;
+
+  // The sensor.
+  double depth_noise_mm = 0.0;      // Gaussian sigma, before quantisation
+  double skin_flip_pct = 0.0;       // percentage of pixels whose skin label is flipped
+  double disparity_step_px = 0.125; // 0 = no quantisation
+  double baseline_mm = 75.0;        // camera to IR projector, along +x
+  bool projector_shadows = true;
+  int silhouette_band_px = 1;       // missing depth within this of a > 30 mm depth edge
+  double dropout_pct = 0.2;         // random single-pixel dropouts
+  double min_range_mm = 300.0;      // nearer or farther than these: no depth
+  double max_range_mm = 8000.0;
+  double color_noise = 3.0;         // sigma of the colour noise, 8-bit levels
+  /// Depth PNG units in mm (camera.json's depth_scale_mm).
+  double depth_scale_mm = 1.0;
+
+  bool write_masks = true;  // mask/000000.png: the true hand silhouette
+  int threads = 0;          // 0 = all cores
+
+  /// The clean setting of the paper: no quantisation, shadows, silhouette band or dropouts.
+  void DisableSensorEffects();
+  /// Empty when valid, else a message naming the option.
+  std::string Validate() const;
+};
+
+/// One synthesized frame.
+struct SynthFrame {
+  Image<float> depth_mm;            // as the sensor reports it (0 = none)
+  Image<Rgb8> rgb;
+  Image<std::uint8_t> hand_mask;    // 1 where the hand is visible (before any sensor effect)
+  Image<float> clean_depth_mm;      // rendered scene depth, no sensor effects
+};
+
+/// The hand's parameters for each frame, in the camera frame (the camera is the world), at
+/// realistic speeds; angles within the anatomical bounds. Throws std::invalid_argument for
+/// invalid options.
+std::vector<std::array<double, kHandParams>> SynthesizeMotion(const SynthOptions& options);
+
+/// Renders frames of one synthetic sequence. Immutable after construction; Render() is
+/// thread-safe.
+class SequenceSynthesizer {
+ public:
+  /// Throws std::invalid_argument for invalid options.
+  explicit SequenceSynthesizer(const SynthOptions& options);
+
+  const SynthOptions& options() const { return options_; }
+  /// The depth (= colour) camera: the options' intrinsics at the origin.
+  const Camera& camera() const { return camera_; }
+  const HandModel& model() const { return decoder_.model(); }
+  int num_frames() const { return static_cast<int>(params_.size()); }
+  /// Ground-truth parameters of frame i (camera frame).
+  const std::array<double, kHandParams>& params(int i) const { return params_.at(i); }
+  SynthFrame Render(int i) const;
+
+ private:
+  SynthOptions options_;
+  Camera camera_;
+  HandDecoder decoder_;
+  std::vector<std::array<double, kHandParams>> params_;
+  std::vector<std::uint64_t> frame_seeds_;
+  Image<float> background_depth_mm_;  // the static scene, 0 where nothing
+  Image<Rgb8> background_rgb_;
+};
+
+/// What WriteSynthSequence did.
+struct SynthSummary {
+  std::string dir;
+  int frames = 0;
+  int width = 0, height = 0;
+  double seconds = 0;
+  double mean_hand_pixels = 0;   // visible hand area per frame
+  double missing_depth_pct = 0;  // of the hand's pixels, from the sensor effects
+  /// A few "key: value" lines, ending with frames_per_second.
+  std::string Report() const;
+};
+
+/// Synthesizes options.frames frames into `dir` (created): camera.json, depth/, color/,
+/// mask/ (when write_masks) and groundtruth.jsonl. Throws std::invalid_argument for invalid
+/// options, std::runtime_error naming the file when writing fails.
+SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& options);
+
+}  // namespace mbtrack

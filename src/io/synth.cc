@@ -1,0 +1,595 @@
+#include "mbtrack/io/synth.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <stdexcept>
+
+#include "mbtrack/core/parallel.h"
+#include "mbtrack/core/random.h"
+#include "mbtrack/io/pose_records.h"
+#include "mbtrack/io/sequence.h"
+#include "mbtrack/render/tile_renderer.h"
+
+namespace mbtrack {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+// Scene geometry relative to the hand's mean position (stage frame = the camera frame of the
+// (0, 0) view; y down).
+constexpr double kWallBehindMm = 700.0;
+constexpr double kDeskBelowMm = 300.0;
+constexpr double kDepthEdgeMm = 30.0;  // a jump this large between neighbours is a silhouette
+
+// ---------------------------------------------------------------------------------------------
+// Motions. A motion is a smooth function of time giving "controls": the wrist's displacement,
+// three wrist rotations and the 20 finger angles. Everything is in degrees and mm here.
+
+using FingerAngles = std::array<double, 20>;  // params 7..26, degrees
+
+// Named hand shapes (degrees; per digit: abduction, then three flexions; thumb first).
+constexpr FingerAngles kRelaxed = {10, 10, 10, 10, 5, 10, 12, 6, 0, 10, 12, 6, -4, 12, 14, 8, -8, 14, 16, 8};
+constexpr FingerAngles kSpread = {30, 0, 0, 5, 10, 0, 3, 2, 2, 0, 3, 2, -6, 0, 3, 2, -12, 0, 3, 2};
+constexpr FingerAngles kFist = {5, 35, 45, 40, 0, 80, 95, 60, 0, 82, 95, 60, 0, 82, 95, 60, 0, 80, 95, 60};
+constexpr FingerAngles kPowerGrip = {25, 30, 25, 25, 2, 45, 60, 35, 0, 48, 62, 36, -2, 50, 62, 36, -4, 52, 60, 35};
+
+struct Controls {
+  Eigen::Vector3d offset_mm = Eigen::Vector3d::Zero();  // wrist displacement, stage frame
+  double pronation = 0, flexion = 0, deviation = 0;     // about the hand's y, x, z (degrees)
+  FingerAngles fingers = kRelaxed;
+};
+
+Controls Blend(const Controls& a, const Controls& b, double w) {
+  Controls c;
+  c.offset_mm = (1 - w) * a.offset_mm + w * b.offset_mm;
+  c.pronation = (1 - w) * a.pronation + w * b.pronation;
+  c.flexion = (1 - w) * a.flexion + w * b.flexion;
+  c.deviation = (1 - w) * a.deviation + w * b.deviation;
+  for (int i = 0; i < 20; ++i) c.fingers[i] = (1 - w) * a.fingers[i] + w * b.fingers[i];
+  return c;
+}
+
+FingerAngles Mix(const FingerAngles& a, const FingerAngles& b, double w) {
+  FingerAngles c;
+  for (int i = 0; i < 20; ++i) c[i] = (1 - w) * a[i] + w * b[i];
+  return c;
+}
+
+// 0 -> 1 -> 0 with period `period_s`, smooth (raised cosine).
+double Pulse(double t, double period_s, double phase) {
+  return 0.5 - 0.5 * std::cos(2 * kPi * (t / period_s + phase));
+}
+
+// Random per-sequence choices, drawn once so motions differ between seeds.
+struct MotionDraw {
+  std::array<double, 8> phase{};  // in [0, 1)
+  double amplitude = 1.0;         // scales rotations and sways
+  double speed = 1.0;             // scales frequencies
+};
+
+Controls Evaluate(HandMotion m, double t, const MotionDraw& d) {
+  Controls c;
+  const double a = d.amplitude, s = d.speed;
+  const auto sine = [&](double hz, int k) { return std::sin(2 * kPi * (hz * s * t + d.phase[k])); };
+  switch (m) {
+    case HandMotion::kWaving:  // side to side about the wrist, fingers open
+      c.deviation = 25 * a * sine(0.8, 0);
+      c.flexion = 8 * a * sine(0.8, 1);
+      c.pronation = 10 * sine(0.15, 2);
+      c.offset_mm = {40 * a * sine(0.4, 3), 10 * sine(0.8, 4), 0};
+      c.fingers = Mix(kRelaxed, kSpread, 0.7);
+      break;
+    case HandMotion::kPalmRotation:  // pronation/supination with a little tilt
+      c.pronation = 70 * a * sine(0.25, 0);
+      c.flexion = 15 * sine(0.18, 1);
+      c.deviation = 5 * sine(0.3, 2);
+      c.offset_mm = {0, 20 * sine(0.2, 3), 0};
+      c.fingers = Mix(kRelaxed, kSpread, 0.3);
+      break;
+    case HandMotion::kFingers: {  // fingers curl one after the other, the thumb crosses
+      const double period = 2.4 / s;
+      for (int digit = 1; digit < kNumDigits; ++digit) {
+        const double w = Pulse(t, period, d.phase[0] - digit / 6.0);
+        for (int k = 1; k < 4; ++k) {
+          const int i = 4 * digit + k;
+          c.fingers[i] = kRelaxed[i] + w * (kFist[i] - kRelaxed[i]);
+        }
+        c.fingers[4 * digit] = kRelaxed[4 * digit] * (1 - w);
+      }
+      const double thumb = Pulse(t, period * 1.5, d.phase[1]);
+      for (int k = 0; k < 4; ++k) c.fingers[k] = kSpread[k] + thumb * (kFist[k] - kSpread[k]);
+      c.pronation = 10 * sine(0.1, 2);
+      c.flexion = 6 * sine(0.13, 3);
+      break;
+    }
+    case HandMotion::kGrasp: {  // open, reach, close on an object, release
+      const double g = Pulse(t, 3.0 / s, d.phase[0]);
+      c.fingers = Mix(kSpread, kPowerGrip, g);
+      c.offset_mm = {10 * sine(0.2, 1), 15 * g, 40 * a * g};
+      c.flexion = 20 * g;
+      c.pronation = 25 * a * g - 10;
+      c.deviation = 5 * sine(0.25, 2);
+      break;
+    }
+    case HandMotion::kEveryday:
+      break;  // handled by the caller
+  }
+  return c;
+}
+
+// The kEveryday schedule: the four motions in random orders, 2.5 to 4 s each, blended over
+// 0.6 s.
+struct Segment {
+  HandMotion motion;
+  double start_s;
+};
+
+std::vector<Segment> Schedule(double duration_s, Rng& rng) {
+  std::vector<Segment> segments;
+  const HandMotion all[] = {HandMotion::kWaving, HandMotion::kPalmRotation, HandMotion::kFingers,
+                            HandMotion::kGrasp};
+  double t = 0;
+  HandMotion last = HandMotion::kEveryday;
+  while (t < duration_s) {
+    HandMotion order[4];
+    std::copy(std::begin(all), std::end(all), order);
+    for (int i = 3; i > 0; --i) std::swap(order[i], order[rng.UniformInt(i + 1)]);
+    if (order[0] == last) std::swap(order[0], order[3]);
+    for (HandMotion m : order) {
+      segments.push_back({m, t});
+      t += rng.Uniform(2.5, 4.0);
+      last = m;
+    }
+  }
+  return segments;
+}
+
+Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
+Eigen::Matrix3d Ry(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+// stage_from_cam of the view: the camera on the sphere of radius D around the hand's mean
+// position c = (0, 0, D), looking at c.
+Eigen::Isometry3d StageFromCam(const SynthOptions& o) {
+  const Eigen::Vector3d c(0, 0, o.distance_mm);
+  const Eigen::Matrix3d r = Ry(-o.view_azimuth_deg * kDeg) * Rx(-o.view_elevation_deg * kDeg);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = r;
+  t.translation() = c - r * c;
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Textures and noise.
+
+std::uint64_t Mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// Smooth value noise in [-1, 1] on a unit lattice.
+double ValueNoise(double x, double y, std::uint64_t salt) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+  auto lattice = [&](std::int64_t i, std::int64_t j) {
+    const std::uint64_t h = Mix64(static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL ^
+                                  static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4FULL ^ salt);
+    return static_cast<double>(h >> 11) * 0x1.0p-52 - 1.0;
+  };
+  const double u = x - fx, v = y - fy;
+  const double su = u * u * (3 - 2 * u), sv = v * v * (3 - 2 * v);
+  const double top = lattice(ix, iy) + su * (lattice(ix + 1, iy) - lattice(ix, iy));
+  const double bottom = lattice(ix, iy + 1) + su * (lattice(ix + 1, iy + 1) - lattice(ix, iy + 1));
+  return top + sv * (bottom - top);
+}
+
+// Approximately standard normal from one 64-bit draw (Irwin-Hall sum of four 16-bit uniforms):
+// cheap enough for per-channel colour noise; depth noise uses Rng::Normal.
+double QuickNormal(Rng& rng) {
+  const std::uint64_t r = rng.NextU64();
+  const double sum = static_cast<double>((r & 0xFFFF) + ((r >> 16) & 0xFFFF) + ((r >> 32) & 0xFFFF) +
+                                         (r >> 48)) /
+                     65536.0;
+  return (sum - 2.0) * std::sqrt(3.0);
+}
+
+std::uint8_t ToByte(double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L)); }
+
+Rgb8 Scaled(const Rgb8& c, double k) { return {ToByte(c[0] * k), ToByte(c[1] * k), ToByte(c[2] * k)}; }
+
+double Vignette(int x, int y, const Intrinsics& k) {
+  const double dx = (x - 0.5 * (k.width - 1)) / (0.5 * k.width);
+  const double dy = (y - 0.5 * (k.height - 1)) / (0.5 * k.width);
+  return 1.0 - 0.18 * (dx * dx + dy * dy);
+}
+
+}  // namespace
+
+const char* HandMotionName(HandMotion motion) {
+  switch (motion) {
+    case HandMotion::kWaving: return "waving";
+    case HandMotion::kPalmRotation: return "palm_rotation";
+    case HandMotion::kFingers: return "fingers";
+    case HandMotion::kGrasp: return "grasp";
+    case HandMotion::kEveryday: return "everyday";
+  }
+  return "?";
+}
+
+HandMotion ParseHandMotion(const std::string& name) {
+  for (HandMotion m : {HandMotion::kWaving, HandMotion::kPalmRotation, HandMotion::kFingers,
+                       HandMotion::kGrasp, HandMotion::kEveryday}) {
+    if (name == HandMotionName(m)) return m;
+  }
+  throw std::invalid_argument("unknown motion \"" + name +
+                              "\" (waving, palm_rotation, fingers, grasp or everyday)");
+}
+
+const char* SkinToneName(SkinTone tone) {
+  static const char* const kNames[] = {"light", "medium", "tan", "brown", "dark"};
+  return kNames[static_cast<int>(tone)];
+}
+
+SkinTone ParseSkinTone(const std::string& name) {
+  for (int i = 0; i < 5; ++i) {
+    if (name == SkinToneName(static_cast<SkinTone>(i))) return static_cast<SkinTone>(i);
+  }
+  throw std::invalid_argument("unknown skin tone \"" + name + "\" (light, medium, tan, brown or dark)");
+}
+
+Rgb8 SkinToneColor(SkinTone tone) {
+  static const Rgb8 kTones[] = {{241, 194, 167}, {224, 172, 138}, {198, 134, 99}, {141, 85, 54}, {92, 58, 40}};
+  return kTones[static_cast<int>(tone)];
+}
+
+void SynthOptions::DisableSensorEffects() {
+  disparity_step_px = 0;
+  projector_shadows = false;
+  silhouette_band_px = 0;
+  dropout_pct = 0;
+}
+
+std::string SynthOptions::Validate() const {
+  if (frames < 1 || frames > 100000) return "--frames must be in [1, 100000]";
+  if (!(fps > 0 && fps <= 1000)) return "--fps must be in (0, 1000]";
+  if (!(distance_mm >= 300 && distance_mm <= 5000)) {
+    return "--distance-mm must be in [300, 5000] (the paper: 500 to 2500)";
+  }
+  if (!(std::abs(view_azimuth_deg) <= 180)) return "--view azimuth must be in [-180, 180] degrees";
+  if (!(std::abs(view_elevation_deg) <= 89)) return "--view elevation must be in [-89, 89] degrees";
+  if (auto msg = intrinsics.Validate(); !msg.empty()) return msg;
+  if (!(depth_noise_mm >= 0 && depth_noise_mm <= 500)) return "--depth-noise-mm must be in [0, 500]";
+  if (!(skin_flip_pct >= 0 && skin_flip_pct <= 100)) return "--skin-flip-pct must be in [0, 100]";
+  if (!(disparity_step_px >= 0 && disparity_step_px <= 4)) return "disparity step must be in [0, 4] px";
+  if (!(baseline_mm > 0 && baseline_mm <= 500)) return "baseline must be in (0, 500] mm";
+  if (silhouette_band_px < 0 || silhouette_band_px > 20) return "silhouette band must be in [0, 20] px";
+  if (!(dropout_pct >= 0 && dropout_pct <= 100)) return "--dropout-pct must be in [0, 100]";
+  if (!(min_range_mm >= 0 && max_range_mm > min_range_mm && max_range_mm <= 16000)) {
+    return "the depth range must satisfy 0 <= min < max <= 16000 mm";
+  }
+  if (!(color_noise >= 0 && color_noise <= 100)) return "colour noise must be in [0, 100]";
+  if (!(depth_scale_mm > 0 && depth_scale_mm <= 100)) return "depth scale must be in (0, 100] mm";
+  if (threads < 0 || threads > 256) return "--threads must be in [0, 256] (0 = all cores)";
+  return {};
+}
+
+std::vector<std::array<double, kHandParams>> SynthesizeMotion(const SynthOptions& o) {
+  if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  Rng rng(o.seed);
+  MotionDraw draw;
+  for (double& p : draw.phase) p = rng.Uniform();
+  draw.amplitude = rng.Uniform(0.85, 1.15);
+  draw.speed = rng.Uniform(0.85, 1.15);
+  const double duration_s = o.frames / o.fps;
+  const std::vector<Segment> segments =
+      o.motion == HandMotion::kEveryday ? Schedule(duration_s, rng) : std::vector<Segment>{{o.motion, 0.0}};
+  // A slow drift of the whole hand and a per-sequence tilt, so no two seeds look alike.
+  std::array<double, 6> drift_phase;
+  for (double& p : drift_phase) p = rng.Uniform();
+  const Eigen::Matrix3d tilt = Rx(rng.Uniform(-10, 10) * kDeg) * Ry(rng.Uniform(-15, 15) * kDeg) *
+                               Rz(rng.Uniform(-10, 10) * kDeg);
+
+  const HandModel model(HandSpec::Default(), o.side);
+  const auto open = HandModel::OpenPalmPose(Eigen::Vector3d::Zero(), o.side);
+  const Eigen::Matrix3d base =
+      tilt * Eigen::Quaterniond(open[3], open[4], open[5], open[6]).normalized().toRotationMatrix();
+  std::array<double, kHandParams> at_origin{};
+  at_origin[3] = 1.0;
+  // The wrist in the hand frame: wrist rotations pivot about it.
+  const Eigen::Vector3d wrist_in_hand = model.Keypoints(at_origin)[0];
+  const Eigen::Vector3d centre(0, 0, o.distance_mm);
+  const Eigen::Vector3d rest_wrist = centre + base * wrist_in_hand;
+  const Eigen::Isometry3d cam_from_stage = StageFromCam(o).inverse();
+
+  std::vector<std::array<double, kHandParams>> out(o.frames);
+  constexpr double kBlendS = 0.6;
+  for (int i = 0; i < o.frames; ++i) {
+    const double t = i / o.fps;
+    size_t k = 0;
+    while (k + 1 < segments.size() && segments[k + 1].start_s <= t) ++k;
+    Controls c = Evaluate(segments[k].motion, t, draw);
+    if (k > 0 && t - segments[k].start_s < kBlendS) {
+      const double u = (t - segments[k].start_s) / kBlendS;
+      c = Blend(Evaluate(segments[k - 1].motion, t, draw), c, u * u * (3 - 2 * u));
+    }
+    const auto sine = [&](double hz, int j) { return std::sin(2 * kPi * (hz * t + drift_phase[j])); };
+    c.offset_mm += Eigen::Vector3d(15 * sine(0.07, 0), 10 * sine(0.11, 1), 20 * sine(0.05, 2));
+    c.flexion += 5 * sine(0.09, 3);
+    c.deviation += 4 * sine(0.06, 4);
+
+    const Eigen::Matrix3d r =
+        base * Ry(c.pronation * kDeg) * Rx(c.flexion * kDeg) * Rz(c.deviation * kDeg);
+    const Eigen::Vector3d palm = rest_wrist + c.offset_mm - r * wrist_in_hand;
+    const Eigen::Vector3d palm_in_cam = cam_from_stage * palm;
+    const Eigen::Quaterniond q(cam_from_stage.linear() * r);
+    auto& p = out[i];
+    p[0] = palm_in_cam.x();
+    p[1] = palm_in_cam.y();
+    p[2] = palm_in_cam.z();
+    p[3] = q.w();
+    p[4] = q.x();
+    p[5] = q.y();
+    p[6] = q.z();
+    for (int digit = 0; digit < kNumDigits; ++digit) {
+      for (int j = 0; j < 4; ++j) {
+        const double lo = kHandAngleBoundsDeg[digit][j][0], hi = kHandAngleBoundsDeg[digit][j][1];
+        p[DigitParam(digit) + j] = std::clamp(c.fingers[4 * digit + j], lo, hi) * kDeg;
+      }
+    }
+  }
+  return out;
+}
+
+SequenceSynthesizer::SequenceSynthesizer(const SynthOptions& o)
+    : options_(o), decoder_(HandModel(HandSpec::Default(), o.side)) {
+  params_ = SynthesizeMotion(o);  // validates
+  camera_.intrinsics = o.intrinsics;
+  // Frame seeds come after the motion's draws, from a stream of their own.
+  Rng rng(o.seed ^ 0x5EED5EED5EED5EEDULL);
+  frame_seeds_.resize(o.frames);
+  for (std::uint64_t& s : frame_seeds_) s = rng.NextU64();
+
+  // The static scene: intersect each pixel's ray with the wall and the desk (one-sided planes,
+  // drawn only from their front, so a camera behind the wall still sees the hand).
+  const Intrinsics& k = o.intrinsics;
+  background_depth_mm_ = Image<float>(k.width, k.height, 0.0f);
+  background_rgb_ = Image<Rgb8>(k.width, k.height);
+  const Eigen::Isometry3d stage_from_cam = StageFromCam(o);
+  const Eigen::Vector3d origin = stage_from_cam.translation();
+  const double wall_z = o.distance_mm + kWallBehindMm;
+  const std::uint64_t salt = Mix64(o.seed);
+  for (int y = 0; y < k.height; ++y) {
+    for (int x = 0; x < k.width; ++x) {
+      const Eigen::Vector3d dir = stage_from_cam.linear() * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0);
+      double depth = 0;
+      Rgb8 color{38, 40, 44};  // nothing: a dark, distant room
+      if (o.scene == SynthScene::kWallAndDesk) {
+        if (origin.z() < wall_z && dir.z() > 0) {
+          const double s = (wall_z - origin.z()) / dir.z();
+          const Eigen::Vector3d p = origin + s * dir;
+          if (std::abs(p.x()) < 3000 && std::abs(p.y()) < 3000) {
+            depth = s;
+            const double tex = 1 + 0.07 * ValueNoise(p.x() / 90, p.y() / 90, salt) +
+                               0.03 * ValueNoise(p.x() / 13, p.y() / 13, salt + 1);
+            color = Scaled({112, 124, 146}, tex);
+          }
+        }
+        if (origin.y() < kDeskBelowMm && dir.y() > 0) {
+          const double s = (kDeskBelowMm - origin.y()) / dir.y();
+          const Eigen::Vector3d p = origin + s * dir;
+          if ((depth == 0 || s < depth) && std::abs(p.x()) < 900 && p.z() > o.distance_mm - 100 &&
+              p.z() < wall_z) {
+            depth = s;
+            const double tex = 0.95 + 0.08 * ValueNoise(p.x() / 300, p.z() / 8, salt + 2);
+            color = Scaled({82, 84, 90}, tex);
+          }
+        }
+      }
+      background_depth_mm_(x, y) = static_cast<float>(depth);
+      background_rgb_(x, y) = Scaled(color, Vignette(x, y, k));
+    }
+  }
+}
+
+SynthFrame SequenceSynthesizer::Render(int i) const {
+  const SynthOptions& o = options_;
+  const Intrinsics& k = o.intrinsics;
+  const int w = k.width, h = k.height;
+  std::array<Primitive, kHandPrimitives> prims;
+  decoder_.Decode(params_.at(i), prims);
+  std::vector<std::uint32_t> keys(static_cast<size_t>(w) * h);
+  RenderTile(prims, camera_, keys);
+
+  SynthFrame f;
+  f.clean_depth_mm = background_depth_mm_;
+  f.hand_mask = Image<std::uint8_t>(w, h, 0);
+  Image<std::uint8_t> labels(w, h, 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t key = keys[static_cast<size_t>(y) * w + x];
+      if (key == kBackgroundKey) continue;
+      const float z = KeyDepth(key);
+      const float bg = background_depth_mm_(x, y);
+      if (bg == 0 || z < bg) {
+        f.clean_depth_mm(x, y) = z;
+        f.hand_mask(x, y) = 1;
+        labels(x, y) = KeyLabel(key);
+      }
+    }
+  }
+  const Image<float>& clean = f.clean_depth_mm;
+  Rng rng(frame_seeds_[i]);
+
+  // Depth: noise, then the losses computed from the clean scene, then quantisation and range.
+  f.depth_mm = clean;
+  if (o.depth_noise_mm > 0) {
+    for (float& z : f.depth_mm.pixels()) {
+      if (z > 0) z += static_cast<float>(o.depth_noise_mm * rng.Normal());
+    }
+  }
+  const double fb = k.fx * o.baseline_mm;  // disparity (px) = fb / z
+  Image<std::uint8_t> lost(w, h, 0);
+  if (o.projector_shadows) {
+    // The projector sits at +x: a point is hidden from it when a point to its right on the same
+    // row maps to a smaller projector column u - fb / z.
+    for (int y = 0; y < h; ++y) {
+      double min_column = 1e300;
+      for (int x = w - 1; x >= 0; --x) {
+        const float z = clean(x, y);
+        if (z <= 0) continue;
+        const double column = x - fb / z;
+        if (column > min_column) lost(x, y) = 1;
+        min_column = std::min(min_column, column);
+      }
+    }
+  }
+  if (o.silhouette_band_px > 0) {
+    Image<std::uint8_t> edge(w, h, 0);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const float z = clean(x, y);
+        if (z <= 0) continue;
+        const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+        for (int n = 0; n < 4; ++n) {
+          if (nx[n] < 0 || ny[n] < 0 || nx[n] >= w || ny[n] >= h) continue;
+          const float zn = clean(nx[n], ny[n]);
+          if (zn <= 0 || std::abs(zn - z) > kDepthEdgeMm) edge(x, y) = 1;
+        }
+      }
+    }
+    const int r = o.silhouette_band_px - 1;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (!edge(x, y)) continue;
+        for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+          for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) lost(xx, yy) = 1;
+      }
+    }
+  }
+  const double dropout = o.dropout_pct / 100.0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      float& z = f.depth_mm(x, y);
+      const bool drop = dropout > 0 && rng.Uniform() < dropout;
+      if (lost(x, y) || drop || z <= 0) {
+        z = 0;
+        continue;
+      }
+      if (o.disparity_step_px > 0) {
+        const double d = std::round(fb / z / o.disparity_step_px) * o.disparity_step_px;
+        z = d > 0 ? static_cast<float>(fb / d) : 0.0f;
+      }
+      if (z < o.min_range_mm || z > o.max_range_mm) z = 0;
+    }
+  }
+
+  // Colour: the background, the shaded hand, skin flips, sensor noise.
+  f.rgb = background_rgb_;
+  const Rgb8 tone = SkinToneColor(o.skin_tone);
+  const Eigen::Vector3d to_light = Eigen::Vector3d(0.3, -0.7, -0.65).normalized();
+  auto point = [&](int x, int y) { return camera_.Unproject(x, y, clean(x, y)); };
+  auto same_surface = [&](int x, int y, float z) {
+    return x >= 0 && y >= 0 && x < w && y < h && f.hand_mask(x, y) && std::abs(clean(x, y) - z) < 15;
+  };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (!f.hand_mask(x, y)) continue;
+      const float z = clean(x, y);
+      // Normal from the neighbours on the same surface (central differences where possible).
+      const int xl = same_surface(x - 1, y, z) ? x - 1 : x, xr = same_surface(x + 1, y, z) ? x + 1 : x;
+      const int yu = same_surface(x, y - 1, z) ? y - 1 : y, yd = same_surface(x, y + 1, z) ? y + 1 : y;
+      double lambert = 0.8;
+      if (xl != xr && yu != yd) {
+        Eigen::Vector3d n = (point(xr, y) - point(xl, y)).cross(point(x, yd) - point(x, yu));
+        if (n.z() > 0) n = -n;  // towards the camera
+        lambert = std::max(0.0, n.normalized().dot(to_light));
+      }
+      const double tint = 1 + 0.03 * std::sin(1.7 * labels(x, y));
+      f.rgb(x, y) = Scaled(tone, (0.45 + 0.55 * lambert) * tint * Vignette(x, y, k));
+    }
+  }
+  const double flip = o.skin_flip_pct / 100.0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      Rgb8& c = f.rgb(x, y);
+      if (flip > 0 && rng.Uniform() < flip) {
+        c = f.hand_mask(x, y) ? background_rgb_(x, y) : Scaled(tone, rng.Uniform(0.5, 1.0));
+      }
+      if (o.color_noise > 0) {
+        for (int ch = 0; ch < 3; ++ch) c[ch] = ToByte(c[ch] + o.color_noise * QuickNormal(rng));
+      }
+    }
+  }
+  return f;
+}
+
+std::string SynthSummary::Report() const {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "wrote: %s\nframes: %d\nsize: %dx%d\nmean_hand_pixels: %.0f\n"
+                "hand_pixels_without_depth_pct: %.1f\nseconds: %.2f\nframes_per_second: %.1f",
+                dir.c_str(), frames, width, height, mean_hand_pixels, missing_depth_pct, seconds,
+                seconds > 0 ? frames / seconds : 0.0);
+  return buf;
+}
+
+SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const SequenceSynthesizer synth(o);
+  WriteSequenceCamera(dir, o.intrinsics, o.depth_scale_mm);
+  // Replace an earlier sequence in the folder: stale frames would outnumber the ground truth.
+  for (const char* sub : {"depth", "color", "mask"}) {
+    const fs::path p = fs::path(dir) / sub;
+    if (!fs::is_directory(p)) continue;
+    for (const fs::directory_entry& e : fs::directory_iterator(p)) {
+      const std::string name = e.path().filename().string();
+      if (name.size() == 10 && name.ends_with(".png")) fs::remove(e.path());
+    }
+  }
+  if (o.write_masks) fs::create_directories(fs::path(dir) / "mask");
+
+  std::vector<std::int64_t> hand_pixels(o.frames, 0), missing(o.frames, 0);
+  ThreadTeam team(o.threads);
+  team.ParallelFor(o.frames, 1, [&](int begin, int end, int /*slot*/) {
+    for (int i = begin; i < end; ++i) {
+      SynthFrame f = synth.Render(i);
+      for (size_t p = 0; p < f.hand_mask.pixels().size(); ++p) {
+        if (!f.hand_mask.pixels()[p]) continue;
+        ++hand_pixels[i];
+        missing[i] += f.depth_mm.pixels()[p] == 0;
+      }
+      SequenceFrame frame;
+      frame.index = i;
+      frame.depth_mm = std::move(f.depth_mm);
+      frame.rgb = std::move(f.rgb);
+      WriteSequenceFrame(dir, frame, o.depth_scale_mm);
+      if (o.write_masks) WriteMaskPng(SequenceFramePath(dir, "mask", i), f.hand_mask);
+    }
+  });
+  PoseRecordWriter gt((fs::path(dir) / "groundtruth.jsonl").string());
+  for (int i = 0; i < o.frames; ++i) gt.Write(MakePoseRecord(i, synth.model(), synth.params(i)));
+
+  SynthSummary s;
+  s.dir = dir;
+  s.frames = o.frames;
+  s.width = o.intrinsics.width;
+  s.height = o.intrinsics.height;
+  std::int64_t total = 0, lost = 0;
+  for (int i = 0; i < o.frames; ++i) {
+    total += hand_pixels[i];
+    lost += missing[i];
+  }
+  s.mean_hand_pixels = static_cast<double>(total) / o.frames;
+  s.missing_depth_pct = total > 0 ? 100.0 * lost / total : 0.0;
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+}  // namespace mbtrack

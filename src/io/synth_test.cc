@@ -1,0 +1,305 @@
+#include "mbtrack/io/synth.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "mbtrack/io/pose_records.h"
+#include "mbtrack/io/sequence.h"
+#include "mbtrack/observe/skin_detector.h"
+
+namespace mbtrack {
+namespace {
+
+namespace fs = std::filesystem;
+
+SynthOptions Small(int frames) {
+  SynthOptions o;
+  o.frames = frames;
+  o.threads = 1;
+  return o;
+}
+
+std::string FileBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Synth, SameSeedSameFilesWhateverTheThreads) {
+  SynthOptions o = Small(4);
+  o.depth_noise_mm = 3;
+  o.skin_flip_pct = 2;
+  const fs::path a = fs::temp_directory_path() / "mbtrack_synth_a";
+  const fs::path b = fs::temp_directory_path() / "mbtrack_synth_b";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  WriteSynthSequence(a.string(), o);
+  o.threads = 2;
+  WriteSynthSequence(b.string(), o);
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    ++files;
+    EXPECT_EQ(FileBytes(e.path()), FileBytes(b / fs::relative(e.path(), a))) << e.path();
+  }
+  EXPECT_EQ(files, 1 + 3 * 4 + 1);  // camera, depth/color/mask per frame, ground truth
+  // Another seed gives another sequence.
+  o.seed = 2;
+  WriteSynthSequence(b.string(), o);
+  EXPECT_NE(FileBytes(a / "groundtruth.jsonl"), FileBytes(b / "groundtruth.jsonl"));
+  // The folder reads back as a sequence with matching ground truth.
+  const SequenceReader r = SequenceReader::Open(a.string(), SequenceFormat::kMbtrack);
+  EXPECT_EQ(r.num_frames(), 4);
+  EXPECT_TRUE(r.has_color());
+  EXPECT_EQ(ReadPoseRecords(r.groundtruth_path()).size(), 4u);
+  // A shorter sequence written over a longer one replaces it.
+  o.frames = 2;
+  WriteSynthSequence(a.string(), o);
+  EXPECT_EQ(SequenceReader::Open(a.string(), SequenceFormat::kMbtrack).num_frames(), 2);
+}
+
+TEST(Synth, GroundTruthKeypointsProjectOntoTheRenderedHand) {
+  for (HandMotion m : {HandMotion::kEveryday, HandMotion::kFingers}) {
+    for (const char* view : {"0,0", "60,30"}) {
+      SynthOptions o = Small(90);
+      o.motion = m;
+      o.view_azimuth_deg = view[0] == '6' ? 60 : 0;
+      o.view_elevation_deg = view[0] == '6' ? 30 : 0;
+      const SequenceSynthesizer synth(o);
+      for (int i = 0; i < synth.num_frames(); i += 15) {
+        const SynthFrame f = synth.Render(i);
+        const auto keypoints = synth.model().Keypoints(synth.params(i));
+        for (int k = 0; k < kHandKeypoints; ++k) {
+          const Eigen::Vector2d uv = synth.camera().ProjectCam(keypoints[k]);
+          const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
+          ASSERT_TRUE(u >= 1 && v >= 1 && u < 639 && v < 479) << "keypoint out of view";
+          bool on_hand = false;
+          for (int dv = -1; dv <= 1; ++dv)
+            for (int du = -1; du <= 1; ++du) on_hand |= f.hand_mask(u + du, v + dv) != 0;
+          EXPECT_TRUE(on_hand) << HandMotionName(m) << " view " << view << " frame " << i << " keypoint " << k;
+        }
+        // The palm centre's depth is close to the rendered surface in front of it.
+        const Eigen::Vector3d palm(synth.params(i)[0], synth.params(i)[1], synth.params(i)[2]);
+        const Eigen::Vector2d c = synth.camera().ProjectCam(palm);
+        const float z = f.clean_depth_mm(static_cast<int>(std::lround(c.x())), static_cast<int>(std::lround(c.y())));
+        EXPECT_GT(z, palm.z() - 60);
+        EXPECT_LT(z, palm.z() + 1);
+      }
+    }
+  }
+}
+
+TEST(Synth, MotionsAreSmoothAtRealisticSpeedsAndWithinBounds) {
+  const Bounds bounds = HandModel::ParamBounds();
+  for (HandMotion m : {HandMotion::kWaving, HandMotion::kPalmRotation, HandMotion::kFingers,
+                       HandMotion::kGrasp, HandMotion::kEveryday}) {
+    for (double distance : {500.0, 2500.0}) {
+      SynthOptions o = Small(300);
+      o.motion = m;
+      o.distance_mm = distance;
+      o.seed = 7;
+      const auto params = SynthesizeMotion(o);
+      const HandModel model;
+      double max_step = 0, mean_z = 0;
+      auto previous = model.Keypoints(params[0]);
+      for (const auto& p : params) {
+        for (int j = 7; j < kHandParams; ++j) {
+          ASSERT_GE(p[j], bounds.lower[j] - 1e-12);
+          ASSERT_LE(p[j], bounds.upper[j] + 1e-12);
+        }
+        const auto k = model.Keypoints(p);
+        for (int i = 0; i < kHandKeypoints; ++i) max_step = std::max(max_step, (k[i] - previous[i]).norm());
+        previous = k;
+        mean_z += p[2] / params.size();
+      }
+      // 30 fps: 35 mm per frame is ~1 m/s, a brisk but everyday hand speed.
+      EXPECT_LT(max_step, 35.0) << HandMotionName(m);
+      EXPECT_GT(max_step, 1.0) << HandMotionName(m) << " does not move";
+      EXPECT_NEAR(mean_z, distance, 60.0) << HandMotionName(m);
+    }
+  }
+}
+
+TEST(Synth, ViewPutsTheCameraOnTheSphereAroundTheHand) {
+  SynthOptions o = Small(1);
+  o.motion = HandMotion::kGrasp;
+  o.distance_mm = 1000;
+  const auto front = SynthesizeMotion(o)[0];
+  o.view_azimuth_deg = 90;
+  const auto side = SynthesizeMotion(o)[0];
+  const Eigen::Vector3d pf(front[0], front[1], front[2]), ps(side[0], side[1], side[2]);
+  // The palm keeps its distance from the camera, and the camera turned about the vertical.
+  EXPECT_NEAR((pf - Eigen::Vector3d(0, 0, 1000)).norm(), (ps - Eigen::Vector3d(0, 0, 1000)).norm(), 1e-6);
+  EXPECT_NEAR(pf.y(), ps.y(), 1e-6);
+  const Eigen::Quaterniond qf(front[3], front[4], front[5], front[6]), qs(side[3], side[4], side[5], side[6]);
+  EXPECT_NEAR(qf.angularDistance(qs), 3.14159265 / 2, 1e-6);
+}
+
+TEST(Synth, DepthNoiseHasTheRequestedStatistics) {
+  SynthOptions o = Small(1);
+  o.DisableSensorEffects();
+  o.depth_noise_mm = 5;
+  const SynthFrame f = SequenceSynthesizer(o).Render(0);
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (size_t i = 0; i < f.depth_mm.pixels().size(); ++i) {
+    if (f.clean_depth_mm.pixels()[i] <= 0) continue;
+    const double r = f.depth_mm.pixels()[i] - f.clean_depth_mm.pixels()[i];
+    sum += r;
+    sum2 += r * r;
+    ++n;
+  }
+  ASSERT_GT(n, 100000);  // wall, desk and hand
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.05);
+  EXPECT_NEAR(sd, 5.0, 0.05);
+}
+
+TEST(Synth, KinectQuantisationFollowsTheDisparityModel) {
+  SynthOptions o = Small(1);
+  o.DisableSensorEffects();
+  o.disparity_step_px = 0.125;
+  o.distance_mm = 1500;
+  const SynthFrame f = SequenceSynthesizer(o).Render(0);
+  const double fb = o.intrinsics.fx * o.baseline_mm;
+  double max_step_seen = 0;
+  for (size_t i = 0; i < f.depth_mm.pixels().size(); ++i) {
+    const double z = f.clean_depth_mm.pixels()[i];
+    if (z <= 0) continue;
+    const double step = z * z * 0.125 / fb;  // ~2.9e-6 z^2
+    const double err = std::abs(f.depth_mm.pixels()[i] - z);
+    ASSERT_LE(err, 0.5 * step * 1.01 + 1e-3) << "z = " << z;
+    max_step_seen = std::max(max_step_seen, err);
+  }
+  EXPECT_GT(max_step_seen, 1.0);  // at 1.5-2.2 m the steps are several mm
+}
+
+TEST(Synth, SensorLossesAreWhereAKinectLosesDepth) {
+  SynthOptions o = Small(1);
+  o.DisableSensorEffects();
+  o.silhouette_band_px = 1;
+  const SynthFrame band = SequenceSynthesizer(o).Render(0);
+  const int w = band.depth_mm.width(), h = band.depth_mm.height();
+  int lost_hand = 0, hand = 0;
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      const float z = band.clean_depth_mm(x, y);
+      if (z <= 0) continue;
+      bool interior = true;
+      for (auto [dx, dy] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+        const float zn = band.clean_depth_mm(x + dx, y + dy);
+        interior &= zn > 0 && std::abs(zn - z) <= 30;
+      }
+      if (interior) {
+        ASSERT_GT(band.depth_mm(x, y), 0.0f) << x << "," << y;
+      }
+      if (band.hand_mask(x, y)) {
+        ++hand;
+        lost_hand += band.depth_mm(x, y) == 0;
+      }
+    }
+  }
+  EXPECT_GT(lost_hand, 0.01 * hand);
+  EXPECT_LT(lost_hand, 0.3 * hand);
+
+  // Projector shadows fall on the wall to the left of the hand, never to its right.
+  o.silhouette_band_px = 0;
+  o.projector_shadows = true;
+  const SynthFrame shadow = SequenceSynthesizer(o).Render(0);
+  int shadowed = 0;
+  for (int y = 0; y < h; ++y) {
+    int rightmost_hand = -1;
+    for (int x = 0; x < w; ++x)
+      if (shadow.hand_mask(x, y)) rightmost_hand = x;
+    for (int x = 0; x < w; ++x) {
+      if (shadow.hand_mask(x, y) || shadow.clean_depth_mm(x, y) <= 0 || shadow.depth_mm(x, y) > 0) continue;
+      ++shadowed;
+      EXPECT_LT(x, rightmost_hand) << "shadow right of the hand at " << x << "," << y;
+    }
+  }
+  EXPECT_GT(shadowed, 1000);
+
+  // Random dropouts hit the requested fraction.
+  o.projector_shadows = false;
+  o.dropout_pct = 5;
+  const SynthFrame drop = SequenceSynthesizer(o).Render(0);
+  int valid = 0, dropped = 0;
+  for (size_t i = 0; i < drop.depth_mm.pixels().size(); ++i) {
+    if (drop.clean_depth_mm.pixels()[i] <= 0) continue;
+    ++valid;
+    dropped += drop.depth_mm.pixels()[i] == 0;
+  }
+  EXPECT_NEAR(100.0 * dropped / valid, 5.0, 0.3);
+}
+
+// The default skin model finds the synthetic hand: the colour images are realistic enough.
+TEST(Synth, DefaultSkinDetectorFindsTheHand) {
+  SkinDetectorOptions d;
+  d.dilation_radius_px = 0;
+  const SkinModel model = DefaultSkinModel();
+  for (SkinTone tone : {SkinTone::kLight, SkinTone::kMedium, SkinTone::kDark}) {
+    for (double distance : {500.0, 1500.0}) {
+      SynthOptions o = Small(60);
+      o.skin_tone = tone;
+      o.distance_mm = distance;
+      const SequenceSynthesizer synth(o);
+      for (int i = 0; i < 60; i += 20) {
+        const SynthFrame f = synth.Render(i);
+        const MaskAgreement a = CompareMasks(DetectSkin(model, f.rgb, d), f.hand_mask);
+        EXPECT_GT(a.precision(), 0.9) << SkinToneName(tone) << " at " << distance << " frame " << i;
+        EXPECT_GT(a.recall(), 0.9) << SkinToneName(tone) << " at " << distance << " frame " << i;
+      }
+    }
+  }
+}
+
+TEST(Synth, SkinFlipsReachTheColourImage) {
+  SynthOptions o = Small(1);
+  o.skin_flip_pct = 10;
+  o.color_noise = 0;
+  const SynthFrame flipped = SequenceSynthesizer(o).Render(0);
+  const SkinModel model = DefaultSkinModel();
+  int hand = 0, hand_not_skin = 0, other = 0, other_skin = 0;
+  for (int y = 0; y < flipped.rgb.height(); ++y) {
+    for (int x = 0; x < flipped.rgb.width(); ++x) {
+      const bool skin = model.Probability(flipped.rgb(x, y)) > 0.5;
+      if (flipped.hand_mask(x, y)) {
+        ++hand;
+        hand_not_skin += !skin;
+      } else {
+        ++other;
+        other_skin += skin;
+      }
+    }
+  }
+  EXPECT_NEAR(100.0 * hand_not_skin / hand, 10.0, 2.0);
+  EXPECT_NEAR(100.0 * other_skin / other, 10.0, 1.0);
+}
+
+TEST(Synth, InvalidOptionsAreNamed) {
+  auto message = [](auto change) {
+    SynthOptions o;
+    change(o);
+    return o.Validate();
+  };
+  EXPECT_NE(message([](SynthOptions& o) { o.frames = 0; }).find("--frames"), std::string::npos);
+  EXPECT_NE(message([](SynthOptions& o) { o.distance_mm = 100; }).find("--distance-mm"), std::string::npos);
+  EXPECT_NE(message([](SynthOptions& o) { o.depth_noise_mm = -1; }).find("--depth-noise-mm"), std::string::npos);
+  EXPECT_NE(message([](SynthOptions& o) { o.skin_flip_pct = 101; }).find("--skin-flip-pct"), std::string::npos);
+  EXPECT_NE(message([](SynthOptions& o) { o.view_elevation_deg = 90; }).find("--view"), std::string::npos);
+  EXPECT_NE(message([](SynthOptions& o) { o.distance_mm = std::nan(""); }).find("--distance-mm"), std::string::npos);
+  EXPECT_TRUE(SynthOptions().Validate().empty());
+  SynthOptions none = Small(1);
+  none.frames = -1;
+  EXPECT_THROW(SequenceSynthesizer{none}, std::invalid_argument);
+  EXPECT_THROW(ParseHandMotion("juggling"), std::invalid_argument);
+  EXPECT_EQ(ParseHandMotion("palm_rotation"), HandMotion::kPalmRotation);
+  EXPECT_EQ(ParseSkinTone("dark"), SkinTone::kDark);
+  EXPECT_THROW(ParseSkinTone("green"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mbtrack

@@ -18,6 +18,7 @@ int RunCli(int argc, char** argv) {
   RegisterBenchOptimizeCommand(bench);
   RegisterBallCommands(&app);
   RegisterTrackCommands(&app);
+  RegisterDataCommands(&app);
 
   try {
     app.parse(argc, argv);

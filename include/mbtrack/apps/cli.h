@@ -16,5 +16,6 @@ void RegisterRenderCommands(CLI::App* app, CLI::App* bench);
 void RegisterBenchOptimizeCommand(CLI::App* bench);
 void RegisterBallCommands(CLI::App* app);
 void RegisterTrackCommands(CLI::App* app);
+void RegisterDataCommands(CLI::App* app);
 
 }  // namespace mbtrack

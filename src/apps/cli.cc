@@ -18,6 +18,8 @@ int RunCli(int argc, char** argv) {
   RegisterBenchOptimizeCommand(bench);
   RegisterBallCommands(&app);
   RegisterTrackCommands(&app);
+  RegisterTrackingExperimentsCommand(bench);
+  RegisterDemoCommand(&app);
   RegisterDataCommands(&app);
 
   try {

@@ -167,8 +167,8 @@ BenchRenderResult RunBenchRender(const BenchRenderOptions& o) {
   return r;
 }
 
-std::vector<std::string> RunDemo(const DemoOptions& options) {
-  std::filesystem::create_directories(options.out_dir);
+std::vector<std::string> RunModelGallery(const std::string& out_dir) {
+  std::filesystem::create_directories(out_dir);
   Camera camera;  // Kinect-like 640x480 depth camera at the origin
   const HandDecoder decoder{HandModel()};
   const auto palette = LabelPalette(decoder.Labels());
@@ -196,7 +196,7 @@ std::vector<std::string> RunDemo(const DemoOptions& options) {
   std::vector<std::string> written;
   for (const NamedPose& p : poses) {
     const RenderedImages img = RenderFull(decoder, p.params, camera);
-    const std::string base = (std::filesystem::path(options.out_dir) / p.name).string();
+    const std::string base = (std::filesystem::path(out_dir) / p.name).string();
     WriteDepthPng(base + "_depth.png", img.depth);
     WriteLabelPng(base + "_labels.png", img.labels, palette);
     written.push_back(base + "_depth.png");
@@ -233,12 +233,6 @@ void RegisterRenderCommands(CLI::App* app, CLI::App* bench) {
                 bench_opt->batch, bench_opt->threads, bench_opt->views, r.Report().c_str());
   });
 
-  auto demo_opt = std::make_shared<DemoOptions>();
-  CLI::App* demo = app->add_subcommand("demo", "Render the hand model at a few poses (built-in example)");
-  demo->add_option("--out", demo_opt->out_dir, "Output folder");
-  demo->callback([demo_opt] {
-    for (const std::string& f : RunDemo(*demo_opt)) std::printf("wrote %s\n", f.c_str());
-  });
 }
 
 }  // namespace mbtrack

@@ -51,10 +51,8 @@ TEST(RunBenchRender, MeasuresAndValidates) {
   EXPECT_THROW(RunBenchRender(o), std::invalid_argument);
 }
 
-TEST(RunDemo, WritesEightImages) {
-  DemoOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / "mbtrack_demo_test").string();
-  EXPECT_EQ(RunDemo(o).size(), 8u);
+TEST(RunModelGallery, WritesEightImages) {
+  EXPECT_EQ(RunModelGallery((std::filesystem::temp_directory_path() / "mbtrack_gallery").string()).size(), 8u);
 }
 
 }  // namespace

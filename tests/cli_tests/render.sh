@@ -5,8 +5,14 @@ cam="$data/kinect_camera.json"
 
 expect_ok render_example "$MBTRACK" render --pose "$pose" --camera "$cam" --out "$tmp/d.png" --labels "$tmp/l.png"
 [ -s "$tmp/d.png" ] && [ -s "$tmp/l.png" ] || { echo "FAIL render_example: no PNGs"; fail=1; }
-expect_ok demo "$MBTRACK" demo --out "$tmp/demo"
-[ "$(ls "$tmp/demo"/*.png 2>/dev/null | wc -l)" -eq 8 ] || { echo "FAIL demo: expected 8 PNGs"; fail=1; }
+out="$("$MBTRACK" demo --out "$tmp/demo" --frames 8 2>&1)"
+if grep -q "^mean_keypoint_error_mm: " <<<"$out" && [ -s "$tmp/demo/poses.jsonl" ] &&
+   [ -s "$tmp/demo/accuracy.txt" ] && [ -e "$tmp/demo/overlay.mp4" -o -d "$tmp/demo/overlay" ] &&
+   [ "$(ls "$tmp/demo/model"/*.png 2>/dev/null | wc -l)" -eq 8 ]; then
+  echo "ok   demo"
+else
+  echo "FAIL demo: $out"; fail=1
+fi
 
 out="$("$MBTRACK" bench render --tile 32 --batch 8 --threads 2 --seconds 0.2 2>&1)"
 if tail -n 1 <<<"$out" | grep -qE '^hypotheses_per_second: [0-9]+$'; then echo "ok   bench_render_last_line"; else echo "FAIL bench_render_last_line: $out"; fail=1; fi

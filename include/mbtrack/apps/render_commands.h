@@ -43,11 +43,8 @@ struct BenchRenderResult {
 /// rendering of the base pose, in tiles zoomed on the hand, for options.seconds.
 BenchRenderResult RunBenchRender(const BenchRenderOptions& options);
 
-struct DemoOptions {
-  std::string out_dir = "out/demo";
-};
-/// The main job until the tracker exists: renders the model at a few everyday poses seen by a
-/// Kinect-like camera, writes depth and label PNGs, returns the list of written files.
-std::vector<std::string> RunDemo(const DemoOptions& options);
+/// Renders the model at a few everyday poses (open palm, fist, pointing, pinch) seen by a
+/// Kinect-like camera; writes depth and label PNGs into out_dir, returns their paths.
+std::vector<std::string> RunModelGallery(const std::string& out_dir);
 
 }  // namespace mbtrack

@@ -1,0 +1,26 @@
+// `mbtrack demo`: the README's built-in example. Synthesizes a short RGB-D sequence with ground
+// truth, tracks the hand from an automatic initialization, writes the overlay video and the
+// accuracy report, and renders the model gallery.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mbtrack {
+
+struct DemoOptions {
+  std::string out_dir = "out/demo";
+  int frames = 90;
+  int threads = 0;
+};
+
+struct DemoOutputs {
+  std::string sequence_dir, poses, overlay, report;
+  std::vector<std::string> gallery;
+  std::string accuracy;   // the evaluation report
+  std::string tracking;   // frames and rates of the tracking run
+};
+
+DemoOutputs RunDemo(const DemoOptions& options);
+
+}  // namespace mbtrack

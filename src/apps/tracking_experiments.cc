@@ -1,0 +1,360 @@
+#include "mbtrack/apps/tracking_experiments.h"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "mbtrack/apps/cli.h"
+#include "mbtrack/io/ball_plot.h"
+#include "mbtrack/io/synth.h"
+#include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/track/hand_tracker.h"
+
+namespace mbtrack {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A synthesized sequence kept in memory as the tracker sees it: depth, skin map, truth.
+struct Sequence {
+  Camera camera;
+  HandModel model;
+  std::vector<HandFrame> frames;
+  std::vector<std::array<double, kHandParams>> truth;
+};
+
+Sequence Synthesize(const SynthOptions& synth_options, bool depth_only) {
+  const SequenceSynthesizer synth(synth_options);
+  Sequence s{synth.camera(), synth.model(), {}, {}};
+  const SkinModel skin = DefaultSkinModel();
+  for (int i = 0; i < synth.num_frames(); ++i) {
+    SynthFrame f = synth.Render(i);
+    HandFrame h{std::move(f.depth_mm), {}};
+    if (!depth_only) h.skin = DetectSkin(skin, f.rgb, SkinDetectorOptions{});
+    s.frames.push_back(std::move(h));
+    s.truth.push_back(synth.params(i));
+  }
+  return s;
+}
+
+double KeypointError(const HandModel& model, const HandTrackResult& r,
+                     const std::array<double, kHandParams>& truth) {
+  const auto gt = model.Keypoints(truth);
+  double e = 0;
+  for (int k = 0; k < kHandKeypoints; ++k) e += (r.keypoints_mm[k] - gt[k]).norm();
+  return e / kHandKeypoints;
+}
+
+struct RunResult {
+  double mean_error_mm = 0;  // frames without a pose count with kNoPoseErrorMm
+  double seconds = 0;        // inside the tracker
+  int frames = 0;
+};
+constexpr double kNoPoseErrorMm = 100.0;
+
+// Tracks a sequence from its ground-truth first pose.
+RunResult TrackSequence(const Sequence& s, const HandTrackerOptions& options, int threads) {
+  HandTracker tracker(s.camera, s.model, options, threads);
+  tracker.SetPose(s.truth[0]);
+  RunResult r;
+  double sum = 0;
+  for (size_t i = 1; i < s.frames.size(); ++i) {
+    const auto t0 = Clock::now();
+    const HandTrackResult t = tracker.Track(s.frames[i]);
+    r.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    sum += t.has_pose ? KeypointError(s.model, t, s.truth[i]) : kNoPoseErrorMm;
+    ++r.frames;
+  }
+  r.mean_error_mm = sum / std::max(r.frames, 1);
+  return r;
+}
+
+SynthOptions BaseSynth(const TrackingExperimentOptions& o, int repetition) {
+  SynthOptions s;
+  s.frames = o.frames;
+  s.seed = 1 + repetition;
+  s.write_masks = false;
+  s.threads = o.threads;
+  return s;
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / v.size();
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<double> y,
+                  int colour) {
+  static const unsigned char kColours[6][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
+                                               {214, 39, 40},  {148, 103, 189}, {140, 86, 75}};
+  PlotSeries s;
+  s.label = label;
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.r = kColours[colour % 6][0];
+  s.g = kColours[colour % 6][1];
+  s.b = kColours[colour % 6][2];
+  return s;
+}
+
+class Report {
+ public:
+  explicit Report(const TrackingExperimentOptions& o) : o_(o) {}
+  void Line(const std::string& s) {
+    text_ << s << "\n";
+    std::printf("%s\n", s.c_str());
+    std::fflush(stdout);
+  }
+  std::string str() const { return text_.str(); }
+  std::string Path(const std::string& name) const {
+    return (std::filesystem::path(o_.out_dir) / name).string();
+  }
+
+ private:
+  const TrackingExperimentOptions& o_;
+  std::ostringstream text_;
+};
+
+void Budget(const TrackingExperimentOptions& o, Report* rep) {
+  const int particles[] = {8, 16, 32, 64, 128};
+  const int generations[] = {5, 10, 15, 20, 25, 30, 40, 50};
+  std::vector<Sequence> seqs;
+  for (int r = 0; r < o.repetitions; ++r) seqs.push_back(Synthesize(BaseSynth(o, r), o.depth_only));
+  rep->Line("### Error against PSO budget (0.5 m, noise-free, median over sequences, mm)\n");
+  std::string header = "| particles \\ generations |", rule = "|---|";
+  for (int g : generations) {
+    header += " " + std::to_string(g) + " |";
+    rule += "---|";
+  }
+  rep->Line(header);
+  rep->Line(rule);
+  PlotPanel panel{"Error against PSO budget", "generations", "median mean keypoint error (mm)", {}};
+  for (size_t pi = 0; pi < std::size(particles); ++pi) {
+    std::string row = "| " + std::to_string(particles[pi]) + " |";
+    std::vector<double> xs, ys;
+    for (int g : generations) {
+      HandTrackerOptions t;
+      t.particles = particles[pi];
+      t.generations = g;
+      std::vector<double> errors;
+      for (const Sequence& s : seqs) errors.push_back(TrackSequence(s, t, o.threads).mean_error_mm);
+      char cell[32];
+      std::snprintf(cell, sizeof cell, " %.1f |", Median(errors));
+      row += cell;
+      xs.push_back(g);
+      ys.push_back(Median(errors));
+    }
+    rep->Line(row);
+    panel.series.push_back(Series(std::to_string(particles[pi]) + " particles", xs, ys, pi));
+  }
+  WritePlotPng(rep->Path("budget.png"), {{panel}});
+  rep->Line("\n![budget](budget.png)\n");
+}
+
+// A one-parameter sweep: label, values, how to set up the synthetic sequence for a value.
+void Sweep(const TrackingExperimentOptions& o, Report* rep, const std::string& title,
+           const std::string& unit, const std::vector<double>& values,
+           const std::function<void(double, SynthOptions*)>& setup, const std::string& file) {
+  rep->Line("### " + title + " (64 particles x 25 generations, " +
+            std::to_string(o.repetitions) + " sequences of " + std::to_string(o.frames) +
+            " frames)\n");
+  rep->Line("| " + unit + " | mean keypoint error (mm) | median over sequences (mm) | frames/s |");
+  rep->Line("|---|---|---|---|");
+  std::vector<double> xs, ys;
+  for (double v : values) {
+    std::vector<double> errors;
+    double seconds = 0;
+    int frames = 0;
+    for (int r = 0; r < o.repetitions; ++r) {
+      SynthOptions s = BaseSynth(o, r);
+      setup(v, &s);
+      const RunResult res = TrackSequence(Synthesize(s, o.depth_only), HandTrackerOptions{}, o.threads);
+      errors.push_back(res.mean_error_mm);
+      seconds += res.seconds;
+      frames += res.frames;
+    }
+    char line[160];
+    std::snprintf(line, sizeof line, "| %g | %.1f | %.1f | %.1f |", v, Mean(errors), Median(errors),
+                  frames / std::max(seconds, 1e-9));
+    rep->Line(line);
+    xs.push_back(v);
+    ys.push_back(Mean(errors));
+  }
+  PlotPanel panel{title, unit, "mean keypoint error (mm)", {Series("64 x 25", xs, ys, 0)}};
+  WritePlotPng(rep->Path(file), {{panel}});
+  rep->Line("\n![" + file + "](" + file + ")\n");
+}
+
+void Noise(const TrackingExperimentOptions& o, Report* rep) {
+  const double sigmas[] = {0, 5, 10, 15, 20};
+  const double flips[] = {0, 10, 20};
+  rep->Line("### Error against depth noise and skin-label flips (1 m, mean keypoint error, mm)\n");
+  rep->Line("| depth noise sigma (mm) | 0% flips | 10% flips | 20% flips |");
+  rep->Line("|---|---|---|---|");
+  PlotPanel panel{"Error against noise (1 m)", "depth noise sigma (mm)", "mean keypoint error (mm)", {}};
+  std::vector<std::vector<double>> curves(std::size(flips));
+  for (double sigma : sigmas) {
+    std::string row = "| " + std::to_string(static_cast<int>(sigma)) + " |";
+    for (size_t fi = 0; fi < std::size(flips); ++fi) {
+      std::vector<double> errors;
+      for (int r = 0; r < o.repetitions; ++r) {
+        SynthOptions s = BaseSynth(o, r);
+        s.distance_mm = 1000;
+        s.depth_noise_mm = sigma;
+        s.skin_flip_pct = flips[fi];
+        errors.push_back(TrackSequence(Synthesize(s, o.depth_only), HandTrackerOptions{}, o.threads).mean_error_mm);
+      }
+      char cell[32];
+      std::snprintf(cell, sizeof cell, " %.1f |", Mean(errors));
+      row += cell;
+      curves[fi].push_back(Mean(errors));
+    }
+    rep->Line(row);
+  }
+  for (size_t fi = 0; fi < std::size(flips); ++fi) {
+    panel.series.push_back(Series(std::to_string(static_cast<int>(flips[fi])) + "% skin flips",
+                                  {std::begin(sigmas), std::end(sigmas)}, curves[fi], fi));
+  }
+  WritePlotPng(rep->Path("noise.png"), {{panel}});
+  rep->Line("\n![noise](noise.png)\n");
+}
+
+void Viewpoint(const TrackingExperimentOptions& o, Report* rep) {
+  // Eight cameras on the hemisphere in front of the hand.
+  const double views[8][2] = {{0, 0},   {45, 0},  {-45, 0}, {0, 45},
+                              {0, -30}, {45, 30}, {-45, 30}, {90, 20}};
+  rep->Line("### Error against viewpoint (0.5 m, 64 x 25)\n");
+  rep->Line("| azimuth, elevation (deg) | mean keypoint error (mm) |");
+  rep->Line("|---|---|");
+  std::vector<double> xs, ys;
+  for (int v = 0; v < 8; ++v) {
+    std::vector<double> errors;
+    for (int r = 0; r < o.repetitions; ++r) {
+      SynthOptions s = BaseSynth(o, r);
+      s.view_azimuth_deg = views[v][0];
+      s.view_elevation_deg = views[v][1];
+      errors.push_back(TrackSequence(Synthesize(s, o.depth_only), HandTrackerOptions{}, o.threads).mean_error_mm);
+    }
+    char line[96];
+    std::snprintf(line, sizeof line, "| %g, %g | %.1f |", views[v][0], views[v][1], Mean(errors));
+    rep->Line(line);
+    xs.push_back(v + 1);
+    ys.push_back(Mean(errors));
+  }
+  PlotSeries s = Series("64 x 25", xs, ys, 0);
+  s.line = false;
+  WritePlotPng(rep->Path("viewpoint.png"),
+               {{PlotPanel{"Error against viewpoint", "view (see table)", "mean keypoint error (mm)", {s}}}});
+  rep->Line("\n![viewpoint](viewpoint.png)\n");
+}
+
+void Init(const TrackingExperimentOptions& o, Report* rep) {
+  // Single-frame pose estimation on frames spread over the sequences (paper: 74% within 40 mm).
+  std::vector<double> errors;
+  double seconds = 0;
+  for (int r = 0; r < o.repetitions; ++r) {
+    const Sequence s = Synthesize(BaseSynth(o, r), o.depth_only);
+    for (size_t i = 0; i < s.frames.size(); i += std::max<size_t>(1, s.frames.size() / 10)) {
+      HandTracker tracker(s.camera, s.model, HandTrackerOptions{}, o.threads);
+      const auto t0 = Clock::now();
+      const HandTrackResult t = tracker.Track(s.frames[i]);
+      seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      errors.push_back(t.has_pose ? KeypointError(s.model, t, s.truth[i]) : kNoPoseErrorMm);
+    }
+  }
+  const double bins[] = {10, 20, 40, 80, 1e9};
+  rep->Line("### Single-frame initialization (" + std::to_string(errors.size()) + " frames)\n");
+  rep->Line("| mean keypoint error | fraction of frames |");
+  rep->Line("|---|---|");
+  double lo = 0;
+  std::vector<double> xs, ys;
+  for (double hi : bins) {
+    int n = 0;
+    for (double e : errors) n += e >= lo && e < hi;
+    char line[96];
+    std::snprintf(line, sizeof line, "| %s | %.0f%% |",
+                  hi > 1e8 ? (">= " + std::to_string(int(lo)) + " mm").c_str()
+                           : (std::to_string(int(lo)) + "-" + std::to_string(int(hi)) + " mm").c_str(),
+                  100.0 * n / errors.size());
+    rep->Line(line);
+    xs.push_back(std::min(hi, 160.0));
+    ys.push_back(100.0 * n / errors.size());
+    lo = hi;
+  }
+  int within = 0;
+  for (double e : errors) within += e < 40;
+  char line[128];
+  std::snprintf(line, sizeof line, "\nwithin 40 mm: %.0f%% (paper: 74%%); %.2f s per initialization\n",
+                100.0 * within / errors.size(), seconds / errors.size());
+  rep->Line(line);
+  PlotSeries s = Series("initializations", xs, ys, 0);
+  s.line = false;
+  WritePlotPng(rep->Path("init.png"),
+               {{PlotPanel{"Single-frame initialization", "error bin upper edge (mm)", "% of frames", {s}}}});
+  rep->Line("![init](init.png)\n");
+}
+
+}  // namespace
+
+std::string TrackingExperimentOptions::Validate() const {
+  static const char* const kNames[] = {"all", "budget", "distance", "noise", "viewpoint", "init"};
+  if (std::find(std::begin(kNames), std::end(kNames), experiment) == std::end(kNames)) {
+    return "--experiment must be all, budget, distance, noise, viewpoint or init";
+  }
+  if (frames < 2 || frames > 10000) return "--frames must be in [2, 10000]";
+  if (repetitions < 1 || repetitions > 100) return "--repetitions must be in [1, 100]";
+  if (threads < 0) return "--threads must be >= 0";
+  return {};
+}
+
+std::string RunTrackingExperiments(const TrackingExperimentOptions& o) {
+  if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  std::filesystem::create_directories(o.out_dir);
+  Report rep(o);
+  const auto start = Clock::now();
+  auto want = [&](const char* name) { return o.experiment == "all" || o.experiment == name; };
+  if (want("budget")) Budget(o, &rep);
+  if (want("distance")) {
+    Sweep(o, &rep, "Error against distance", "distance (mm)", {500, 1000, 1500, 2000, 2500},
+          [](double v, SynthOptions* s) { s->distance_mm = v; }, "distance.png");
+  }
+  if (want("noise")) Noise(o, &rep);
+  if (want("viewpoint")) Viewpoint(o, &rep);
+  if (want("init")) Init(o, &rep);
+  char line[96];
+  std::snprintf(line, sizeof line, "run time: %.0f s",
+                std::chrono::duration<double>(Clock::now() - start).count());
+  rep.Line(line);
+  std::ofstream(rep.Path("results.md")) << rep.str();
+  return rep.str();
+}
+
+void RegisterTrackingExperimentsCommand(CLI::App* bench) {
+  auto o = std::make_shared<TrackingExperimentOptions>();
+  CLI::App* cmd = bench->add_subcommand("tracking", "Reproduce paper B's experiments on synthetic data");
+  cmd->add_option("--experiment", o->experiment, "all | budget | distance | noise | viewpoint | init");
+  cmd->add_option("--out", o->out_dir, "Folder for results.md and the PNG plots");
+  cmd->add_option("--frames", o->frames, "Frames per sequence");
+  cmd->add_option("--repetitions", o->repetitions, "Sequences per configuration");
+  cmd->add_option("--threads", o->threads, "Threads (0 = all cores)");
+  cmd->add_flag("--depth-only", o->depth_only, "Ignore colour (segment by depth)");
+  cmd->callback([o] { RunTrackingExperiments(*o); });
+}
+
+}  // namespace mbtrack

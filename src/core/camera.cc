@@ -36,8 +36,8 @@ Eigen::Vector3d Camera::Unproject(double u, double v, double z) const {
 }
 
 Camera ZoomToRoi(const Camera& camera, const Roi& roi, int tile_width, int tile_height) {
-  // Tile pixel i has its centre at continuous image coordinate x0 + (i + 0.5) * sx, i.e. at
-  // image pixel u = x0 + (i + 0.5) * sx - 0.5 with sx = roi.width / tile_width.
+  // Tile pixel i has its centre at image coordinate u = x0 + (i + 0.5) * sx (pixel u covers
+  // [u - 0.5, u + 0.5)), with sx = roi.width / tile_width; so i = (u - x0) / sx - 0.5.
   const double sx = roi.width / tile_width;
   const double sy = roi.height / tile_height;
   Camera zoomed = camera;
@@ -46,8 +46,8 @@ Camera ZoomToRoi(const Camera& camera, const Roi& roi, int tile_width, int tile_
   k.height = tile_height;
   k.fx = camera.intrinsics.fx / sx;
   k.fy = camera.intrinsics.fy / sy;
-  k.cx = (camera.intrinsics.cx + 0.5 - roi.x0) / sx - 0.5;
-  k.cy = (camera.intrinsics.cy + 0.5 - roi.y0) / sy - 0.5;
+  k.cx = (camera.intrinsics.cx - roi.x0) / sx - 0.5;
+  k.cy = (camera.intrinsics.cy - roi.y0) / sy - 0.5;
   return zoomed;
 }
 

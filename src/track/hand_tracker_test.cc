@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "mbtrack/observe/hand_segmentation.h"
 #include "mbtrack/render/tile_renderer.h"
 
 namespace mbtrack {
@@ -146,6 +147,40 @@ TEST(HandTracker, RejectsInvalidOptions) {
   o = {};
   o.objective.lambda = -1;
   EXPECT_FALSE(o.Validate().empty());
+}
+
+}  // namespace
+}  // namespace mbtrack
+
+namespace mbtrack {
+namespace {
+
+// The observation resampled into a tile must line up with what the tile camera renders: the
+// tracker compares the two pixel by pixel.
+TEST(HandTracker, ResampledObservationLinesUpWithTheTileCamera) {
+  const HandModel model;
+  Camera camera;
+  const auto pose = MotionPose(3);
+  const HandFrame full = RenderFrame(model, camera, pose);
+  // A 1:1 ROI whose tile pixel centres fall on image pixel centres (x0 = k - 0.5: tile pixel i is
+  // image pixel k + i): resampling must reproduce the tile rendering exactly.
+  std::vector<Primitive> prims(kHandPrimitives);
+  HandDecoder(model).Decode(pose, prims);
+  double box[4];
+  ASSERT_TRUE(ProjectedBox(prims, camera, box));
+  const Roi roi{std::round(0.5 * (box[0] + box[2])) - 30.5, std::round(0.5 * (box[1] + box[3])) - 30.5,
+                60, 60};
+  const Camera tile_camera = ZoomToRoi(camera, roi, 60, 60);
+  const HandFrame tile = RenderFrame(model, tile_camera, pose);
+  const Image<float> resampled = ResampleNearest(full.depth_mm, roi, 60, 60);
+  int differ = 0, hand = 0;
+  for (int i = 0; i < 60 * 60; ++i) {
+    const float a = resampled.pixels()[i], b = tile.depth_mm.pixels()[i];
+    hand += b > 0;
+    differ += std::abs(a - b) > 0.01f;
+  }
+  ASSERT_GT(hand, 500);
+  EXPECT_LE(differ, 2);
 }
 
 }  // namespace

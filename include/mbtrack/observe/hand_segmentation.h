@@ -53,10 +53,10 @@ Image<T> ResampleNearest(const Image<T>& image, const Roi& roi, int width, int h
   Image<T> out(width, height, outside);
   const double sx = roi.width / width, sy = roi.height / height;
   for (int j = 0; j < height; ++j) {
-    const long v = std::lround(roi.y0 + (j + 0.5) * sy - 0.5);
+    const long v = std::lround(roi.y0 + (j + 0.5) * sy);  // as ZoomToRoi
     if (v < 0 || v >= image.height()) continue;
     for (int i = 0; i < width; ++i) {
-      const long u = std::lround(roi.x0 + (i + 0.5) * sx - 0.5);
+      const long u = std::lround(roi.x0 + (i + 0.5) * sx);
       if (u >= 0 && u < image.width()) out(i, j) = image(static_cast<int>(u), static_cast<int>(v));
     }
   }

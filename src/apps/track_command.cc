@@ -26,12 +26,6 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-Side ParseSide(const std::string& s) {
-  if (s == "right") return Side::kRight;
-  if (s == "left") return Side::kLeft;
-  throw std::invalid_argument("--side must be right or left, got \"" + s + "\"");
-}
-
 }  // namespace
 
 TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>& progress) {
@@ -42,7 +36,7 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   const HandSpec spec = o.hand_spec_path.empty()
                             ? HandSpec::Default()
                             : ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
-  const HandModel model(spec, ParseSide(o.side));
+  const HandModel model(spec, ParseSideName(o.side, "--side"));
   HandTracker tracker(reader.camera(), model, o.tracker, o.threads);
   if (o.init == TrackInit::kGroundTruth) {
     const std::string gt = reader.groundtruth_path();

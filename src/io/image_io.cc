@@ -9,6 +9,20 @@
 #include <stdexcept>
 
 namespace mbtrack {
+namespace {
+
+// cv::imwrite reports some failures by returning false and others by throwing.
+void WritePngOrThrow(const std::string& path, const cv::Mat& image) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, image);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+  }
+  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+}
+
+}  // namespace
 
 void WriteDepthPng(const std::string& path, const Image<float>& depth_mm) {
   cv::Mat m(depth_mm.height(), depth_mm.width(), CV_16UC1);
@@ -19,13 +33,7 @@ void WriteDepthPng(const std::string& path, const Image<float>& depth_mm) {
           std::isfinite(z) && z > 0 ? static_cast<std::uint16_t>(std::min(std::lround(z), 65535L)) : 0;
     }
   }
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, m);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  WritePngOrThrow(path, m);
 }
 
 Image<float> ReadDepthPng(const std::string& path, double scale_mm) {
@@ -93,13 +101,7 @@ void WriteLabelPng(const std::string& path, const Image<std::uint8_t>& labels,
       m.at<cv::Vec3b>(y, x) = {c.b, c.g, c.r};
     }
   }
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, m);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  WritePngOrThrow(path, m);
 }
 
 }  // namespace mbtrack

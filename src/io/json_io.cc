@@ -107,13 +107,7 @@ HandPoseFile ParseHandPose(const json& j, const std::string& source) {
   pose.params = RequireNumbers(j, "params", kHandParams, source);
   if (j.contains("side")) {
     const json& s = j.at("side");
-    if (s == "right") {
-      pose.side = Side::kRight;
-    } else if (s == "left") {
-      pose.side = Side::kLeft;
-    } else {
-      throw std::invalid_argument(source + ": \"side\" must be \"right\" or \"left\"");
-    }
+    pose.side = ParseSideName(s.is_string() ? s.get<std::string>() : s.dump(), source + ": \"side\"");
   }
   return pose;
 }

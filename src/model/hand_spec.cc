@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace mbtrack {
 namespace {
@@ -13,6 +14,12 @@ bool Positive(double v) { return std::isfinite(v) && v > 0; }
 }  // namespace
 
 const char* SideName(Side side) { return side == Side::kRight ? "right" : "left"; }
+
+Side ParseSideName(const std::string& name, const std::string& what) {
+  if (name == "right") return Side::kRight;
+  if (name == "left") return Side::kLeft;
+  throw std::invalid_argument(what + " must be \"right\" or \"left\", got \"" + name + "\"");
+}
 
 const char* DigitName(int digit) {
   static const char* const kNames[kNumDigits] = {"thumb", "index", "middle", "ring", "little"};

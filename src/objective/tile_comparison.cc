@@ -3,11 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(MBTRACK_NATIVE)
-#define MBTRACK_SIMD_CLONES __attribute__((target_clones("default", "arch=x86-64-v3"), flatten))
-#else
-#define MBTRACK_SIMD_CLONES
-#endif
+#include "mbtrack/core/simd.h"
 
 namespace mbtrack {
 namespace {

@@ -3,15 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-// Pixel loops are written for auto-vectorisation (no branches, selects instead) and compiled
-// twice on x86-64: for the baseline and for x86-64-v3 (AVX2 + FMA), picked at load time, so
-// binaries stay portable without -march=native. `flatten` inlines every helper into each clone
-// (a helper left out of line would be compiled for the baseline only).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(MBTRACK_NATIVE)
-#define MBTRACK_SIMD_CLONES __attribute__((target_clones("default", "arch=x86-64-v3"), flatten))
-#else
-#define MBTRACK_SIMD_CLONES
-#endif
+#include "mbtrack/core/simd.h"
 
 namespace mbtrack {
 namespace {

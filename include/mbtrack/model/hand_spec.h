@@ -14,6 +14,8 @@ enum class Side { kRight, kLeft };
 
 /// "right" / "left".
 const char* SideName(Side side);
+/// The side named "right" or "left"; throws std::invalid_argument naming `what` otherwise.
+Side ParseSideName(const std::string& name, const std::string& what = "side");
 
 /// Digits in the order of the 21-keypoint convention.
 enum class Digit { kThumb = 0, kIndex, kMiddle, kRing, kLittle };

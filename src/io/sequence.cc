@@ -257,7 +257,10 @@ void WriteSequenceCamera(const std::string& dir, const Intrinsics& k, double dep
 
 void WriteSequenceFrame(const std::string& dir, const SequenceFrame& frame, double depth_scale_mm) {
   const Image<float>& depth = frame.depth_mm;
-  cv::Mat d(depth.height(), depth.width(), CV_16UC1);
+  // One conversion buffer per thread: sequences are written frame after frame, and fresh pages
+  // for every frame cost more than the conversion.
+  thread_local cv::Mat d;
+  d.create(depth.height(), depth.width(), CV_16UC1);
   for (int y = 0; y < depth.height(); ++y) {
     const float* src = depth.row(y);
     std::uint16_t* dst = d.ptr<std::uint16_t>(y);
@@ -278,7 +281,8 @@ void WriteSequenceFrame(const std::string& dir, const SequenceFrame& frame, doub
 Image<Rgb8> ReadRgbPng(const std::string& path) { return ToRgb(ReadPng(path), path); }
 
 void WriteRgbPng(const std::string& path, const Image<Rgb8>& rgb) {
-  cv::Mat m(rgb.height(), rgb.width(), CV_8UC3);
+  thread_local cv::Mat m;  // reused, as in WriteSequenceFrame
+  m.create(rgb.height(), rgb.width(), CV_8UC3);
   for (int y = 0; y < rgb.height(); ++y) {
     const Rgb8* src = rgb.row(y);
     cv::Vec3b* dst = m.ptr<cv::Vec3b>(y);
@@ -302,7 +306,8 @@ Image<std::uint8_t> ReadMaskPng(const std::string& path) {
 }
 
 void WriteMaskPng(const std::string& path, const Image<std::uint8_t>& mask) {
-  cv::Mat m(mask.height(), mask.width(), CV_8UC1);
+  thread_local cv::Mat m;  // reused, as in WriteSequenceFrame
+  m.create(mask.height(), mask.width(), CV_8UC1);
   for (int y = 0; y < mask.height(); ++y) {
     const std::uint8_t* src = mask.row(y);
     std::uint8_t* dst = m.ptr<std::uint8_t>(y);

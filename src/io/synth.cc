@@ -204,6 +204,12 @@ std::uint8_t ToByte(double v) { return static_cast<std::uint8_t>(std::clamp(std:
 
 Rgb8 Scaled(const Rgb8& c, double k) { return {ToByte(c[0] * k), ToByte(c[1] * k), ToByte(c[2] * k)}; }
 
+// Zeroes *m, reallocating only when its size changes.
+void Reset(Image<std::uint8_t>* m, int w, int h) {
+  if (m->width() != w || m->height() != h) *m = Image<std::uint8_t>(w, h, 0);
+  std::fill(m->pixels().begin(), m->pixels().end(), std::uint8_t{0});
+}
+
 double Vignette(int x, int y, const Intrinsics& k) {
   const double dx = (x - 0.5 * (k.width - 1)) / (0.5 * k.width);
   const double dy = (y - 0.5 * (k.height - 1)) / (0.5 * k.width);
@@ -399,18 +405,28 @@ SequenceSynthesizer::SequenceSynthesizer(const SynthOptions& o)
 }
 
 SynthFrame SequenceSynthesizer::Render(int i) const {
+  SynthFrame frame;
+  SynthScratch scratch;
+  Render(i, &frame, &scratch);
+  return frame;
+}
+
+void SequenceSynthesizer::Render(int i, SynthFrame* frame, SynthScratch* scratch) const {
   const SynthOptions& o = options_;
   const Intrinsics& k = o.intrinsics;
   const int w = k.width, h = k.height;
   std::array<Primitive, kHandPrimitives> prims;
   decoder_.Decode(params_.at(i), prims);
-  std::vector<std::uint32_t> keys(static_cast<size_t>(w) * h);
+  std::vector<std::uint32_t>& keys = scratch->keys;
+  keys.resize(static_cast<size_t>(w) * h);
   RenderTile(prims, camera_, keys);
 
-  SynthFrame f;
+  // Same-size assignments below reuse the buffers of *frame and *scratch.
+  SynthFrame& f = *frame;
   f.clean_depth_mm = background_depth_mm_;
-  f.hand_mask = Image<std::uint8_t>(w, h, 0);
-  Image<std::uint8_t> labels(w, h, 0);
+  Reset(&f.hand_mask, w, h);
+  Image<std::uint8_t>& labels = scratch->labels;
+  Reset(&labels, w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::uint32_t key = keys[static_cast<size_t>(y) * w + x];
@@ -435,7 +451,8 @@ SynthFrame SequenceSynthesizer::Render(int i) const {
     }
   }
   const double fb = k.fx * o.baseline_mm;  // disparity (px) = fb / z
-  Image<std::uint8_t> lost(w, h, 0);
+  Image<std::uint8_t>& lost = scratch->lost;
+  Reset(&lost, w, h);
   if (o.projector_shadows) {
     // The projector sits at +x: a point is hidden from it when a point to its right on the same
     // row maps to a smaller projector column u - fb / z.
@@ -451,7 +468,8 @@ SynthFrame SequenceSynthesizer::Render(int i) const {
     }
   }
   if (o.silhouette_band_px > 0) {
-    Image<std::uint8_t> edge(w, h, 0);
+    Image<std::uint8_t>& edge = scratch->edge;
+    Reset(&edge, w, h);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const float z = clean(x, y);
@@ -527,7 +545,6 @@ SynthFrame SequenceSynthesizer::Render(int i) const {
       }
     }
   }
-  return f;
 }
 
 std::string SynthSummary::Report() const {
@@ -557,9 +574,12 @@ SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& o) {
 
   std::vector<std::int64_t> hand_pixels(o.frames, 0), missing(o.frames, 0);
   ThreadTeam team(o.threads);
-  team.ParallelFor(o.frames, 1, [&](int begin, int end, int /*slot*/) {
+  std::vector<SynthFrame> frames(team.num_threads());
+  std::vector<SynthScratch> scratch(team.num_threads());
+  team.ParallelFor(o.frames, 1, [&](int begin, int end, int slot) {
     for (int i = begin; i < end; ++i) {
-      SynthFrame f = synth.Render(i);
+      SynthFrame& f = frames[slot];
+      synth.Render(i, &f, &scratch[slot]);
       for (size_t p = 0; p < f.hand_mask.pixels().size(); ++p) {
         if (!f.hand_mask.pixels()[p]) continue;
         ++hand_pixels[i];
@@ -567,9 +587,11 @@ SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& o) {
       }
       SequenceFrame frame;
       frame.index = i;
-      frame.depth_mm = std::move(f.depth_mm);
-      frame.rgb = std::move(f.rgb);
+      std::swap(frame.depth_mm, f.depth_mm);
+      std::swap(frame.rgb, f.rgb);
       WriteSequenceFrame(dir, frame, o.depth_scale_mm);
+      std::swap(frame.depth_mm, f.depth_mm);  // hand the buffers back for the next frame
+      std::swap(frame.rgb, f.rgb);
       if (o.write_masks) WriteMaskPng(SequenceFramePath(dir, "mask", i), f.hand_mask);
     }
   });

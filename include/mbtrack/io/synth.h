@@ -95,6 +95,13 @@ struct SynthFrame {
   Image<float> clean_depth_mm;      // rendered scene depth, no sensor effects
 };
 
+/// Reusable buffers of SequenceSynthesizer::Render, one per thread: rendering into the same
+/// frame and scratch again allocates nothing (fresh pages cost more than the rendering).
+struct SynthScratch {
+  std::vector<std::uint32_t> keys;
+  Image<std::uint8_t> labels, lost, edge;
+};
+
 /// The hand's parameters for each frame, in the camera frame (the camera is the world), at
 /// realistic speeds; angles within the anatomical bounds. Throws std::invalid_argument for
 /// invalid options.
@@ -115,6 +122,8 @@ class SequenceSynthesizer {
   /// Ground-truth parameters of frame i (camera frame).
   const std::array<double, kHandParams>& params(int i) const { return params_.at(i); }
   SynthFrame Render(int i) const;
+  /// Renders frame i into *frame, reusing its buffers and those of *scratch.
+  void Render(int i, SynthFrame* frame, SynthScratch* scratch) const;
 
  private:
   SynthOptions options_;

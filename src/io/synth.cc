@@ -264,7 +264,7 @@ void SynthOptions::DisableSensorEffects() {
 
 std::string SynthOptions::Validate() const {
   if (frames < 1 || frames > 100000) return "--frames must be in [1, 100000]";
-  if (!(fps > 0 && fps <= 1000)) return "--fps must be in (0, 1000]";
+  if (!(fps > 0 && fps <= 1000)) return "fps must be in (0, 1000]";
   if (!(distance_mm >= 300 && distance_mm <= 5000)) {
     return "--distance-mm must be in [300, 5000] (the paper: 500 to 2500)";
   }

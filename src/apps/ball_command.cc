@@ -168,6 +168,12 @@ DeVariant ParseVariant(const std::string& name) {
   throw std::invalid_argument("--variant must be serial or parallel, got '" + name + "'");
 }
 
+BallFitLoss ParseLoss(const std::string& name) {
+  if (name == "squared") return BallFitLoss::kSquared;
+  if (name == "distance") return BallFitLoss::kDistance;
+  throw std::invalid_argument("--loss must be squared or distance, got '" + name + "'");
+}
+
 // Mean distance between a trajectory's positions and a throw simulated at the same times.
 double TrajectoryError(const BallWorld& world, const BallParams& params,
                        const BallTrajectory& reference, double from_s, double to_s) {
@@ -288,6 +294,10 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
   fo.de.generations = o.generations;
   fo.de.variant = ParseVariant(o.variant);
   fo.horizon_stages = o.stages;
+  fo.refine_simulations = o.refine_simulations;
+  fo.restarts = o.restarts;
+  fo.depth_hops = o.depth_hops;
+  fo.refine_loss = ParseLoss(o.loss);
   if (!o.scene.empty()) fo.known_scene = ReadBallThrow(o.scene).params.scene;
   BallFitResult fit;
   double last_time = 0.0;
@@ -599,8 +609,8 @@ void RunBallExperiments(const BallExperimentsCommandOptions& o, std::ostream& ou
      << o.repetitions << " --seed " << o.seed << " --threads " << team.num_threads()
      << " --generations " << o.generations << "`\n\n"
      << "Run time: " << Fmt("%.1f", total_seconds) << " s for " << runs.size() << " fits on "
-     << team.num_threads() << " threads (one thread per fit); one fit (72 x " << o.generations
-     << " simulations of a 4 s throw, serial DE) took " << Fmt("%.2f", fit_times.mean) << " ± "
+     << team.num_threads() << " threads (one thread per fit); one fit (36 x " << o.generations
+     << " simulations of a 4 s throw, 2 restarts of serial DE + refinement) took " << Fmt("%.2f", fit_times.mean) << " ± "
      << Fmt("%.2f", fit_times.std) << " s.\n\n"
      << "Errors are the paper's metric: the mean Euclidean distance between the true and the "
         "fitted 3D trajectory, sampled at 200 Hz over the 4 s throw, in cm (mean ± std over "
@@ -765,6 +775,12 @@ void RegisterBallCommands(CLI::App* app) {
   f->add_option("--generations", fit->generations, "DE generations N_G");
   f->add_option("--variant", fit->variant, "DE variant: serial (paper D) or parallel");
   f->add_option("--stages", fit->stages, "Time-continuation stages (1 = plain DE on all data)");
+  f->add_option("--refine-simulations", fit->refine_simulations,
+                "Simulations of the budget for the Levenberg-Marquardt refinement after DE");
+  f->add_option("--restarts", fit->restarts,
+                "Independent runs sharing the budget; the best explanation wins");
+  f->add_option("--depth-hops", fit->depth_hops, "2D: refinements from rescaled depths");
+  f->add_option("--loss", fit->loss, "Refinement loss: squared or distance");
   f->add_option("--radius-m", fit->radius_m, "Ball radius (m)");
   f->add_option("--mass-kg", fit->mass_kg, "Ball mass (kg)");
   f->add_option("--trajectory-rate-hz", fit->trajectory_rate_hz, "Sampling of the written trajectory");

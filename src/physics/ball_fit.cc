@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 namespace mbtrack {
@@ -68,6 +69,18 @@ StartFit FitStart(const std::vector<double>& times, int n, const std::function<d
   return fit;
 }
 
+// Restart r runs DE from seed + r * kRestartSeedStride (its stages use seed + stage).
+constexpr std::uint64_t kRestartSeedStride = 1000;
+
+// DE generations of one restart: its share of the budget less the refinements' simulations
+// (at most half of it, so that small budgets stay valid).
+int DeGenerationsPerRestart(const BallFitOptions& o) {
+  const int share = o.de.generations / o.restarts;
+  const int reserved =
+      (o.refine_simulations * (1 + o.depth_hops) + o.de.population - 1) / o.de.population;
+  return share - std::min(reserved, share / 2);
+}
+
 void ThrowIfInvalid(const std::string& msg, const char* what) {
   if (!msg.empty()) throw std::invalid_argument(std::string(what) + ": " + msg);
 }
@@ -85,8 +98,15 @@ std::string BallFitOptions::Validate() const {
   if (!(std::isfinite(position_margin_m) && position_margin_m >= 0)) {
     return "position_margin_m must be >= 0";
   }
-  if (horizon_stages < 1 || horizon_stages > de.generations) {
-    return "horizon_stages must be in [1, generations], got " + std::to_string(horizon_stages);
+  if (refine_simulations < 0) return "refine_simulations must be >= 0";
+  if (restarts < 1) return "restarts must be >= 1, got " + std::to_string(restarts);
+  const int de_generations = DeGenerationsPerRestart(*this);
+  // Stage k gets a share k + 1 of a restart's DE generations, so the first gets 1 / (1 + ...
+  // + stages) of them.
+  if (horizon_stages < 1 || horizon_stages * (horizon_stages + 1) / 2 > de_generations) {
+    return "horizon_stages must be >= 1 with stages (stages + 1) / 2 <= the DE generations of "
+           "a restart (" + std::to_string(de_generations) + "), got " +
+           std::to_string(horizon_stages);
   }
   if (!(std::isfinite(velocity_margin_m_s) && velocity_margin_m_s >= 0)) {
     return "velocity_margin_m_s must be >= 0";
@@ -110,6 +130,8 @@ std::string BallFitOptions::Validate() const {
     return "depth range must satisfy 0 < min_depth_m < max_depth_m";
   }
   if (!positive(max_speed_m_s)) return "max_speed_m_s must be positive";
+  if (depth_hops < 0) return "depth_hops must be >= 0";
+  if (!(depth_hop > 0 && depth_hop < 0.5)) return "depth_hop must be in (0, 0.5)";
   if (!(std::isfinite(max_spin_rad_s) && max_spin_rad_s >= 0)) return "max_spin_rad_s must be >= 0";
   if (!(min_restitution >= 0 && max_restitution <= 1 && min_restitution <= max_restitution)) {
     return "restitution range must lie in [0, 1]";
@@ -350,6 +372,79 @@ double BallFitObjective::Score(const BallParams& params,
   return sum / static_cast<double>(active_targets_);
 }
 
+void BallFitObjective::TargetResiduals(const BallParams& params,
+                                       std::span<Eigen::Vector3d> positions,
+                                       std::span<double> residuals) const {
+  SimulateBallPositions(world_, params, std::span(times_).first(active_times_),
+                        positions.first(active_times_));
+  double* r = residuals.data();
+  for (const Target& target : std::span(targets_).first(active_targets_)) {
+    const Vector3d& p = positions[target.time_index];
+    if (target.camera < 0) {
+      const Vector3d d = p - target.value;
+      *r++ = d.x();
+      *r++ = d.y();
+      *r++ = d.z();
+      continue;
+    }
+    const Camera& cam = cameras_[target.camera].camera;
+    const Vector3d p_in_cam = cam.cam_from_world * p;
+    if (p_in_cam.z() <= 1e-6) {
+      *r++ = kBehindCameraPx;
+      *r++ = 0.0;
+      continue;
+    }
+    const Eigen::Vector2d d = cam.ProjectCam(p_in_cam) - target.value.head<2>();
+    *r++ = d.x();
+    *r++ = d.y();
+  }
+}
+
+int BallFitObjective::num_residuals() const { return active_targets_ * (two_d_ ? 2 : 3); }
+
+void BallFitObjective::Residuals(std::span<const double> params, std::span<double> residuals) {
+  const size_t d = free_.size();
+  const size_t m = static_cast<size_t>(num_residuals());
+  const int n = static_cast<int>(params.size() / d);
+  team_->ParallelFor(n, 1, [&](int begin, int end, int slot) {
+    std::vector<Vector3d>& positions = scratch_[slot];
+    for (int i = begin; i < end; ++i) {
+      TargetResiduals(Decode(params.subspan(i * d, d)), positions, residuals.subspan(i * m, m));
+    }
+  });
+}
+
+std::vector<double> BallFitObjective::Encode(const BallParams& params) const {
+  std::array<double, kBallFitDim> v{};
+  Vector3d position = params.initial.position_m;
+  Vector3d velocity = params.initial.velocity_m_s;
+  if (two_d_) {
+    const Camera& cam = cameras_[ray_camera_].camera;
+    const Intrinsics& k = cam.intrinsics;
+    const Vector3d p = cam.cam_from_world * position;
+    const Vector3d u = cam.cam_from_world.linear() * velocity;
+    position = {k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy, p.z()};
+    velocity = {k.fx * (u.x() * p.z() - p.x() * u.z()) / (p.z() * p.z()),
+                k.fy * (u.y() * p.z() - p.y() * u.z()) / (p.z() * p.z()), u.z()};
+  }
+  const double r = world_.radius_m;
+  const BallScene& s = params.scene;
+  for (int a = 0; a < 3; ++a) {
+    v[kFitPosition + a] = position[a];
+    v[kFitVelocity + a] = velocity[a];
+    v[kFitSpin + a] = params.initial.angular_velocity_rad_s[a];
+  }
+  v[kFitRestitution] = s.restitution;
+  v[kFitFriction] = s.friction;
+  v[kFitLinearDamping] = s.linear_damping_per_s;
+  v[kFitAngularDamping] = s.angular_damping_per_s;
+  v[kFitMagnusPerMass] = s.magnus_kg / s.mass_kg;
+  v[kFitInertiaRatio] = s.inertia_kg_m2 / (s.mass_kg * r * r);
+  std::vector<double> x(free_.size());
+  for (size_t i = 0; i < free_.size(); ++i) x[i] = v[free_[i]];
+  return x;
+}
+
 void BallFitObjective::Evaluate(std::span<const double> params, std::span<double> scores) {
   const int n = static_cast<int>(scores.size());
   const size_t d = free_.size();
@@ -376,13 +471,102 @@ std::string BallFitResult::OneLine() const {
 
 namespace {
 
-BallFitResult RunFit(BallFitObjective& objective, const BallFitOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  BallFitResult result;
-  OptimizeSummary& total = result.summary;
+// Loss of a residual vector (groups of `k` per observation).
+double LossOf(std::span<const double> r, int k, BallFitLoss loss) {
+  double sum = 0.0;
+  for (size_t i = 0; i < r.size(); i += k) {
+    double q = 0.0;
+    for (int j = 0; j < k; ++j) q += r[i + j] * r[i + j];
+    sum += loss == BallFitLoss::kSquared ? q : std::sqrt(q);
+  }
+  return sum;
+}
+
+// Levenberg-Marquardt from `x` within the bounds, spending at most `budget` simulations;
+// returns the simulations used. Works in coordinates scaled by the box, with forward-difference
+// Jacobians (one batch of dim() simulations, so threads share it). The distance loss is
+// minimized by reweighting each observation's residuals by 1 / its distance.
+std::int64_t Refine(BallFitObjective& objective, std::int64_t budget, BallFitLoss loss,
+                    std::vector<double>* x) {
+  const int d = objective.dim();
+  const int m = objective.num_residuals();
+  const int k = objective.residuals_per_observation();
+  const Bounds& bounds = objective.bounds();
+  Eigen::VectorXd scale(d);
+  for (int j = 0; j < d; ++j) scale[j] = bounds.upper[j] - bounds.lower[j];
+  std::vector<double> r(m), trial_r(m), jac_r(static_cast<size_t>(m) * d);
+  std::vector<double> trial(d), jac_x(static_cast<size_t>(d) * d);
+  std::int64_t used = 0;
+  if (budget < d + 2) return used;
+  objective.Residuals(*x, r);
+  ++used;
+  double cost = LossOf(r, k, loss);
+  double lambda = 1e-3;
+  Eigen::MatrixXd jac(m, d);
+  std::vector<double> steps(d);
+  while (used + d + 1 <= budget) {
+    for (int j = 0; j < d; ++j) {
+      double h = 1e-7 * scale[j];
+      if ((*x)[j] + h > bounds.upper[j]) h = -h;
+      steps[j] = h;
+      std::copy(x->begin(), x->end(), jac_x.begin() + static_cast<size_t>(j) * d);
+      jac_x[static_cast<size_t>(j) * d + j] += h;
+    }
+    objective.Residuals(jac_x, jac_r);
+    used += d;
+    Eigen::VectorXd weights = Eigen::VectorXd::Ones(m);
+    if (loss == BallFitLoss::kDistance) {
+      for (int i = 0; i < m; i += k) {
+        double q = 0.0;
+        for (int j = 0; j < k; ++j) q += r[i + j] * r[i + j];
+        weights.segment(i, k).setConstant(1.0 / std::max(std::sqrt(q), 1e-9));
+      }
+    }
+    for (int j = 0; j < d; ++j) {
+      for (int i = 0; i < m; ++i) {
+        jac(i, j) = (jac_r[static_cast<size_t>(j) * m + i] - r[i]) / steps[j] * scale[j];
+      }
+    }
+    const Eigen::Map<const Eigen::VectorXd> rv(r.data(), m);
+    const Eigen::MatrixXd a = jac.transpose() * weights.asDiagonal() * jac;
+    const Eigen::VectorXd g = jac.transpose() * weights.cwiseProduct(rv);
+    bool accepted = false;
+    while (!accepted && used < budget && lambda < 1e10) {
+      Eigen::MatrixXd damped = a;
+      for (int j = 0; j < d; ++j) damped(j, j) += lambda * std::max(a(j, j), 1e-12);
+      const Eigen::VectorXd delta = -damped.ldlt().solve(g);
+      for (int j = 0; j < d; ++j) {
+        trial[j] = std::clamp((*x)[j] + delta[j] * scale[j], bounds.lower[j], bounds.upper[j]);
+      }
+      objective.Residuals(trial, trial_r);
+      ++used;
+      const double trial_cost = LossOf(trial_r, k, loss);
+      if (std::isfinite(trial_cost) && trial_cost < cost) {
+        accepted = true;
+        const bool tiny = cost - trial_cost <= 1e-12 * cost;
+        *x = trial;
+        r.swap(trial_r);
+        cost = trial_cost;
+        lambda = std::max(lambda / 3.0, 1e-9);
+        if (tiny) return used;
+      } else {
+        lambda *= 5.0;
+      }
+    }
+    if (!accepted) break;
+  }
+  return used;
+}
+
+// One restart: DE through the horizon stages from `seed`, then the refinement, within `budget`
+// simulations. The objective's horizon is left at all observations.
+OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& options,
+                           std::uint64_t seed, std::int64_t budget) {
+  OptimizeSummary total;
   const std::vector<double>& times = objective.times();
   std::vector<double> population;  // Handed from stage to stage (population x dim).
   const int stages = options.horizon_stages;
+  const int generations = DeGenerationsPerRestart(options);
   for (int stage = 0; stage < stages; ++stage) {
     const bool last = stage + 1 == stages;
     objective.SetHorizon(last ? std::numeric_limits<double>::infinity()
@@ -391,11 +575,11 @@ BallFitResult RunFit(BallFitObjective& objective, const BallFitOptions& options)
     DeOptions de = options.de;
     // Stage k gets a share k + 1 of the generations: a longer horizon has more to fit.
     const int total_weight = stages * (stages + 1) / 2;
-    const int done = options.de.generations * (stage * (stage + 1) / 2) / total_weight;
-    de.generations = last ? options.de.generations - done
-                          : options.de.generations * ((stage + 1) * (stage + 2) / 2) /
+    const int done = generations * (stage * (stage + 1) / 2) / total_weight;
+    de.generations = last ? generations - done
+                          : generations * ((stage + 1) * (stage + 2) / 2) /
                                     total_weight - done;
-    de.seed = options.de.seed + static_cast<std::uint64_t>(stage);
+    de.seed = seed + static_cast<std::uint64_t>(stage);
     de.initial_population = population;
     de.on_generation = [&](const GenerationReport& report) {
       if (options.de.on_generation) options.de.on_generation(report);
@@ -413,12 +597,83 @@ BallFitResult RunFit(BallFitObjective& objective, const BallFitOptions& options)
                                      summary.best_per_generation.begin(),
                                      summary.best_per_generation.end());
   }
+  objective.SetHorizon(std::numeric_limits<double>::infinity());
+  if (options.refine_simulations > 0) {
+    std::vector<double> x = total.best;
+    const int hops = objective.error_unit()[0] == 'p' ? options.depth_hops : 0;
+    const std::int64_t each = (budget - total.evaluations) / (1 + hops);
+    total.evaluations += Refine(objective, each, options.refine_loss, &x);
+    double score = objective.MeanError(objective.Decode(x));
+    for (int h = 0; h < hops; ++h) {
+      // The whole throw scaled about the camera centre: same image at t0, other depth.
+      const double f = 1.0 + options.depth_hop * (h % 2 == 0 ? 1 : -1) * (1 + h / 2);
+      std::vector<double> y = total.best;
+      y[kFitPosition + 2] *= f;
+      y[kFitVelocity + 2] *= f;
+      const Bounds& b = objective.bounds();
+      for (int j : {kFitPosition + 2, kFitVelocity + 2}) y[j] = std::clamp(y[j], b.lower[j], b.upper[j]);
+      total.evaluations += Refine(objective, each, options.refine_loss, &y);
+      const double s = objective.MeanError(objective.Decode(y));
+      if (s < score) {
+        score = s;
+        x = y;
+      }
+    }
+    total.best = x;
+    total.method += ", Levenberg-Marquardt refinement";
+  }
+  total.best_score = objective.MeanError(objective.Decode(total.best));
+  return total;
+}
+
+// Runs the restarts, on the team's threads when there are several (each on an objective of
+// its own with one thread), and keeps the one that explains the observations best. A
+// per-generation callback forces the restarts to run one after the other, in order.
+template <typename MakeObjective>
+BallFitResult RunFit(const BallFitOptions& options, MakeObjective make_objective) {
+  const auto start = std::chrono::steady_clock::now();
+  const int restarts = options.restarts;
+  const std::int64_t budget =
+      static_cast<std::int64_t>(options.de.population) * options.de.generations / restarts;
+  ThreadTeam team(options.threads);
+  // One-thread teams run inline, so the restarts' objectives can share this one.
+  ThreadTeam one(1);
+  std::vector<OptimizeSummary> runs(restarts);
+  std::unique_ptr<BallFitObjective> first;
+  if (restarts == 1) {
+    first = make_objective(&team);
+    runs[0] = RunRestart(*first, options, options.de.seed, budget);
+  } else {
+    first = make_objective(&one);
+    const int outer = options.de.on_generation ? 1 : team.num_threads();
+    ThreadTeam restart_team(std::min(outer, restarts));
+    restart_team.ParallelFor(restarts, 1, [&](int begin, int end, int) {
+      for (int r = begin; r < end; ++r) {
+        std::unique_ptr<BallFitObjective> objective = make_objective(&one);
+        runs[r] = RunRestart(*objective, options, options.de.seed + kRestartSeedStride * r, budget);
+      }
+    });
+  }
+  int chosen = 0;
+  for (int r = 1; r < restarts; ++r) {
+    if (runs[r].best_score < runs[chosen].best_score) chosen = r;
+  }
+  BallFitResult result;
+  OptimizeSummary& total = result.summary;
+  total = runs[chosen];
+  for (int r = 0; r < restarts; ++r) {
+    if (r != chosen) total.evaluations += runs[r].evaluations;
+  }
+  if (restarts > 1) total.method += ", best of " + std::to_string(restarts) + " restarts";
+  BallFitObjective& objective = *first;
   result.params = objective.Decode(total.best);
   result.fit_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   total.seconds = result.fit_seconds;
   result.mean_observation_error = objective.MeanError(result.params);
   result.error_unit = objective.error_unit();
+  result.restart = chosen;
+  const std::vector<double>& times = objective.times();
   std::vector<Vector3d> positions(times.size());
   result.bounces = SimulateBallPositions(options.world, result.params, times, positions);
   return result;
@@ -427,16 +682,18 @@ BallFitResult RunFit(BallFitObjective& objective, const BallFitOptions& options)
 }  // namespace
 
 BallFitResult FitBall3d(const BallObservations3d& observations, const BallFitOptions& options) {
-  ThreadTeam team(options.threads);
-  BallFitObjective objective(observations, options, &team);
-  return RunFit(objective, options);
+  ThrowIfInvalid(options.Validate(), "ball fit options");
+  return RunFit(options, [&](ThreadTeam* team) {
+    return std::make_unique<BallFitObjective>(observations, options, team);
+  });
 }
 
 BallFitResult FitBall2d(std::span<const BallObservations2d> observations,
                         std::span<const BallCamera> cameras, const BallFitOptions& options) {
-  ThreadTeam team(options.threads);
-  BallFitObjective objective(observations, cameras, options, &team);
-  return RunFit(objective, options);
+  ThrowIfInvalid(options.Validate(), "ball fit options");
+  return RunFit(options, [&](ThreadTeam* team) {
+    return std::make_unique<BallFitObjective>(observations, cameras, options, team);
+  });
 }
 
 double MeanTrajectoryError(const BallWorld& world, const BallParams& a, const BallParams& b,

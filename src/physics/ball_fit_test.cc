@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -95,7 +96,8 @@ TEST(BallFit, RecoversAThrowInAKnownWorldFrom3d) {
   BallFitOptions options = SmallBudget(40, 150);
   options.known_scene = scene.truth.scene;
   const BallFitResult fit = FitBall3d(scene.observations3d, options);
-  EXPECT_EQ(fit.summary.evaluations, 40 * 150);
+  EXPECT_GT(fit.summary.evaluations, 40 * 150 / 2);  // The refinement may stop early.
+  EXPECT_LE(fit.summary.evaluations, 40 * 150);
   EXPECT_EQ(fit.error_unit, "m");
   EXPECT_LT(fit.mean_observation_error, 0.005);
   EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params,
@@ -105,7 +107,8 @@ TEST(BallFit, RecoversAThrowInAKnownWorldFrom3d) {
 
 TEST(BallFit, RecoversSceneAndThrowFromClean3d) {
   const BallSynthScene scene = ShortScene(3, 2.0);
-  BallFitOptions options = SmallBudget(72, 300);  // Paper D's budget.
+  BallFitOptions options;  // The default budget, 36 x 600 (paper D's 21,600 simulations).
+  options.threads = 1;
   const BallFitResult fit = FitBall3d(scene.observations3d, options);
   EXPECT_LT(fit.mean_observation_error, 0.01);
   EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params,
@@ -144,13 +147,63 @@ TEST(BallFit, SameSeedSameRunForAnyThreadCount) {
 TEST(BallFit, SplitsTheGenerationsOverTheHorizonStages) {
   const BallSynthScene scene = ShortScene(1, 1.0);
   BallFitOptions options = SmallBudget(8, 23);
+  options.restarts = 1;
+  options.refine_simulations = 0;
   options.horizon_stages = 4;
   const BallFitResult fit = FitBall3d(scene.observations3d, options);
   EXPECT_EQ(fit.summary.generations, 23);
   EXPECT_EQ(fit.summary.evaluations, 8 * 23);
   EXPECT_EQ(fit.summary.best_per_generation.size(), 23u);
-  options.horizon_stages = 24;
+  options.horizon_stages = 7;  // Its first stage would get no generation.
   EXPECT_THROW(FitBall3d(scene.observations3d, options), std::invalid_argument);
+}
+
+TEST(BallFitObjective, ResidualsAgreeWithTheScoreAndEncodeInvertsDecode) {
+  const BallSynthScene scene = ShortScene(5, 1.5);
+  ThreadTeam team(2);
+  const std::vector<BallObservations2d> cam1 = {scene.observations2d[1]};
+  BallFitObjective three_d(scene.observations3d, BallFitOptions{}, &team);
+  BallFitObjective two_d(cam1, scene.cameras, BallFitOptions{}, &team);
+  BallParams off = scene.truth;
+  off.initial.position_m.x() += 0.03;
+  off.scene.restitution -= 0.05;
+  for (BallFitObjective* objective : {&three_d, &two_d}) {
+    const std::vector<double> x = objective->Encode(off);
+    const BallParams decoded = objective->Decode(x);
+    EXPECT_LT((decoded.initial.position_m - off.initial.position_m).norm(), 1e-9);
+    EXPECT_LT((decoded.initial.velocity_m_s - off.initial.velocity_m_s).norm(), 1e-9);
+    EXPECT_NEAR(decoded.scene.restitution, off.scene.restitution, 1e-12);
+    std::vector<double> r(objective->num_residuals());
+    objective->Residuals(x, r);
+    const int k = objective->residuals_per_observation();
+    double sum = 0.0;
+    for (size_t i = 0; i < r.size(); i += k) {
+      double q = 0.0;
+      for (int j = 0; j < k; ++j) q += r[i + j] * r[i + j];
+      sum += std::sqrt(q);
+    }
+    EXPECT_NEAR(sum / (r.size() / k), objective->MeanError(decoded), 1e-12);
+    EXPECT_GT(sum, 0.0);
+  }
+}
+
+TEST(BallFit, RefinementAndRestartsBeatPlainDeAtTheSameBudget) {
+  const BallSynthScene scene = ShortScene(3, 1.5);
+  BallFitOptions plain = SmallBudget(24, 120);
+  plain.restarts = 1;
+  plain.refine_simulations = 0;
+  BallFitOptions refined = SmallBudget(24, 120);
+  refined.refine_simulations = 300;
+  const BallFitResult a = FitBall3d(scene.observations3d, plain);
+  const BallFitResult b = FitBall3d(scene.observations3d, refined);
+  EXPECT_LE(b.summary.evaluations, 24 * 120);
+  EXPECT_LT(b.mean_observation_error, 0.5 * a.mean_observation_error);
+  EXPECT_NE(b.summary.method.find("best of 2 restarts"), std::string::npos) << b.summary.method;
+  // Restarts run in parallel one thread each: the same fit for any thread count.
+  refined.threads = 2;
+  const BallFitResult c = FitBall3d(scene.observations3d, refined);
+  EXPECT_EQ(b.summary.best, c.summary.best);
+  EXPECT_EQ(b.restart, c.restart);
 }
 
 TEST(BallFit, BadInputIsRejectedWithAMessage) {
@@ -180,6 +233,9 @@ TEST(BallFit, BadInputIsRejectedWithAMessage) {
   bad.min_depth_m = 5;
   bad.max_depth_m = 1;
   EXPECT_NE(bad.Validate().find("depth"), std::string::npos);
+  BallFitOptions no_restart = options;
+  no_restart.restarts = 0;
+  EXPECT_NE(no_restart.Validate().find("restarts"), std::string::npos);
 }
 
 }  // namespace

@@ -73,3 +73,14 @@ expect_fail ball_eval_missing "nothing.json.*cannot open" "$MBTRACK" ball eval -
   --groundtruth "$ball/s/groundtruth.json"
 expect_fail ball_detect_folder "cam0.*no such folder" "$MBTRACK" ball detect --images "$ball/none" \
   --cameras "$ball/s/cameras.json" --out "$ball/d"
+# Missing required options are named (CLI11's message, or ours for the either/or inputs).
+expect_fail ball_fit_no_out "out is required" "$MBTRACK" ball fit --observations "$ball/s/observations3d.csv"
+expect_fail ball_fit_no_input "either --observations" "$MBTRACK" ball fit --out "$ball/x.json"
+expect_fail ball_fit_no_cameras "needs --cameras" "$MBTRACK" ball fit --observations2d "$ball/s/cam0.csv" \
+  --out "$ball/x.json"
+expect_fail ball_eval_no_groundtruth "groundtruth is required" "$MBTRACK" ball eval --fit "$ball/fit.json"
+expect_fail ball_synth_no_out "out is required" "$MBTRACK" ball synth --seed 1
+expect_fail ball_fit_restarts "restarts must be >= 1" "$MBTRACK" ball fit \
+  --observations "$ball/s/observations3d.csv" --restarts 0 --out "$ball/x.json"
+expect_fail ball_fit_loss "loss must be squared or distance" "$MBTRACK" ball fit \
+  --observations "$ball/s/observations3d.csv" --loss cubic --out "$ball/x.json"

@@ -38,10 +38,14 @@ struct BallFitCommandOptions {
   std::string scene;            // Optional throw JSON whose scene properties are known.
   int threads = 0;
   std::uint64_t seed = 1;
-  int population = 72;
-  int generations = 300;
+  int population = 36;             // 36 x 600 = paper D's budget of 21,600 simulations.
+  int generations = 600;
   std::string variant = "serial";  // "serial" (paper D) or "parallel".
   int stages = 4;
+  int refine_simulations = 600;
+  int restarts = 2;
+  int depth_hops = 2;             // 2D only.
+  std::string loss = "squared";   // Refinement loss: "squared" or "distance".
   double radius_m = 0.02;
   double mass_kg = 0.0027;
   double trajectory_rate_hz = 200.0;  // Sampling of the fitted trajectory in FIT.json.
@@ -88,7 +92,7 @@ struct BallExperimentsCommandOptions {
   int repetitions = 5;
   std::uint64_t seed = 1;
   int threads = 0;           // Fits run in parallel, one thread each.
-  int generations = 300;     // Per fit (population 72).
+  int generations = 600;     // Per fit (population 36).
 };
 void RunBallExperiments(const BallExperimentsCommandOptions& options, std::ostream& out);
 

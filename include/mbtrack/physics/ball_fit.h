@@ -46,25 +46,55 @@ enum BallFitIndex : int {
   kBallFitDim = 15,
 };
 
+/// What the local refinement after DE minimizes.
+enum class BallFitLoss {
+  /// Sum of squared residuals (m² or px²): the maximum-likelihood fit under Gaussian noise.
+  kSquared,
+  /// Sum of distances, as DE's score (the paper's mean back-projection error), by
+  /// iteratively reweighted least squares.
+  kDistance,
+};
+
 /// Options and search ranges of a fit. The defaults suit a table-tennis ball filmed at 30 to
 /// 200 Hz as well as larger balls (set world.radius_m and mass_kg).
 struct BallFitOptions {
   BallWorld world;
-  /// Paper D's DE: (N_G, N_H, F, CR, δ) = (300, 72, 0.9, 0.9, 1.5), its serial variant, and
-  /// reflection at the bounds (clamping piles trials up on the bounds, which F up to 2.4 makes
-  /// frequent; measured in docs/ball.md). The serial variant scores one trial per call, so only
-  /// the parallel variant spreads a generation over `threads`.
+  /// DE/rand/1/bin, paper D's serial variant, F = 0.9, CR = 0.9, δ = 1.5, with reflection at
+  /// the bounds (clamping piles trials up on the bounds, which F up to 2.4 makes frequent). The
+  /// budget is de.population x de.generations simulations, 21,600 as in the paper, but spent as
+  /// 36 x 600 rather than the paper's 72 x 300: a smaller population over more generations did
+  /// better at the same budget (docs/ball.md); population 72, generations 300, restarts 1,
+  /// refine_simulations 0, horizon_stages 1 is paper D's plain run.
   DeOptions de = [] {
     DeOptions o;
+    o.population = 36;
+    o.generations = 600;
     o.bound_policy = DeBoundPolicy::kReflect;
     return o;
   }();
-  /// Continuation in time: the generations are split into this many stages whose horizons
-  /// double up to the last observation (1/8, 1/4, 1/2, all of it for 4 stages); each stage
-  /// starts from the previous one's population. The early stages fix the throw and the first
-  /// bounce before later bounces can pull the search into a wrong restitution. 1 is the paper's
-  /// single run on all observations.
+  /// Continuation in time: a restart's DE generations are split into this many stages whose
+  /// horizons double up to the last observation (1/8, 1/4, 1/2, all of it for 4 stages); each
+  /// stage starts from the previous one's population. The early stages fix the throw and the
+  /// first bounce before later bounces can pull the search into a wrong restitution. 1 is the
+  /// paper's single run on all observations.
   int horizon_stages = 4;
+  /// Simulations of each restart's budget spent on a Levenberg-Marquardt refinement of its DE
+  /// result (forward-difference Jacobians, one batch of dim() simulations each), and again
+  /// from each depth hop; DE runs the generations that leave at least that many. 0: DE only.
+  int refine_simulations = 600;
+  BallFitLoss refine_loss = BallFitLoss::kSquared;
+  /// Independent runs (DE stages + refinement, seeds de.seed + 1000 r) sharing the budget
+  /// equally; the one with the lowest mean observation error wins. A single run lands in a
+  /// wrong basin now and then; two rarely both do. They run in parallel on `threads` (one
+  /// thread each), unless de.on_generation is set (then one after the other, restart 0 first).
+  int restarts = 2;
+  /// 2D only: after the refinement, the throw is scaled about the ray camera's centre by
+  /// 1 ± depth_hop, 1 ± 2 depth_hop, ... (depth_hops of them: same image at the start, another
+  /// depth) and refined again; the best explanation is kept. A single view pins the depth only
+  /// through gravity's scale, so a search often settles at a wrong depth that the image
+  /// almost explains.
+  int depth_hops = 2;
+  double depth_hop = 0.1;
   int threads = 0;           // <= 0: all hardware threads.
   double mass_kg = 0.0027;   // Fixed: not observable.
   /// Known scene properties (the paper's "given physical world", Sec. 4.3-4.4): only the
@@ -130,6 +160,18 @@ class BallFitObjective final : public BatchObjective {
   /// Scores only the observations up to `end_s` from now on (+infinity: all of them).
   void SetHorizon(double end_s);
 
+  /// The search vector of a throw (inverse of Decode on the free dimensions; values outside
+  /// the bounds are kept, not clamped).
+  std::vector<double> Encode(const BallParams& params) const;
+  /// Number of residuals of the observations within the horizon: 3 per 3D and 2 per 2D
+  /// observation.
+  int num_residuals() const;
+  /// 3 (3D observations) or 2 (pixels).
+  int residuals_per_observation() const { return two_d_ ? 2 : 3; }
+  /// Residuals (simulated minus observed, m or px) of a batch: params n x dim(), residuals
+  /// n x num_residuals(), both row-major; run on the ThreadTeam like Evaluate.
+  void Residuals(std::span<const double> params, std::span<double> residuals);
+
  private:
   // One observation: which sample time, and the observed 3D point or pixel.
   struct Target {
@@ -140,6 +182,8 @@ class BallFitObjective final : public BatchObjective {
   void Setup(const BallFitOptions& options, const Eigen::Vector3d& position_lo,
              const Eigen::Vector3d& position_hi);
   double Score(const BallParams& params, std::span<Eigen::Vector3d> positions) const;
+  void TargetResiduals(const BallParams& params, std::span<Eigen::Vector3d> positions,
+                       std::span<double> residuals) const;
   // Targets, sorted by time, and sample times within the horizon: prefixes of both lists.
   int active_targets_ = 0;
   int active_times_ = 0;
@@ -171,6 +215,7 @@ struct BallFitResult {
   std::string error_unit;                // "m" or "px".
   double fit_seconds = 0.0;
   int bounces = 0;                       // Of the fitted throw, up to the last observation.
+  int restart = 0;                       // Which restart won.
 
   /// E.g. "ball fit: 0.0123 m mean error, 3 bounces, 21600 simulations in 0.91 s".
   std::string OneLine() const;

@@ -92,6 +92,15 @@ add_executable(mbtrack ${PROJECT_SOURCE_DIR}/tools/mbtrack.cc)
 target_compile_options(mbtrack PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
 target_link_libraries(mbtrack PRIVATE mbtrack_apps)
 
+# Micro-benchmarks of the hot paths (Google Benchmark; no OpenCV, so valgrind can run them).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cc)
+  add_executable(mbtrack_benchmarks ${bench_sources})
+  target_compile_options(mbtrack_benchmarks PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
+  target_link_libraries(mbtrack_benchmarks PRIVATE mbtrack_objective benchmark::benchmark)
+endif()
+
 if(MBTRACK_BUILD_TESTS)
   # End-to-end tests of the command-line tool (bad input, exit codes, outputs).
   add_test(NAME cli_end_to_end

@@ -1,18 +1,17 @@
 #!/usr/bin/env bash
-# Instructions per hypothesis of the inner loop (decode + render + compare), counted by
-# callgrind: repeatable whatever else the machine does. Usage: count_instructions.sh [bench args]
+# Instructions per hypothesis of the inner loop (decode + render + compare; 64x64 tile, batch 64,
+# one thread), counted by callgrind: repeatable whatever else the machine does. Runs the
+# fixed-work Google Benchmark (100 batches) with valgrind, collecting inside ComputeSums only.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-bin="$root/build/mbtrack"
-count() {  # total instructions of a run with $1 batches
-  local out
-  out=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" bench render --threads 1 \
-        --batches "$1" "${@:2}" 2>&1 | grep -oP 'Collected : \K[0-9]+')
-  echo "$out"
-}
-batch=64
-prev=""
-for a in "$@"; do [[ "$prev" == "--batch" ]] && batch=$a; prev=$a; done 2>/dev/null || true
-small=$(count 10 "$@")
-large=$(count 110 "$@")
-echo "instructions_per_hypothesis: $(( (large - small) / (100 * batch) ))"
+bin="${MBTRACK_BUILD_DIR:-$root/build}/mbtrack_benchmarks"
+[ -x "$bin" ] || { echo "count_instructions: build $bin first (scripts/build.sh)" >&2; exit 1; }
+out=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null \
+        --toggle-collect='mbtrack::HypothesisEvaluator::ComputeSums*' \
+        "$bin" --benchmark_filter='EvaluateHandBatchFixed' 2>&1)
+if grep -q "Illegal opcode\|SIGILL" <<<"$out"; then
+  echo "count_instructions: valgrind could not run $bin" >&2; exit 1
+fi
+total=$(grep -oP 'Collected : \K[0-9]+' <<<"$out")
+# 101 calls: the warm-up plus 100 timed iterations, 64 hypotheses each.
+echo "instructions_per_hypothesis: $(( total / (101 * 64) ))"

@@ -14,7 +14,7 @@
 #include "mbtrack/apps/cli.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
-#include "mbtrack/model/hand_pose_sampling.h"
+#include "mbtrack/objective/benchmark_scene.h"
 #include "mbtrack/objective/hypothesis_evaluator.h"
 #include "mbtrack/render/tile_renderer.h"
 
@@ -41,14 +41,6 @@ RenderedImages RenderFull(const Decoder& decoder, std::span<const double> params
     out.labels.pixels()[i] = KeyLabel(keys[i]);
   }
   return out;
-}
-
-Eigen::Quaterniond Perturbed(const Eigen::Quaterniond& q, Rng& rng, double sigma_rad) {
-  const Eigen::Vector3d w(rng.Normal(0, sigma_rad), rng.Normal(0, sigma_rad),
-                          rng.Normal(0, sigma_rad));
-  const double angle = w.norm();
-  if (angle == 0) return q;
-  return (Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) * q).normalized();
 }
 
 }  // namespace
@@ -97,53 +89,13 @@ std::string BenchRenderResult::Report() const {
 
 BenchRenderResult RunBenchRender(const BenchRenderOptions& o) {
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  auto decoder = std::make_shared<HandDecoder>(HandModel());
+  const HandBenchmarkScene scene =
+      MakeHandBenchmarkScene(o.tile, o.batch, o.views, o.distance_mm, o.seed);
   ThreadTeam team(o.threads);
-  HypothesisEvaluator evaluator(decoder, &team);
-  Rng rng(o.seed);
-
-  // The observation: a random base pose seen from `views` cameras on a circle around it, each
-  // zoomed so the hand fills its tile (the seed's virtual camera).
-  const Eigen::Vector3d centre(0, 0, o.distance_mm);
-  const auto base = RandomHandPose(rng, centre);
-  std::vector<Primitive> prims(kHandPrimitives);
-  decoder->Decode(base, prims);
-  std::vector<Camera> tile_cameras;
-  std::vector<ObservationTile> observations;
-  for (int v = 0; v < o.views; ++v) {
-    Camera cam;
-    const double angle = 2 * std::numbers::pi * v / o.views;
-    // Rotate the camera about the hand's vertical axis through its centre.
-    cam.cam_from_world = Eigen::Translation3d(centre) * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()) *
-                         Eigen::Translation3d(-centre);
-    double box[4];
-    if (!ProjectedBox(prims, cam, box)) throw std::runtime_error("bench: hand not in view");
-    const Camera tile_cam = ZoomToRoi(cam, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05),
-                                      o.tile, o.tile);
-    const RenderedImages img = RenderFull(*decoder, base, tile_cam);
-    Image<std::uint8_t> skin(o.tile, o.tile);
-    for (int i = 0; i < o.tile * o.tile; ++i) skin.pixels()[i] = img.labels.pixels()[i] != 0;
-    tile_cameras.push_back(tile_cam);
-    observations.push_back(ObservationTile::FromImages(img.depth, skin));
-  }
-  evaluator.SetObservations(tile_cameras, observations);
-
-  // A few pre-drawn batches, cycled, so drawing random numbers is not timed.
-  constexpr int kBatches = 8;
-  std::vector<std::vector<double>> batches(kBatches);
-  const Eigen::Quaterniond q0(base[3], base[4], base[5], base[6]);
-  for (auto& batch : batches) {
-    for (int i = 0; i < o.batch; ++i) {
-      auto p = RandomHandPose(rng, centre + Eigen::Vector3d(rng.Normal(0, 10), rng.Normal(0, 10),
-                                                             rng.Normal(0, 10)));
-      const Eigen::Quaterniond q = Perturbed(q0, rng, 15 * kDeg / std::sqrt(3.0));
-      p[3] = q.w();
-      p[4] = q.x();
-      p[5] = q.y();
-      p[6] = q.z();
-      batch.insert(batch.end(), p.begin(), p.end());
-    }
-  }
+  HypothesisEvaluator evaluator(scene.decoder, &team);
+  evaluator.SetObservations(scene.tile_cameras, scene.observations);
+  const auto& batches = scene.batches;
+  const int kBatches = static_cast<int>(batches.size());
   std::vector<TileSums> sums(static_cast<size_t>(o.batch) * o.views);
   evaluator.ComputeSums(batches[0], sums);  // warm-up: scratch allocation, thread start
 

@@ -1,0 +1,39 @@
+// Google Benchmark of the inner loop (decode + render + compare a batch of hand hypotheses),
+// linked without OpenCV so valgrind can count its instructions (scripts/count_instructions.sh).
+//   build/mbtrack_benchmarks --benchmark_filter=EvaluateHandBatch
+#include <benchmark/benchmark.h>
+
+#include "mbtrack/objective/benchmark_scene.h"
+#include "mbtrack/objective/hypothesis_evaluator.h"
+
+namespace mbtrack {
+namespace {
+
+// Args: tile side, batch size, threads.
+void EvaluateHandBatch(benchmark::State& state) {
+  const int tile = static_cast<int>(state.range(0)), batch = static_cast<int>(state.range(1));
+  const HandBenchmarkScene scene = MakeHandBenchmarkScene(tile, batch, 1, 600, 1);
+  ThreadTeam team(static_cast<int>(state.range(2)));
+  HypothesisEvaluator evaluator(scene.decoder, &team);
+  evaluator.SetObservations(scene.tile_cameras, scene.observations);
+  std::vector<TileSums> sums(batch);
+  evaluator.ComputeSums(scene.batches[0], sums);  // warm-up
+  size_t i = 0;
+  for (auto _ : state) {
+    evaluator.ComputeSums(scene.batches[i++ % scene.batches.size()], sums);
+    benchmark::DoNotOptimize(sums.data());
+  }
+  state.SetItemsProcessed(state.iterations() * batch);  // items/s = hypotheses per second
+}
+BENCHMARK(EvaluateHandBatch)
+    ->ArgsProduct({{16, 32, 64, 128, 256}, {64}, {1, 2}})
+    ->ArgNames({"tile", "batch", "threads"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+// A fixed amount of work (100 batches of 64 at 64x64, one thread) for instruction counting.
+BENCHMARK(EvaluateHandBatch)->Name("EvaluateHandBatchFixed")->Args({64, 64, 1})->Iterations(100);
+
+}  // namespace
+}  // namespace mbtrack
+
+BENCHMARK_MAIN();

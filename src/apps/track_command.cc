@@ -68,9 +68,12 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
     const auto t0 = Clock::now();
     HandFrame input{frame.depth_mm, {}};
     if (use_color) input.skin = DetectSkin(skin_model, frame.rgb, o.skin);
+    summary.skin_seconds += Seconds(t0, Clock::now());
     const HandTrackResult r = tracker.Track(input);
     const double ms = 1000 * Seconds(t0, Clock::now());
     summary.estimation_seconds += ms / 1000;
+    summary.segmentation_seconds += r.segmentation_ms / 1000;
+    summary.search_seconds += r.search_ms / 1000;
     ++summary.frames;
 
     PoseRecord record;
@@ -154,6 +157,10 @@ void RegisterTrackCommands(CLI::App* app) {
     std::printf("frames: %d\nframes_with_pose: %d\nlost: %d\ninitializations: %d\nposes: %s\n",
                 s.frames, s.with_pose, s.lost, s.initializations, o->poses_path.c_str());
     if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
+    const double per_frame = 1000.0 / std::max(s.frames, 1);
+    std::printf("ms_per_frame_skin: %.1f\nms_per_frame_segmentation: %.1f\nms_per_frame_search: %.1f\n",
+                s.skin_seconds * per_frame, s.segmentation_seconds * per_frame,
+                s.search_seconds * per_frame);
     std::printf("end_to_end_frames_per_second: %.1f\nframes_per_second: %.1f\n",
                 s.end_to_end_frames_per_second(), s.frames_per_second());
   });

@@ -59,20 +59,19 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   seg.mask = Image<std::uint8_t>(w, h, 0);
   seg.depth_mm = Image<float>(w, h, 0.0f);
   auto valid = [](float z) { return std::isfinite(z) && z > 0; };
-  std::vector<float> all_depths;
-  for (float z : depth_mm.pixels()) {
-    if (valid(z)) all_depths.push_back(z);
-  }
-  seg.valid_depth_pixels = static_cast<int>(all_depths.size());
-  if (all_depths.empty()) return seg;
+  for (float z : depth_mm.pixels()) seg.valid_depth_pixels += valid(z);
+  if (seg.valid_depth_pixels == 0) return seg;
 
-  // Candidate pixels and the reference depth of the gate.
+  // Candidate pixels and the reference depth of the gate. (Depth lists are built only where a
+  // median or percentile needs them: appending every pixel's depth costs more than the rest.)
   double reference = 0;
   if (skin) {
     std::vector<float> skin_depths;
     for (int i = 0; i < w * h; ++i) {
       seg.mask.pixels()[i] = skin->pixels()[i] != 0;
-      if (seg.mask.pixels()[i] && valid(depth_mm.pixels()[i])) skin_depths.push_back(depth_mm.pixels()[i]);
+      if (!previous_palm_mm && seg.mask.pixels()[i] && valid(depth_mm.pixels()[i])) {
+        skin_depths.push_back(depth_mm.pixels()[i]);
+      }
     }
     reference = previous_palm_mm ? previous_palm_mm->z() : Median(skin_depths);
   } else if (previous_palm_mm) {
@@ -88,6 +87,11 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   } else {
     // First frame without colour: the hand is the largest region near the nearest surface
     // (the 1st percentile of depth, robust to a few flying pixels).
+    std::vector<float> all_depths;
+    all_depths.reserve(seg.valid_depth_pixels);
+    for (float z : depth_mm.pixels()) {
+      if (valid(z)) all_depths.push_back(z);
+    }
     auto p1 = all_depths.begin() + all_depths.size() / 100;
     std::nth_element(all_depths.begin(), p1, all_depths.end());
     const double nearest = *p1;
@@ -105,6 +109,7 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
 
   // Gate depth; a hand pixel without depth stays in o_s (the skin map) with o_d = 0.
   std::vector<float> hand_depths;
+  hand_depths.reserve(static_cast<size_t>(w) * h / 8);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int with_depth = 0;
   seg.box[0] = w;

@@ -1,5 +1,6 @@
 #include "mbtrack/track/hand_tracker.h"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -180,8 +181,12 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
   const std::optional<Eigen::Vector3d> previous =
       pose_ ? std::optional<Eigen::Vector3d>(Eigen::Vector3d((*pose_)[0], (*pose_)[1], (*pose_)[2]))
             : std::nullopt;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   const HandSegmentation seg = SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin,
                                            camera_, previous, options_.segmentation);
+  const auto t1 = Clock::now();
+  result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   ++frame_;
   if (seg.valid_depth_pixels == 0 || !seg.found(options_.segmentation)) {
     result.status = seg.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
@@ -206,6 +211,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     result.status = TrackStatus::kTracked;
   }
   result.has_pose = true;
+  result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   const auto kp = model().Keypoints(result.params);
   std::copy(kp.begin(), kp.end(), result.keypoints_mm.begin());
   result.evaluations = objective_->evaluations() - evaluations_before;

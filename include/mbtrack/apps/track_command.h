@@ -36,6 +36,9 @@ struct TrackSummary {
   int initializations = 0;
   double estimation_seconds = 0;  // inside the tracker only
   double total_seconds = 0;       // reading, tracking, writing
+  double skin_seconds = 0;          // skin detection (part of estimation)
+  double segmentation_seconds = 0;  // hand segmentation (part of estimation)
+  double search_seconds = 0;        // PSO searches (part of estimation)
   double frames_per_second() const { return frames / std::max(estimation_seconds, 1e-9); }
   double end_to_end_frames_per_second() const { return frames / std::max(total_seconds, 1e-9); }
 };

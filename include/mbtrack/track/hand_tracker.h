@@ -72,6 +72,8 @@ struct HandTrackResult {
   std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
   double objective = 0;
   std::int64_t evaluations = 0;
+  double segmentation_ms = 0;  // time spent isolating the hand
+  double search_ms = 0;        // time spent in the PSO searches (rendering + comparison)
 };
 
 /// Tracks one hand through a sequence. Not thread-safe; uses `num_threads` workers internally.

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include <unistd.h>
+
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
 #include "mbtrack/io/skin_model_io.h"
@@ -15,10 +17,12 @@ namespace fs = std::filesystem;
 
 std::string LastLine(const std::string& s) { return s.substr(s.rfind('\n') + 1); }
 
-// One small sequence shared by the tests of this file.
+// One small sequence shared by the tests of this file, in a folder of this process: ctest runs
+// each test in its own process, in parallel.
 const std::string& Sequence() {
   static const std::string dir = [] {
-    const std::string d = (fs::temp_directory_path() / "mbtrack_data_commands_seq").string();
+    const std::string d =
+        (fs::temp_directory_path() / ("mbtrack_data_commands_seq_" + std::to_string(getpid()))).string();
     fs::remove_all(d);
     SynthCommandOptions o;
     o.out_dir = d;

@@ -17,7 +17,7 @@
 #include "mbtrack/core/parallel.h"
 #include "mbtrack/io/ball_detect.h"
 #include "mbtrack/io/ball_files.h"
-#include "mbtrack/io/ball_plot.h"
+#include "mbtrack/io/plot.h"
 #include "mbtrack/physics/ball_fit.h"
 #include "mbtrack/physics/ball_synth.h"
 

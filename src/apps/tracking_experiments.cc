@@ -14,7 +14,7 @@
 #include <stdexcept>
 
 #include "mbtrack/apps/cli.h"
-#include "mbtrack/io/ball_plot.h"
+#include "mbtrack/io/plot.h"
 #include "mbtrack/io/synth.h"
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/track/hand_tracker.h"

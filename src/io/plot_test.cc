@@ -1,4 +1,4 @@
-#include "mbtrack/io/ball_plot.h"
+#include "mbtrack/io/plot.h"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@ TEST(BallPlot, WritesAPngWithTheSeriesColours) {
   panel.series.push_back({"fitted", {0, 1, 2}, {0, 1, 0}, {}, 200, 0, 0, true});
   panel.series.push_back({"observed", {0, 1, 2}, {0.1, 0.9, 0.1}, {0.1, 0.1, 0.1}, 0, 0, 200, false});
   PlotFigure figure{{panel, panel}, 2, 400, 300};
-  const std::string path = (std::filesystem::temp_directory_path() / "mbtrack_ball_plot.png").string();
+  const std::string path = (std::filesystem::temp_directory_path() / "mbtrack_plot_test.png").string();
   WritePlotPng(path, figure);
   const cv::Mat img = cv::imread(path);
   ASSERT_FALSE(img.empty());

@@ -1,5 +1,5 @@
 // Line and scatter plots drawn with OpenCV into PNG files (axes, ticks, labels, legend, error
-// bars), for the ball's trajectories and experiment tables; no plotting library needed.
+// bars), for trajectories, experiment tables and curves; no plotting library needed.
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "mbtrack/io/ball_plot.h"
+#include "mbtrack/io/plot.h"
 
 #include <algorithm>
 #include <cmath>

@@ -23,24 +23,11 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-struct RenderedImages {
-  Image<float> depth;
-  Image<std::uint8_t> labels;
-};
-
 RenderedImages RenderFull(const Decoder& decoder, std::span<const double> params,
                           const Camera& camera) {
   std::vector<Primitive> prims(decoder.num_primitives());
   decoder.Decode(params, prims);
-  const Intrinsics& k = camera.intrinsics;
-  std::vector<std::uint32_t> keys(static_cast<size_t>(k.width) * k.height);
-  RenderTile(prims, camera, keys);
-  RenderedImages out{Image<float>(k.width, k.height), Image<std::uint8_t>(k.width, k.height)};
-  for (size_t i = 0; i < keys.size(); ++i) {
-    out.depth.pixels()[i] = KeyDepth(keys[i]);
-    out.labels.pixels()[i] = KeyLabel(keys[i]);
-  }
-  return out;
+  return RenderImages(prims, camera);
 }
 
 }  // namespace
@@ -53,7 +40,7 @@ std::string RunRender(const RenderOptions& options) {
                             : ParseHandSpec(ReadJsonFile(options.spec_path), options.spec_path);
   const HandDecoder decoder{HandModel(spec, pose.side)};
   const RenderedImages img = RenderFull(decoder, pose.params, camera);
-  WriteDepthPng(options.depth_path, img.depth);
+  WriteDepthPng(options.depth_path, img.depth_mm);
   if (!options.labels_path.empty()) {
     WriteLabelPng(options.labels_path, img.labels, LabelPalette(decoder.Labels()));
   }
@@ -149,7 +136,7 @@ std::vector<std::string> RunModelGallery(const std::string& out_dir) {
   for (const NamedPose& p : poses) {
     const RenderedImages img = RenderFull(decoder, p.params, camera);
     const std::string base = (std::filesystem::path(out_dir) / p.name).string();
-    WriteDepthPng(base + "_depth.png", img.depth);
+    WriteDepthPng(base + "_depth.png", img.depth_mm);
     WriteLabelPng(base + "_labels.png", img.labels, palette);
     written.push_back(base + "_depth.png");
     written.push_back(base + "_labels.png");

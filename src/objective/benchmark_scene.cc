@@ -33,7 +33,6 @@ HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double
   const auto base = RandomHandPose(rng, centre);
   std::vector<Primitive> prims(kHandPrimitives);
   decoder->Decode(base, prims);
-  std::vector<std::uint32_t> keys(static_cast<size_t>(tile) * tile);
   for (int v = 0; v < views; ++v) {
     // Cameras rotated about the hand's vertical axis through its centre.
     Camera cam;
@@ -45,15 +44,10 @@ HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double
     if (!ProjectedBox(prims, cam, box)) throw std::runtime_error("benchmark scene: hand not in view");
     const Camera tile_cam =
         ZoomToRoi(cam, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
-    RenderTile(prims, tile_cam, keys);
-    Image<float> depth(tile, tile);
-    Image<std::uint8_t> skin(tile, tile);
-    for (size_t i = 0; i < keys.size(); ++i) {
-      depth.pixels()[i] = KeyDepth(keys[i]);
-      skin.pixels()[i] = keys[i] != kBackgroundKey;
-    }
+    // The whole hand is skin: o_s is the rendered silhouette (nonzero labels).
+    const RenderedImages img = RenderImages(prims, tile_cam);
     scene.tile_cameras.push_back(tile_cam);
-    scene.observations.push_back(ObservationTile::FromImages(depth, skin));
+    scene.observations.push_back(ObservationTile::FromImages(img.depth_mm, img.labels));
   }
   const Eigen::Quaterniond q0(base[3], base[4], base[5], base[6]);
   scene.batches.resize(num_batches);

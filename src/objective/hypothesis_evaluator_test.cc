@@ -30,16 +30,9 @@ Scene MakeScene(const HandDecoder& decoder, int n, int tile) {
     double box[4];
     EXPECT_TRUE(ProjectedBox(prims, cam, box));
     const Camera tile_cam = ZoomToRoi(cam, SquareRoiAround(box[0], box[1], box[2], box[3], 0.1), tile, tile);
-    std::vector<std::uint32_t> keys(tile * tile);
-    RenderTile(prims, tile_cam, keys);
-    Image<float> depth(tile, tile);
-    Image<std::uint8_t> skin(tile, tile);
-    for (int i = 0; i < tile * tile; ++i) {
-      depth.pixels()[i] = KeyDepth(keys[i]);
-      skin.pixels()[i] = keys[i] != kBackgroundKey;
-    }
+    const RenderedImages img = RenderImages(prims, tile_cam);
     s.views.push_back(tile_cam);
-    s.observations.push_back(ObservationTile::FromImages(depth, skin));
+    s.observations.push_back(ObservationTile::FromImages(img.depth_mm, img.labels));
   }
   for (int i = 0; i < n; ++i) {
     auto p = RandomHandPose(rng, {20 + rng.Normal(0, 10), -10 + rng.Normal(0, 10), 700});

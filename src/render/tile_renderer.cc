@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "mbtrack/core/simd.h"
 
@@ -439,6 +440,18 @@ std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& til
     tests += RasterizePrimitive(prepared, tile_camera.intrinsics.width, keys.data());
   }
   return tests;
+}
+
+RenderedImages RenderImages(std::span<const Primitive> primitives, const Camera& camera) {
+  const Intrinsics& k = camera.intrinsics;
+  std::vector<std::uint32_t> keys(static_cast<size_t>(k.width) * k.height);
+  RenderTile(primitives, camera, keys);
+  RenderedImages out{Image<float>(k.width, k.height), Image<std::uint8_t>(k.width, k.height)};
+  for (size_t i = 0; i < keys.size(); ++i) {
+    out.depth_mm.pixels()[i] = KeyDepth(keys[i]);
+    out.labels.pixels()[i] = KeyLabel(keys[i]);
+  }
+  return out;
 }
 
 }  // namespace mbtrack

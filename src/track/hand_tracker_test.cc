@@ -38,18 +38,10 @@ std::array<double, kHandParams> MotionPose(int frame) {
 
 HandFrame RenderFrame(const HandModel& model, const Camera& camera,
                       const std::array<double, kHandParams>& params) {
-  HandDecoder decoder(model);
   std::vector<Primitive> prims(kHandPrimitives);
-  decoder.Decode(params, prims);
-  const Intrinsics& k = camera.intrinsics;
-  std::vector<std::uint32_t> keys(k.width * k.height);
-  RenderTile(prims, camera, keys);
-  HandFrame f{Image<float>(k.width, k.height), Image<std::uint8_t>(k.width, k.height)};
-  for (size_t i = 0; i < keys.size(); ++i) {
-    f.depth_mm.pixels()[i] = KeyDepth(keys[i]);
-    f.skin.pixels()[i] = keys[i] != kBackgroundKey;
-  }
-  return f;
+  HandDecoder(model).Decode(params, prims);
+  RenderedImages img = RenderImages(prims, camera);
+  return {std::move(img.depth_mm), std::move(img.labels)};  // skin = the hand's silhouette
 }
 
 double MeanKeypointError(const HandTrackResult& r, const HandModel& model,

@@ -19,6 +19,7 @@
 #include <span>
 
 #include "mbtrack/core/camera.h"
+#include "mbtrack/core/image.h"
 #include "mbtrack/model/primitive.h"
 #include "mbtrack/render/tile.h"
 
@@ -72,5 +73,15 @@ bool EntirelyInFront(const Primitive& primitive, const Camera& camera);
 /// the number of pixel-primitive tests (the work done; benchmarks report it). Allocates nothing.
 std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera,
                         std::span<std::uint32_t> keys);
+
+/// Depth (mm, 0 = background) and label (0 = background) images of a rendering.
+struct RenderedImages {
+  Image<float> depth_mm;
+  Image<std::uint8_t> labels;
+};
+
+/// Renders `primitives` at the camera's full size into images (allocates: for outputs and
+/// observations, not for the inner loop, which keeps keys).
+RenderedImages RenderImages(std::span<const Primitive> primitives, const Camera& camera);
 
 }  // namespace mbtrack

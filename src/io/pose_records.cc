@@ -177,13 +177,24 @@ void WritePoseRecords(const std::string& path, const std::vector<PoseRecord>& re
 }
 
 PoseRecord MakePoseRecord(int frame, const HandModel& model, std::span<const double> params) {
+  return MakePoseRecord(frame, std::span<const HandModel>(&model, 1), params);
+}
+
+PoseRecord MakePoseRecord(int frame, std::span<const HandModel> models, std::span<const double> params) {
+  if (params.size() != models.size() * kHandParams) {
+    throw std::invalid_argument("MakePoseRecord: " + std::to_string(params.size()) +
+                                " parameters for " + std::to_string(models.size()) + " hands");
+  }
   PoseRecord r;
   r.frame = frame;
-  HandPoseRecord hand;
-  hand.side = model.side();
-  hand.keypoints_mm = model.Keypoints(params);
-  hand.params.assign(params.begin(), params.end());
-  r.hands.push_back(std::move(hand));
+  for (size_t k = 0; k < models.size(); ++k) {
+    const auto p = params.subspan(k * kHandParams, kHandParams);
+    HandPoseRecord hand;
+    hand.side = models[k].side();
+    hand.keypoints_mm = models[k].Keypoints(p);
+    hand.params.assign(p.begin(), p.end());
+    r.hands.push_back(std::move(hand));
+  }
   return r;
 }
 

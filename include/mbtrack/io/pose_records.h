@@ -87,5 +87,8 @@ void WritePoseRecords(const std::string& path, const std::vector<PoseRecord>& re
 /// A one-hand record from a parameter vector: keypoints by forward kinematics of `model`
 /// (whose world frame must be the camera frame).
 PoseRecord MakePoseRecord(int frame, const HandModel& model, std::span<const double> params);
+/// A record of one or two hands: `params` holds kHandParams values per model, in the models'
+/// order (two hands: left then right, as CompositeDecoder's children).
+PoseRecord MakePoseRecord(int frame, std::span<const HandModel> models, std::span<const double> params);
 
 }  // namespace mbtrack

@@ -1,5 +1,7 @@
 #include "mbtrack/observe/hand_segmentation.h"
 
+#include "mbtrack/observe/skin_detector.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -9,21 +11,6 @@
 
 namespace mbtrack {
 namespace {
-
-// Keeps only the largest 8-connected region of a 0/1 mask.
-void KeepLargestRegion(Image<std::uint8_t>* mask) {
-  cv::Mat m(mask->height(), mask->width(), CV_8UC1, mask->pixels().data());
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
-  if (n <= 2) return;  // background only, or one region
-  int best = 1;
-  for (int l = 2; l < n; ++l) {
-    if (stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = l;
-  }
-  for (int y = 0; y < m.rows; ++y) {
-    for (int x = 0; x < m.cols; ++x) (*mask)(x, y) = labels.at<int>(y, x) == best;
-  }
-}
 
 double Median(std::vector<float> v) {
   if (v.empty()) return 0;
@@ -39,12 +26,12 @@ std::string HandSegmentationOptions::Validate() const {
     return "segmentation windows must be positive";
   }
   if (min_pixels < 1) return "min_pixels must be >= 1";
+  if (max_regions < 1 || max_regions > 16) return "max_regions must be in [1, 16]";
   return {};
 }
 
 HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin,
-                             const Camera& camera,
-                             const std::optional<Eigen::Vector3d>& previous_palm_mm,
+                             const Camera& camera, std::span<const Eigen::Vector3d> previous_palms_mm,
                              const HandSegmentationOptions& options) {
   const int w = depth_mm.width(), h = depth_mm.height();
   if (w != camera.intrinsics.width || h != camera.intrinsics.height) {
@@ -64,26 +51,37 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
 
   // Candidate pixels and the reference depth of the gate. (Depth lists are built only where a
   // median or percentile needs them: appending every pixel's depth costs more than the rest.)
-  double reference = 0;
+  std::vector<double> references;  // depths the gate is centred on
+  for (const Eigen::Vector3d& p : previous_palms_mm) references.push_back(p.z());
+  const bool previous = !previous_palms_mm.empty();
+  const auto keep_largest = [&] {
+    seg.mask = KeepLargestBlobs(seg.mask, options.max_regions, 0.05);
+  };
   if (skin) {
     std::vector<float> skin_depths;
     for (int i = 0; i < w * h; ++i) {
       seg.mask.pixels()[i] = skin->pixels()[i] != 0;
-      if (!previous_palm_mm && seg.mask.pixels()[i] && valid(depth_mm.pixels()[i])) {
+      if (!previous && seg.mask.pixels()[i] && valid(depth_mm.pixels()[i])) {
         skin_depths.push_back(depth_mm.pixels()[i]);
       }
     }
-    reference = previous_palm_mm ? previous_palm_mm->z() : Median(skin_depths);
-  } else if (previous_palm_mm) {
-    reference = previous_palm_mm->z();
+    if (!previous) references.push_back(Median(skin_depths));
+  } else if (previous) {
     const double r2 = options.radius_mm * options.radius_mm;
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const float z = depth_mm(x, y);
-        seg.mask(x, y) = valid(z) && (camera.Unproject(x, y, z) - *previous_palm_mm).squaredNorm() <= r2;
+        if (!valid(z)) continue;
+        const Eigen::Vector3d point = camera.Unproject(x, y, z);
+        for (const Eigen::Vector3d& p : previous_palms_mm) {
+          if ((point - p).squaredNorm() <= r2) {
+            seg.mask(x, y) = 1;
+            break;
+          }
+        }
       }
     }
-    KeepLargestRegion(&seg.mask);
+    keep_largest();
   } else {
     // First frame without colour: the hand is the largest region near the nearest surface
     // (the 1st percentile of depth, robust to a few flying pixels).
@@ -99,13 +97,19 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
       const float z = depth_mm.pixels()[i];
       seg.mask.pixels()[i] = valid(z) && z <= nearest + options.near_band_mm;
     }
-    KeepLargestRegion(&seg.mask);
+    keep_largest();
     std::vector<float> d;
     for (int i = 0; i < w * h; ++i) {
       if (seg.mask.pixels()[i]) d.push_back(depth_mm.pixels()[i]);
     }
-    reference = Median(d);
+    references.push_back(Median(d));
   }
+  const auto near_a_reference = [&](float z) {
+    for (double r : references) {
+      if (std::abs(z - r) <= options.depth_window_mm) return true;
+    }
+    return false;
+  };
 
   // Gate depth; a hand pixel without depth stays in o_s (the skin map) with o_d = 0.
   std::vector<float> hand_depths;
@@ -119,7 +123,7 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
     for (int x = 0; x < w; ++x) {
       if (!seg.mask(x, y)) continue;
       const float z = depth_mm(x, y);
-      if (valid(z) && std::abs(z - reference) > options.depth_window_mm) {
+      if (valid(z) && !near_a_reference(z)) {
         seg.mask(x, y) = 0;  // skin-coloured, but far from the hand: not the hand
         continue;
       }
@@ -139,6 +143,45 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   if (with_depth > 0) seg.centroid_mm = sum / with_depth;
   seg.median_depth_mm = Median(hand_depths);
   return seg;
+}
+
+std::vector<MaskRegion> LargestRegions(const HandSegmentation& seg, const Camera& camera, int count) {
+  std::vector<MaskRegion> regions;
+  if (seg.mask.empty() || count < 1) return regions;
+  const int w = seg.mask.width(), h = seg.mask.height();
+  cv::Mat m(h, w, CV_8UC1, const_cast<std::uint8_t*>(seg.mask.row(0)));
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(m != 0, labels, stats, centroids, 8, CV_32S);
+  std::vector<MaskRegion> all(std::max(n - 1, 0));
+  for (MaskRegion& r : all) {
+    r.box[0] = w;
+    r.box[1] = h;
+    r.box[2] = r.box[3] = -1;
+  }
+  for (int y = 0; y < h; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < w; ++x) {
+      if (l[x] == 0) continue;
+      MaskRegion& r = all[l[x] - 1];
+      ++r.pixels;
+      r.box[0] = std::min<double>(r.box[0], x);
+      r.box[1] = std::min<double>(r.box[1], y);
+      r.box[2] = std::max<double>(r.box[2], x);
+      r.box[3] = std::max<double>(r.box[3], y);
+      const float z = seg.depth_mm(x, y);
+      if (z > 0) {
+        r.centroid_mm += camera.Unproject(x, y, z);
+        ++r.with_depth;
+      }
+    }
+  }
+  for (MaskRegion& r : all) {
+    if (r.with_depth > 0) r.centroid_mm /= r.with_depth;
+  }
+  std::stable_sort(all.begin(), all.end(),
+                   [](const MaskRegion& a, const MaskRegion& b) { return a.pixels > b.pixels; });
+  if (static_cast<int>(all.size()) > count) all.resize(count);
+  return all;
 }
 
 }  // namespace mbtrack

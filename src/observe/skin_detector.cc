@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -21,6 +22,8 @@ std::string SkinDetectorOptions::Validate() const {
   if (!(t_max >= 0 && t_max <= 1)) return "skin t_max must be in [0, 1]";
   if (!(t_min >= 0 && t_min <= t_max)) return "skin t_min must be in [0, t_max]";
   if (min_luma < 0 || min_luma > 255) return "skin min_luma must be in [0, 255]";
+  if (blobs < 1 || blobs > 16) return "skin blobs must be in [1, 16]";
+  if (!(min_blob_fraction >= 0 && min_blob_fraction <= 1)) return "skin min_blob_fraction must be in [0, 1]";
   if (dilation_radius_px < 0 || dilation_radius_px > 100) return "skin dilation radius must be in [0, 100]";
   return {};
 }
@@ -69,24 +72,28 @@ Image<std::uint8_t> HysteresisThreshold(const Image<float>& probability, double 
   return out;
 }
 
-Image<std::uint8_t> KeepLargestBlob(const Image<std::uint8_t>& mask) {
+Image<std::uint8_t> KeepLargestBlob(const Image<std::uint8_t>& mask) { return KeepLargestBlobs(mask, 1); }
+
+Image<std::uint8_t> KeepLargestBlobs(const Image<std::uint8_t>& mask, int count, double min_fraction) {
   Image<std::uint8_t> out(mask.width(), mask.height(), 0);
-  if (mask.empty()) return out;
+  if (mask.empty() || count < 1) return out;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(View(mask) != 0, labels, stats, centroids, 8, CV_32S);
-  int best = 0, best_area = 0;
-  for (int l = 1; l < n; ++l) {  // label 0 is the background
-    const int area = stats.at<int>(l, cv::CC_STAT_AREA);
-    if (area > best_area) {
-      best = l;
-      best_area = area;
-    }
+  std::vector<int> order;  // labels by decreasing area; label 0 is the background
+  for (int l = 1; l < n; ++l) order.push_back(l);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
+  });
+  if (order.empty()) return out;
+  const double min_area = min_fraction * stats.at<int>(order[0], cv::CC_STAT_AREA);
+  std::vector<std::uint8_t> keep(n, 0);
+  for (int k = 0; k < std::min<int>(count, order.size()); ++k) {
+    keep[order[k]] = stats.at<int>(order[k], cv::CC_STAT_AREA) >= min_area;
   }
-  if (best == 0) return out;
   for (int y = 0; y < mask.height(); ++y) {
     const int* l = labels.ptr<int>(y);
     std::uint8_t* dst = out.row(y);
-    for (int x = 0; x < mask.width(); ++x) dst[x] = l[x] == best;
+    for (int x = 0; x < mask.width(); ++x) dst[x] = keep[l[x]];
   }
   return out;
 }
@@ -112,7 +119,7 @@ Image<std::uint8_t> DetectSkin(const SkinModel& model, const Image<Rgb8>& rgb,
                                const SkinDetectorOptions& o) {
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   Image<std::uint8_t> mask = HysteresisThreshold(SkinProbability(model, rgb, o.min_luma), o.t_min, o.t_max);
-  if (o.keep_largest_blob) mask = KeepLargestBlob(mask);
+  if (o.keep_largest_blob) mask = KeepLargestBlobs(mask, o.blobs, o.min_blob_fraction);
   if (o.dilation_radius_px > 0) mask = DilateDisc(mask, o.dilation_radius_px);
   return mask;
 }

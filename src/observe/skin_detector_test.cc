@@ -34,6 +34,12 @@ TEST(SkinDetector, LargestBlobAndDisc) {
   EXPECT_EQ(Count(big), 50);
   EXPECT_EQ(big(3, 3), 0);
   EXPECT_EQ(Count(KeepLargestBlob(Image<std::uint8_t>(5, 5, 0))), 0);
+  // Two hands: the two largest, unless the second is a speck next to the first.
+  m(25, 25) = 1;
+  EXPECT_EQ(Count(KeepLargestBlobs(m, 2)), 66);
+  EXPECT_EQ(Count(KeepLargestBlobs(m, 3)), 67);
+  EXPECT_EQ(Count(KeepLargestBlobs(m, 2, 0.5)), 50);
+  EXPECT_EQ(Count(KeepLargestBlobs(m, 0)), 0);
 
   Image<std::uint8_t> dot(21, 21, 0);
   dot(10, 10) = 1;

@@ -178,9 +178,8 @@ bool HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* resul
 HandTrackResult HandTracker::Track(const HandFrame& frame) {
   HandTrackResult result;
   const std::int64_t evaluations_before = objective_->evaluations();
-  const std::optional<Eigen::Vector3d> previous =
-      pose_ ? std::optional<Eigen::Vector3d>(Eigen::Vector3d((*pose_)[0], (*pose_)[1], (*pose_)[2]))
-            : std::nullopt;
+  std::vector<Eigen::Vector3d> previous;
+  if (pose_) previous.emplace_back((*pose_)[0], (*pose_)[1], (*pose_)[2]);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const HandSegmentation seg = SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin,

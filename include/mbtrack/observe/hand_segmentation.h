@@ -1,12 +1,15 @@
-// Isolating the hand in a depth frame (attachment B §2.1): a skin mask (when colour is
-// available) or depth alone selects the hand's pixels; depth is kept only within a window
-// around the hand (±25 cm of the previous position, or of the region's median on the first
-// frame). Output: the observation maps o_d (gated depth) and o_s (hand mask).
+// Isolating the hand(s) in a depth frame (attachment B §2.1, C §2.1): a skin mask (when colour
+// is available) or depth alone selects the hands' pixels; depth is kept only within a window
+// around the hands (±25 cm of a previous position, or of the region's median on the first
+// frame). Output: the observation maps o_d (gated depth) and o_s (hand mask), one pair for all
+// hands (two hands are explained jointly).
 #pragma once
 
 #include <cmath>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -20,6 +23,7 @@ struct HandSegmentationOptions {
   double radius_mm = 250.0;        // depth-only with a previous position: 3D radius around it
   double near_band_mm = 200.0;     // depth-only, no previous position: band behind the nearest surface
   int min_pixels = 30;             // fewer hand pixels than this = no hand in view
+  int max_regions = 1;             // depth only: connected regions kept (2 for two hands)
 
   std::string Validate() const;
 };
@@ -36,14 +40,24 @@ struct HandSegmentation {
   bool found(const HandSegmentationOptions& o) const { return pixels >= o.min_pixels; }
 };
 
-/// Segments the hand. `skin`, when given (same size as depth; nonzero = skin, typically the
-/// skin detector's largest dilated blob), selects candidate pixels; otherwise depth does: near
-/// `previous_palm_mm` (camera frame) when known, else the largest region within near_band_mm of
-/// the nearest surface. Throws std::invalid_argument on mismatched sizes.
+/// Segments the hand(s). `skin`, when given (same size as depth; nonzero = skin, typically the
+/// skin detector's largest dilated blobs), selects candidate pixels; otherwise depth does: near
+/// the previous palm positions (camera frame) when known, else the max_regions largest regions
+/// within near_band_mm of the nearest surface. Depth is gated around the nearest previous palm
+/// (or the median). Throws std::invalid_argument on mismatched sizes.
 HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin,
-                             const Camera& camera,
-                             const std::optional<Eigen::Vector3d>& previous_palm_mm,
+                             const Camera& camera, std::span<const Eigen::Vector3d> previous_palms_mm,
                              const HandSegmentationOptions& options);
+
+/// A connected region of a segmentation's mask.
+struct MaskRegion {
+  int pixels = 0;
+  double box[4] = {0, 0, 0, 0};  // u0, v0, u1, v1
+  Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();  // of its pixels with depth
+  int with_depth = 0;            // pixels with depth
+};
+/// The `count` largest 8-connected regions of seg.mask, largest first.
+std::vector<MaskRegion> LargestRegions(const HandSegmentation& seg, const Camera& camera, int count);
 
 /// Nearest-neighbour resampling of the part `roi` of `image` into width x height pixels (the
 /// tile grid of ZoomToRoi); pixels outside the image get `outside`.

@@ -18,6 +18,10 @@ struct SkinDetectorOptions {
   /// Pixels darker than this luma are never skin: their chrominance is mostly sensor noise.
   int min_luma = 20;
   bool keep_largest_blob = true;
+  /// With keep_largest_blob: how many of the largest blobs are kept (2 for two hands), each
+  /// at least min_blob_fraction of the largest one's area (drops skin-coloured specks).
+  int blobs = 1;
+  double min_blob_fraction = 0.05;
   int dilation_radius_px = 5;  // 0 = no dilation
 
   /// Empty when valid, else a message naming the option.
@@ -33,11 +37,14 @@ Image<std::uint8_t> HysteresisThreshold(const Image<float>& probability, double 
 /// The largest 8-connected component of the nonzero pixels (0/1; ties: the one met first in
 /// row-major order); an all-zero mask stays all zero.
 Image<std::uint8_t> KeepLargestBlob(const Image<std::uint8_t>& mask);
+/// The `count` largest 8-connected components (0/1), each of at least `min_fraction` of the
+/// largest one's area; ties as KeepLargestBlob.
+Image<std::uint8_t> KeepLargestBlobs(const Image<std::uint8_t>& mask, int count, double min_fraction = 0);
 
 /// Dilation of the nonzero pixels by a disc of radius `radius_px` (0/1 output).
 Image<std::uint8_t> DilateDisc(const Image<std::uint8_t>& mask, int radius_px);
 
-/// The whole chain: probability, hysteresis, optionally the largest blob and the dilation.
+/// The whole chain: probability, hysteresis, optionally the largest blob(s) and the dilation.
 /// Throws std::invalid_argument for invalid options.
 Image<std::uint8_t> DetectSkin(const SkinModel& model, const Image<Rgb8>& rgb,
                                const SkinDetectorOptions& options);

@@ -16,6 +16,7 @@ std::string DepthSkinObjectiveOptions::Validate() const {
 DepthSkinObjective::DepthSkinObjective(std::shared_ptr<const Decoder> decoder, ThreadTeam* team,
                                        DepthSkinObjectiveOptions options, Penalty penalty)
     : evaluator_(decoder, team, options.depth),
+      team_(team),
       options_(options),
       penalty_(std::move(penalty)),
       dim_(decoder->num_params()) {
@@ -38,16 +39,24 @@ void DepthSkinObjective::EvaluateTerms(std::span<const double> params,
   }
   sums_.resize(n * views);
   evaluator_.ComputeSums(params, sums_);
-  for (size_t i = 0; i < n; ++i) {
-    DepthSkinTerms& t = terms[i];
-    t = {};
-    for (int v = 0; v < views; ++v) {
-      const TileSums& s = sums_[i * views + v];
-      t.depth += DepthTerm(s, options_.epsilon);
-      t.skin += SkinTerm(s, options_.epsilon);
+  // Penalties may cost forward kinematics (collision models): spread them over the team.
+  const auto combine = [&](int begin, int end, int /*slot*/) {
+    for (int i = begin; i < end; ++i) {
+      DepthSkinTerms& t = terms[i];
+      t = {};
+      for (int v = 0; v < views; ++v) {
+        const TileSums& s = sums_[i * views + v];
+        t.depth += DepthTerm(s, options_.epsilon);
+        t.skin += SkinTerm(s, options_.epsilon);
+      }
+      if (penalty_) t.penalty = penalty_(params.subspan(i * dim_, dim_));
+      t.total = t.depth + options_.lambda * t.skin + options_.lambda_k * t.penalty;
     }
-    if (penalty_) t.penalty = penalty_(params.subspan(i * dim_, dim_));
-    t.total = t.depth + options_.lambda * t.skin + options_.lambda_k * t.penalty;
+  };
+  if (penalty_) {
+    team_->ParallelFor(static_cast<int>(n), 8, combine);
+  } else {
+    combine(0, static_cast<int>(n), 0);
   }
   evaluations_ += static_cast<std::int64_t>(n);
 }

@@ -9,40 +9,9 @@
 #include "mbtrack/optimize/particle_swarm.h"
 #include "mbtrack/optimize/population.h"
 #include "mbtrack/render/tile_renderer.h"
+#include "mbtrack/track/hand_search.h"
 
 namespace mbtrack {
-namespace {
-
-// A seed per (user seed, frame, search) so every search draws its own reproducible stream.
-std::uint64_t SearchSeed(std::uint64_t seed, std::int64_t frame, int search) {
-  std::uint64_t z = seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(frame) * 0xbf58476d1ce4e5b9ULL +
-                    static_cast<std::uint64_t>(search) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return z;
-}
-
-void NormalizeQuaternion(std::array<double, kHandParams>* p) {
-  double n = 0;
-  for (int i = 0; i < 4; ++i) n += (*p)[kHandQuaternion + i] * (*p)[kHandQuaternion + i];
-  n = std::sqrt(n);
-  if (!(n > 1e-12)) {
-    (*p)[kHandQuaternion] = 1;
-    (*p)[kHandQuaternion + 1] = (*p)[kHandQuaternion + 2] = (*p)[kHandQuaternion + 3] = 0;
-    return;
-  }
-  const double s = ((*p)[kHandQuaternion] < 0 ? -1.0 : 1.0) / n;  // canonical sign: w >= 0
-  for (int i = 0; i < 4; ++i) (*p)[kHandQuaternion + i] *= s;
-}
-
-std::vector<double> Spreads(const HandTrackerOptions& o, double scale) {
-  std::vector<double> s(kHandParams);
-  for (int i = 0; i < 3; ++i) s[kHandPosition + i] = o.spread_position_mm * scale;
-  for (int i = 0; i < 4; ++i) s[kHandQuaternion + i] = o.spread_quaternion * scale;
-  for (int i = DigitParam(0); i < kHandParams; ++i) s[i] = o.spread_angle_rad * scale;
-  return s;
-}
-
-}  // namespace
 
 const char* TrackStatusName(TrackStatus status) {
   switch (status) {
@@ -100,7 +69,7 @@ void HandTracker::SetPose(std::span<const double> params) {
   for (double v : p) {
     if (!std::isfinite(v)) throw std::invalid_argument("SetPose: parameters must be finite");
   }
-  NormalizeQuaternion(&p);
+  NormalizeHandQuaternion(p);
   pose_ = p;
 }
 
@@ -118,19 +87,12 @@ void HandTracker::SetObservation(const HandSegmentation& seg, const double box[4
 std::array<double, kHandParams> HandTracker::Optimize(const std::vector<double>& initial_population,
                                                       const Bounds& bounds, int generations,
                                                       std::uint64_t seed, double* best_score) {
-  PsoOptions pso;
-  pso.particles = options_.particles;
-  pso.generations = generations;
-  pso.seed = seed;
-  pso.c1 = options_.c1;
-  pso.c2 = options_.c2;
-  pso.randomize_every = options_.randomize_every;
-  pso.initial_population = initial_population;
-  for (int i = DigitParam(0); i < kHandParams; ++i) pso.randomize_dims.push_back(i);
-  const OptimizeSummary summary = MinimizeParticleSwarm(*objective_, bounds, pso);
+  const bool free_hand[1] = {true};
+  const OptimizeSummary summary = MinimizeParticleSwarm(
+      *objective_, bounds, TrackingPso(options_, generations, seed, initial_population, free_hand));
   std::array<double, kHandParams> best;
   std::copy(summary.best.begin(), summary.best.end(), best.begin());
-  NormalizeQuaternion(&best);
+  NormalizeHandQuaternion(best);
   *best_score = summary.best_score;
   return best;
 }
@@ -141,18 +103,11 @@ bool HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* resul
   // The palm centre lies behind the visible surface, by about the palm's half-thickness.
   const Eigen::Vector3d centre =
       seg.centroid_mm + seg.centroid_mm.normalized() * model().scaled_spec().palm.half_thickness_mm;
-  const std::vector<double> spread = Spreads(options_, 3.0);
+  const std::vector<double> spread = HandSpreads(options_, 1, 3.0);
   double best_score = std::numeric_limits<double>::infinity();
   std::array<double, kHandParams> best{};
   for (int k = 0; k < options_.init_orientations; ++k) {
-    // Starts: palm towards the camera, then the back of the hand, each turned about the
-    // viewing axis in equal steps.
-    const int half = (options_.init_orientations + 1) / 2;
-    const bool back = k >= half;
-    const double roll = 2 * std::numbers::pi * (k % half) / half;
-    Eigen::Quaterniond q = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()) *
-                           Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX());
-    if (back) q = q * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitY());
+    const Eigen::Quaterniond q = InitialOrientation(k, options_.init_orientations);
     auto start = HandModel::OpenPalmPose(centre, model().side());
     start[kHandQuaternion] = q.w();
     start[kHandQuaternion + 1] = q.x();
@@ -204,7 +159,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     const Bounds bounds = HandModel::ParamBounds();
     Rng rng(SearchSeed(options_.seed, frame_, 999));
     const auto population =
-        PerturbedPopulation(*pose_, Spreads(options_, 1.0), options_.particles, bounds, &rng);
+        PerturbedPopulation(*pose_, HandSpreads(options_, 1, 1.0), options_.particles, bounds, &rng);
     result.params = Optimize(population, bounds, options_.generations,
                              SearchSeed(options_.seed, frame_, 0), &result.objective);
     result.status = TrackStatus::kTracked;

@@ -6,7 +6,11 @@
 //
 // Rendering and comparison run batched on the thread team; the penalty (e.g. the adjacent-finger
 // abduction penalty kc of attachment B, or both hands' for attachment C) is evaluated per
-// candidate on the caller's thread.
+// candidate on the team too, so it must be thread-safe.
+//
+// Attachment C writes E = P + lambda_k D with D = lambda depth + skin, lambda = 0.05 and
+// lambda_k = 2: that is exactly 0.1 x (depth + 20 skin + 10 P), attachment B's E with its
+// constants, so both papers' trackers minimise the same function; E is reported in B's units.
 #pragma once
 
 #include <functional>
@@ -43,7 +47,8 @@ class DepthSkinObjective final : public BatchObjective {
  public:
   using Penalty = std::function<double(std::span<const double> params)>;
 
-  /// `penalty` may be empty (no penalty). `team` must outlive the objective.
+  /// `penalty` may be empty (no penalty); it is called from the team's threads. `team` must
+  /// outlive the objective.
   DepthSkinObjective(std::shared_ptr<const Decoder> decoder, ThreadTeam* team,
                      DepthSkinObjectiveOptions options, Penalty penalty);
 
@@ -59,6 +64,7 @@ class DepthSkinObjective final : public BatchObjective {
 
  private:
   HypothesisEvaluator evaluator_;
+  ThreadTeam* team_;
   DepthSkinObjectiveOptions options_;
   Penalty penalty_;
   int dim_;

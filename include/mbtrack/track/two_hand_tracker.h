@@ -1,0 +1,137 @@
+// Tracking two strongly interacting hands from depth (+ skin) frames: attachment C end to end.
+//
+// One joint 54-parameter model (left hand 0-26, right hand 27-53) rendered as a whole, so every
+// hypothesis explains the occlusions between the hands; E = Eq. 1-3 of attachment C (which is
+// attachment B's E divided by 10: the same minimiser) plus both hands' finger penalty and,
+// optionally, the interpenetration of the two hands' collision spheres. Per frame: segment both
+// hands (two skin blobs or one merged blob) -> zoom a tile on both previous hands -> PSO over
+// the 54 parameters (64 x 45, particle 0 the previous solution, partial randomization of the 40
+// finger angles) -> check each hand against the observation.
+//
+// Initialization: both hands from scratch (first frame, or when the fit as a whole fails): one
+// hand at a time on the two largest regions (or the two halves of one merged region), the other
+// hand out of view, then the second with the first fixed in the scene, both side assignments
+// tried, then a joint refinement. A single hand lost (its rendered pixels do not match the
+// observation, or it is hidden while skin is left unexplained) is re-initialized on the next
+// frame while the other keeps being tracked: the lost hand searched with the other fixed, then a
+// joint search.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "mbtrack/core/camera.h"
+#include "mbtrack/core/parallel.h"
+#include "mbtrack/model/composite_decoder.h"
+#include "mbtrack/model/hand_model.h"
+#include "mbtrack/objective/depth_skin_objective.h"
+#include "mbtrack/track/hand_tracker.h"
+
+namespace mbtrack {
+
+inline constexpr int kTwoHandParams = 2 * kHandParams;
+
+struct TwoHandTrackerOptions {
+  /// The search and observation settings, attachment C's defaults: 64 particles x 45
+  /// generations, randomization of the finger angles, the same objective constants.
+  HandTrackerOptions search = [] {
+    HandTrackerOptions o;
+    o.generations = 45;
+    o.segmentation.max_regions = 2;
+    return o;
+  }();
+  /// Weight of the two hands' interpenetration, E units per mm (0 = off, as the paper).
+  double collision_weight = 0.0;
+  /// A hand whose visible rendered pixels match the observation (skin with depth within d_M,
+  /// or skin without depth) less than this fraction of the time is lost.
+  double min_hand_match = 0.5;
+  /// Fewer visible tile pixels than this: the hand is hidden and cannot be judged by itself.
+  int min_visible_pixels = 12;
+  /// A hidden hand is lost when more than this fraction of the observed skin is not explained
+  /// by any hand.
+  double max_unexplained_skin = 0.3;
+
+  /// Empty when valid, else a message naming the option.
+  std::string Validate() const;
+};
+
+/// One hand's outcome in a frame.
+struct TrackedHand {
+  Side side = Side::kRight;
+  TrackStatus status = TrackStatus::kNoHand;
+  bool has_pose = false;
+  std::array<double, kHandParams> params{};
+  std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
+  double match = 0;        // fraction of its visible pixels that match the observation
+  int visible_pixels = 0;  // tile pixels where it is the front surface
+};
+
+struct TwoHandTrackResult {
+  /// The frame as a whole: kNoDepth / kNoHand without a pose; kInitialized when any hand was
+  /// (re-)initialized; kLost when any hand is lost; else kTracked.
+  TrackStatus status = TrackStatus::kNoHand;
+  std::array<TrackedHand, 2> hands;  // left, right
+  double objective = 0;
+  std::int64_t evaluations = 0;
+  double segmentation_ms = 0;
+  double search_ms = 0;
+};
+
+/// Tracks a left and a right hand through a sequence. Not thread-safe; uses `num_threads`
+/// workers internally. Results depend only on the seed, not the thread count.
+class TwoHandTracker {
+ public:
+  /// `left` and `right` must be models of those sides. Throws std::invalid_argument for invalid
+  /// options, camera or sides.
+  TwoHandTracker(const Camera& camera, HandModel left, HandModel right,
+                 const TwoHandTrackerOptions& options, int num_threads = 0);
+  ~TwoHandTracker();
+
+  /// Sets both poses (54 parameters: left then right), e.g. ground truth of the first frame.
+  void SetPose(std::span<const double> params);
+  /// Forgets both poses (the next frame initializes them) or one (hand 0 left, 1 right).
+  void Reset();
+  void ResetHand(int hand);
+  /// Processes one frame. Throws std::invalid_argument if its size does not match the camera.
+  TwoHandTrackResult Track(const HandFrame& frame);
+
+  const HandModel& model(int hand) const { return hand_decoders_[hand]->model(); }
+  /// Both hands' models, left then right (for pose records).
+  std::span<const HandModel> models() const { return models_; }
+  const CompositeDecoder& decoder() const { return *decoder_; }
+
+ private:
+  using Params = std::array<double, kTwoHandParams>;
+  Params Search(const Params& center, const Bounds& bounds, double spread_scale, int generations,
+                int search, std::span<const bool> free_hands, double* score);
+  void SetObservation(const HandSegmentation& seg, const double box[4]);
+  bool HandsBox(const Params& p, std::span<const bool> hands, double box[4]) const;
+  void InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result);
+  void RecoverHand(int hand, const HandSegmentation& seg, TwoHandTrackResult* result);
+  Params InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre, int search_base,
+                        double* score);
+  void Verify(const Params& p, TwoHandTrackResult* result);
+
+  Camera camera_;
+  TwoHandTrackerOptions options_;
+  ThreadTeam team_;
+  std::array<std::shared_ptr<const HandDecoder>, 2> hand_decoders_;
+  std::vector<HandModel> models_;
+  std::shared_ptr<const CompositeDecoder> decoder_;
+  std::unique_ptr<DepthSkinObjective> objective_;
+  std::array<std::uint8_t, 256> label_hand_{};  // composite label -> 1 + hand, 0 = none
+  // The current observation tile (kept to check each hand against it).
+  Camera tile_camera_;
+  Image<float> tile_depth_mm_;
+  Image<std::uint8_t> tile_skin_;
+  std::array<std::optional<std::array<double, kHandParams>>, 2> poses_;
+  std::int64_t frame_ = 0;
+};
+
+/// The pose far outside any camera's view where a hand waits while the other is initialized.
+std::array<double, kHandParams> ParkedHandPose(Side side);
+
+}  // namespace mbtrack

@@ -1,0 +1,395 @@
+#include "mbtrack/track/two_hand_tracker.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "mbtrack/objective/hand_priors.h"
+#include "mbtrack/optimize/population.h"
+#include "mbtrack/render/tile_renderer.h"
+#include "mbtrack/track/hand_search.h"
+
+namespace mbtrack {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::span<double> Hand(std::span<double> p, int hand) { return p.subspan(hand * kHandParams, kHandParams); }
+std::span<const double> Hand(std::span<const double> p, int hand) {
+  return p.subspan(hand * kHandParams, kHandParams);
+}
+
+// The palm centre lies behind the visible surface by about the palm's half-thickness.
+Eigen::Vector3d PalmBehind(const Eigen::Vector3d& surface_mm, const HandModel& model) {
+  return surface_mm + surface_mm.normalized() * model.scaled_spec().palm.half_thickness_mm;
+}
+
+// Centroids (camera frame) of the hand pixels with depth inside `box`, left and right of
+// column `split_u`; false if a side has no such pixel.
+bool SplitCentroids(const HandSegmentation& seg, const Camera& camera, const double box[4],
+                    double split_u, Eigen::Vector3d out[2]) {
+  Eigen::Vector3d sum[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  int count[2] = {0, 0};
+  for (int y = static_cast<int>(box[1]); y <= static_cast<int>(box[3]); ++y) {
+    for (int x = static_cast<int>(box[0]); x <= static_cast<int>(box[2]); ++x) {
+      const float z = seg.depth_mm(x, y);
+      if (!seg.mask(x, y) || z <= 0) continue;
+      const int side = x < split_u ? 0 : 1;
+      sum[side] += camera.Unproject(x, y, z);
+      ++count[side];
+    }
+  }
+  if (count[0] == 0 || count[1] == 0) return false;
+  out[0] = sum[0] / count[0];
+  out[1] = sum[1] / count[1];
+  return true;
+}
+
+}  // namespace
+
+std::array<double, kHandParams> ParkedHandPose(Side side) {
+  // Far to the side of and behind every view of the camera frame (|x| <= 5000 is the bound).
+  return HandModel::OpenPalmPose(Eigen::Vector3d(4900, 0, 200), side);
+}
+
+std::string TwoHandTrackerOptions::Validate() const {
+  if (auto msg = search.Validate(); !msg.empty()) return msg;
+  if (!(collision_weight >= 0 && std::isfinite(collision_weight))) return "collision weight must be finite and >= 0";
+  if (!(min_hand_match >= 0 && min_hand_match <= 1)) return "min_hand_match must be in [0, 1]";
+  if (min_visible_pixels < 0) return "min_visible_pixels must be >= 0";
+  if (!(max_unexplained_skin >= 0 && max_unexplained_skin <= 1)) return "max_unexplained_skin must be in [0, 1]";
+  return {};
+}
+
+TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel right,
+                               const TwoHandTrackerOptions& options, int num_threads)
+    : camera_(camera), options_(options), team_(num_threads) {
+  if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  if (left.side() != Side::kLeft || right.side() != Side::kRight) {
+    throw std::invalid_argument("TwoHandTracker needs a left and a right hand model, in that order");
+  }
+  camera_.cam_from_world = Eigen::Isometry3d::Identity();  // poses live in the camera frame
+  models_ = {left, right};
+  hand_decoders_ = {std::make_shared<HandDecoder>(std::move(left)), std::make_shared<HandDecoder>(std::move(right))};
+  decoder_ = std::make_shared<CompositeDecoder>(
+      std::vector<std::shared_ptr<const Decoder>>{hand_decoders_[0], hand_decoders_[1]});
+  std::vector<Primitive> prims(decoder_->num_primitives());
+  Params any{};
+  for (int h = 0; h < 2; ++h) {
+    const auto parked = ParkedHandPose(models_[h].side());
+    std::copy(parked.begin(), parked.end(), any.begin() + h * kHandParams);
+  }
+  decoder_->Decode(any, prims);
+  for (int h = 0; h < 2; ++h) {
+    for (int i = 0; i < kHandPrimitives; ++i) {
+      label_hand_[prims[decoder_->primitive_offset(h) + i].label] = static_cast<std::uint8_t>(1 + h);
+    }
+  }
+  const double collision = options_.collision_weight;
+  const HandModel l = models_[0], r = models_[1];
+  objective_ = std::make_unique<DepthSkinObjective>(
+      decoder_, &team_, options_.search.objective, [l, r, collision](std::span<const double> p) {
+        double penalty = AdjacentFingerPenalty(l, Hand(p, 0)) + AdjacentFingerPenalty(r, Hand(p, 1));
+        if (collision > 0) {
+          HandKinematics a, b;
+          l.Compute(Hand(p, 0), &a);
+          r.Compute(Hand(p, 1), &b);
+          penalty += collision * HandInterpenetrationMm(a, b);
+        }
+        return penalty;
+      });
+}
+
+TwoHandTracker::~TwoHandTracker() = default;
+
+void TwoHandTracker::SetPose(std::span<const double> params) {
+  if (params.size() != kTwoHandParams) throw std::invalid_argument("SetPose: need 54 parameters (left, right)");
+  for (double v : params) {
+    if (!std::isfinite(v)) throw std::invalid_argument("SetPose: parameters must be finite");
+  }
+  for (int h = 0; h < 2; ++h) {
+    std::array<double, kHandParams> p;
+    std::copy_n(params.begin() + h * kHandParams, kHandParams, p.begin());
+    NormalizeHandQuaternion(p);
+    poses_[h] = p;
+  }
+}
+
+void TwoHandTracker::Reset() { poses_ = {}; }
+
+void TwoHandTracker::ResetHand(int hand) { poses_.at(hand).reset(); }
+
+void TwoHandTracker::SetObservation(const HandSegmentation& seg, const double box[4]) {
+  const Roi roi = SquareRoiAround(box[0], box[1], box[2], box[3], options_.search.roi_margin);
+  const int t = options_.search.tile;
+  tile_camera_ = ZoomToRoi(camera_, roi, t, t);
+  tile_depth_mm_ = ResampleNearest(seg.depth_mm, roi, t, t);
+  tile_skin_ = ResampleNearest(seg.mask, roi, t, t);
+  objective_->SetObservations({tile_camera_}, {ObservationTile::FromImages(tile_depth_mm_, tile_skin_)});
+}
+
+bool TwoHandTracker::HandsBox(const Params& p, std::span<const bool> hands, double box[4]) const {
+  std::vector<Primitive> prims(decoder_->num_primitives());
+  decoder_->Decode(p, prims);
+  bool any = false;
+  for (int h = 0; h < 2; ++h) {
+    if (!hands[h]) continue;
+    double b[4];
+    if (!ProjectedBox(std::span(prims).subspan(decoder_->primitive_offset(h), kHandPrimitives), camera_, b)) {
+      continue;
+    }
+    if (!any) {
+      std::copy(b, b + 4, box);
+    } else {
+      box[0] = std::min(box[0], b[0]);
+      box[1] = std::min(box[1], b[1]);
+      box[2] = std::max(box[2], b[2]);
+      box[3] = std::max(box[3], b[3]);
+    }
+    any = true;
+  }
+  return any;
+}
+
+TwoHandTracker::Params TwoHandTracker::Search(const Params& center, const Bounds& bounds, double spread_scale,
+                                              int generations, int search, std::span<const bool> free_hands,
+                                              double* score) {
+  std::vector<double> spread = HandSpreads(options_.search, 2, spread_scale);
+  for (int h = 0; h < 2; ++h) {
+    if (!free_hands[h]) std::fill_n(spread.begin() + h * kHandParams, kHandParams, 0.0);
+  }
+  Rng rng(SearchSeed(options_.search.seed, frame_, 100000 + search));
+  std::vector<double> population = PerturbedPopulation(center, spread, options_.search.particles, bounds, &rng);
+  const OptimizeSummary summary = MinimizeParticleSwarm(
+      *objective_, bounds,
+      TrackingPso(options_.search, generations, SearchSeed(options_.search.seed, frame_, search),
+                  std::move(population), free_hands));
+  Params best;
+  std::copy(summary.best.begin(), summary.best.end(), best.begin());
+  for (int h = 0; h < 2; ++h) NormalizeHandQuaternion(Hand(std::span<double>(best), h));
+  *score = summary.best_score;
+  return best;
+}
+
+TwoHandTracker::Params TwoHandTracker::InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre,
+                                                      int search_base, double* score) {
+  Bounds bounds = decoder_->ParamBounds();
+  FreezeHand(&bounds, 1 - hand, Hand(std::span<const double>(others), 1 - hand));
+  const bool free_hands[2] = {hand == 0, hand == 1};
+  const int n = options_.search.init_orientations;
+  *score = std::numeric_limits<double>::infinity();
+  Params best = others;
+  for (int k = 0; k < n; ++k) {
+    Params start = others;
+    auto start_pose = HandModel::OpenPalmPose(centre, models_[hand].side());
+    const Eigen::Quaterniond q = InitialOrientation(k, n);
+    start_pose[kHandQuaternion] = q.w();
+    start_pose[kHandQuaternion + 1] = q.x();
+    start_pose[kHandQuaternion + 2] = q.y();
+    start_pose[kHandQuaternion + 3] = q.z();
+    std::copy(start_pose.begin(), start_pose.end(), start.begin() + hand * kHandParams);
+    double s = 0;
+    const Params pose = Search(start, bounds, 3.0, options_.search.init_generations, search_base + k, free_hands, &s);
+    if (s < *score) {
+      *score = s;
+      best = pose;
+    }
+  }
+  return best;
+}
+
+void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result) {
+  SetObservation(seg, seg.box);
+  // Two regions: one hand each; one merged region: its halves left and right of its centroid.
+  const std::vector<MaskRegion> regions = LargestRegions(seg, camera_, 2);
+  Eigen::Vector3d centres[2];  // image left, image right
+  bool split = false;
+  if (regions.size() == 2 && regions[0].with_depth > 0 && regions[1].with_depth > 0) {
+    const bool first_left = regions[0].centroid_mm.x() / regions[0].centroid_mm.z() <
+                            regions[1].centroid_mm.x() / regions[1].centroid_mm.z();
+    centres[0] = regions[first_left ? 0 : 1].centroid_mm;
+    centres[1] = regions[first_left ? 1 : 0].centroid_mm;
+    split = true;
+  } else {
+    const Eigen::Vector2d uv = camera_.ProjectCam(seg.centroid_mm);
+    split = SplitCentroids(seg, camera_, seg.box, uv.x(), centres);
+  }
+  if (!split) centres[0] = centres[1] = seg.centroid_mm;
+
+  // Both assignments of the sides to the image halves (a person facing the camera shows the
+  // right hand on the left; an egocentric camera the other way round); the nearer hand first,
+  // so the farther one is searched with its occluder in place.
+  double best_score = std::numeric_limits<double>::infinity();
+  Params best{};
+  for (int assignment = 0; assignment < 2; ++assignment) {
+    Eigen::Vector3d centre[2];  // per hand (left, right)
+    centre[1] = centres[assignment == 0 ? 0 : 1];
+    centre[0] = centres[assignment == 0 ? 1 : 0];
+    const int first = centre[0].z() <= centre[1].z() ? 0 : 1;
+    Params p{};
+    for (int h = 0; h < 2; ++h) {
+      const auto parked = ParkedHandPose(models_[h].side());
+      std::copy(parked.begin(), parked.end(), p.begin() + h * kHandParams);
+    }
+    const int base = 1000 * (1 + assignment);
+    double s = 0;
+    p = InitializeHand(first, p, PalmBehind(centre[first], models_[first]), base, &s);
+    p = InitializeHand(1 - first, p, PalmBehind(centre[1 - first], models_[1 - first]), base + 100, &s);
+    const bool both[2] = {true, true};
+    p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.init_generations, base + 200, both, &s);
+    if (s < best_score) {
+      best_score = s;
+      best = p;
+    }
+  }
+  result->objective = best_score;
+  for (int h = 0; h < 2; ++h) {
+    result->hands[h].status = TrackStatus::kInitialized;
+    std::copy_n(best.begin() + h * kHandParams, kHandParams, result->hands[h].params.begin());
+  }
+}
+
+void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandTrackResult* result) {
+  const int other = 1 - hand;
+  Params p{};
+  const auto parked = ParkedHandPose(models_[hand].side());
+  std::copy(parked.begin(), parked.end(), p.begin() + hand * kHandParams);
+  std::copy(poses_[other]->begin(), poses_[other]->end(), p.begin() + other * kHandParams);
+  // Where the lost hand can be: the hand pixels the tracked hand does not explain.
+  std::vector<Primitive> prims(decoder_->num_primitives());
+  decoder_->Decode(p, prims);
+  const RenderedImages rendered =
+      RenderImages(std::span(prims).subspan(decoder_->primitive_offset(other), kHandPrimitives), camera_);
+  HandSegmentation rest;
+  rest.mask = seg.mask;
+  rest.depth_mm = seg.depth_mm;
+  for (size_t i = 0; i < rest.mask.pixels().size(); ++i) {
+    if (rendered.labels.pixels()[i]) {
+      rest.mask.pixels()[i] = 0;
+      rest.depth_mm.pixels()[i] = 0;
+    }
+  }
+  const std::vector<MaskRegion> regions = LargestRegions(rest, camera_, 1);
+  Eigen::Vector3d centre = seg.centroid_mm;
+  double box[4];
+  std::copy(seg.box, seg.box + 4, box);
+  if (!regions.empty() && regions[0].pixels >= options_.search.segmentation.min_pixels && regions[0].with_depth > 0) {
+    centre = regions[0].centroid_mm;
+    const bool tracked_hand[2] = {other == 0, other == 1};
+    std::copy(regions[0].box, regions[0].box + 4, box);
+    double other_box[4];
+    if (HandsBox(p, tracked_hand, other_box)) {
+      box[0] = std::min(box[0], other_box[0]);
+      box[1] = std::min(box[1], other_box[1]);
+      box[2] = std::max(box[2], other_box[2]);
+      box[3] = std::max(box[3], other_box[3]);
+    }
+  }
+  SetObservation(seg, box);
+  double s = 0;
+  p = InitializeHand(hand, p, PalmBehind(centre, models_[hand]), 3000, &s);
+  const bool both[2] = {true, true};
+  p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.generations, 3200, both, &s);
+  result->objective = s;
+  for (int h = 0; h < 2; ++h) {
+    result->hands[h].status = h == hand ? TrackStatus::kInitialized : TrackStatus::kTracked;
+    std::copy_n(p.begin() + h * kHandParams, kHandParams, result->hands[h].params.begin());
+  }
+}
+
+void TwoHandTracker::Verify(const Params& p, TwoHandTrackResult* result) {
+  std::vector<Primitive> prims(decoder_->num_primitives());
+  decoder_->Decode(p, prims);
+  const RenderedImages r = RenderImages(prims, tile_camera_);
+  const double clamp = options_.search.objective.depth.clamp_mm;
+  int visible[2] = {0, 0}, matched[2] = {0, 0}, skin = 0, unexplained = 0;
+  for (size_t i = 0; i < r.labels.pixels().size(); ++i) {
+    const bool observed_skin = tile_skin_.pixels()[i] != 0;
+    const int h = label_hand_[r.labels.pixels()[i]] - 1;
+    skin += observed_skin;
+    if (h < 0) {
+      unexplained += observed_skin;
+      continue;
+    }
+    ++visible[h];
+    const float od = tile_depth_mm_.pixels()[i];
+    matched[h] += observed_skin && (od == 0 || std::abs(od - r.depth_mm.pixels()[i]) < clamp);
+  }
+  const double unexplained_fraction = skin > 0 ? static_cast<double>(unexplained) / skin : 0.0;
+  for (int h = 0; h < 2; ++h) {
+    TrackedHand& out = result->hands[h];
+    out.visible_pixels = visible[h];
+    out.match = visible[h] > 0 ? static_cast<double>(matched[h]) / visible[h] : 0.0;
+    const bool hidden = visible[h] < options_.min_visible_pixels;
+    if ((!hidden && out.match < options_.min_hand_match) ||
+        (hidden && unexplained_fraction > options_.max_unexplained_skin)) {
+      out.status = TrackStatus::kLost;
+    }
+  }
+}
+
+TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
+  TwoHandTrackResult result;
+  for (int h = 0; h < 2; ++h) result.hands[h].side = models_[h].side();
+  const std::int64_t evaluations_before = objective_->evaluations();
+  std::vector<Eigen::Vector3d> previous;
+  for (const auto& pose : poses_) {
+    if (pose) previous.emplace_back((*pose)[0], (*pose)[1], (*pose)[2]);
+  }
+  const auto t0 = Clock::now();
+  const HandSegmentation seg = SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin, camera_,
+                                           previous, options_.search.segmentation);
+  const auto t1 = Clock::now();
+  result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  ++frame_;
+  if (seg.valid_depth_pixels == 0 || !seg.found(options_.search.segmentation)) {
+    result.status = seg.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
+    for (TrackedHand& h : result.hands) h.status = result.status;
+    Reset();  // when the hands come back, start afresh
+    return result;
+  }
+  if (!poses_[0] && !poses_[1]) {
+    InitializeBoth(seg, &result);
+  } else if (!poses_[0] || !poses_[1]) {
+    RecoverHand(poses_[0] ? 1 : 0, seg, &result);
+  } else {
+    Params previous_params;
+    for (int h = 0; h < 2; ++h) std::copy(poses_[h]->begin(), poses_[h]->end(), previous_params.begin() + h * kHandParams);
+    const bool both[2] = {true, true};
+    double box[4];
+    if (!HandsBox(previous_params, both, box)) std::copy(seg.box, seg.box + 4, box);
+    SetObservation(seg, box);
+    const Params p = Search(previous_params, decoder_->ParamBounds(), 1.0, options_.search.generations, 0, both,
+                            &result.objective);
+    for (int h = 0; h < 2; ++h) {
+      result.hands[h].status = TrackStatus::kTracked;
+      std::copy_n(p.begin() + h * kHandParams, kHandParams, result.hands[h].params.begin());
+    }
+  }
+  Params best;
+  for (int h = 0; h < 2; ++h) std::copy(result.hands[h].params.begin(), result.hands[h].params.end(), best.begin() + h * kHandParams);
+  Verify(best, &result);
+  result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  result.evaluations = objective_->evaluations() - evaluations_before;
+  const bool fit_failed = result.objective > options_.search.lost_objective;
+  bool any_lost = false, any_initialized = false;
+  for (int h = 0; h < 2; ++h) {
+    TrackedHand& out = result.hands[h];
+    out.has_pose = true;
+    const auto kp = models_[h].Keypoints(out.params);
+    std::copy(kp.begin(), kp.end(), out.keypoints_mm.begin());
+    if (fit_failed) out.status = TrackStatus::kLost;
+    any_initialized |= out.status == TrackStatus::kInitialized;
+    if (out.status == TrackStatus::kLost) {
+      any_lost = true;
+      poses_[h].reset();
+    } else {
+      poses_[h] = out.params;
+    }
+  }
+  result.status = any_lost ? TrackStatus::kLost : any_initialized ? TrackStatus::kInitialized : TrackStatus::kTracked;
+  return result;
+}
+
+}  // namespace mbtrack

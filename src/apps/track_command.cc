@@ -26,40 +26,163 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+
+// One tracker behind the command: one hand or two, the same per-frame outcome.
+struct FrameOutcome {
+  PoseRecord record;  // the hands with a trustworthy pose (lost ones left out), or a status
+  TrackStatus status = TrackStatus::kNoHand;
+  double objective = 0;
+  double segmentation_ms = 0, search_ms = 0;
+  std::vector<Primitive> primitives;        // for the overlay: every hand with a pose
+  std::vector<Eigen::Vector3d> keypoints;   // 21 per hand with a pose
+  bool has_pose = false;
+};
+
+class FrameTracker {
+ public:
+  virtual ~FrameTracker() = default;
+  virtual FrameOutcome Track(int frame_index, const HandFrame& frame) = 0;
+  virtual std::vector<LabelInfo> Labels() const = 0;
+};
+
+class OneHand final : public FrameTracker {
+ public:
+  OneHand(const Camera& camera, const HandModel& model, const TrackOptions& o)
+      : model_(model), decoder_(model), tracker_(camera, model, o.tracker, o.threads) {}
+  void SetPose(std::span<const double> p) { tracker_.SetPose(p); }
+  std::vector<LabelInfo> Labels() const override { return decoder_.Labels(); }
+  FrameOutcome Track(int frame_index, const HandFrame& frame) override {
+    const HandTrackResult r = tracker_.Track(frame);
+    FrameOutcome out;
+    out.status = r.status;
+    out.objective = r.objective;
+    out.segmentation_ms = r.segmentation_ms;
+    out.search_ms = r.search_ms;
+    out.has_pose = r.has_pose;
+    if (r.has_pose) {
+      out.record = MakePoseRecord(frame_index, model_, r.params);
+      out.record.objective = r.objective;
+      out.primitives.resize(kHandPrimitives);
+      decoder_.Decode(r.params, out.primitives);
+      out.keypoints.assign(r.keypoints_mm.begin(), r.keypoints_mm.end());
+    } else {
+      out.record.frame = frame_index;
+    }
+    if (r.status == TrackStatus::kLost || !r.has_pose) out.record.status = TrackStatusName(r.status);
+    return out;
+  }
+
+ private:
+  HandModel model_;
+  HandDecoder decoder_;
+  HandTracker tracker_;
+};
+
+class TwoHands final : public FrameTracker {
+ public:
+  TwoHands(const Camera& camera, const HandSpec& spec, const TrackOptions& o)
+      : tracker_(camera, HandModel(spec, Side::kLeft), HandModel(spec, Side::kRight), Options(o), o.threads) {}
+  static TwoHandTrackerOptions Options(const TrackOptions& o) {
+    TwoHandTrackerOptions t;
+    t.search = o.tracker;
+    t.search.segmentation.max_regions = 2;
+    t.collision_weight = o.collision_weight;
+    return t;
+  }
+  void SetPose(std::span<const double> p) { tracker_.SetPose(p); }
+  std::vector<LabelInfo> Labels() const override { return tracker_.decoder().Labels(); }
+  FrameOutcome Track(int frame_index, const HandFrame& frame) override {
+    const TwoHandTrackResult r = tracker_.Track(frame);
+    FrameOutcome out;
+    out.status = r.status;
+    out.objective = r.objective;
+    out.segmentation_ms = r.segmentation_ms;
+    out.search_ms = r.search_ms;
+    out.record.frame = frame_index;
+    std::vector<HandModel> kept;
+    std::vector<double> params, both;
+    for (int h = 0; h < 2; ++h) {
+      const TrackedHand& hand = r.hands[h];
+      if (!hand.has_pose) continue;  // both hands have a pose, or neither
+      out.has_pose = true;
+      both.insert(both.end(), hand.params.begin(), hand.params.end());
+      out.keypoints.insert(out.keypoints.end(), hand.keypoints_mm.begin(), hand.keypoints_mm.end());
+      if (hand.status == TrackStatus::kLost) continue;  // not trustworthy: left out of the record
+      kept.push_back(tracker_.model(h));
+      params.insert(params.end(), hand.params.begin(), hand.params.end());
+    }
+    if (out.has_pose) {  // the overlay colours each hand with the joint model's labels
+      out.primitives.resize(2 * kHandPrimitives);
+      tracker_.decoder().Decode(both, out.primitives);
+    }
+    if (!kept.empty()) {
+      out.record = MakePoseRecord(frame_index, kept, params);
+      out.record.objective = r.objective;
+    } else {
+      out.record.status = TrackStatusName(r.status);
+    }
+    return out;
+  }
+
+ private:
+  TwoHandTracker tracker_;
+};
+
 }  // namespace
 
 TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>& progress) {
+  if (o.hands != 1 && o.hands != 2) throw std::invalid_argument("--hands must be 1 or 2");
   if (auto msg = o.tracker.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  if (!(o.collision_weight >= 0)) throw std::invalid_argument("--collision-weight must be >= 0");
   if (o.poses_path.empty()) throw std::invalid_argument("--out is required");
   const auto start = Clock::now();
   const SequenceReader reader = SequenceReader::Open(o.input_dir, ParseSequenceFormat(o.format));
   const HandSpec spec = o.hand_spec_path.empty()
                             ? HandSpec::Default()
                             : ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
-  const HandModel model(spec, ParseSideName(o.side, "--side"));
-  HandTracker tracker(reader.camera(), model, o.tracker, o.threads);
+  std::vector<double> start_pose;
   if (o.init == TrackInit::kGroundTruth) {
     const std::string gt = reader.groundtruth_path();
     if (gt.empty()) throw std::runtime_error(o.input_dir + ": --init groundtruth needs groundtruth.jsonl");
     const std::vector<PoseRecord> records = ReadPoseRecords(gt);
-    if (records.empty() || records[0].hands.empty() || records[0].hands[0].params.size() != kHandParams) {
-      throw std::runtime_error(gt + ": the first record has no 27 hand parameters to start from");
+    const PoseRecord& first = records.front();
+    if (static_cast<int>(first.hands.size()) != o.hands) {
+      throw std::runtime_error(gt + ": the first record has " + std::to_string(first.hands.size()) +
+                               " hand(s), --hands is " + std::to_string(o.hands));
     }
-    tracker.SetPose(records[0].hands[0].params);
+    for (Side side : {Side::kLeft, Side::kRight}) {  // the trackers' order: left, right
+      for (const HandPoseRecord& h : first.hands) {
+        if (o.hands == 2 && h.side != side) continue;
+        if (h.params.size() != kHandParams) {
+          throw std::runtime_error(gt + ": the first record has no 27 hand parameters to start from");
+        }
+        start_pose.insert(start_pose.end(), h.params.begin(), h.params.end());
+      }
+      if (o.hands == 1) break;
+    }
+  }
+  std::unique_ptr<FrameTracker> tracker;
+  if (o.hands == 1) {
+    auto one = std::make_unique<OneHand>(reader.camera(), HandModel(spec, ParseSideName(o.side, "--side")), o);
+    if (!start_pose.empty()) one->SetPose(start_pose);
+    tracker = std::move(one);
+  } else {
+    auto two = std::make_unique<TwoHands>(reader.camera(), spec, o);
+    if (!start_pose.empty()) two->SetPose(start_pose);
+    tracker = std::move(two);
   }
   PoseRecordWriter writer(o.poses_path);
   std::unique_ptr<OverlayWriter> overlay;
   if (!o.overlay_path.empty()) {
-    overlay = std::make_unique<OverlayWriter>(o.overlay_path, reader.camera(),
-                                              LabelPalette(HandDecoder(model).Labels()));
+    overlay = std::make_unique<OverlayWriter>(o.overlay_path, reader.camera(), LabelPalette(tracker->Labels()));
   }
-  const HandDecoder decoder(model);
-  std::vector<Primitive> prims(kHandPrimitives);
   // Colour frames give the skin map o_s; without colour (or with --depth-only) depth alone
-  // segments the hand.
+  // segments the hands.
   const bool use_color = reader.has_color() && !o.depth_only;
   const SkinModel skin_model =
       o.skin_model_path.empty() ? DefaultSkinModel() : ReadSkinModel(o.skin_model_path);
+  SkinDetectorOptions skin = o.skin;
+  skin.blobs = std::max(skin.blobs, o.hands);
 
   TrackSummary summary;
   const int n = o.max_frames > 0 ? std::min(o.max_frames, reader.num_frames()) : reader.num_frames();
@@ -67,39 +190,25 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
     const SequenceFrame frame = reader.Read(i);
     const auto t0 = Clock::now();
     HandFrame input{frame.depth_mm, {}};
-    if (use_color) input.skin = DetectSkin(skin_model, frame.rgb, o.skin);
+    if (use_color) input.skin = DetectSkin(skin_model, frame.rgb, skin);
     summary.skin_seconds += Seconds(t0, Clock::now());
-    const HandTrackResult r = tracker.Track(input);
+    FrameOutcome r = tracker->Track(frame.index, input);
     const double ms = 1000 * Seconds(t0, Clock::now());
     summary.estimation_seconds += ms / 1000;
     summary.segmentation_seconds += r.segmentation_ms / 1000;
     summary.search_seconds += r.search_ms / 1000;
     ++summary.frames;
-
-    PoseRecord record;
-    if (r.has_pose) {
-      record = MakePoseRecord(frame.index, model, r.params);
-      record.objective = r.objective;
-      ++summary.with_pose;
-    } else {
-      record.frame = frame.index;
-    }
-    record.ms = ms;
+    summary.with_pose += r.has_pose;
+    r.record.ms = ms;
     if (r.status == TrackStatus::kInitialized) ++summary.initializations;
     if (r.status == TrackStatus::kLost) ++summary.lost;
-    if (r.status == TrackStatus::kLost || !r.has_pose) record.status = TrackStatusName(r.status);
-    writer.Write(record);
+    writer.Write(r.record);
 
     if (overlay) {
       char caption[128];
       std::snprintf(caption, sizeof caption, "frame %d  %s  E=%.2f  %.0f ms", frame.index,
                     TrackStatusName(r.status), r.objective, ms);
-      if (r.has_pose) decoder.Decode(r.params, prims);
-      overlay->Write({frame.rgb.empty() ? nullptr : &frame.rgb, &frame.depth_mm,
-                      r.has_pose ? std::span<const Primitive>(prims) : std::span<const Primitive>(),
-                      r.has_pose ? std::span<const Eigen::Vector3d>(r.keypoints_mm)
-                                 : std::span<const Eigen::Vector3d>(),
-                      caption});
+      overlay->Write({frame.rgb.empty() ? nullptr : &frame.rgb, &frame.depth_mm, r.primitives, r.keypoints, caption});
     }
     if (progress) progress(i + 1, n);
   }
@@ -110,7 +219,8 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
 void RegisterTrackCommands(CLI::App* app) {
   auto o = std::make_shared<TrackOptions>();
   auto init = std::make_shared<std::string>("auto");
-  CLI::App* track = app->add_subcommand("track", "Track one hand through a depth (+ colour) sequence");
+  CLI::App* track =
+      app->add_subcommand("track", "Track one hand, or two interacting hands, through a depth (+ colour) sequence");
   track->add_option("--input", o->input_dir, "Sequence folder")->required();
   track->add_option("--out", o->poses_path, "Output poses, JSON lines")->required();
   track->add_option("--format", o->format, "mbtrack | nyu");
@@ -121,7 +231,10 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--seed", o->tracker.seed, "Random seed");
   track->add_option("--init", *init, "auto | groundtruth");
   track->add_option("--tile", o->tracker.tile, "Observation tile side, pixels");
-  track->add_option("--side", o->side, "right | left");
+  track->add_option("--side", o->side, "right | left (one hand)");
+  track->add_option("--hands", o->hands, "1, or 2 (a left and a right hand, tracked jointly)");
+  track->add_option("--collision-weight", o->collision_weight,
+                    "Two hands: weight of their collision-sphere interpenetration (per mm, 0 = off)");
   track->add_option("--hand-spec", o->hand_spec_path, "Hand dimensions JSON");
   track->add_option("--max-frames", o->max_frames, "Track only the first N frames");
   track->add_option("--skin-model", o->skin_model_path, "Skin colour model JSON (default: built-in)");
@@ -138,7 +251,8 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--spread-quaternion", o->tracker.spread_quaternion, "Per-frame quaternion spread");
   track->add_option("--spread-angle", o->tracker.spread_angle_rad, "Per-frame finger angle spread, rad");
   track->add_option("--lost-objective", o->tracker.lost_objective, "Objective above which the hand is lost");
-  track->callback([o, init] {
+  track->callback([o, init, track] {
+    if (o->hands == 2 && track->count("--generations") == 0) o->tracker.generations = 45;  // attachment C
     if (*init == "auto") {
       o->init = TrackInit::kAuto;
     } else if (*init == "groundtruth") {

@@ -113,11 +113,11 @@ void OverlayWriter::Write(const OverlayFrame& f) {
       }
     }
   }
-  if (f.keypoints_mm.size() == 21) {
+  for (size_t hand = 0; hand + 21 <= f.keypoints_mm.size(); hand += 21) {  // 21 per hand
     std::array<cv::Point, 21> px;
     bool in_front = true;
     for (int i = 0; i < 21; ++i) {
-      const Eigen::Vector3d& p = f.keypoints_mm[i];
+      const Eigen::Vector3d& p = f.keypoints_mm[hand + i];
       in_front = in_front && p.z() > kNearPlaneMm;
       if (!in_front) break;
       const Eigen::Vector2d uv = impl_->camera.ProjectCam(p);

@@ -1,5 +1,6 @@
-// `mbtrack track`: single-hand tracking of a depth (+ colour) sequence, poses out as JSON lines,
-// an optional overlay video.
+// `mbtrack track`: tracking of one hand (attachment B) or two interacting hands (attachment C,
+// --hands 2) through a depth (+ colour) sequence, poses out as JSON lines, an optional overlay
+// video.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +9,7 @@
 
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/track/hand_tracker.h"
+#include "mbtrack/track/two_hand_tracker.h"
 
 namespace mbtrack {
 
@@ -19,21 +21,25 @@ struct TrackOptions {
   std::string poses_path;          // output JSON lines
   std::string overlay_path;        // optional: OUT.mp4 | OUT.avi | OUTDIR
   std::string hand_spec_path;      // optional hand dimensions
-  std::string side = "right";
+  std::string side = "right";      // one hand: which
+  int hands = 1;                   // 1 or 2 (left and right, tracked jointly)
+  double collision_weight = 0.0;   // two hands: weight of their interpenetration
   std::string skin_model_path;     // optional skin colour model (default: the built-in prior)
   bool depth_only = false;         // ignore colour even when the sequence has it
   SkinDetectorOptions skin;
   TrackInit init = TrackInit::kAuto;
   int threads = 0;
   int max_frames = 0;  // 0 = all
+  /// The search settings; for two hands the command line's default generations are 45
+  /// (attachment C) instead of 25.
   HandTrackerOptions tracker;
 };
 
 struct TrackSummary {
   int frames = 0;
   int with_pose = 0;
-  int lost = 0;
-  int initializations = 0;
+  int lost = 0;             // frames where a hand was lost
+  int initializations = 0;  // frames where a hand was (re-)initialized
   double estimation_seconds = 0;  // inside the tracker only
   double total_seconds = 0;       // reading, tracking, writing
   double skin_seconds = 0;          // skin detection (part of estimation)

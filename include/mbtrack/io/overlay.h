@@ -20,7 +20,7 @@ struct OverlayFrame {
   const Image<std::array<std::uint8_t, 3>>* rgb = nullptr;  // background; null: depth shown
   const Image<float>* depth_mm = nullptr;                   // used when rgb is null
   std::span<const Primitive> primitives;                    // the fitted model (empty: none)
-  std::span<const Eigen::Vector3d> keypoints_mm;            // 21 keypoints, camera frame
+  std::span<const Eigen::Vector3d> keypoints_mm;            // 21 keypoints per hand, camera frame
   std::string caption;                                      // e.g. "frame 12  tracked  E=3.2"
 };
 

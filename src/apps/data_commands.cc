@@ -39,7 +39,7 @@ void ParseView(const std::string& text, SynthOptions* options) {
 std::string RunSynth(const SynthCommandOptions& c) {
   if (c.out_dir.empty()) throw std::invalid_argument("--out is required");
   SynthOptions o = c.synth;
-  o.motion = ParseHandMotion(c.motion);
+  o.motion = c.motion.empty() ? DefaultMotion(o.hands) : ParseHandMotion(c.motion);
   if (!c.view.empty()) ParseView(c.view, &o);
   if (c.side == "right" || c.side == "left") {
     o.side = c.side == "right" ? Side::kRight : Side::kLeft;
@@ -146,16 +146,19 @@ std::string RunSkinDetect(const SkinDetectCommandOptions& o) {
 
 void RegisterDataCommands(CLI::App* app) {
   auto synth = std::make_shared<SynthCommandOptions>();
-  CLI::App* s = app->add_subcommand("synth", "Synthesize an RGB-D hand sequence with ground truth");
+  CLI::App* s = app->add_subcommand("synth", "Synthesize an RGB-D sequence of one or two hands with ground truth");
   s->add_option("--out", synth->out_dir, "Output sequence folder")->required();
   s->add_option("--frames", synth->synth.frames, "Number of frames (30 per second)");
   s->add_option("--seed", synth->synth.seed, "Random seed (motion and noise)");
   s->add_option("--distance-mm", synth->synth.distance_mm, "Mean camera-to-palm distance (mm)");
   s->add_option("--depth-noise-mm", synth->synth.depth_noise_mm, "Gaussian depth noise sigma (mm)");
   s->add_option("--skin-flip-pct", synth->synth.skin_flip_pct, "Percentage of pixels with flipped skin label");
-  s->add_option("--motion", synth->motion, "waving, palm_rotation, fingers, grasp or everyday");
+  s->add_option("--hands", synth->synth.hands, "1, or 2: a left and a right hand interacting");
+  s->add_option("--motion", synth->motion,
+                "One hand: waving, palm_rotation, fingers, grasp or everyday (default); two hands: crossing, "
+                "one_in_front, clasping, interleaved_fingers, palm_touch or interaction (default)");
   s->add_option("--view", synth->view, "Camera position AZ,EL in degrees on the sphere around the hand");
-  s->add_option("--side", synth->side, "right or left hand");
+  s->add_option("--side", synth->side, "right or left hand (one hand)");
   s->add_option("--skin-tone", synth->skin_tone, "light, medium, tan, brown or dark");
   s->add_option("--scene", synth->scene, "wall_desk or none (only the hand)");
   s->add_option("--dropout-pct", synth->synth.dropout_pct, "Random depth dropouts (percent of pixels)");

@@ -41,7 +41,9 @@ Sequence Synthesize(const SynthOptions& synth_options, bool depth_only) {
     HandFrame h{std::move(f.depth_mm), {}};
     if (!depth_only) h.skin = DetectSkin(skin, f.rgb, SkinDetectorOptions{});
     s.frames.push_back(std::move(h));
-    s.truth.push_back(synth.params(i));
+    std::array<double, kHandParams> truth;
+    std::copy_n(synth.params(i).begin(), kHandParams, truth.begin());
+    s.truth.push_back(truth);
   }
   return s;
 }

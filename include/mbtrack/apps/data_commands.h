@@ -18,7 +18,7 @@ namespace mbtrack {
 struct SynthCommandOptions {
   std::string out_dir;
   SynthOptions synth;
-  std::string motion = "everyday";
+  std::string motion;         // empty = DefaultMotion(synth.hands)
   std::string view;          // "AZ,EL" in degrees; empty = 0,0
   std::string side = "right";
   std::string skin_tone = "medium";

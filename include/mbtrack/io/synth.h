@@ -1,7 +1,9 @@
 // Synthetic RGB-D hand sequences with ground truth (attachment B §3 and issue 3 §5): procedural
 // everyday hand motions rendered by the analytic renderer at full resolution, seen by a
 // Kinect-like sensor, written in the mbtrack sequence layout (io/sequence.h) with
-// groundtruth.jsonl and true hand masks.
+// groundtruth.jsonl and true hand masks. With `hands = 2` (issue 4): two strongly interacting
+// hands (crossing, one in front of the other, clasping, interleaved fingers, a finger on the
+// other palm), rendered together so they occlude each other, kept from interpenetrating.
 //
 // The sensor model (docs/data.md, "Synthetic sequences"), applied in this order to the rendered
 // scene depth: Gaussian depth noise; projector shadows (pixels the IR projector, `baseline_mm`
@@ -19,6 +21,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,12 +32,31 @@
 
 namespace mbtrack {
 
-/// Procedural motions; kEveryday strings the others together with smooth transitions.
-enum class HandMotion { kWaving, kPalmRotation, kFingers, kGrasp, kEveryday };
-/// "waving", "palm_rotation", "fingers", "grasp", "everyday".
+/// Procedural motions. One hand: kWaving .. kGrasp; kEveryday strings those four together with
+/// smooth transitions. Two hands (left and right together): kCrossing .. kPalmTouch;
+/// kInteraction strings those five together likewise.
+enum class HandMotion {
+  kWaving,
+  kPalmRotation,
+  kFingers,
+  kGrasp,
+  kEveryday,
+  kCrossing,     // the hands swap sides, one passing ~70 mm in front of the other
+  kOneInFront,   // one hand moves in front of the other, hiding most of it, and back
+  kClasping,     // palms together, each hand's fingers wrapped around the other hand
+  kInterleaved,  // palms facing, fingers spread and flexed into the other hand's gaps
+  kPalmTouch,    // the right index finger (others curled) touches the left palm
+  kInteraction,
+};
+/// "waving", "palm_rotation", "fingers", "grasp", "everyday", "crossing", "one_in_front",
+/// "clasping", "interleaved_fingers", "palm_touch", "interaction".
 const char* HandMotionName(HandMotion motion);
 /// Inverse of HandMotionName; throws std::invalid_argument naming the choices.
 HandMotion ParseHandMotion(const std::string& name);
+/// Whether `motion` moves two hands.
+bool IsTwoHandMotion(HandMotion motion);
+/// The default motion for a hand count: kEveryday for 1, kInteraction for 2.
+HandMotion DefaultMotion(int hands);
 
 /// What surrounds the hand: a wall 700 mm behind the hand's mean position and a desk 300 mm
 /// below it (both seen in depth and colour), or nothing (depth 0, a dark grey colour).
@@ -52,12 +74,18 @@ struct SynthOptions {
   int frames = 100;
   std::uint64_t seed = 1;
   double fps = 30.0;
+  /// 1, or 2: a left and a right hand (in that order everywhere: parameters 0-26 are the left
+  /// hand's, 27-53 the right hand's, as CompositeDecoder children {left, right}).
+  int hands = 1;
+  /// A one-hand motion for hands = 1, a two-hand motion for hands = 2 (DefaultMotion).
   HandMotion motion = HandMotion::kEveryday;
-  Side side = Side::kRight;
-  /// Mean distance of the palm centre from the camera (0.5 to 2.5 m in the paper).
+  Side side = Side::kRight;  // of the one hand; ignored for two hands
+  /// Mean distance of the palm centre (two hands: of the pair's mean position) from the camera
+  /// (0.5 to 2.5 m in the paper).
   double distance_mm = 500.0;
-  /// Camera on the sphere of radius distance_mm around the hand's mean position: azimuth
-  /// rotates it to the right about the vertical, elevation lifts it; (0, 0) looks at the palm.
+  /// Camera on the sphere of radius distance_mm around the hand's (the pair's) mean position:
+  /// azimuth rotates it to the right about the vertical, elevation lifts it; (0, 0) looks at the
+  /// palm (at a person facing the camera, right hand on the image's left).
   double view_azimuth_deg = 0.0;
   double view_elevation_deg = 0.0;
   Intrinsics intrinsics;  // Kinect v1 defaults (core/camera.h)
@@ -91,7 +119,9 @@ struct SynthOptions {
 struct SynthFrame {
   Image<float> depth_mm;            // as the sensor reports it (0 = none)
   Image<Rgb8> rgb;
-  Image<std::uint8_t> hand_mask;    // 1 where the hand is visible (before any sensor effect)
+  /// Where a hand is visible (before any sensor effect): 1 for the one hand; for two hands 1 for
+  /// the left, 2 for the right. The mask PNGs are binary (WriteMaskPng: 0/255).
+  Image<std::uint8_t> hand_mask;
   Image<float> clean_depth_mm;      // rendered scene depth, no sensor effects
 };
 
@@ -102,10 +132,14 @@ struct SynthScratch {
   Image<std::uint8_t> labels, lost, edge;
 };
 
-/// The hand's parameters for each frame, in the camera frame (the camera is the world), at
-/// realistic speeds; angles within the anatomical bounds. Throws std::invalid_argument for
-/// invalid options.
-std::vector<std::array<double, kHandParams>> SynthesizeMotion(const SynthOptions& options);
+/// Maximum interpenetration of the two hands' collision spheres (HandInterpenetrationMm, a sum
+/// over sphere pairs) left in two-hand ground truth; larger overlaps are pushed apart.
+inline constexpr double kSynthInterpenetrationToleranceMm = 3.0;
+
+/// The hands' parameters for each frame: kHandParams x options.hands values per frame (left hand
+/// first for two), in the camera frame (the camera is the world), at realistic speeds; angles
+/// within the anatomical bounds. Throws std::invalid_argument for invalid options.
+std::vector<std::vector<double>> SynthesizeMotion(const SynthOptions& options);
 
 /// Renders frames of one synthetic sequence. Immutable after construction; Render() is
 /// thread-safe.
@@ -117,10 +151,13 @@ class SequenceSynthesizer {
   const SynthOptions& options() const { return options_; }
   /// The depth (= colour) camera: the options' intrinsics at the origin.
   const Camera& camera() const { return camera_; }
-  const HandModel& model() const { return decoder_.model(); }
+  int num_hands() const { return static_cast<int>(models_.size()); }
+  /// Hand `hand` (two hands: 0 = left, 1 = right).
+  const HandModel& model(int hand = 0) const { return models_.at(hand); }
+  std::span<const HandModel> models() const { return models_; }
   int num_frames() const { return static_cast<int>(params_.size()); }
-  /// Ground-truth parameters of frame i (camera frame).
-  const std::array<double, kHandParams>& params(int i) const { return params_.at(i); }
+  /// Ground-truth parameters of frame i (camera frame): kHandParams x num_hands() values.
+  std::span<const double> params(int i) const { return params_.at(i); }
   SynthFrame Render(int i) const;
   /// Renders frame i into *frame, reusing its buffers and those of *scratch.
   void Render(int i, SynthFrame* frame, SynthScratch* scratch) const;
@@ -128,8 +165,9 @@ class SequenceSynthesizer {
  private:
   SynthOptions options_;
   Camera camera_;
-  HandDecoder decoder_;
-  std::vector<std::array<double, kHandParams>> params_;
+  std::vector<HandModel> models_;
+  std::vector<HandDecoder> decoders_;  // labels 1-37 (left or the one hand), 38-74 (right)
+  std::vector<std::vector<double>> params_;
   std::vector<std::uint64_t> frame_seeds_;
   Image<float> background_depth_mm_;  // the static scene, 0 where nothing
   Image<Rgb8> background_rgb_;

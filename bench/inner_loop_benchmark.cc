@@ -9,10 +9,11 @@
 namespace mbtrack {
 namespace {
 
-// Args: tile side, batch size, threads.
+// Args: tile side, batch size, threads, hands.
 void EvaluateHandBatch(benchmark::State& state) {
   const int tile = static_cast<int>(state.range(0)), batch = static_cast<int>(state.range(1));
-  const HandBenchmarkScene scene = MakeHandBenchmarkScene(tile, batch, 1, 600, 1);
+  const int hands = static_cast<int>(state.range(3));
+  const HandBenchmarkScene scene = MakeHandBenchmarkScene(tile, batch, 1, 600, 1, 8, hands);
   ThreadTeam team(static_cast<int>(state.range(2)));
   HypothesisEvaluator evaluator(scene.decoder, &team);
   evaluator.SetObservations(scene.tile_cameras, scene.observations);
@@ -26,12 +27,19 @@ void EvaluateHandBatch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * batch);  // items/s = hypotheses per second
 }
 BENCHMARK(EvaluateHandBatch)
-    ->ArgsProduct({{16, 32, 64, 128, 256}, {64}, {1, 2}})
-    ->ArgNames({"tile", "batch", "threads"})
+    ->ArgsProduct({{16, 32, 64, 128, 256}, {64}, {1, 2}, {1}})
+    ->ArgNames({"tile", "batch", "threads", "hands"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+// Attachment C's joint two-hand hypotheses (74 primitives, 54 parameters).
+BENCHMARK(EvaluateHandBatch)
+    ->Name("EvaluateTwoHandBatch")
+    ->ArgsProduct({{64, 96}, {64}, {1, 2}, {2}})
+    ->ArgNames({"tile", "batch", "threads", "hands"})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 // A fixed amount of work (100 batches of 64 at 64x64, one thread) for instruction counting.
-BENCHMARK(EvaluateHandBatch)->Name("EvaluateHandBatchFixed")->Args({64, 64, 1})->Iterations(100);
+BENCHMARK(EvaluateHandBatch)->Name("EvaluateHandBatchFixed")->Args({64, 64, 1, 1})->Iterations(100);
 
 }  // namespace
 }  // namespace mbtrack

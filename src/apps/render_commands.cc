@@ -60,6 +60,7 @@ std::string BenchRenderOptions::Validate() const {
   if (views < 1 || views > 16) return "--views must be in [1, 16]";
   if (!(seconds > 0 && seconds <= 600)) return "--seconds must be in (0, 600]";
   if (batches < 0) return "--batches must be >= 0";
+  if (hands != 1 && hands != 2) return "--hands must be 1 or 2";
   if (!(distance_mm >= 200 && distance_mm <= 5000)) return "--distance-mm must be in [200, 5000]";
   return {};
 }
@@ -77,7 +78,7 @@ std::string BenchRenderResult::Report() const {
 BenchRenderResult RunBenchRender(const BenchRenderOptions& o) {
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   const HandBenchmarkScene scene =
-      MakeHandBenchmarkScene(o.tile, o.batch, o.views, o.distance_mm, o.seed);
+      MakeHandBenchmarkScene(o.tile, o.batch, o.views, o.distance_mm, o.seed, 8, o.hands);
   ThreadTeam team(o.threads);
   HypothesisEvaluator evaluator(scene.decoder, &team);
   evaluator.SetObservations(scene.tile_cameras, scene.observations);
@@ -165,6 +166,7 @@ void RegisterRenderCommands(CLI::App* app, CLI::App* bench) {
   br->add_option("--seconds", bench_opt->seconds, "Measuring time");
   br->add_option("--distance-mm", bench_opt->distance_mm, "Hand distance from the camera");
   br->add_option("--seed", bench_opt->seed, "Random seed of the poses");
+  br->add_option("--hands", bench_opt->hands, "1, or 2 (two-hand hypotheses, 54 parameters)");
   br->add_option("--batches", bench_opt->batches, "Run exactly this many batches (overrides --seconds)");
   br->callback([bench_opt] {
     const BenchRenderResult r = RunBenchRender(*bench_opt);

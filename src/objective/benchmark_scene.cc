@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "mbtrack/model/composite_decoder.h"
 #include "mbtrack/model/hand_pose_sampling.h"
 #include "mbtrack/render/tile_renderer.h"
 
@@ -21,18 +22,33 @@ Eigen::Quaterniond Perturbed(const Eigen::Quaterniond& q, Rng& rng, double sigma
 }  // namespace
 
 HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double distance_mm,
-                                          std::uint64_t seed, int num_batches) {
+                                          std::uint64_t seed, int num_batches, int hands) {
   if (tile < 1 || tile > 4096 || batch < 1 || views < 1 || num_batches < 1) {
     throw std::invalid_argument("benchmark scene: tile, batch, views and batches must be >= 1");
   }
+  if (hands != 1 && hands != 2) throw std::invalid_argument("benchmark scene: hands must be 1 or 2");
   HandBenchmarkScene scene;
-  auto decoder = std::make_shared<HandDecoder>(HandModel());
-  scene.decoder = decoder;
+  std::vector<Side> sides = {Side::kRight};
+  if (hands == 2) {
+    sides = {Side::kLeft, Side::kRight};
+    scene.decoder = std::make_shared<CompositeDecoder>(std::vector<std::shared_ptr<const Decoder>>{
+        std::make_shared<HandDecoder>(HandModel(HandSpec::Default(), Side::kLeft)),
+        std::make_shared<HandDecoder>(HandModel(HandSpec::Default(), Side::kRight))});
+  } else {
+    scene.decoder = std::make_shared<HandDecoder>(HandModel());
+  }
   Rng rng(seed);
   const Eigen::Vector3d centre(0, 0, distance_mm);
-  const auto base = RandomHandPose(rng, centre);
-  std::vector<Primitive> prims(kHandPrimitives);
-  decoder->Decode(base, prims);
+  // Hand centres: the single hand at the centre; two hands 70 mm left and right of it.
+  std::vector<Eigen::Vector3d> centres = {centre};
+  if (hands == 2) centres = {centre + Eigen::Vector3d(70, 0, 0), centre - Eigen::Vector3d(70, 0, 20)};
+  std::vector<double> base;
+  for (int h = 0; h < hands; ++h) {
+    const auto p = RandomHandPose(rng, centres[h]);
+    base.insert(base.end(), p.begin(), p.end());
+  }
+  std::vector<Primitive> prims(scene.decoder->num_primitives());
+  scene.decoder->Decode(base, prims);
   for (int v = 0; v < views; ++v) {
     // Cameras rotated about the hand's vertical axis through its centre.
     Camera cam;
@@ -49,18 +65,21 @@ HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double
     scene.tile_cameras.push_back(tile_cam);
     scene.observations.push_back(ObservationTile::FromImages(img.depth_mm, img.labels));
   }
-  const Eigen::Quaterniond q0(base[3], base[4], base[5], base[6]);
   scene.batches.resize(num_batches);
   for (auto& b : scene.batches) {
     for (int i = 0; i < batch; ++i) {
-      auto p = RandomHandPose(rng, centre + Eigen::Vector3d(rng.Normal(0, 10), rng.Normal(0, 10),
-                                                             rng.Normal(0, 10)));
-      const Eigen::Quaterniond q = Perturbed(q0, rng, 15 * std::numbers::pi / 180 / std::sqrt(3.0));
-      p[3] = q.w();
-      p[4] = q.x();
-      p[5] = q.y();
-      p[6] = q.z();
-      b.insert(b.end(), p.begin(), p.end());
+      for (int h = 0; h < hands; ++h) {
+        const double* b0 = base.data() + h * kHandParams;
+        const Eigen::Quaterniond q0(b0[3], b0[4], b0[5], b0[6]);
+        auto p = RandomHandPose(rng, centres[h] + Eigen::Vector3d(rng.Normal(0, 10), rng.Normal(0, 10),
+                                                                   rng.Normal(0, 10)));
+        const Eigen::Quaterniond q = Perturbed(q0, rng, 15 * std::numbers::pi / 180 / std::sqrt(3.0));
+        p[3] = q.w();
+        p[4] = q.x();
+        p[5] = q.y();
+        p[6] = q.z();
+        b.insert(b.end(), p.begin(), p.end());
+      }
     }
   }
   return scene;

@@ -27,6 +27,7 @@ struct BenchRenderOptions {
   int batches = 0;         // if > 0: run exactly this many batches instead (instruction counts)
   double distance_mm = 600;
   std::uint64_t seed = 1;
+  int hands = 1;           // 2: attachment C's joint two-hand hypotheses
 
   std::string Validate() const;
 };

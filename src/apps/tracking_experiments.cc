@@ -18,6 +18,7 @@
 #include "mbtrack/io/synth.h"
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/track/hand_tracker.h"
+#include "mbtrack/track/two_hand_tracker.h"
 
 namespace mbtrack {
 namespace {
@@ -27,62 +28,109 @@ using Clock = std::chrono::steady_clock;
 // A synthesized sequence kept in memory as the tracker sees it: depth, skin map, truth.
 struct Sequence {
   Camera camera;
-  HandModel model;
+  std::vector<HandModel> models;  // one hand, or left and right
   std::vector<HandFrame> frames;
-  std::vector<std::array<double, kHandParams>> truth;
+  std::vector<std::vector<double>> truth;  // 27 per hand per frame
 };
 
 Sequence Synthesize(const SynthOptions& synth_options, bool depth_only) {
   const SequenceSynthesizer synth(synth_options);
-  Sequence s{synth.camera(), synth.model(), {}, {}};
+  Sequence s{synth.camera(), {synth.models().begin(), synth.models().end()}, {}, {}};
   const SkinModel skin = DefaultSkinModel();
+  SkinDetectorOptions detector;
+  detector.blobs = synth.num_hands();
   for (int i = 0; i < synth.num_frames(); ++i) {
     SynthFrame f = synth.Render(i);
     HandFrame h{std::move(f.depth_mm), {}};
-    if (!depth_only) h.skin = DetectSkin(skin, f.rgb, SkinDetectorOptions{});
+    if (!depth_only) h.skin = DetectSkin(skin, f.rgb, detector);
     s.frames.push_back(std::move(h));
-    std::array<double, kHandParams> truth;
-    std::copy_n(synth.params(i).begin(), kHandParams, truth.begin());
-    s.truth.push_back(truth);
+    s.truth.emplace_back(synth.params(i).begin(), synth.params(i).end());
   }
   return s;
 }
 
-double KeypointError(const HandModel& model, const HandTrackResult& r,
-                     const std::array<double, kHandParams>& truth) {
-  const auto gt = model.Keypoints(truth);
+// Mean keypoint error over the hands of one frame, mm.
+double KeypointError(const Sequence& s, int frame, int hand, std::span<const Eigen::Vector3d> keypoints) {
+  const auto gt = s.models[hand].Keypoints(std::span<const double>(s.truth[frame]).subspan(hand * kHandParams, kHandParams));
   double e = 0;
-  for (int k = 0; k < kHandKeypoints; ++k) e += (r.keypoints_mm[k] - gt[k]).norm();
+  for (int k = 0; k < kHandKeypoints; ++k) e += (keypoints[k] - gt[k]).norm();
   return e / kHandKeypoints;
 }
 
 struct RunResult {
-  double mean_error_mm = 0;  // frames without a pose count with kNoPoseErrorMm
-  double seconds = 0;        // inside the tracker
+  double mean_error_mm = 0;  // over frames and hands; no pose counts kNoPoseErrorMm
+  double seconds = 0;        // inside the tracker(s)
   int frames = 0;
 };
 constexpr double kNoPoseErrorMm = 100.0;
 
+// How two hands are tracked: attachment C's joint model, or the baseline of two independent
+// single-hand trackers (each sees the whole observation and explains it with one hand).
+struct TwoHandMode {
+  bool independent = false;
+  double collision_weight = 0;
+};
+
 // Tracks a sequence from its ground-truth first pose.
-RunResult TrackSequence(const Sequence& s, const HandTrackerOptions& options, int threads) {
-  HandTracker tracker(s.camera, s.model, options, threads);
-  tracker.SetPose(s.truth[0]);
+RunResult TrackSequence(const Sequence& s, const HandTrackerOptions& options, int threads,
+                        const TwoHandMode& mode = {}) {
   RunResult r;
   double sum = 0;
-  for (size_t i = 1; i < s.frames.size(); ++i) {
+  const int hands = static_cast<int>(s.models.size());
+  auto timed = [&](auto&& fn) {
     const auto t0 = Clock::now();
-    const HandTrackResult t = tracker.Track(s.frames[i]);
+    fn();
     r.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    sum += t.has_pose ? KeypointError(s.model, t, s.truth[i]) : kNoPoseErrorMm;
-    ++r.frames;
+  };
+  if (hands == 2 && !mode.independent) {
+    TwoHandTrackerOptions t;
+    t.search = options;
+    t.collision_weight = mode.collision_weight;
+    TwoHandTracker tracker(s.camera, s.models[0], s.models[1], t, threads);
+    tracker.SetPose(s.truth[0]);
+    for (size_t i = 1; i < s.frames.size(); ++i) {
+      TwoHandTrackResult res;
+      timed([&] { res = tracker.Track(s.frames[i]); });
+      for (int h = 0; h < 2; ++h) {
+        sum += res.hands[h].has_pose ? KeypointError(s, i, h, res.hands[h].keypoints_mm) : kNoPoseErrorMm;
+      }
+      ++r.frames;
+    }
+  } else {
+    std::vector<std::unique_ptr<HandTracker>> trackers;
+    for (int h = 0; h < hands; ++h) {
+      trackers.push_back(std::make_unique<HandTracker>(s.camera, s.models[h], options, threads));
+      trackers.back()->SetPose(std::span<const double>(s.truth[0]).subspan(h * kHandParams, kHandParams));
+    }
+    for (size_t i = 1; i < s.frames.size(); ++i) {
+      for (int h = 0; h < hands; ++h) {
+        HandTrackResult res;
+        timed([&] { res = trackers[h]->Track(s.frames[i]); });
+        sum += res.has_pose ? KeypointError(s, i, h, res.keypoints_mm) : kNoPoseErrorMm;
+      }
+      ++r.frames;
+    }
   }
-  r.mean_error_mm = sum / std::max(r.frames, 1);
+  r.mean_error_mm = sum / std::max(r.frames * hands, 1);
   return r;
+}
+
+// The search settings of the experiments: attachment B's for one hand, C's for two.
+HandTrackerOptions DefaultSearch(int hands) {
+  return hands == 2 ? TwoHandTrackerOptions{}.search : HandTrackerOptions{};
+}
+
+std::string BudgetName(int hands) {
+  const HandTrackerOptions o = DefaultSearch(hands);
+  return std::to_string(o.particles) + " x " + std::to_string(o.generations);
 }
 
 SynthOptions BaseSynth(const TrackingExperimentOptions& o, int repetition) {
   SynthOptions s;
   s.frames = o.frames;
+  s.hands = o.hands;
+  s.motion = DefaultMotion(o.hands);
+  if (o.hands == 2) s.distance_mm = 600;  // the default two-hand sequence
   s.seed = 1 + repetition;
   s.write_masks = false;
   s.threads = o.threads;
@@ -134,11 +182,13 @@ class Report {
 };
 
 void Budget(const TrackingExperimentOptions& o, Report* rep) {
-  const int particles[] = {8, 16, 32, 64, 128};
-  const int generations[] = {5, 10, 15, 20, 25, 30, 40, 50};
+  const std::vector<int> particles = o.hands == 2 ? std::vector<int>{16, 32, 64, 128} : std::vector<int>{8, 16, 32, 64, 128};
+  const std::vector<int> generations =
+      o.hands == 2 ? std::vector<int>{10, 20, 30, 45, 60} : std::vector<int>{5, 10, 15, 20, 25, 30, 40, 50};
   std::vector<Sequence> seqs;
   for (int r = 0; r < o.repetitions; ++r) seqs.push_back(Synthesize(BaseSynth(o, r), o.depth_only));
-  rep->Line("### Error against PSO budget (0.5 m, noise-free, median over sequences, mm)\n");
+  rep->Line("### Error against PSO budget (" + std::to_string(BaseSynth(o, 0).distance_mm / 1000).substr(0, 3) +
+            " m, noise-free, median over sequences, mm)\n");
   std::string header = "| particles \\ generations |", rule = "|---|";
   for (int g : generations) {
     header += " " + std::to_string(g) + " |";
@@ -147,11 +197,11 @@ void Budget(const TrackingExperimentOptions& o, Report* rep) {
   rep->Line(header);
   rep->Line(rule);
   PlotPanel panel{"Error against PSO budget", "generations", "median mean keypoint error (mm)", {}};
-  for (size_t pi = 0; pi < std::size(particles); ++pi) {
+  for (size_t pi = 0; pi < particles.size(); ++pi) {
     std::string row = "| " + std::to_string(particles[pi]) + " |";
     std::vector<double> xs, ys;
     for (int g : generations) {
-      HandTrackerOptions t;
+      HandTrackerOptions t = DefaultSearch(o.hands);
       t.particles = particles[pi];
       t.generations = g;
       std::vector<double> errors;
@@ -173,7 +223,7 @@ void Budget(const TrackingExperimentOptions& o, Report* rep) {
 void Sweep(const TrackingExperimentOptions& o, Report* rep, const std::string& title,
            const std::string& unit, const std::vector<double>& values,
            const std::function<void(double, SynthOptions*)>& setup, const std::string& file) {
-  rep->Line("### " + title + " (64 particles x 25 generations, " +
+  rep->Line("### " + title + " (" + BudgetName(o.hands) + ", " +
             std::to_string(o.repetitions) + " sequences of " + std::to_string(o.frames) +
             " frames)\n");
   rep->Line("| " + unit + " | mean keypoint error (mm) | median over sequences (mm) | frames/s |");
@@ -186,7 +236,7 @@ void Sweep(const TrackingExperimentOptions& o, Report* rep, const std::string& t
     for (int r = 0; r < o.repetitions; ++r) {
       SynthOptions s = BaseSynth(o, r);
       setup(v, &s);
-      const RunResult res = TrackSequence(Synthesize(s, o.depth_only), HandTrackerOptions{}, o.threads);
+      const RunResult res = TrackSequence(Synthesize(s, o.depth_only), DefaultSearch(o.hands), o.threads);
       errors.push_back(res.mean_error_mm);
       seconds += res.seconds;
       frames += res.frames;
@@ -198,7 +248,7 @@ void Sweep(const TrackingExperimentOptions& o, Report* rep, const std::string& t
     xs.push_back(v);
     ys.push_back(Mean(errors));
   }
-  PlotPanel panel{title, unit, "mean keypoint error (mm)", {Series("64 x 25", xs, ys, 0)}};
+  PlotPanel panel{title, unit, "mean keypoint error (mm)", {Series(BudgetName(o.hands), xs, ys, 0)}};
   WritePlotPng(rep->Path(file), {{panel}});
   rep->Line("\n![" + file + "](" + file + ")\n");
 }
@@ -220,7 +270,7 @@ void Noise(const TrackingExperimentOptions& o, Report* rep) {
         s.distance_mm = 1000;
         s.depth_noise_mm = sigma;
         s.skin_flip_pct = flips[fi];
-        errors.push_back(TrackSequence(Synthesize(s, o.depth_only), HandTrackerOptions{}, o.threads).mean_error_mm);
+        errors.push_back(TrackSequence(Synthesize(s, o.depth_only), DefaultSearch(o.hands), o.threads).mean_error_mm);
       }
       char cell[32];
       std::snprintf(cell, sizeof cell, " %.1f |", Mean(errors));
@@ -241,7 +291,8 @@ void Viewpoint(const TrackingExperimentOptions& o, Report* rep) {
   // Eight cameras on the hemisphere in front of the hand.
   const double views[8][2] = {{0, 0},   {45, 0},  {-45, 0}, {0, 45},
                               {0, -30}, {45, 30}, {-45, 30}, {90, 20}};
-  rep->Line("### Error against viewpoint (0.5 m, 64 x 25)\n");
+  rep->Line("### Error against viewpoint (" + std::to_string(BaseSynth(o, 0).distance_mm / 1000).substr(0, 3) +
+            " m, " + BudgetName(o.hands) + ")\n");
   rep->Line("| azimuth, elevation (deg) | mean keypoint error (mm) |");
   rep->Line("|---|---|");
   std::vector<double> xs, ys;
@@ -251,7 +302,7 @@ void Viewpoint(const TrackingExperimentOptions& o, Report* rep) {
       SynthOptions s = BaseSynth(o, r);
       s.view_azimuth_deg = views[v][0];
       s.view_elevation_deg = views[v][1];
-      errors.push_back(TrackSequence(Synthesize(s, o.depth_only), HandTrackerOptions{}, o.threads).mean_error_mm);
+      errors.push_back(TrackSequence(Synthesize(s, o.depth_only), DefaultSearch(o.hands), o.threads).mean_error_mm);
     }
     char line[96];
     std::snprintf(line, sizeof line, "| %g, %g | %.1f |", views[v][0], views[v][1], Mean(errors));
@@ -259,7 +310,7 @@ void Viewpoint(const TrackingExperimentOptions& o, Report* rep) {
     xs.push_back(v + 1);
     ys.push_back(Mean(errors));
   }
-  PlotSeries s = Series("64 x 25", xs, ys, 0);
+  PlotSeries s = Series(BudgetName(o.hands), xs, ys, 0);
   s.line = false;
   WritePlotPng(rep->Path("viewpoint.png"),
                {{PlotPanel{"Error against viewpoint", "view (see table)", "mean keypoint error (mm)", {s}}}});
@@ -273,11 +324,19 @@ void Init(const TrackingExperimentOptions& o, Report* rep) {
   for (int r = 0; r < o.repetitions; ++r) {
     const Sequence s = Synthesize(BaseSynth(o, r), o.depth_only);
     for (size_t i = 0; i < s.frames.size(); i += std::max<size_t>(1, s.frames.size() / 10)) {
-      HandTracker tracker(s.camera, s.model, HandTrackerOptions{}, o.threads);
       const auto t0 = Clock::now();
-      const HandTrackResult t = tracker.Track(s.frames[i]);
+      if (o.hands == 2) {
+        TwoHandTracker tracker(s.camera, s.models[0], s.models[1], TwoHandTrackerOptions{}, o.threads);
+        const TwoHandTrackResult t = tracker.Track(s.frames[i]);
+        double e = 0;
+        for (int h = 0; h < 2; ++h) e += t.hands[h].has_pose ? KeypointError(s, i, h, t.hands[h].keypoints_mm) : kNoPoseErrorMm;
+        errors.push_back(e / 2);
+      } else {
+        HandTracker tracker(s.camera, s.models[0], HandTrackerOptions{}, o.threads);
+        const HandTrackResult t = tracker.Track(s.frames[i]);
+        errors.push_back(t.has_pose ? KeypointError(s, i, 0, t.keypoints_mm) : kNoPoseErrorMm);
+      }
       seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-      errors.push_back(t.has_pose ? KeypointError(s.model, t, s.truth[i]) : kNoPoseErrorMm);
     }
   }
   const double bins[] = {10, 20, 40, 80, 1e9};
@@ -301,9 +360,9 @@ void Init(const TrackingExperimentOptions& o, Report* rep) {
   }
   int within = 0;
   for (double e : errors) within += e < 40;
-  char line[128];
-  std::snprintf(line, sizeof line, "\nwithin 40 mm: %.0f%% (paper: 74%%); %.2f s per initialization\n",
-                100.0 * within / errors.size(), seconds / errors.size());
+  char line[160];
+  std::snprintf(line, sizeof line, "\nwithin 40 mm: %.0f%%%s; %.2f s per initialization\n",
+                100.0 * within / errors.size(), o.hands == 1 ? " (paper B: 74%)" : "", seconds / errors.size());
   rep->Line(line);
   PlotSeries s = Series("initializations", xs, ys, 0);
   s.line = false;
@@ -312,12 +371,69 @@ void Init(const TrackingExperimentOptions& o, Report* rep) {
   rep->Line("![init](init.png)\n");
 }
 
+// Two hands: what the joint model buys over two independent single-hand trackers (paper C:
+// 145 mm for those), and whether a collision-sphere term between the hands helps.
+void Models(const TrackingExperimentOptions& o, Report* rep, bool baseline) {
+  struct Variant {
+    std::string name;
+    TwoHandMode mode;
+  };
+  std::vector<Variant> variants;
+  if (baseline) {
+    variants = {{"joint 54-D model (attachment C)", {}}, {"two independent single-hand trackers", {true, 0}}};
+    rep->Line("### Joint model against two independent single-hand trackers (" +
+              std::to_string(o.repetitions) + " sequences of " + std::to_string(o.frames) + " frames, " +
+              BudgetName(2) + " per frame for the joint model, 64 x 45 per hand for the baseline)\n");
+  } else {
+    for (double w : {0.0, 0.003, 0.01, 0.03, 0.1}) {
+      char name[64];
+      std::snprintf(name, sizeof name, "collision weight %g /mm", w);
+      variants.push_back({name, {false, w}});
+    }
+    rep->Line("### Collision-sphere term between the hands (" + std::to_string(o.repetitions) +
+              " sequences of " + std::to_string(o.frames) + " frames, " + BudgetName(2) + ")\n");
+  }
+  rep->Line("| tracker | mean keypoint error (mm) | median over sequences (mm) | worst sequence (mm) | frames/s |");
+  rep->Line("|---|---|---|---|---|");
+  std::vector<Sequence> seqs;
+  for (int r = 0; r < o.repetitions; ++r) seqs.push_back(Synthesize(BaseSynth(o, r), o.depth_only));
+  std::vector<double> xs, ys;
+  for (size_t v = 0; v < variants.size(); ++v) {
+    std::vector<double> errors;
+    double seconds = 0;
+    int frames = 0;
+    for (const Sequence& s : seqs) {
+      const RunResult res = TrackSequence(s, DefaultSearch(2), o.threads, variants[v].mode);
+      errors.push_back(res.mean_error_mm);
+      seconds += res.seconds;
+      frames += res.frames;
+    }
+    char line[200];
+    std::snprintf(line, sizeof line, "| %s | %.1f | %.1f | %.1f | %.1f |", variants[v].name.c_str(), Mean(errors),
+                  Median(errors), *std::max_element(errors.begin(), errors.end()), frames / std::max(seconds, 1e-9));
+    rep->Line(line);
+    xs.push_back(baseline ? v + 1.0 : variants[v].mode.collision_weight);
+    ys.push_back(Mean(errors));
+  }
+  const std::string file = baseline ? "baseline.png" : "collision.png";
+  PlotSeries series = Series(BudgetName(2), xs, ys, 0);
+  series.line = !baseline;
+  WritePlotPng(rep->Path(file), {{PlotPanel{baseline ? "Joint (1) vs independent (2) trackers" : "Collision term",
+                                            baseline ? "tracker (see table)" : "collision weight (1/mm)",
+                                            "mean keypoint error (mm)", {series}}}});
+  rep->Line("\n![" + file + "](" + file + ")\n");
+}
+
 }  // namespace
 
 std::string TrackingExperimentOptions::Validate() const {
-  static const char* const kNames[] = {"all", "budget", "distance", "noise", "viewpoint", "init"};
+  static const char* const kNames[] = {"all", "budget", "distance", "noise", "viewpoint", "init", "baseline", "collision"};
   if (std::find(std::begin(kNames), std::end(kNames), experiment) == std::end(kNames)) {
-    return "--experiment must be all, budget, distance, noise, viewpoint or init";
+    return "--experiment must be all, budget, distance, noise, viewpoint, init, baseline or collision";
+  }
+  if (hands != 1 && hands != 2) return "--hands must be 1 or 2";
+  if (hands == 1 && (experiment == "baseline" || experiment == "collision")) {
+    return "--experiment " + experiment + " needs --hands 2";
   }
   if (frames < 2 || frames > 10000) return "--frames must be in [2, 10000]";
   if (repetitions < 1 || repetitions > 100) return "--repetitions must be in [1, 100]";
@@ -339,6 +455,8 @@ std::string RunTrackingExperiments(const TrackingExperimentOptions& o) {
   if (want("noise")) Noise(o, &rep);
   if (want("viewpoint")) Viewpoint(o, &rep);
   if (want("init")) Init(o, &rep);
+  if (o.hands == 2 && want("baseline")) Models(o, &rep, true);
+  if (o.hands == 2 && want("collision")) Models(o, &rep, false);
   char line[96];
   std::snprintf(line, sizeof line, "run time: %.0f s",
                 std::chrono::duration<double>(Clock::now() - start).count());
@@ -349,14 +467,19 @@ std::string RunTrackingExperiments(const TrackingExperimentOptions& o) {
 
 void RegisterTrackingExperimentsCommand(CLI::App* bench) {
   auto o = std::make_shared<TrackingExperimentOptions>();
-  CLI::App* cmd = bench->add_subcommand("tracking", "Reproduce paper B's experiments on synthetic data");
-  cmd->add_option("--experiment", o->experiment, "all | budget | distance | noise | viewpoint | init");
-  cmd->add_option("--out", o->out_dir, "Folder for results.md and the PNG plots");
+  CLI::App* cmd = bench->add_subcommand("tracking", "Reproduce paper B's (one hand) or C's (--hands 2) experiments on synthetic data");
+  cmd->add_option("--experiment", o->experiment,
+                  "all | budget | distance | noise | viewpoint | init | baseline | collision (the last two: --hands 2)");
+  cmd->add_option("--hands", o->hands, "1 (paper B) or 2 (paper C)");
+  cmd->add_option("--out", o->out_dir, "Folder for results.md and the PNG plots (default docs/tracking, two hands docs/two_hands)");
   cmd->add_option("--frames", o->frames, "Frames per sequence");
   cmd->add_option("--repetitions", o->repetitions, "Sequences per configuration");
   cmd->add_option("--threads", o->threads, "Threads (0 = all cores)");
   cmd->add_flag("--depth-only", o->depth_only, "Ignore colour (segment by depth)");
-  cmd->callback([o] { RunTrackingExperiments(*o); });
+  cmd->callback([o, cmd] {
+    if (o->hands == 2 && cmd->count("--out") == 0) o->out_dir = "docs/two_hands";
+    RunTrackingExperiments(*o);
+  });
 }
 
 }  // namespace mbtrack

@@ -1,0 +1,24 @@
+# Sourced by tests/cli_test.sh: mbtrack track for one hand and two hands, eval of its output,
+# the two-hand experiments' option checks.
+one="$tmp/track_one"
+two="$tmp/track_two"
+expect_ok track_synth_one "$MBTRACK" synth --out "$one" --frames 3 --seed 5 --threads 2
+expect_ok track_synth_two "$MBTRACK" synth --hands 2 --out "$two" --frames 3 --seed 5 --distance-mm 600 --threads 2
+
+expect_ok track_one "$MBTRACK" track --input "$one" --out "$one/poses.jsonl" --init groundtruth --threads 2
+[ "$(wc -l <"$one/poses.jsonl")" -eq 3 ] || { echo "FAIL track_one: pose lines"; fail=1; }
+out="$("$MBTRACK" track --hands 2 --input "$two" --out "$two/poses.jsonl" --init groundtruth --overlay "$two/overlay" --threads 2 2>&1)"
+if grep -qE '^frames_per_second: [0-9.]+$' <<<"$out" && [ -s "$two/overlay/overlay_000002.png" ]; then
+  echo "ok   track_two"; else echo "FAIL track_two: $out"; fail=1; fi
+if grep -q '"side":"left"' "$two/poses.jsonl" && grep -q '"side":"right"' "$two/poses.jsonl"; then
+  echo "ok   track_two_records_both_hands"; else echo "FAIL track_two_records_both_hands"; fail=1; fi
+out="$("$MBTRACK" eval --poses "$two/poses.jsonl" --groundtruth "$two/groundtruth.jsonl" 2>&1)"
+error="$(grep -E '^mean_keypoint_error_mm: ' <<<"$out" | awk '{print $2}')"
+if grep -q "left_hand_mean_mm" <<<"$out" && grep -q "right_hand_mean_mm" <<<"$out" && awk -v e="$error" 'BEGIN{exit !(e != "" && e < 20)}'; then
+  echo "ok   track_two_eval ($error mm)"; else echo "FAIL track_two_eval: $out"; fail=1; fi
+
+expect_fail track_bad_hands "hands must be 1 or 2" "$MBTRACK" track --hands 3 --input "$two" --out "$tmp/p.jsonl"
+expect_fail track_gt_hand_count "1 hand\(s\), --hands is 2" "$MBTRACK" track --hands 2 --input "$one" --out "$tmp/p.jsonl" --init groundtruth
+expect_fail track_missing_input "no_such_sequence" "$MBTRACK" track --hands 2 --input "$tmp/no_such_sequence" --out "$tmp/p.jsonl"
+expect_fail track_bad_collision "collision-weight must be >= 0" "$MBTRACK" track --hands 2 --input "$two" --out "$tmp/p.jsonl" --collision-weight -1
+expect_fail bench_tracking_baseline_one_hand "needs --hands 2" "$MBTRACK" bench tracking --experiment baseline --out "$tmp/exp"

@@ -93,6 +93,28 @@ TEST(PoseRecords, MakePoseRecordUsesForwardKinematics) {
   EXPECT_EQ(r.hands[0].params.size(), static_cast<size_t>(kHandParams));
 }
 
+TEST(PoseRecords, TwoHandRecordKeepsEachHandsForwardKinematics) {
+  const std::vector<HandModel> models = {HandModel(HandSpec::Default(), Side::kLeft), HandModel()};
+  std::vector<double> params;
+  const auto left = HandModel::OpenPalmPose({80, 0, 600}, Side::kLeft);
+  auto right = HandModel::OpenPalmPose({-80, 10, 580}, Side::kRight);
+  right[DigitParam(2) + 1] = 0.7;
+  params.insert(params.end(), left.begin(), left.end());
+  params.insert(params.end(), right.begin(), right.end());
+  const PoseRecord r = MakePoseRecord(4, models, params);
+  ASSERT_EQ(r.hands.size(), 2u);
+  EXPECT_EQ(r.hands[0].side, Side::kLeft);
+  EXPECT_EQ(r.hands[1].side, Side::kRight);
+  for (int k = 0; k < kHandKeypoints; ++k) {
+    EXPECT_EQ(r.hands[0].keypoints_mm[k], models[0].Keypoints(left)[k]);
+    EXPECT_EQ(r.hands[1].keypoints_mm[k], models[1].Keypoints(right)[k]);
+  }
+  // The two-hand form round-trips.
+  const PoseRecord back = ParsePoseRecord(PoseRecordToJson(r), "test");
+  EXPECT_EQ(back.hands[1].params, r.hands[1].params);
+  EXPECT_THROW(MakePoseRecord(4, models, std::span<const double>(params).first(27)), std::invalid_argument);
+}
+
 // Each bad line gives a runtime_error naming file:line and what is wrong.
 TEST(PoseRecords, BadLinesGiveClearErrors) {
   PoseRecord record;

@@ -24,11 +24,14 @@ DemoOutputs RunDemo(const DemoOptions& o) {
   out.poses = (root / "poses.jsonl").string();
   out.report = (root / "accuracy.txt").string();
 
+  if (o.hands != 1 && o.hands != 2) throw std::invalid_argument("--hands must be 1 or 2");
   SynthCommandOptions synth;
   synth.out_dir = out.sequence_dir;
   synth.synth.frames = o.frames;
   synth.synth.seed = 1;
   synth.synth.threads = o.threads;
+  synth.synth.hands = o.hands;
+  if (o.hands == 2) synth.synth.distance_mm = 600;
   RunSynth(synth);
 
   TrackOptions track;
@@ -36,6 +39,8 @@ DemoOutputs RunDemo(const DemoOptions& o) {
   track.poses_path = out.poses;
   track.threads = o.threads;
   track.init = TrackInit::kAuto;
+  track.hands = o.hands;
+  if (o.hands == 2) track.tracker = TwoHandTrackerOptions{}.search;
   // An MP4 when this OpenCV has an encoder, else a folder of PNG frames.
   out.overlay = (root / "overlay.mp4").string();
   track.overlay_path = out.overlay;
@@ -75,6 +80,7 @@ void RegisterDemoCommand(CLI::App* app) {
   demo->add_option("--out", o->out_dir, "Output folder");
   demo->add_option("--frames", o->frames, "Frames to synthesize");
   demo->add_option("--threads", o->threads, "Threads (0 = all cores)");
+  demo->add_option("--hands", o->hands, "1, or 2 (two interacting hands)");
   demo->callback([o] {
     const DemoOutputs d = RunDemo(*o);
     std::printf("%s\n\n%s\n\nsequence: %s\nposes:    %s\noverlay:  %s\nreport:   %s\nmodel renders: %s\n",

@@ -252,7 +252,9 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--spread-angle", o->tracker.spread_angle_rad, "Per-frame finger angle spread, rad");
   track->add_option("--lost-objective", o->tracker.lost_objective, "Objective above which the hand is lost");
   track->callback([o, init, track] {
-    if (o->hands == 2 && track->count("--generations") == 0) o->tracker.generations = 45;  // attachment C
+    if (o->hands == 2 && track->count("--generations") == 0) {
+      o->tracker.generations = TwoHandTrackerOptions{}.search.generations;  // attachment C: 45
+    }
     if (*init == "auto") {
       o->init = TrackInit::kAuto;
     } else if (*init == "groundtruth") {

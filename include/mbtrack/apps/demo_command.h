@@ -12,6 +12,7 @@ struct DemoOptions {
   std::string out_dir = "out/demo";
   int frames = 90;
   int threads = 0;
+  int hands = 1;  // 2: two interacting hands at 0.6 m (attachment C)
 };
 
 struct DemoOutputs {

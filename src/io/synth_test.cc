@@ -6,10 +6,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <span>
+
+#include <unistd.h>
 
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
+#include "mbtrack/objective/hand_priors.h"
 #include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/render/tile_renderer.h"
 
 namespace mbtrack {
 namespace {
@@ -299,6 +304,188 @@ TEST(Synth, InvalidOptionsAreNamed) {
   EXPECT_EQ(ParseHandMotion("palm_rotation"), HandMotion::kPalmRotation);
   EXPECT_EQ(ParseSkinTone("dark"), SkinTone::kDark);
   EXPECT_THROW(ParseSkinTone("green"), std::invalid_argument);
+  // Hand counts and motions that do not go together.
+  EXPECT_NE(message([](SynthOptions& o) { o.hands = 3; }).find("--hands must be 1 or 2"), std::string::npos);
+  EXPECT_NE(message([](SynthOptions& o) { o.motion = HandMotion::kClasping; }).find("--hands 2"), std::string::npos);
+  EXPECT_NE(message([](SynthOptions& o) { o.hands = 2; }).find("--motion everyday moves one hand"),
+            std::string::npos);
+  SynthOptions two;
+  two.hands = 2;
+  two.motion = DefaultMotion(2);
+  EXPECT_TRUE(two.Validate().empty());
+  EXPECT_EQ(DefaultMotion(1), HandMotion::kEveryday);
+  EXPECT_EQ(ParseHandMotion("interleaved_fingers"), HandMotion::kInterleaved);
+  EXPECT_TRUE(IsTwoHandMotion(HandMotion::kInteraction));
+  EXPECT_FALSE(IsTwoHandMotion(HandMotion::kGrasp));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Two hands.
+
+constexpr HandMotion kPairMotions[] = {HandMotion::kCrossing, HandMotion::kOneInFront, HandMotion::kClasping,
+                                       HandMotion::kInterleaved, HandMotion::kPalmTouch,
+                                       HandMotion::kInteraction};
+
+SynthOptions SmallPair(int frames, HandMotion motion) {
+  SynthOptions o = Small(frames);
+  o.hands = 2;
+  o.motion = motion;
+  return o;
+}
+
+std::array<HandKinematics, 2> PairKinematics(std::span<const double> p) {
+  std::array<HandKinematics, 2> k;
+  HandModel(HandSpec::Default(), Side::kLeft).Compute(p.subspan(0, kHandParams), &k[0]);
+  HandModel(HandSpec::Default(), Side::kRight).Compute(p.subspan(kHandParams, kHandParams), &k[1]);
+  return k;
+}
+
+// The smallest gap between the two hands' collision spheres (negative: overlap), mm.
+double MinGapMm(const std::array<HandKinematics, 2>& k) {
+  double gap = 1e300;
+  for (const Sphere& a : k[0].collision_spheres)
+    for (const Sphere& b : k[1].collision_spheres) gap = std::min(gap, (a.centre - b.centre).norm() - a.radius - b.radius);
+  return gap;
+}
+
+TEST(SynthTwoHands, GroundTruthHoldsEachHandsModelKeypoints) {
+  SynthOptions o = SmallPair(3, HandMotion::kInteraction);
+  o.threads = 2;
+  const fs::path a = fs::temp_directory_path() / ("mbtrack_synth2_" + std::to_string(::getpid()));
+  fs::remove_all(a);
+  WriteSynthSequence(a.string(), o);
+  const SequenceSynthesizer synth(o);
+  ASSERT_EQ(synth.num_hands(), 2);
+  EXPECT_EQ(synth.model(0).side(), Side::kLeft);
+  EXPECT_EQ(synth.model(1).side(), Side::kRight);
+  const std::vector<PoseRecord> records = ReadPoseRecords((a / "groundtruth.jsonl").string());
+  ASSERT_EQ(records.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(records[i].hands.size(), 2u);
+    ASSERT_EQ(synth.params(i).size(), 2u * kHandParams);
+    for (int h = 0; h < 2; ++h) {
+      const HandPoseRecord& r = records[i].hands[h];
+      EXPECT_EQ(r.side, h == 0 ? Side::kLeft : Side::kRight);
+      const auto params = synth.params(i).subspan(h * kHandParams, kHandParams);
+      const auto truth = HandModel(HandSpec::Default(), r.side).Keypoints(params);
+      for (int k = 0; k < kHandKeypoints; ++k) EXPECT_LT((r.keypoints_mm[k] - truth[k]).norm(), 1e-3);
+      ASSERT_EQ(r.params.size(), static_cast<size_t>(kHandParams));
+      for (int j = 0; j < kHandParams; ++j) EXPECT_NEAR(r.params[j], params[j], 1e-6);
+    }
+  }
+  // Same seed, one thread: the same files.
+  const fs::path b = a.string() + "_1";
+  fs::remove_all(b);
+  o.threads = 1;
+  WriteSynthSequence(b.string(), o);
+  for (const char* f : {"groundtruth.jsonl", "depth/000002.png", "color/000001.png", "mask/000000.png"}) {
+    EXPECT_EQ(FileBytes(a / f), FileBytes(b / f)) << f;
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+// The natural layout: palms to the camera, fingers up, the right hand on the image's left, thumbs
+// pointing inwards.
+TEST(SynthTwoHands, StartSideBySideFacingTheCamera) {
+  const auto p = SynthesizeMotion(SmallPair(1, HandMotion::kCrossing))[0];
+  const HandModel left(HandSpec::Default(), Side::kLeft), right(HandSpec::Default(), Side::kRight);
+  const auto kl = left.Keypoints(std::span(p).subspan(0, kHandParams));
+  const auto kr = right.Keypoints(std::span(p).subspan(kHandParams, kHandParams));
+  EXPECT_GT(p[0], 60.0);                // left palm on the image's right
+  EXPECT_LT(p[kHandParams], -60.0);     // right palm on the left
+  EXPECT_LT(kl[4].x(), kl[0].x());      // left thumb tip inwards (-x)
+  EXPECT_GT(kr[4].x(), kr[0].x());      // right thumb tip inwards (+x)
+  EXPECT_LT(kl[12].y(), kl[0].y() - 100);  // fingers up
+  EXPECT_LT(kr[12].y(), kr[0].y() - 100);
+}
+
+TEST(SynthTwoHands, MotionsAreSmoothBarelyInterpenetratingAndTouchWhenTheyShould) {
+  const Bounds bounds = HandModel::ParamBounds();
+  for (HandMotion m : kPairMotions) {
+    for (double distance : {600.0, 2500.0}) {
+      SynthOptions o = SmallPair(m == HandMotion::kInteraction ? 400 : 160, m);
+      o.distance_mm = distance;
+      o.seed = 11;
+      const auto params = SynthesizeMotion(o);
+      double max_step = 0, max_pen = 0, mean_z = 0;
+      int touching = 0;
+      std::array<HandKinematics, 2> previous = PairKinematics(params[0]);
+      for (const auto& p : params) {
+        ASSERT_EQ(p.size(), 2u * kHandParams);
+        for (int h = 0; h < 2; ++h) {
+          for (int j = 7; j < kHandParams; ++j) {
+            ASSERT_GE(p[h * kHandParams + j], bounds.lower[j] - 1e-12);
+            ASSERT_LE(p[h * kHandParams + j], bounds.upper[j] + 1e-12);
+          }
+          mean_z += p[h * kHandParams + 2] / (2.0 * params.size());
+        }
+        const auto k = PairKinematics(p);
+        for (int h = 0; h < 2; ++h)
+          for (int i = 0; i < kHandKeypoints; ++i)
+            max_step = std::max(max_step, (k[h].keypoints[i] - previous[h].keypoints[i]).norm());
+        previous = k;
+        max_pen = std::max(max_pen, HandInterpenetrationMm(k[0], k[1]));
+        touching += MinGapMm(k) < 1.0;
+      }
+      const std::string name = HandMotionName(m);
+      EXPECT_LE(max_pen, kSynthInterpenetrationToleranceMm + 1e-9) << name;
+      // ~1.6 m/s at 30 fps: fingertips closing on the other hand, where the push-apart moves them
+      // faster than the motion alone.
+      EXPECT_LT(max_step, 55.0) << name;
+      EXPECT_GT(max_step, 1.0) << name;
+      EXPECT_NEAR(mean_z, distance, 60.0) << name;
+      const double touching_pct = 100.0 * touching / params.size();
+      if (m == HandMotion::kClasping || m == HandMotion::kInterleaved || m == HandMotion::kPalmTouch) {
+        EXPECT_GT(touching_pct, 25.0) << name << " at " << distance;  // in contact while held
+      }
+      if (m == HandMotion::kOneInFront) {
+        EXPECT_EQ(touching, 0) << name;
+      }
+    }
+  }
+}
+
+// Pixels each hand would cover on its own in frame i (no other hand in front).
+std::array<int, 2> UnoccludedPixels(const SequenceSynthesizer& synth, int i) {
+  std::array<int, 2> n{};
+  const Intrinsics& k = synth.camera().intrinsics;
+  std::vector<std::uint32_t> keys(static_cast<size_t>(k.width) * k.height);
+  for (int h = 0; h < 2; ++h) {
+    std::array<Primitive, kHandPrimitives> prims;
+    HandDecoder(synth.model(h)).Decode(synth.params(i).subspan(h * kHandParams, kHandParams), prims);
+    RenderTile(prims, synth.camera(), keys);
+    for (std::uint32_t key : keys) n[h] += key != kBackgroundKey;
+  }
+  return n;
+}
+
+TEST(SynthTwoHands, BothHandsVisibleAndOccludingEachOther) {
+  for (HandMotion m : {HandMotion::kOneInFront, HandMotion::kCrossing, HandMotion::kClasping}) {
+    SynthOptions o = SmallPair(120, m);
+    o.scene = SynthScene::kNone;
+    o.distance_mm = 600;
+    const SequenceSynthesizer synth(o);
+    int both = 0, frames = 0, hidden = 0;
+    for (int i = 0; i < synth.num_frames(); i += 4, ++frames) {
+      const SynthFrame f = synth.Render(i);
+      std::array<int, 2> visible{};
+      for (std::uint8_t v : f.hand_mask.pixels()) {
+        if (v) ++visible[v - 1];
+      }
+      const std::array<int, 2> alone = UnoccludedPixels(synth, i);
+      for (int h = 0; h < 2; ++h) ASSERT_LE(visible[h], alone[h]) << HandMotionName(m) << " frame " << i;
+      both += visible[0] > 1000 && visible[1] > 1000;
+      hidden += std::min(1.0 * visible[0] / alone[0], 1.0 * visible[1] / alone[1]) < 0.5;
+    }
+    EXPECT_GT(both, 0.8 * frames) << HandMotionName(m);
+    if (m == HandMotion::kOneInFront) {
+      EXPECT_GT(hidden, 0.2 * frames);  // most of the back hand hidden
+    }
+    if (m == HandMotion::kCrossing) {
+      EXPECT_GT(hidden, 0);
+    }
+  }
 }
 
 }  // namespace

@@ -53,3 +53,12 @@ echo "not a png" >"$tmp/corrupt.png"
 expect_fail skin_train_corrupt "corrupt.png: not a readable image" "$MBTRACK" skin train --image "$tmp/corrupt.png" --mask "$seq/mask/000000.png" --out "$tmp/m.json"
 expect_fail skin_detect_bad_model "not a skin model" "$MBTRACK" skin detect --image "$seq/color/000000.png" --model "$seq/camera.json" --out "$tmp/s.png"
 expect_fail skin_detect_bad_threshold "t_min" "$MBTRACK" skin detect --image "$seq/color/000000.png" --t-min 0.9 --out "$tmp/s.png"
+
+# Two hands: both in every ground-truth line, left first; bad hand counts and mismatched motions.
+expect_ok synth_two_hands "$MBTRACK" synth --hands 2 --out "$tmp/synth2" --frames 3 --seed 2 --distance-mm 800 --depth-noise-mm 2 --threads 2
+if [ "$(grep -c '"hands":\[{.*"side":"left".*"side":"right"' "$tmp/synth2/groundtruth.jsonl")" -eq 3 ]; then
+  echo "ok   synth_two_hands_groundtruth"; else echo "FAIL synth_two_hands_groundtruth: $(head -c 300 "$tmp/synth2/groundtruth.jsonl")"; fail=1; fi
+expect_ok synth_two_hands_motion "$MBTRACK" synth --hands 2 --motion palm_touch --out "$tmp/synth2b" --frames 1 --clean
+expect_fail synth_bad_hands "hands must be 1 or 2" "$MBTRACK" synth --hands 3 --out "$tmp/x" --frames 1
+expect_fail synth_two_hand_motion_one_hand "give --hands 2" "$MBTRACK" synth --motion clasping --out "$tmp/x" --frames 1
+expect_fail synth_one_hand_motion_two_hands "moves one hand" "$MBTRACK" synth --hands 2 --motion waving --out "$tmp/x" --frames 1

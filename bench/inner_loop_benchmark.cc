@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "mbtrack/objective/benchmark_scene.h"
+#include "mbtrack/objective/hand_priors.h"
 #include "mbtrack/objective/hypothesis_evaluator.h"
 
 namespace mbtrack {
@@ -40,6 +41,21 @@ BENCHMARK(EvaluateHandBatch)
     ->UseRealTime();
 // A fixed amount of work (100 batches of 64 at 64x64, one thread) for instruction counting.
 BENCHMARK(EvaluateHandBatch)->Name("EvaluateHandBatchFixed")->Args({64, 64, 1, 1})->Iterations(100);
+
+// The optional collision term of the two-hand tracker, per candidate: both hands' forward
+// kinematics and the interpenetration of their collision spheres, for hands in contact.
+void TwoHandCollisionPenalty(benchmark::State& state) {
+  const HandModel left(HandSpec::Default(), Side::kLeft), right(HandSpec::Default(), Side::kRight);
+  const auto pl = HandModel::OpenPalmPose({40, 0, 600}, Side::kLeft);
+  const auto pr = HandModel::OpenPalmPose({-40, 0, 590}, Side::kRight);
+  HandKinematics a, b;
+  for (auto _ : state) {
+    left.Compute(pl, &a);
+    right.Compute(pr, &b);
+    benchmark::DoNotOptimize(HandInterpenetrationMm(a, b));
+  }
+}
+BENCHMARK(TwoHandCollisionPenalty)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace mbtrack

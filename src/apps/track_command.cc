@@ -234,7 +234,7 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--side", o->side, "right | left (one hand)");
   track->add_option("--hands", o->hands, "1, or 2 (a left and a right hand, tracked jointly)");
   track->add_option("--collision-weight", o->collision_weight,
-                    "Two hands: weight of their collision-sphere interpenetration (per mm, 0 = off)");
+                    "Two hands: weight of their collision-sphere interpenetration (per mm; 0 = off, the paper)");
   track->add_option("--hand-spec", o->hand_spec_path, "Hand dimensions JSON");
   track->add_option("--max-frames", o->max_frames, "Track only the first N frames");
   track->add_option("--skin-model", o->skin_model_path, "Skin colour model JSON (default: built-in)");

@@ -68,7 +68,7 @@ constexpr double kNoPoseErrorMm = 100.0;
 // single-hand trackers (each sees the whole observation and explains it with one hand).
 struct TwoHandMode {
   bool independent = false;
-  double collision_weight = 0;
+  double collision_weight = TwoHandTrackerOptions{}.collision_weight;
 };
 
 // Tracks a sequence from its ground-truth first pose.
@@ -380,10 +380,12 @@ void Models(const TrackingExperimentOptions& o, Report* rep, bool baseline) {
   };
   std::vector<Variant> variants;
   if (baseline) {
-    variants = {{"joint 54-D model (attachment C)", {}}, {"two independent single-hand trackers", {true, 0}}};
+    variants = {{"joint 54-D model + collision term (default)", {}},
+                {"joint 54-D model, no collision term (attachment C)", {false, 0.0}},
+                {"two independent single-hand trackers", {true, 0.0}}};
     rep->Line("### Joint model against two independent single-hand trackers (" +
               std::to_string(o.repetitions) + " sequences of " + std::to_string(o.frames) + " frames, " +
-              BudgetName(2) + " per frame for the joint model, 64 x 45 per hand for the baseline)\n");
+              BudgetName(2) + " per frame for the joint model, " + BudgetName(2) + " per hand for the baseline)\n");
   } else {
     for (double w : {0.0, 0.003, 0.01, 0.03, 0.1}) {
       char name[64];
@@ -418,7 +420,7 @@ void Models(const TrackingExperimentOptions& o, Report* rep, bool baseline) {
   const std::string file = baseline ? "baseline.png" : "collision.png";
   PlotSeries series = Series(BudgetName(2), xs, ys, 0);
   series.line = !baseline;
-  WritePlotPng(rep->Path(file), {{PlotPanel{baseline ? "Joint (1) vs independent (2) trackers" : "Collision term",
+  WritePlotPng(rep->Path(file), {{PlotPanel{baseline ? "Joint (1, 2) vs independent (3) trackers" : "Collision term",
                                             baseline ? "tracker (see table)" : "collision weight (1/mm)",
                                             "mean keypoint error (mm)", {series}}}});
   rep->Line("\n![" + file + "](" + file + ")\n");

@@ -23,7 +23,7 @@ struct TrackOptions {
   std::string hand_spec_path;      // optional hand dimensions
   std::string side = "right";      // one hand: which
   int hands = 1;                   // 1 or 2 (left and right, tracked jointly)
-  double collision_weight = 0.0;   // two hands: weight of their interpenetration
+  double collision_weight = TwoHandTrackerOptions{}.collision_weight;  // two hands: interpenetration weight
   std::string skin_model_path;     // optional skin colour model (default: the built-in prior)
   bool depth_only = false;         // ignore colour even when the sequence has it
   SkinDetectorOptions skin;

@@ -2,8 +2,9 @@
 //
 // One joint 54-parameter model (left hand 0-26, right hand 27-53) rendered as a whole, so every
 // hypothesis explains the occlusions between the hands; E = Eq. 1-3 of attachment C (which is
-// attachment B's E divided by 10: the same minimiser) plus both hands' finger penalty and,
-// optionally, the interpenetration of the two hands' collision spheres. Per frame: segment both
+// attachment B's E divided by 10: the same minimiser) with both hands' finger penalty and the
+// interpenetration of the two hands' collision spheres (the paper dropped collision models for
+// speed; here they cost ~4 ms per frame and reduce the error, docs/two_hands.md). Per frame: segment both
 // hands (two skin blobs or one merged blob) -> zoom a tile on both previous hands -> PSO over
 // the 54 parameters (64 x 45, particle 0 the previous solution, partial randomization of the 40
 // finger angles) -> check each hand against the observation.
@@ -43,8 +44,10 @@ struct TwoHandTrackerOptions {
     o.segmentation.max_regions = 2;
     return o;
   }();
-  /// Weight of the two hands' interpenetration, E units per mm (0 = off, as the paper).
-  double collision_weight = 0.0;
+  /// Weight of the two hands' collision-sphere interpenetration (mm) in the prior P, next to
+  /// the finger penalty (radians); 0 = off, as in the paper. 0.01 measured best
+  /// (docs/two_hands.md: 7.9 mm instead of 13.0 mm over three interaction sequences).
+  double collision_weight = 0.01;
   /// A hand whose visible rendered pixels match the observation (skin with depth within d_M,
   /// or skin without depth) less than this fraction of the time is lost.
   double min_hand_match = 0.5;

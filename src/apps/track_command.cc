@@ -38,6 +38,17 @@ struct FrameOutcome {
   bool has_pose = false;
 };
 
+// The fields every tracker's result has.
+template <typename Result>
+FrameOutcome Outcome(const Result& r) {
+  FrameOutcome out;
+  out.status = r.status;
+  out.objective = r.objective;
+  out.segmentation_ms = r.segmentation_ms;
+  out.search_ms = r.search_ms;
+  return out;
+}
+
 class FrameTracker {
  public:
   virtual ~FrameTracker() = default;
@@ -53,11 +64,7 @@ class OneHand final : public FrameTracker {
   std::vector<LabelInfo> Labels() const override { return decoder_.Labels(); }
   FrameOutcome Track(int frame_index, const HandFrame& frame) override {
     const HandTrackResult r = tracker_.Track(frame);
-    FrameOutcome out;
-    out.status = r.status;
-    out.objective = r.objective;
-    out.segmentation_ms = r.segmentation_ms;
-    out.search_ms = r.search_ms;
+    FrameOutcome out = Outcome(r);
     out.has_pose = r.has_pose;
     if (r.has_pose) {
       out.record = MakePoseRecord(frame_index, model_, r.params);
@@ -93,11 +100,7 @@ class TwoHands final : public FrameTracker {
   std::vector<LabelInfo> Labels() const override { return tracker_.decoder().Labels(); }
   FrameOutcome Track(int frame_index, const HandFrame& frame) override {
     const TwoHandTrackResult r = tracker_.Track(frame);
-    FrameOutcome out;
-    out.status = r.status;
-    out.objective = r.objective;
-    out.segmentation_ms = r.segmentation_ms;
-    out.search_ms = r.search_ms;
+    FrameOutcome out = Outcome(r);
     out.record.frame = frame_index;
     std::vector<HandModel> kept;
     std::vector<double> params, both;

@@ -182,8 +182,6 @@ struct HandPose {
   Eigen::Vector3d palm_mm = Eigen::Vector3d::Zero();  // palm centre, from the pair centre
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // stage_from_hand
   FingerAngles fingers = kRelaxed;
-  /// The fingers as far open as they go when blocked by the other hand (SeparateHands).
-  FingerAngles open_fingers = kRelaxed;
 };
 
 struct PairPose {
@@ -218,7 +216,6 @@ HandPose BlendPose(const HandPose& a, const HandPose& b, double w) {
   c.palm_mm = (1 - w) * a.palm_mm + w * b.palm_mm;
   c.rotation = a.rotation.slerp(w, b.rotation);
   c.fingers = Mix(a.fingers, b.fingers, w);
-  c.open_fingers = Mix(a.open_fingers, b.open_fingers, w);
   return c;
 }
 
@@ -346,9 +343,8 @@ PairPose EvaluatePair(HandMotion m, double t, double period_s, const PairDraw& d
     default:
       break;  // one-hand motions are not evaluated here; kInteraction: the caller
   }
-  // Opening the fingers against the other hand made clasps fall open; the motions resolve their
-  // contacts by moving the hands apart alone.
-  for (HandPose& hp : p.hands) hp.open_fingers = hp.fingers;
+  // Contacts are resolved by moving the hands apart alone (SeparateHands): opening the fingers
+  // against the other hand made clasps fall open.
   return p;
 }
 
@@ -393,51 +389,33 @@ double PairInterpenetrationMm(const std::array<HandModel, 2>& models, const Pair
   return HandInterpenetrationMm(a, b);
 }
 
-// Resolves an overlap beyond kSynthInterpenetrationToleranceMm the way hands give way: first
-// the hands move apart along `axis` (from the right hand to the left, each by half) by the least
-// distance (to 0.05 mm) at which they would clear with their fingers relaxed to `open`; then the
-// fingers close from `open` towards their intended angles only as far as they clear, so a
-// gripping hand closes until it touches. Returns the distance moved, mm.
-double SeparateHands(const std::array<HandModel, 2>& models, const Eigen::Vector3d& axis,
-                     const std::array<std::array<double, 20>, 2>& open, PairParams* p) {
+// Resolves an overlap beyond kSynthInterpenetrationToleranceMm: the hands move apart along
+// `axis` (from the right hand to the left, each by half) by the least distance (to ~0.03 mm) at
+// which they clear, so they end up touching. Returns the distance moved, mm.
+double SeparateHands(const std::array<HandModel, 2>& models, const Eigen::Vector3d& axis, PairParams* p) {
   constexpr double kTol = kSynthInterpenetrationToleranceMm;
   if (PairInterpenetrationMm(models, *p) <= kTol) return 0;
-  // w = 0: the intended fingers, w = 1: open.
-  const auto moved = [&](double s, double w) {
+  const auto moved = [&](double s) {
     PairParams q = *p;
     for (int j = 0; j < 3; ++j) {
       q[0][j] += 0.5 * s * axis[j];
       q[1][j] -= 0.5 * s * axis[j];
     }
-    for (int h = 0; h < 2; ++h)
-      for (int j = 0; j < 20; ++j) q[h][7 + j] = (1 - w) * q[h][7 + j] + w * open[h][j];
     return q;
   };
-  const auto clear = [&](double s, double w) { return PairInterpenetrationMm(models, moved(s, w)) <= kTol; };
-  double lo = 0, hi = 0;
-  if (!clear(0, 1)) {
-    hi = 1;
-    while (hi < 400 && !clear(hi, 1)) {
-      lo = hi;
-      hi += 1;
-    }
-    for (int it = 0; it < 5; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (clear(mid, 1) ? hi : lo) = mid;
-    }
+  const auto clear = [&](double s) { return PairInterpenetrationMm(models, moved(s)) <= kTol; };
+  // The least push (1 mm steps, then bisection to ~0.03 mm) that clears the overlap.
+  double lo = 0, hi = 1;
+  while (hi < 400 && !clear(hi)) {
+    lo = hi;
+    hi += 1;
   }
-  const double s = hi;
-  double wlo = 0, whi = 1;
-  if (clear(s, 0)) {
-    whi = 0;
-  } else {
-    for (int it = 0; it < 10; ++it) {
-      const double mid = 0.5 * (wlo + whi);
-      (clear(s, mid) ? whi : wlo) = mid;
-    }
+  for (int it = 0; it < 5; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (clear(mid) ? hi : lo) = mid;
   }
-  *p = moved(s, whi);
-  return s;
+  *p = moved(hi);
+  return hi;
 }
 
 std::vector<std::vector<double>> SynthesizePair(const SynthOptions& o) {
@@ -498,16 +476,7 @@ std::vector<std::vector<double>> SynthesizePair(const SynthOptions& o) {
     }
     Eigen::Vector3d axis = tilt * sway * pose.push_axis;
     if (axis.norm() < 1e-6) axis = Eigen::Vector3d(p[0][0] - p[1][0], p[0][1] - p[1][1], p[0][2] - p[1][2]);
-    std::array<std::array<double, 20>, 2> open;
-    for (int h = 0; h < 2; ++h) {
-      for (int digit = 0; digit < kNumDigits; ++digit) {
-        for (int j = 0; j < 4; ++j) {
-          const double lo = kHandAngleBoundsDeg[digit][j][0], hi = kHandAngleBoundsDeg[digit][j][1];
-          open[h][4 * digit + j] = std::clamp(pose.hands[h].open_fingers[4 * digit + j], lo, hi) * kDeg;
-        }
-      }
-    }
-    SeparateHands(models, axis.normalized(), open, &p);
+    SeparateHands(models, axis.normalized(), &p);
     // To the camera frame.
     out[i].resize(2 * kHandParams);
     for (int h = 0; h < 2; ++h) {

@@ -76,8 +76,10 @@ constexpr std::uint64_t kRestartSeedStride = 1000;
 // (at most half of it, so that small budgets stay valid).
 int DeGenerationsPerRestart(const BallFitOptions& o) {
   const int share = o.de.generations / o.restarts;
-  const int reserved =
-      (o.refine_simulations * (1 + o.depth_hops) + o.de.population - 1) / o.de.population;
+  const int stage_refines = o.refine_simulations > 0 ? o.horizon_stages - 1 : 0;
+  const int reserved = (o.refine_simulations * (1 + o.depth_hops) +
+                        o.stage_refine_simulations * stage_refines + o.de.population - 1) /
+                       o.de.population;
   return share - std::min(reserved, share / 2);
 }
 
@@ -99,6 +101,8 @@ std::string BallFitOptions::Validate() const {
     return "position_margin_m must be >= 0";
   }
   if (refine_simulations < 0) return "refine_simulations must be >= 0";
+  if (stage_refine_simulations < 0) return "stage_refine_simulations must be >= 0";
+  if (stage_refine_candidates < 1) return "stage_refine_candidates must be >= 1";
   if (restarts < 1) return "restarts must be >= 1, got " + std::to_string(restarts);
   const int de_generations = DeGenerationsPerRestart(*this);
   // Stage k gets a share k + 1 of a restart's DE generations, so the first gets 1 / (1 + ...
@@ -567,6 +571,17 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
   std::vector<double> population;  // Handed from stage to stage (population x dim).
   const int stages = options.horizon_stages;
   const int generations = DeGenerationsPerRestart(options);
+  // The simulations DE leaves are shared by the stage and final refinements in proportion to
+  // what they ask for (a small budget caps what DE leaves, see DeGenerationsPerRestart).
+  std::int64_t stage_refine = 0;
+  if (options.refine_simulations > 0 && stages > 1) {
+    using Count = std::int64_t;
+    const Count left = budget - Count{generations} * options.de.population;
+    const Count asked = Count{options.stage_refine_simulations} * (stages - 1) +
+                        Count{options.refine_simulations} * (1 + options.depth_hops);
+    stage_refine = std::min<Count>(options.stage_refine_simulations,
+                                   left * options.stage_refine_simulations / std::max<Count>(asked, 1));
+  }
   for (int stage = 0; stage < stages; ++stage) {
     const bool last = stage + 1 == stages;
     objective.SetHorizon(last ? std::numeric_limits<double>::infinity()
@@ -581,13 +596,30 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
                                     total_weight - done;
     de.seed = seed + static_cast<std::uint64_t>(stage);
     de.initial_population = population;
+    std::vector<int> order;  // Of the last generation, best first.
     de.on_generation = [&](const GenerationReport& report) {
       if (options.de.on_generation) options.de.on_generation(report);
       if (report.generation + 1 == de.generations) {
         population.assign(report.positions.begin(), report.positions.end());
+        order.resize(report.scores.size());
+        for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+        std::stable_sort(order.begin(), order.end(),
+                         [&](int a, int b) { return report.scores[a] < report.scores[b]; });
       }
     };
-    const OptimizeSummary summary = MinimizeDifferentialEvolution(objective, objective.bounds(), de);
+    OptimizeSummary summary = MinimizeDifferentialEvolution(objective, objective.bounds(), de);
+    if (!last && stage_refine > 0) {
+      // Memetic continuation: LM finishes the stage's best few on the stage's horizon, and the
+      // refined hypotheses replace them in the population handed to the next stage.
+      const int d = objective.dim();
+      const int k = std::min<int>(options.stage_refine_candidates, static_cast<int>(order.size()));
+      for (int c = 0; c < k; ++c) {
+        const int i = order[c];
+        std::vector<double> x(population.begin() + i * d, population.begin() + (i + 1) * d);
+        summary.evaluations += Refine(objective, stage_refine / k, options.refine_loss, &x);
+        std::copy(x.begin(), x.end(), population.begin() + i * d);
+      }
+    }
     total.method = summary.method + (stages > 1 ? ", time continuation" : "");
     total.best = summary.best;
     total.best_score = summary.best_score;

@@ -236,6 +236,9 @@ TEST(BallFit, BadInputIsRejectedWithAMessage) {
   BallFitOptions no_restart = options;
   no_restart.restarts = 0;
   EXPECT_NE(no_restart.Validate().find("restarts"), std::string::npos);
+  BallFitOptions no_candidate = options;
+  no_candidate.stage_refine_candidates = 0;
+  EXPECT_NE(no_candidate.Validate().find("stage_refine_candidates"), std::string::npos);
 }
 
 }  // namespace

@@ -41,6 +41,7 @@ BENCHMARK(EvaluateHandBatch)
     ->UseRealTime();
 // A fixed amount of work (100 batches of 64 at 64x64, one thread) for instruction counting.
 BENCHMARK(EvaluateHandBatch)->Name("EvaluateHandBatchFixed")->Args({64, 64, 1, 1})->Iterations(100);
+BENCHMARK(EvaluateHandBatch)->Name("EvaluateTwoHandBatchFixed")->Args({64, 64, 1, 2})->Iterations(100);
 
 // The optional collision term of the two-hand tracker, per candidate: both hands' forward
 // kinematics and the interpenetration of their collision spheres, for hands in contact.

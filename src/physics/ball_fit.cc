@@ -72,11 +72,16 @@ StartFit FitStart(const std::vector<double>& times, int n, const std::function<d
 // Restart r runs DE from seed + r * kRestartSeedStride (its stages use seed + stage).
 constexpr std::uint64_t kRestartSeedStride = 1000;
 
+// Simulations of the refinements after the horizon stages of a restart (2D fits only).
+int StageRefineSimulations(const BallFitOptions& o, bool two_d) {
+  return two_d && o.refine_simulations > 0 && o.horizon_stages > 1 ? o.stage_refine_simulations : 0;
+}
+
 // DE generations of one restart: its share of the budget less the refinements' simulations
 // (at most half of it, so that small budgets stay valid).
-int DeGenerationsPerRestart(const BallFitOptions& o) {
+int DeGenerationsPerRestart(const BallFitOptions& o, bool two_d) {
   const int share = o.de.generations / o.restarts;
-  const int stage_refines = o.refine_simulations > 0 ? o.horizon_stages - 1 : 0;
+  const int stage_refines = StageRefineSimulations(o, two_d) > 0 ? o.horizon_stages - 1 : 0;
   const int reserved = (o.refine_simulations * (1 + o.depth_hops) +
                         o.stage_refine_simulations * stage_refines + o.de.population - 1) /
                        o.de.population;
@@ -104,7 +109,7 @@ std::string BallFitOptions::Validate() const {
   if (stage_refine_simulations < 0) return "stage_refine_simulations must be >= 0";
   if (stage_refine_candidates < 1) return "stage_refine_candidates must be >= 1";
   if (restarts < 1) return "restarts must be >= 1, got " + std::to_string(restarts);
-  const int de_generations = DeGenerationsPerRestart(*this);
+  const int de_generations = DeGenerationsPerRestart(*this, /*two_d=*/true);  // The fewer.
   // Stage k gets a share k + 1 of a restart's DE generations, so the first gets 1 / (1 + ...
   // + stages) of them.
   if (horizon_stages < 1 || horizon_stages * (horizon_stages + 1) / 2 > de_generations) {
@@ -570,11 +575,12 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
   const std::vector<double>& times = objective.times();
   std::vector<double> population;  // Handed from stage to stage (population x dim).
   const int stages = options.horizon_stages;
-  const int generations = DeGenerationsPerRestart(options);
+  const bool two_d = objective.error_unit()[0] == 'p';
+  const int generations = DeGenerationsPerRestart(options, two_d);
   // The simulations DE leaves are shared by the stage and final refinements in proportion to
   // what they ask for (a small budget caps what DE leaves, see DeGenerationsPerRestart).
   std::int64_t stage_refine = 0;
-  if (options.refine_simulations > 0 && stages > 1) {
+  if (StageRefineSimulations(options, two_d) > 0) {
     using Count = std::int64_t;
     const Count left = budget - Count{generations} * options.de.population;
     const Count asked = Count{options.stage_refine_simulations} * (stages - 1) +
@@ -632,7 +638,7 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
   objective.SetHorizon(std::numeric_limits<double>::infinity());
   if (options.refine_simulations > 0) {
     std::vector<double> x = total.best;
-    const int hops = objective.error_unit()[0] == 'p' ? options.depth_hops : 0;
+    const int hops = two_d ? options.depth_hops : 0;
     const std::int64_t each = (budget - total.evaluations) / (1 + hops);
     total.evaluations += Refine(objective, each, options.refine_loss, &x);
     double score = objective.MeanError(objective.Decode(x));

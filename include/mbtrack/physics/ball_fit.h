@@ -83,13 +83,14 @@ struct BallFitOptions {
   /// from each depth hop; DE runs the generations that leave at least that many. 0: DE only.
   int refine_simulations = 600;
   BallFitLoss refine_loss = BallFitLoss::kSquared;
-  /// Memetic continuation: after each horizon stage but the last, the stage's
+  /// 2D only (memetic continuation): after each horizon stage but the last, the stage's
   /// stage_refine_candidates best hypotheses are refined by Levenberg-Marquardt on the stage's
   /// horizon (stage_refine_simulations shared among them) and replace themselves in the
   /// population the next stage starts from. DE alone leaves an early stage at a few pixels
   /// (a 15-D search in a few dozen generations); finished there, the throw and first bounces
   /// are explained before the next horizon adds more, which made wrong-depth one-camera fits
-  /// rare (docs/ball.md). Taken from the DE generations; needs refine_simulations > 0.
+  /// rare (docs/ball.md); on 3D input it did not help reliably. Taken from the DE
+  /// generations; needs refine_simulations > 0.
   int stage_refine_simulations = 300;
   int stage_refine_candidates = 2;
   /// Independent runs (DE stages + refinement, seeds de.seed + 1000 r) sharing the budget

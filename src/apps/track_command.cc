@@ -106,7 +106,11 @@ class TwoHands final : public FrameTracker {
     std::vector<double> params, both;
     for (int h = 0; h < 2; ++h) {
       const TrackedHand& hand = r.hands[h];
-      if (!hand.has_pose) continue;  // both hands have a pose, or neither
+      if (!hand.has_pose) {  // out of view: drawn nowhere
+        const auto parked = ParkedHandPose(tracker_.model(h).side());
+        both.insert(both.end(), parked.begin(), parked.end());
+        continue;
+      }
       out.has_pose = true;
       both.insert(both.end(), hand.params.begin(), hand.params.end());
       out.keypoints.insert(out.keypoints.end(), hand.keypoints_mm.begin(), hand.keypoints_mm.end());

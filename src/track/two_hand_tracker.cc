@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "mbtrack/objective/hand_priors.h"
+#include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/optimize/population.h"
 #include "mbtrack/render/tile_renderer.h"
 #include "mbtrack/track/hand_search.h"
@@ -13,6 +14,9 @@ namespace mbtrack {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Pixels around a tracked hand's silhouette that the skin blob's dilation (5 px) may cover.
+constexpr int kExplainedMarginPx = 7;
 
 std::span<double> Hand(std::span<double> p, int hand) { return p.subspan(hand * kHandParams, kHandParams); }
 std::span<const double> Hand(std::span<const double> p, int hand) {
@@ -256,38 +260,48 @@ void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandT
   const auto parked = ParkedHandPose(models_[hand].side());
   std::copy(parked.begin(), parked.end(), p.begin() + hand * kHandParams);
   std::copy(poses_[other]->begin(), poses_[other]->end(), p.begin() + other * kHandParams);
-  // Where the lost hand can be: the hand pixels the tracked hand does not explain.
+  // Where the lost hand can be: the hand pixels the tracked hand does not explain (its
+  // silhouette grown by more than the skin blob's dilation, so that margin is not taken for a
+  // hand).
   std::vector<Primitive> prims(decoder_->num_primitives());
   decoder_->Decode(p, prims);
   const RenderedImages rendered =
       RenderImages(std::span(prims).subspan(decoder_->primitive_offset(other), kHandPrimitives), camera_);
+  const Image<std::uint8_t> covered = DilateDisc(rendered.labels, kExplainedMarginPx);
   HandSegmentation rest;
   rest.mask = seg.mask;
   rest.depth_mm = seg.depth_mm;
   for (size_t i = 0; i < rest.mask.pixels().size(); ++i) {
-    if (rendered.labels.pixels()[i]) {
+    if (covered.pixels()[i]) {
       rest.mask.pixels()[i] = 0;
       rest.depth_mm.pixels()[i] = 0;
     }
   }
   const std::vector<MaskRegion> regions = LargestRegions(rest, camera_, 1);
-  Eigen::Vector3d centre = seg.centroid_mm;
+  const bool tracked_hand[2] = {other == 0, other == 1};
   double box[4];
-  std::copy(seg.box, seg.box + 4, box);
-  if (!regions.empty() && regions[0].pixels >= options_.search.segmentation.min_pixels && regions[0].with_depth > 0) {
-    centre = regions[0].centroid_mm;
-    const bool tracked_hand[2] = {other == 0, other == 1};
-    std::copy(regions[0].box, regions[0].box + 4, box);
-    double other_box[4];
-    if (HandsBox(p, tracked_hand, other_box)) {
-      box[0] = std::min(box[0], other_box[0]);
-      box[1] = std::min(box[1], other_box[1]);
-      box[2] = std::max(box[2], other_box[2]);
-      box[3] = std::max(box[3], other_box[3]);
-    }
-  }
-  SetObservation(seg, box);
+  if (!HandsBox(p, tracked_hand, box)) std::copy(seg.box, seg.box + 4, box);
   double s = 0;
+  if (regions.empty() || regions[0].pixels < options_.search.segmentation.min_pixels || regions[0].with_depth == 0) {
+    // Nothing left for the lost hand: it is out of view. Track the other one alone (the lost
+    // hand stays parked) instead of searching for a hand that is not there every frame.
+    SetObservation(seg, box);
+    Bounds bounds = decoder_->ParamBounds();
+    FreezeHand(&bounds, hand, parked);
+    p = Search(p, bounds, 1.0, options_.search.generations, 3100, tracked_hand, &s);
+    result->objective = s;
+    result->hands[hand].status = TrackStatus::kNoHand;
+    result->hands[other].status = TrackStatus::kTracked;
+    std::copy_n(p.begin() + other * kHandParams, kHandParams, result->hands[other].params.begin());
+    std::copy(parked.begin(), parked.end(), result->hands[hand].params.begin());
+    return;
+  }
+  const Eigen::Vector3d centre = regions[0].centroid_mm;
+  box[0] = std::min(box[0], regions[0].box[0]);
+  box[1] = std::min(box[1], regions[0].box[1]);
+  box[2] = std::max(box[2], regions[0].box[2]);
+  box[3] = std::max(box[3], regions[0].box[3]);
+  SetObservation(seg, box);
   p = InitializeHand(hand, p, PalmBehind(centre, models_[hand]), 3000, &s);
   const bool both[2] = {true, true};
   p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.generations, 3200, both, &s);
@@ -319,6 +333,7 @@ void TwoHandTracker::Verify(const Params& p, TwoHandTrackResult* result) {
   const double unexplained_fraction = skin > 0 ? static_cast<double>(unexplained) / skin : 0.0;
   for (int h = 0; h < 2; ++h) {
     TrackedHand& out = result->hands[h];
+    if (out.status == TrackStatus::kNoHand) continue;  // parked out of view: nothing to judge
     out.visible_pixels = visible[h];
     out.match = visible[h] > 0 ? static_cast<double>(matched[h]) / visible[h] : 0.0;
     const bool hidden = visible[h] < options_.min_visible_pixels;
@@ -376,6 +391,7 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
   bool any_lost = false, any_initialized = false;
   for (int h = 0; h < 2; ++h) {
     TrackedHand& out = result.hands[h];
+    if (out.status == TrackStatus::kNoHand) continue;  // out of view; searched for again next frame
     out.has_pose = true;
     const auto kp = models_[h].Keypoints(out.params);
     std::copy(kp.begin(), kp.end(), out.keypoints_mm.begin());

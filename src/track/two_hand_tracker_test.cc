@@ -130,6 +130,38 @@ TEST(TwoHandTracker, ReinitializesALostHandWhileTrackingTheOther) {
   EXPECT_LT(right_error, 15.0);
 }
 
+TEST(TwoHandTracker, TracksTheRemainingHandWhileTheOtherIsOutOfView) {
+  const Scene s;
+  TwoHandTrackerOptions o;
+  o.search.init_orientations = 6;
+  o.search.init_generations = 30;
+  TwoHandTracker tracker(s.camera, s.left, s.right, o, 2);
+  tracker.SetPose(CrossingPose(0));
+  // The right hand leaves the view: only the left one is rendered.
+  const auto only_left = [&](int f) {
+    Params p = CrossingPose(f);
+    const auto away = ParkedHandPose(Side::kRight);
+    std::copy(away.begin(), away.end(), p.begin() + kHandParams);
+    return p;
+  };
+  const TwoHandTrackResult gone = tracker.Track(s.Render(only_left(1)));
+  EXPECT_EQ(gone.hands[1].status, TrackStatus::kLost);
+  for (int f = 2; f <= 4; ++f) {
+    const TwoHandTrackResult r = tracker.Track(s.Render(only_left(f)));
+    EXPECT_EQ(r.hands[0].status, TrackStatus::kTracked) << "frame " << f;
+    EXPECT_EQ(r.hands[1].status, TrackStatus::kNoHand) << "frame " << f;
+    EXPECT_FALSE(r.hands[1].has_pose);
+    EXPECT_EQ(r.evaluations, 64 * 45);  // no initialization search for a hand that is not there
+    EXPECT_LT(s.Error(r, 0, only_left(f)), 10.0);
+  }
+  // It comes back and is found again.
+  const TwoHandTrackResult back = tracker.Track(s.Render(CrossingPose(5)));
+  EXPECT_EQ(back.hands[1].status, TrackStatus::kInitialized);
+  double error = 0;
+  for (int f = 6; f <= 9; ++f) error = s.Error(tracker.Track(s.Render(CrossingPose(f))), 1, CrossingPose(f));
+  EXPECT_LT(error, 15.0);
+}
+
 TEST(TwoHandTracker, InitializesBothHandsAutomatically) {
   const Scene s;
   TwoHandTrackerOptions o;

@@ -206,6 +206,23 @@ TEST(BallFit, RefinementAndRestartsBeatPlainDeAtTheSameBudget) {
   EXPECT_EQ(b.restart, c.restart);
 }
 
+TEST(BallFit, OneCameraMemeticStagesStayInTheBudgetAndDoNotDependOnThreads) {
+  const BallSynthScene scene = ShortScene(5, 2.0);
+  const std::vector<BallObservations2d> cam0 = {scene.observations2d[0]};
+  BallFitOptions options = SmallBudget(24, 160);
+  options.refine_simulations = 150;
+  const BallFitResult a = FitBall2d(cam0, scene.cameras, options);
+  EXPECT_LE(a.summary.evaluations, 24 * 160);
+  options.stage_refine_simulations = 0;
+  const BallFitResult plain = FitBall2d(cam0, scene.cameras, options);
+  EXPECT_NE(a.summary.best, plain.summary.best);  // The stage refinements ran.
+  options.stage_refine_simulations = BallFitOptions{}.stage_refine_simulations;
+  options.threads = 2;
+  const BallFitResult b = FitBall2d(cam0, scene.cameras, options);
+  EXPECT_EQ(a.summary.best, b.summary.best);
+  EXPECT_EQ(a.summary.evaluations, b.summary.evaluations);
+}
+
 TEST(BallFit, BadInputIsRejectedWithAMessage) {
   const BallSynthScene scene = ShortScene(1, 1.0);
   const BallFitOptions options;

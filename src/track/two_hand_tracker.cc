@@ -1,5 +1,6 @@
 #include "mbtrack/track/two_hand_tracker.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -209,7 +210,9 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
   const std::vector<MaskRegion> regions = LargestRegions(seg, camera_, 2);
   Eigen::Vector3d centres[2];  // image left, image right
   bool split = false;
-  if (regions.size() == 2 && regions[0].with_depth > 0 && regions[1].with_depth > 0) {
+  // A second region much smaller than the first is a speck or a fingertip, not a hand.
+  if (regions.size() == 2 && regions[0].with_depth > 0 && regions[1].with_depth > 0 &&
+      regions[1].pixels >= std::max(options_.search.segmentation.min_pixels, regions[0].pixels / 10)) {
     const bool first_left = regions[0].centroid_mm.x() / regions[0].centroid_mm.z() <
                             regions[1].centroid_mm.x() / regions[1].centroid_mm.z();
     centres[0] = regions[first_left ? 0 : 1].centroid_mm;

@@ -46,7 +46,7 @@ struct TwoHandTrackerOptions {
   }();
   /// Weight of the two hands' collision-sphere interpenetration (mm) in the prior P, next to
   /// the finger penalty (radians); 0 = off, as in the paper. 0.01 measured best
-  /// (docs/two_hands.md: 7.9 mm instead of 13.0 mm over three interaction sequences).
+  /// (docs/two_hands.md: 8.2 mm instead of 13.1 mm over three interaction sequences).
   double collision_weight = 0.01;
   /// A hand whose visible rendered pixels match the observation (skin with depth within d_M,
   /// or skin without depth) less than this fraction of the time is lost.

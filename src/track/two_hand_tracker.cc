@@ -134,27 +134,12 @@ void TwoHandTracker::SetObservation(const HandSegmentation& seg, const double bo
   objective_->SetObservations({tile_camera_}, {ObservationTile::FromImages(tile_depth_mm_, tile_skin_)});
 }
 
-bool TwoHandTracker::HandsBox(const Params& p, std::span<const bool> hands, double box[4]) const {
+bool TwoHandTracker::HandsBox(const Params& p, int first_hand, int hands, double box[4]) const {
   std::vector<Primitive> prims(decoder_->num_primitives());
   decoder_->Decode(p, prims);
-  bool any = false;
-  for (int h = 0; h < 2; ++h) {
-    if (!hands[h]) continue;
-    double b[4];
-    if (!ProjectedBox(std::span(prims).subspan(decoder_->primitive_offset(h), kHandPrimitives), camera_, b)) {
-      continue;
-    }
-    if (!any) {
-      std::copy(b, b + 4, box);
-    } else {
-      box[0] = std::min(box[0], b[0]);
-      box[1] = std::min(box[1], b[1]);
-      box[2] = std::max(box[2], b[2]);
-      box[3] = std::max(box[3], b[3]);
-    }
-    any = true;
-  }
-  return any;
+  // The hands' primitives are contiguous, left then right.
+  return ProjectedBox(std::span(prims).subspan(decoder_->primitive_offset(first_hand), hands * kHandPrimitives),
+                      camera_, box);
 }
 
 TwoHandTracker::Params TwoHandTracker::Search(const Params& center, const Bounds& bounds, double spread_scale,
@@ -283,7 +268,7 @@ void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandT
   const std::vector<MaskRegion> regions = LargestRegions(rest, camera_, 1);
   const bool tracked_hand[2] = {other == 0, other == 1};
   double box[4];
-  if (!HandsBox(p, tracked_hand, box)) std::copy(seg.box, seg.box + 4, box);
+  if (!HandsBox(p, other, 1, box)) std::copy(seg.box, seg.box + 4, box);
   double s = 0;
   if (regions.empty() || regions[0].pixels < options_.search.segmentation.min_pixels || regions[0].with_depth == 0) {
     // Nothing left for the lost hand: it is out of view. Track the other one alone (the lost
@@ -376,7 +361,7 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
     for (int h = 0; h < 2; ++h) std::copy(poses_[h]->begin(), poses_[h]->end(), previous_params.begin() + h * kHandParams);
     const bool both[2] = {true, true};
     double box[4];
-    if (!HandsBox(previous_params, both, box)) std::copy(seg.box, seg.box + 4, box);
+    if (!HandsBox(previous_params, 0, 2, box)) std::copy(seg.box, seg.box + 4, box);
     SetObservation(seg, box);
     const Params p = Search(previous_params, decoder_->ParamBounds(), 1.0, options_.search.generations, 0, both,
                             &result.objective);

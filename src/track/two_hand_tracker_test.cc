@@ -61,6 +61,14 @@ struct Scene {
   }
 };
 
+// A smaller initialization budget keeps the tests that initialize fast (under ASan too).
+TwoHandTrackerOptions SmallInitializationOptions() {
+  TwoHandTrackerOptions o;
+  o.search.init_orientations = 6;
+  o.search.init_generations = 30;
+  return o;
+}
+
 TEST(TwoHandTracker, RendersOcclusionBetweenTheHands) {
   // The crossing pose at its end: the nearer right hand hides part of the left one, so the
   // joint rendering shows fewer left-hand pixels than the left hand alone.
@@ -106,10 +114,7 @@ TEST(TwoHandTracker, TracksCrossingHandsFromGroundTruth) {
 
 TEST(TwoHandTracker, ReinitializesALostHandWhileTrackingTheOther) {
   const Scene s;
-  TwoHandTrackerOptions o;
-  o.search.init_orientations = 6;
-  o.search.init_generations = 30;
-  TwoHandTracker tracker(s.camera, s.left, s.right, o, 2);
+  TwoHandTracker tracker(s.camera, s.left, s.right, SmallInitializationOptions(), 2);
   // The right hand's pose is 25 cm off: it explains nothing and must be found again.
   Params start = CrossingPose(0);
   start[kHandParams + 0] += 250;
@@ -132,10 +137,7 @@ TEST(TwoHandTracker, ReinitializesALostHandWhileTrackingTheOther) {
 
 TEST(TwoHandTracker, TracksTheRemainingHandWhileTheOtherIsOutOfView) {
   const Scene s;
-  TwoHandTrackerOptions o;
-  o.search.init_orientations = 6;
-  o.search.init_generations = 30;
-  TwoHandTracker tracker(s.camera, s.left, s.right, o, 2);
+  TwoHandTracker tracker(s.camera, s.left, s.right, SmallInitializationOptions(), 2);
   tracker.SetPose(CrossingPose(0));
   // The right hand leaves the view: only the left one is rendered.
   const auto only_left = [&](int f) {
@@ -164,10 +166,7 @@ TEST(TwoHandTracker, TracksTheRemainingHandWhileTheOtherIsOutOfView) {
 
 TEST(TwoHandTracker, InitializesBothHandsAutomatically) {
   const Scene s;
-  TwoHandTrackerOptions o;
-  o.search.init_orientations = 6;
-  o.search.init_generations = 30;
-  TwoHandTracker tracker(s.camera, s.left, s.right, o, 2);
+  TwoHandTracker tracker(s.camera, s.left, s.right, SmallInitializationOptions(), 2);
   const TwoHandTrackResult first = tracker.Track(s.Render(CrossingPose(0)));
   EXPECT_EQ(first.status, TrackStatus::kInitialized);
   double error = 0;

@@ -111,7 +111,8 @@ class TwoHandTracker {
   Params Search(const Params& center, const Bounds& bounds, double spread_scale, int generations,
                 int search, std::span<const bool> free_hands, double* score);
   void SetObservation(const HandSegmentation& seg, const double box[4]);
-  bool HandsBox(const Params& p, std::span<const bool> hands, double box[4]) const;
+  /// Pixel box of hands first_hand .. first_hand + hands - 1 of `p`; false if none is in front.
+  bool HandsBox(const Params& p, int first_hand, int hands, double box[4]) const;
   void InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result);
   void RecoverHand(int hand, const HandSegmentation& seg, TwoHandTrackResult* result);
   Params InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre, int search_base,

@@ -92,6 +92,17 @@ void ThrowIfInvalid(const std::string& msg, const char* what) {
   if (!msg.empty()) throw std::invalid_argument(std::string(what) + ": " + msg);
 }
 
+// The scene properties' entries of a fit vector (restitution .. inertia ratio); mass enters only
+// through K/m and I/(m r^2).
+void EncodeScene(const BallScene& s, double radius_m, std::span<double> v) {
+  v[kFitRestitution] = s.restitution;
+  v[kFitFriction] = s.friction;
+  v[kFitLinearDamping] = s.linear_damping_per_s;
+  v[kFitAngularDamping] = s.angular_damping_per_s;
+  v[kFitMagnusPerMass] = s.magnus_kg / s.mass_kg;
+  v[kFitInertiaRatio] = s.inertia_kg_m2 / (s.mass_kg * radius_m * radius_m);
+}
+
 }  // namespace
 
 std::string BallFitOptions::Validate() const {
@@ -292,15 +303,8 @@ void BallFitObjective::Setup(const BallFitOptions& options, const Vector3d& posi
   full_defaults_.assign(kBallFitDim, 0.0);
   const int searched = options.known_scene ? kFitRestitution : kBallFitDim;
   if (options.known_scene) {
-    const BallScene& s = *options.known_scene;
-    const double r = world_.radius_m;
-    mass_kg_ = s.mass_kg;
-    full_defaults_[kFitRestitution] = s.restitution;
-    full_defaults_[kFitFriction] = s.friction;
-    full_defaults_[kFitLinearDamping] = s.linear_damping_per_s;
-    full_defaults_[kFitAngularDamping] = s.angular_damping_per_s;
-    full_defaults_[kFitMagnusPerMass] = s.magnus_kg / s.mass_kg;
-    full_defaults_[kFitInertiaRatio] = s.inertia_kg_m2 / (s.mass_kg * r * r);
+    mass_kg_ = options.known_scene->mass_kg;
+    EncodeScene(*options.known_scene, world_.radius_m, full_defaults_);
   }
   for (int i = 0; i < searched; ++i) {
     free_.push_back(i);
@@ -436,19 +440,12 @@ std::vector<double> BallFitObjective::Encode(const BallParams& params) const {
     velocity = {k.fx * (u.x() * p.z() - p.x() * u.z()) / (p.z() * p.z()),
                 k.fy * (u.y() * p.z() - p.y() * u.z()) / (p.z() * p.z()), u.z()};
   }
-  const double r = world_.radius_m;
-  const BallScene& s = params.scene;
   for (int a = 0; a < 3; ++a) {
     v[kFitPosition + a] = position[a];
     v[kFitVelocity + a] = velocity[a];
     v[kFitSpin + a] = params.initial.angular_velocity_rad_s[a];
   }
-  v[kFitRestitution] = s.restitution;
-  v[kFitFriction] = s.friction;
-  v[kFitLinearDamping] = s.linear_damping_per_s;
-  v[kFitAngularDamping] = s.angular_damping_per_s;
-  v[kFitMagnusPerMass] = s.magnus_kg / s.mass_kg;
-  v[kFitInertiaRatio] = s.inertia_kg_m2 / (s.mass_kg * r * r);
+  EncodeScene(params.scene, world_.radius_m, v);
   std::vector<double> x(free_.size());
   for (size_t i = 0; i < free_.size(); ++i) x[i] = v[free_[i]];
   return x;

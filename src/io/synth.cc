@@ -124,28 +124,26 @@ Controls Evaluate(HandMotion m, double t, const MotionDraw& d) {
   return c;
 }
 
-// The kEveryday schedule: the four motions in random orders, 2.5 to 4 s each, blended over
-// 0.6 s.
+// The kEveryday and kInteraction schedules: `motions` in random orders (never the same one
+// twice in a row), 2.5 to 4 s each; one-hand motions blend over 0.6 s, two-hand ones play one
+// cycle per segment.
 struct Segment {
   HandMotion motion;
-  double start_s;
+  double start_s, period_s;
 };
 
-std::vector<Segment> Schedule(double duration_s, Rng& rng) {
+std::vector<Segment> Schedule(double duration_s, std::span<const HandMotion> motions, Rng& rng) {
   std::vector<Segment> segments;
-  const HandMotion all[] = {HandMotion::kWaving, HandMotion::kPalmRotation, HandMotion::kFingers,
-                            HandMotion::kGrasp};
+  const int n = static_cast<int>(motions.size());
   double t = 0;
-  HandMotion last = HandMotion::kEveryday;  // none yet
   while (t < duration_s) {
-    HandMotion order[4];
-    std::copy(std::begin(all), std::end(all), order);
-    for (int i = 3; i > 0; --i) std::swap(order[i], order[rng.UniformInt(i + 1)]);
-    if (order[0] == last) std::swap(order[0], order[3]);
+    std::vector<HandMotion> order(motions.begin(), motions.end());
+    for (int i = n - 1; i > 0; --i) std::swap(order[i], order[rng.UniformInt(i + 1)]);
+    if (!segments.empty() && order[0] == segments.back().motion) std::swap(order[0], order[n - 1]);
     for (HandMotion m : order) {
-      segments.push_back({m, t});
-      t += rng.Uniform(2.5, 4.0);
-      last = m;
+      const double period = rng.Uniform(2.5, 4.0);
+      segments.push_back({m, t, period});
+      t += period;
     }
   }
   return segments;
@@ -353,33 +351,6 @@ double PairPeriodS(HandMotion m) {
   return m == HandMotion::kCrossing ? 3.4 : m == HandMotion::kOneInFront ? 3.6 : 4.0;
 }
 
-// The kInteraction schedule: the five motions in random orders, one cycle of 2.5 to 4 s each.
-struct PairSegment {
-  HandMotion motion;
-  double start_s, period_s;
-};
-
-std::vector<PairSegment> PairSchedule(double duration_s, Rng& rng) {
-  std::vector<PairSegment> segments;
-  const HandMotion all[] = {HandMotion::kCrossing, HandMotion::kOneInFront, HandMotion::kClasping,
-                            HandMotion::kInterleaved, HandMotion::kPalmTouch};
-  double t = 0;
-  HandMotion last = HandMotion::kInteraction;  // none yet
-  while (t < duration_s) {
-    HandMotion order[5];
-    std::copy(std::begin(all), std::end(all), order);
-    for (int i = 4; i > 0; --i) std::swap(order[i], order[rng.UniformInt(i + 1)]);
-    if (order[0] == last) std::swap(order[0], order[4]);
-    for (HandMotion m : order) {
-      const double period = rng.Uniform(2.5, 4.0);
-      segments.push_back({m, t, period});
-      t += period;
-      last = m;
-    }
-  }
-  return segments;
-}
-
 using PairParams = std::array<std::array<double, kHandParams>, 2>;
 
 double PairInterpenetrationMm(const std::array<HandModel, 2>& models, const PairParams& p) {
@@ -426,10 +397,13 @@ std::vector<std::vector<double>> SynthesizePair(const SynthOptions& o) {
   draw.front = static_cast<int>(rng.UniformInt(2));
   for (double& p : draw.phase) p = rng.Uniform();
   const double duration_s = o.frames / o.fps;
-  const std::vector<PairSegment> segments =
+  static constexpr HandMotion kPairMotions[] = {HandMotion::kCrossing, HandMotion::kOneInFront,
+                                                HandMotion::kClasping, HandMotion::kInterleaved,
+                                                HandMotion::kPalmTouch};
+  const std::vector<Segment> segments =
       o.motion == HandMotion::kInteraction
-          ? PairSchedule(duration_s, rng)
-          : std::vector<PairSegment>{{o.motion, 0.0, PairPeriodS(o.motion) / draw.speed}};
+          ? Schedule(duration_s, kPairMotions, rng)
+          : std::vector<Segment>{{o.motion, 0.0, PairPeriodS(o.motion) / draw.speed}};
   std::array<double, 6> drift_phase;
   for (double& p : drift_phase) p = rng.Uniform();
   const Eigen::Matrix3d tilt = Rx(rng.Uniform(-8, 8) * kDeg) * Ry(rng.Uniform(-12, 12) * kDeg) *
@@ -647,8 +621,11 @@ std::vector<std::vector<double>> SynthesizeMotion(const SynthOptions& o) {
   draw.amplitude = rng.Uniform(0.85, 1.15);
   draw.speed = rng.Uniform(0.85, 1.15);
   const double duration_s = o.frames / o.fps;
-  const std::vector<Segment> segments =
-      o.motion == HandMotion::kEveryday ? Schedule(duration_s, rng) : std::vector<Segment>{{o.motion, 0.0}};
+  static constexpr HandMotion kOneHandMotions[] = {HandMotion::kWaving, HandMotion::kPalmRotation,
+                                                   HandMotion::kFingers, HandMotion::kGrasp};
+  const std::vector<Segment> segments = o.motion == HandMotion::kEveryday
+                                            ? Schedule(duration_s, kOneHandMotions, rng)
+                                            : std::vector<Segment>{{o.motion, 0.0, 0.0}};
   // A slow drift of the whole hand and a per-sequence tilt, so no two seeds look alike.
   std::array<double, 6> drift_phase;
   for (double& p : drift_phase) p = rng.Uniform();

@@ -16,14 +16,21 @@ struct HandSums {
   int frames = 0, tracked = 0;
 };
 
+// The estimate of a ground-truth hand, or null when there is none with a trustworthy pose.
 const HandPoseRecord* FindHand(const PoseRecord& estimate, const PoseRecord& truth,
                                const HandPoseRecord& hand) {
-  if (estimate.hands.size() == 1 && truth.hands.size() == 1) return &estimate.hands[0];
-  for (const HandPoseRecord& h : estimate.hands) {
-    if (h.side == hand.side) return &h;
+  const HandPoseRecord* found = nullptr;
+  if (estimate.hands.size() == 1 && truth.hands.size() == 1) {
+    found = &estimate.hands[0];
+  } else {
+    for (const HandPoseRecord& h : estimate.hands) {
+      if (h.side == hand.side) found = &h;
+    }
   }
-  return nullptr;
+  return found != nullptr && found->has_pose() ? found : nullptr;
 }
+
+constexpr int kFirstComparableKeypoint = 2;
 
 std::string Number(double v) {
   char buf[32];
@@ -50,8 +57,8 @@ EvaluationSummary Evaluate(const std::vector<PoseRecord>& estimates,
   // Hands are keyed by side; one-hand ground truth has a single key whatever its side.
   std::map<int, HandSums> sums;
   std::map<int, Side> sides;
-  double total = 0, phalanx_total = 0;
-  std::int64_t total_count = 0, phalanx_count = 0;
+  double total = 0, phalanx_total = 0, comparable_total = 0;
+  std::int64_t total_count = 0, phalanx_count = 0, comparable_count = 0;
   std::map<int, bool> truth_frames;
   for (const PoseRecord& truth : groundtruth) {
     truth_frames[truth.frame] = true;
@@ -104,23 +111,29 @@ EvaluationSummary Evaluate(const std::vector<PoseRecord>& estimates,
     h.frames = hs.frames;
     h.tracked = hs.tracked;
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    double all = 0, phalanx = 0;
+    double all = 0, phalanx = 0, comparable = 0;
     for (int k = 0; k < kHandKeypoints; ++k) {
       h.keypoint_mean_mm[k] = hs.tracked > 0 ? hs.keypoint_sum[k] / hs.tracked : nan;
       all += hs.keypoint_sum[k];
       if (k > 0) phalanx += hs.keypoint_sum[k];
+      if (k >= kFirstComparableKeypoint) comparable += hs.keypoint_sum[k];
     }
+    constexpr int kComparable = kHandKeypoints - kFirstComparableKeypoint;
     h.mean_mm = hs.tracked > 0 ? all / (hs.tracked * kHandKeypoints) : nan;
     h.phalanx_mean_mm = hs.tracked > 0 ? phalanx / (hs.tracked * (kHandKeypoints - 1)) : nan;
+    h.keypoints_2_20_mean_mm = hs.tracked > 0 ? comparable / (hs.tracked * kComparable) : nan;
     total += all;
     phalanx_total += phalanx;
+    comparable_total += comparable;
     total_count += static_cast<std::int64_t>(hs.tracked) * kHandKeypoints;
     phalanx_count += static_cast<std::int64_t>(hs.tracked) * (kHandKeypoints - 1);
+    comparable_count += static_cast<std::int64_t>(hs.tracked) * kComparable;
     s.hands.push_back(h);
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   s.mean_keypoint_error_mm = total_count > 0 ? total / total_count : nan;
   s.phalanx_mean_mm = phalanx_count > 0 ? phalanx_total / phalanx_count : nan;
+  s.keypoints_2_20_mean_mm = comparable_count > 0 ? comparable_total / comparable_count : nan;
   for (size_t t = 0; t < kMaxErrorThresholdsMm.size(); ++t) {
     int within = 0;
     for (const FrameError& f : s.frames) within += !f.failed && f.max_mm < kMaxErrorThresholdsMm[t];
@@ -129,10 +142,15 @@ EvaluationSummary Evaluate(const std::vector<PoseRecord>& estimates,
   return s;
 }
 
+double EvaluationSummary::pose_coverage_pct() const {
+  return frames.empty() ? 0.0 : 100.0 * (frames.size() - frames_failed) / frames.size();
+}
+
 std::string EvaluationSummary::OneLine() const {
   std::ostringstream o;
-  o << "mean " << Number(mean_keypoint_error_mm) << " mm, " << Number(within_pct[1]) << "% of "
-    << frames.size() << " frames within 40 mm, " << frames_failed << " failed";
+  o << "mean " << Number(mean_keypoint_error_mm) << " mm over " << Number(pose_coverage_pct())
+    << "% of frames with a pose, " << Number(within_pct[1]) << "% of " << frames.size()
+    << " frames within 40 mm, " << frames_failed << " failed";
   return o.str();
 }
 
@@ -147,15 +165,20 @@ std::string EvaluationSummary::Report() const {
   for (const HandEvaluation& h : hands) {
     const std::string prefix = two_hands ? std::string(SideName(h.side)) + "_" : std::string();
     o << prefix << "hand_frames_tracked: " << h.tracked << " of " << h.frames << "\n";
+    o << prefix << "hand_pose_coverage_pct: " << Number(h.coverage_pct()) << "\n";
     for (int k = 0; k < kHandKeypoints; ++k) {
       o << prefix << KeypointName(k) << "_mm: " << Number(h.keypoint_mean_mm[k]) << "\n";
     }
     o << prefix << "hand_mean_mm: " << Number(h.mean_mm) << "\n";
     o << prefix << "hand_phalanx_endpoints_mean_mm: " << Number(h.phalanx_mean_mm) << "\n";
+    o << prefix << "hand_keypoints_2_20_mean_mm: " << Number(h.keypoints_2_20_mean_mm) << "\n";
   }
   o << "phalanx_endpoints_mean_mm: " << Number(phalanx_mean_mm) << "\n";
   o << "frames_within_20mm_max_error_pct: " << Number(within_pct[0]) << "\n";
   o << "frames_within_80mm_max_error_pct: " << Number(within_pct[2]) << "\n";
+  o << "pose_coverage_pct: " << Number(pose_coverage_pct()) << "\n";
+  o << "mean_errors_over: frames with a pose\n";
+  o << "keypoints_2_20_mean_mm: " << Number(keypoints_2_20_mean_mm) << "\n";
   o << "mean_keypoint_error_mm: " << Number(mean_keypoint_error_mm) << "\n";
   o << "frames_within_40mm_max_error_pct: " << Number(within_pct[1]);
   return o.str();

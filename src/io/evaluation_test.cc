@@ -117,6 +117,41 @@ TEST(Evaluation, NothingTrackedGivesNanAndZeroPercent) {
   EXPECT_THROW(Evaluate(est, {Record(0, {}, "no_hand")}), std::invalid_argument);
 }
 
+TEST(Evaluation, CoverageAndTheKeypoints2To20Mean) {
+  std::vector<PoseRecord> truth, est;
+  for (int f = 0; f < 4; ++f) truth.push_back(Record(f, {Hand(Side::kRight)}));
+  HandPoseRecord wrist_off = Hand(Side::kRight);
+  wrist_off.keypoints_mm[0].x() += 19;  // wrist and thumb CMC off: not in the 2-20 mean
+  wrist_off.keypoints_mm[1].x() += 19;
+  wrist_off.keypoints_mm[8].x() += 19;  // index tip off: in it
+  est.push_back(Record(0, {wrist_off}, "reinitialized"));
+  est.push_back(Record(1, {Hand(Side::kRight)}, "tracking"));
+  est.push_back(Record(2, {Hand(Side::kRight, 30)}, "lost"));  // a pose, but not trustworthy
+  est.push_back(Record(3, {}, "no_hand"));
+  const EvaluationSummary s = Evaluate(est, truth);
+  EXPECT_EQ(s.frames_failed, 2);
+  EXPECT_DOUBLE_EQ(s.pose_coverage_pct(), 50.0);
+  EXPECT_DOUBLE_EQ(s.hands[0].coverage_pct(), 50.0);
+  EXPECT_NEAR(s.keypoints_2_20_mean_mm, 19.0 / (2 * 19), 1e-12);
+  EXPECT_NEAR(s.mean_keypoint_error_mm, 57.0 / (2 * 21), 1e-12);
+  // A frame without a pose is a miss of every threshold.
+  EXPECT_DOUBLE_EQ(s.within_pct[2], 50.0);
+  const std::string report = s.Report();
+  EXPECT_NE(report.find("pose_coverage_pct: 50.00\n"), std::string::npos);
+  EXPECT_NE(report.find("keypoints_2_20_mean_mm: 0.50\n"), std::string::npos);
+  EXPECT_NE(report.find("hand_pose_coverage_pct: 50.00\n"), std::string::npos);
+}
+
+TEST(Evaluation, ALostHandOfTwoFailsItsFrame) {
+  const std::vector<PoseRecord> truth = {Record(0, {Hand(Side::kLeft), Hand(Side::kRight)})};
+  std::vector<PoseRecord> est = {Record(0, {Hand(Side::kLeft), Hand(Side::kRight)}, "tracking")};
+  EXPECT_EQ(Evaluate(est, truth).frames_failed, 0);
+  est[0].hands[1].status = "lost";
+  const EvaluationSummary s = Evaluate(est, truth);
+  EXPECT_EQ(s.frames_failed, 1);
+  EXPECT_DOUBLE_EQ(s.pose_coverage_pct(), 0.0);
+}
+
 TEST(Evaluation, KeypointNames) {
   EXPECT_STREQ(KeypointName(0), "wrist");
   EXPECT_STREQ(KeypointName(1), "thumb_cmc");

@@ -52,7 +52,24 @@ HandPoseRecord ParseHand(const json& j, const std::string& source) {
       hand.params.push_back(FiniteNumber(p[i], "\"params\"[" + std::to_string(i) + "]", source));
     }
   }
+  if (j.contains("fit")) {
+    const json& f = j.at("fit");
+    if (!f.is_object() || !f.contains("explained") || !f.contains("confirmed")) {
+      throw std::invalid_argument(source + ": \"fit\" must be {\"explained\": x, \"confirmed\": y}");
+    }
+    hand.fit_explained = FiniteNumber(f.at("explained"), "\"fit\".explained", source);
+    hand.fit_confirmed = FiniteNumber(f.at("confirmed"), "\"fit\".confirmed", source);
+    if (f.contains("unexplained_core")) {
+      hand.fit_unexplained_core = FiniteNumber(f.at("unexplained_core"), "\"fit\".unexplained_core", source);
+    }
+  }
   return hand;
+}
+
+std::string ParseStatus(const json& j, const std::string& source) {
+  if (!j.contains("status")) return {};
+  if (!j.at("status").is_string()) throw std::invalid_argument(source + ": \"status\" must be a string");
+  return j.at("status").get<std::string>();
 }
 
 json HandToJson(const HandPoseRecord& hand) {
@@ -61,10 +78,21 @@ json HandToJson(const HandPoseRecord& hand) {
   for (const Eigen::Vector3d& p : hand.keypoints_mm) k.push_back({p.x(), p.y(), p.z()});
   j["keypoints_mm"] = std::move(k);
   if (!hand.params.empty()) j["params"] = hand.params;
+  if (hand.fit_explained && hand.fit_confirmed) {
+    j["fit"] = {{"explained", *hand.fit_explained}, {"confirmed", *hand.fit_confirmed}};
+    if (hand.fit_unexplained_core) j["fit"]["unexplained_core"] = *hand.fit_unexplained_core;
+  }
   return j;
 }
 
 }  // namespace
+
+bool IsPoseStatus(const std::string& status) {
+  return status.empty() || status == "ok" || status == "tracking" || status == "tracked" ||
+         status == "reinitialized" || status == "initialized";
+}
+
+bool HandPoseRecord::has_pose() const { return IsPoseStatus(status); }
 
 PoseRecord ParsePoseRecord(const json& j, const std::string& source) {
   if (!j.is_object()) throw std::invalid_argument(source + ": a record must be a JSON object");
@@ -77,10 +105,7 @@ PoseRecord ParsePoseRecord(const json& j, const std::string& source) {
   r.frame = static_cast<int>(frame);
   if (j.contains("objective")) r.objective = FiniteNumber(j.at("objective"), "\"objective\"", source);
   if (j.contains("ms")) r.ms = FiniteNumber(j.at("ms"), "\"ms\"", source);
-  if (j.contains("status")) {
-    if (!j.at("status").is_string()) throw std::invalid_argument(source + ": \"status\" must be a string");
-    r.status = j.at("status").get<std::string>();
-  }
+  r.status = ParseStatus(j, source);
   if (j.contains("hands")) {
     const json& hands = j.at("hands");
     if (!hands.is_array() || hands.size() > 2) {
@@ -92,6 +117,7 @@ PoseRecord ParsePoseRecord(const json& j, const std::string& source) {
         throw std::invalid_argument(src + ": each hand needs a \"side\"");
       }
       r.hands.push_back(ParseHand(hands[i], src));
+      r.hands.back().status = ParseStatus(hands[i], src);
     }
     if (r.hands.size() == 2 && r.hands[0].side == r.hands[1].side) {
       throw std::invalid_argument(source + ": the two hands must be one left and one right");
@@ -116,6 +142,7 @@ json PoseRecordToJson(const PoseRecord& r) {
     for (const HandPoseRecord& h : r.hands) {
       json hj = HandToJson(h);
       hj["side"] = SideName(h.side);
+      if (!h.status.empty()) hj["status"] = h.status;
       hands.push_back(std::move(hj));
     }
     j["hands"] = std::move(hands);

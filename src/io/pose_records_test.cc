@@ -32,6 +32,10 @@ void ExpectSame(const PoseRecord& a, const PoseRecord& b) {
   for (size_t h = 0; h < a.hands.size(); ++h) {
     EXPECT_EQ(a.hands[h].side, b.hands[h].side);
     EXPECT_EQ(a.hands[h].params, b.hands[h].params);
+    EXPECT_EQ(a.hands[h].status, b.hands[h].status);
+    EXPECT_EQ(a.hands[h].fit_explained, b.hands[h].fit_explained);
+    EXPECT_EQ(a.hands[h].fit_confirmed, b.hands[h].fit_confirmed);
+    EXPECT_EQ(a.hands[h].fit_unexplained_core, b.hands[h].fit_unexplained_core);
     for (int i = 0; i < kHandKeypoints; ++i) EXPECT_EQ(a.hands[h].keypoints_mm[i], b.hands[h].keypoints_mm[i]);
   }
 }
@@ -49,9 +53,15 @@ TEST(PoseRecords, EveryFormRoundTripsExactly) {
   records[2].status = "lost";
   records[3].frame = 3;  // no hand at all
   records[3].status = "no_hand";
-  records[4].frame = 4;  // two hands
+  records[4].frame = 4;  // two hands, each with its status and fit
   records[4].hands = {MakeHand(Side::kLeft, 4, true), MakeHand(Side::kRight, 5, true)};
   records[4].objective = 1.5;
+  records[4].status = "tracking";
+  records[4].hands[0].status = "reinitialized";
+  records[4].hands[1].status = "lost";
+  records[4].hands[1].fit_explained = 0.625;
+  records[4].hands[1].fit_confirmed = 0.5;
+  records[4].hands[1].fit_unexplained_core = 0.125;
   const std::string path = TempPath("roundtrip.jsonl");
   WritePoseRecords(path, records);
   const std::vector<PoseRecord> back = ReadPoseRecords(path);
@@ -59,6 +69,9 @@ TEST(PoseRecords, EveryFormRoundTripsExactly) {
   for (size_t i = 0; i < records.size(); ++i) ExpectSame(records[i], back[i]);
   EXPECT_FALSE(back[2].tracked());
   EXPECT_TRUE(back[1].tracked());
+  EXPECT_TRUE(back[4].tracked());
+  EXPECT_TRUE(back[4].hands[0].has_pose());
+  EXPECT_FALSE(back[4].hands[1].has_pose());
   // The written forms are the documented ones.
   std::ifstream in(path);
   std::string line;

@@ -4,10 +4,12 @@
 // the wrist), and the fraction of frames whose worst keypoint error is under 20, 40 and 80 mm.
 //
 // Failures: a ground-truth frame counts as failed when the estimates have no record for it,
-// when the record's status is set (anything but "ok": "lost", "no_hand", ...), or when a hand
-// of the ground truth is absent from it. A failed frame is outside every threshold and adds
-// nothing to the mean errors, which are over the tracked frames; the report says how many
-// frames failed. Ground-truth frames without a hand are skipped; estimates of frames the
+// when the record's status says it has no trustworthy pose ("lost", "no_hand", ...), or when a
+// hand of the ground truth is absent from it (or marked lost). A failed frame is outside every
+// threshold, so a tracker that gives up does not look better; the mean errors are over the
+// frames with a pose, and the report gives that share (pose coverage) next to them.
+// Hand models place the wrist and the thumb CMC differently, so the report also gives the mean
+// over keypoints 2-20, the figure to compare across models (e.g. against captured meshes). Ground-truth frames without a hand are skipped; estimates of frames the
 // ground truth lacks are ignored (and counted).
 #pragma once
 
@@ -34,6 +36,8 @@ struct HandEvaluation {
   std::array<double, kHandKeypoints> keypoint_mean_mm{};  // over tracked frames
   double mean_mm = 0;          // over all 21 keypoints
   double phalanx_mean_mm = 0;  // over keypoints 1-20 (the paper's metric)
+  double keypoints_2_20_mean_mm = 0;  // over keypoints 2-20 (comparable across hand models)
+  double coverage_pct() const { return frames > 0 ? 100.0 * tracked / frames : 0.0; }
 };
 
 /// Errors of one ground-truth frame (over all its hands).
@@ -53,6 +57,9 @@ struct EvaluationSummary {
   int extra_estimates = 0;      // estimates of frames the ground truth lacks
   double mean_keypoint_error_mm = 0;  // over every tracked keypoint of every hand (NaN if none)
   double phalanx_mean_mm = 0;         // the same over keypoints 1-20
+  double keypoints_2_20_mean_mm = 0;  // the same over keypoints 2-20
+  /// Share of the ground-truth frames with a pose of every hand (= not failed).
+  double pose_coverage_pct() const;
   std::array<double, kMaxErrorThresholdsMm.size()> within_pct{};  // per threshold
 
   /// e.g. "mean 5.21 mm, 97.0% of 100 frames within 40 mm, 1 failed".

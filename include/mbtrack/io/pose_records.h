@@ -6,9 +6,13 @@
 //    "objective": 0.41, "ms": 31.2, "status": "lost", "side": "left"}
 // where only "frame" and "keypoints_mm" are required ("side" defaults to right); the two-hand
 // form puts the hands in a list:
-//   {"frame": 12, "hands": [{"side": "left", "keypoints_mm": [...], "params": [...]},
-//                           {"side": "right", ...}], "objective": ..., "ms": ..., "status": ...}
+//   {"frame": 12, "hands": [{"side": "left", "keypoints_mm": [...], "params": [...],
+//                            "status": "tracking"}, {"side": "right", ...}],
+//    "objective": ..., "ms": ..., "status": ...}
 // A record with a "status" may carry no hand at all ({"frame": 3, "status": "no_hand"}).
+// Statuses: "tracking" (from the previous frame), "reinitialized" (a fresh start, verified),
+// "lost" (a pose was estimated but does not fit: written for inspection, not trustworthy),
+// "no_hand", "no_depth"; "ok", "tracked" and "initialized" (older files) mean a pose too.
 // Keypoints are in the camera frame (mm), in the common 21-point order (model/hand_model.h).
 #pragma once
 
@@ -31,7 +35,21 @@ struct HandPoseRecord {
   Side side = Side::kRight;
   std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
   std::vector<double> params;  // kHandParams values, or empty when not known
+  /// This hand's status in the two-hand form (empty: as the record's).
+  std::string status;
+  /// The tracker's fit verdict inputs ("fit": {"explained", "confirmed"}): the share of the
+  /// observed hand pixels the pose explains (for the frame as a whole) and the share of this
+  /// hand's rendered pixels the observation confirms.
+  std::optional<double> fit_explained, fit_confirmed;
+  std::optional<double> fit_unexplained_core;  // "fit": {"unexplained_core"}: FitQuality's
+
+  /// False when the hand's status says its pose is not trustworthy.
+  bool has_pose() const;
 };
+
+/// Whether a status names a trustworthy pose: empty, "ok", "tracking", "tracked",
+/// "reinitialized" or "initialized".
+bool IsPoseStatus(const std::string& status);
 
 /// One frame: zero, one or two hands plus the tracker's bookkeeping.
 struct PoseRecord {
@@ -41,12 +59,12 @@ struct PoseRecord {
   std::vector<HandPoseRecord> hands;
   std::optional<double> objective;  // final objective value of the search
   std::optional<double> ms;         // pose estimation time of this frame
-  /// Empty or "ok" when tracked; otherwise why the pose is not trustworthy ("lost", "no_hand",
-  /// "no_depth", ...). Evaluation counts such frames as failures.
+  /// A pose status (IsPoseStatus) when tracked; otherwise why the pose is not trustworthy
+  /// ("lost", "no_hand", "no_depth", ...). Evaluation counts such frames as failures.
   std::string status;
 
-  /// True when the record claims a trustworthy pose (status empty or "ok").
-  bool tracked() const { return status.empty() || status == "ok"; }
+  /// True when the record claims a trustworthy pose (IsPoseStatus).
+  bool tracked() const { return IsPoseStatus(status); }
 };
 
 /// Parses one record. `source` (e.g. "poses.jsonl:12") prefixes error messages. Throws

@@ -59,29 +59,31 @@ class FrameTracker {
 class OneHand final : public FrameTracker {
  public:
   OneHand(const Camera& camera, const HandModel& model, const TrackOptions& o)
-      : model_(model), decoder_(model), tracker_(camera, model, o.tracker, o.threads) {}
+      : tracker_(camera, model, o.tracker, o.threads) {}
   void SetPose(std::span<const double> p) { tracker_.SetPose(p); }
-  std::vector<LabelInfo> Labels() const override { return decoder_.Labels(); }
+  std::vector<LabelInfo> Labels() const override { return HandDecoder(tracker_.model()).Labels(); }
   FrameOutcome Track(int frame_index, const HandFrame& frame) override {
     const HandTrackResult r = tracker_.Track(frame);
     FrameOutcome out = Outcome(r);
     out.has_pose = r.has_pose;
-    if (r.has_pose) {
-      out.record = MakePoseRecord(frame_index, model_, r.params);
+    if (r.has_pose) {  // the model's side may have been chosen by the start (--side auto)
+      out.record = MakePoseRecord(frame_index, tracker_.model(), r.params);
       out.record.objective = r.objective;
+      HandPoseRecord& hand = out.record.hands[0];
+      hand.fit_explained = r.quality.explained();
+      hand.fit_confirmed = r.quality.parts[0].precision();
+      hand.fit_unexplained_core = r.quality.unexplained_core_fraction();
       out.primitives.resize(kHandPrimitives);
-      decoder_.Decode(r.params, out.primitives);
+      HandDecoder(tracker_.model()).Decode(r.params, out.primitives);
       out.keypoints.assign(r.keypoints_mm.begin(), r.keypoints_mm.end());
     } else {
       out.record.frame = frame_index;
     }
-    if (r.status == TrackStatus::kLost || !r.has_pose) out.record.status = TrackStatusName(r.status);
+    out.record.status = TrackStatusName(r.status);
     return out;
   }
 
  private:
-  HandModel model_;
-  HandDecoder decoder_;
   HandTracker tracker_;
 };
 
@@ -101,7 +103,6 @@ class TwoHands final : public FrameTracker {
   FrameOutcome Track(int frame_index, const HandFrame& frame) override {
     const TwoHandTrackResult r = tracker_.Track(frame);
     FrameOutcome out = Outcome(r);
-    out.record.frame = frame_index;
     std::vector<HandModel> kept;
     std::vector<double> params, both;
     for (int h = 0; h < 2; ++h) {
@@ -114,20 +115,26 @@ class TwoHands final : public FrameTracker {
       out.has_pose = true;
       both.insert(both.end(), hand.params.begin(), hand.params.end());
       out.keypoints.insert(out.keypoints.end(), hand.keypoints_mm.begin(), hand.keypoints_mm.end());
-      if (hand.status == TrackStatus::kLost) continue;  // not trustworthy: left out of the record
       kept.push_back(tracker_.model(h));
       params.insert(params.end(), hand.params.begin(), hand.params.end());
     }
     if (out.has_pose) {  // the overlay colours each hand with the joint model's labels
       out.primitives.resize(2 * kHandPrimitives);
       tracker_.decoder().Decode(both, out.primitives);
-    }
-    if (!kept.empty()) {
       out.record = MakePoseRecord(frame_index, kept, params);
       out.record.objective = r.objective;
-    } else {
-      out.record.status = TrackStatusName(r.status);
+      // Every hand with a pose is written with its own status (a lost one for inspection: the
+      // evaluation does not count it).
+      for (HandPoseRecord& rec : out.record.hands) {
+        const int h = rec.side == Side::kLeft ? 0 : 1;
+        rec.status = TrackStatusName(r.hands[h].status);
+        rec.fit_explained = r.quality.explained();
+        rec.fit_confirmed = r.quality.parts[h].precision();
+        rec.fit_unexplained_core = r.quality.unexplained_core_fraction();
+      }
     }
+    out.record.frame = frame_index;
+    out.record.status = TrackStatusName(r.status);
     return out;
   }
 
@@ -170,7 +177,11 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   }
   std::unique_ptr<FrameTracker> tracker;
   if (o.hands == 1) {
-    auto one = std::make_unique<OneHand>(reader.camera(), HandModel(spec, ParseSideName(o.side, "--side")), o);
+    // --side auto: start from a right hand, and let the start decide.
+    TrackOptions one_hand = o;
+    one_hand.tracker.side_auto = o.side == "auto";
+    const Side side = one_hand.tracker.side_auto ? Side::kRight : ParseSideName(o.side, "--side");
+    auto one = std::make_unique<OneHand>(reader.camera(), HandModel(spec, side), one_hand);
     if (!start_pose.empty()) one->SetPose(start_pose);
     tracker = std::move(one);
   } else {
@@ -238,7 +249,7 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--seed", o->tracker.seed, "Random seed");
   track->add_option("--init", *init, "auto | groundtruth");
   track->add_option("--tile", o->tracker.tile, "Observation tile side, pixels");
-  track->add_option("--side", o->side, "right | left (one hand)");
+  track->add_option("--side", o->side, "right | left | auto (one hand; auto: the start tries both)");
   track->add_option("--hands", o->hands, "1, or 2 (a left and a right hand, tracked jointly)");
   track->add_option("--collision-weight", o->collision_weight,
                     "Two hands: weight of their collision-sphere interpenetration (per mm; 0 = off, the paper)");
@@ -258,9 +269,26 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--spread-quaternion", o->tracker.spread_quaternion, "Per-frame quaternion spread");
   track->add_option("--spread-angle", o->tracker.spread_angle_rad, "Per-frame finger angle spread, rad");
   track->add_option("--lost-objective", o->tracker.lost_objective, "Objective above which the hand is lost");
+  track->add_option("--init-orientations", o->tracker.init_orientations,
+                    "Automatic start: starting orientations (half palm towards the camera, half away)");
+  track->add_option("--init-screen-generations", o->tracker.init_screen_generations,
+                    "Automatic start: PSO generations screening each orientation");
+  track->add_option("--init-refine", o->tracker.init_refine, "Automatic start: best screened starts refined");
+  track->add_option("--init-generations", o->tracker.init_generations, "Automatic start: PSO generations per refined start");
+  track->add_option("--reinit-after", o->tracker.reinit_after,
+                    "Unverified frames (hand in view) before a re-initialization; 0 = never");
+  track->add_option("--min-explained", o->tracker.verdict.min_explained,
+                    "Verdict: least share of the observed hand pixels the fit must explain");
+  track->add_option("--max-unexplained-core", o->tracker.verdict.max_unexplained_core,
+                    "Verdict: most share of the observed hand pixels left unexplained as a core (a missed finger)");
+  track->add_option("--min-confirmed", o->tracker.verdict.min_precision,
+                    "Verdict: least share of each hand's rendered pixels the observation must confirm");
   track->callback([o, init, track] {
     if (o->hands == 2 && track->count("--generations") == 0) {
       o->tracker.generations = TwoHandTrackerOptions{}.search.generations;  // attachment C: 45
+    }
+    if (o->hands == 2 && track->count("--min-confirmed") == 0) {
+      o->tracker.verdict.min_precision = TwoHandTrackerOptions{}.search.verdict.min_precision;
     }
     if (*init == "auto") {
       o->init = TrackInit::kAuto;

@@ -1,9 +1,14 @@
 #include "mbtrack/track/hand_search.h"
 
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <numbers>
 
+#include <algorithm>
+
 #include "mbtrack/model/hand_model.h"
+#include "mbtrack/optimize/population.h"
 #include "mbtrack/track/hand_tracker.h"
 
 namespace mbtrack {
@@ -66,6 +71,80 @@ Eigen::Quaterniond InitialOrientation(int k, int count) {
                          Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX());
   if (back) q = q * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitY());
   return q;
+}
+
+std::vector<double> SearchHands(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
+                                std::span<const double> center, std::span<const double> spread, int generations,
+                                std::uint64_t population_seed, std::uint64_t pso_seed,
+                                std::span<const bool> free_hands, double* score) {
+  Rng rng(population_seed);
+  std::vector<double> population = PerturbedPopulation(center, spread, options.particles, bounds, &rng);
+  const OptimizeSummary summary = MinimizeParticleSwarm(
+      objective, bounds, TrackingPso(options, generations, pso_seed, std::move(population), free_hands));
+  std::vector<double> best = summary.best;
+  // A frozen hand (lower = upper) keeps its values bit for bit, so a result can seed the next
+  // search under the same bounds.
+  for (size_t h = 0; h < free_hands.size(); ++h) {
+    if (free_hands[h]) NormalizeHandQuaternion(std::span<double>(best).subspan(h * kHandParams, kHandParams));
+  }
+  *score = summary.best_score;
+  return best;
+}
+
+void ScreenHandStarts(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
+                      std::span<const double> params, int hand, Side side, const Eigen::Vector3d& palm_centre_mm,
+                      std::uint64_t seed, int search, int model, std::vector<HandStart>* starts) {
+  const int hands = static_cast<int>(params.size()) / kHandParams;
+  std::vector<double> spread = HandSpreads(options, hands, 3.0);
+  std::vector<bool> free(hands, false);
+  free[hand] = true;
+  for (int h = 0; h < hands; ++h) {
+    if (h != hand) std::fill_n(spread.begin() + h * kHandParams, kHandParams, 0.0);
+  }
+  const std::unique_ptr<bool[]> free_flags(new bool[hands]);
+  std::copy(free.begin(), free.end(), free_flags.get());
+  for (int k = 0; k < options.init_orientations; ++k) {
+    std::vector<double> start(params.begin(), params.end());
+    auto open = HandModel::OpenPalmPose(palm_centre_mm, side);
+    const Eigen::Quaterniond q = InitialOrientation(k, options.init_orientations);
+    open[kHandQuaternion] = q.w();
+    open[kHandQuaternion + 1] = q.x();
+    open[kHandQuaternion + 2] = q.y();
+    open[kHandQuaternion + 3] = q.z();
+    std::copy(open.begin(), open.end(), start.begin() + hand * kHandParams);
+    HandStart st;
+    st.model = model;
+    st.params = SearchHands(objective, bounds, options, start, spread, options.init_screen_generations,
+                            SearchSeed(seed, search, k), SearchSeed(seed, search, 500 + k),
+                            std::span<const bool>(free_flags.get(), hands), &st.score);
+    starts->push_back(std::move(st));
+  }
+}
+
+HandStart RefineHandStarts(std::vector<HandStart> starts,
+                           const std::function<BatchObjective&(int model)>& objective_of,
+                           const Bounds& bounds, const HandTrackerOptions& options, std::uint64_t seed,
+                           int search, std::span<const bool> free_hands) {
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const HandStart& a, const HandStart& b) { return a.score < b.score; });
+  starts.resize(std::min<size_t>(starts.size(), options.init_refine));
+  HandStart best;
+  best.score = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < starts.size(); ++i) {
+    const int hands = static_cast<int>(starts[i].params.size()) / kHandParams;
+    std::vector<double> spread = HandSpreads(options, hands, 1.0);
+    for (int h = 0; h < hands; ++h) {
+      if (!free_hands[h]) std::fill_n(spread.begin() + h * kHandParams, kHandParams, 0.0);
+    }
+    HandStart st;
+    st.model = starts[i].model;
+    const int k = static_cast<int>(i);
+    st.params = SearchHands(objective_of(st.model), bounds, options, starts[i].params, spread,
+                            options.init_generations, SearchSeed(seed, search, k),
+                            SearchSeed(seed, search, 500 + k), free_hands, &st.score);
+    if (st.score < best.score) best = std::move(st);
+  }
+  return best;
 }
 
 void FreezeHand(Bounds* bounds, int hand, std::span<const double> params) {

@@ -12,13 +12,19 @@
 #include "mbtrack/track/hand_search.h"
 
 namespace mbtrack {
+namespace {
+
+// Longest wait, in unverified frames, between re-initializations of a fit that stays bad.
+constexpr int kMaxReinitInterval = 64;
+
+}  // namespace
 
 const char* TrackStatusName(TrackStatus status) {
   switch (status) {
     case TrackStatus::kTracked:
-      return "tracked";
+      return "tracking";
     case TrackStatus::kInitialized:
-      return "initialized";
+      return "reinitialized";
     case TrackStatus::kLost:
       return "lost";
     case TrackStatus::kNoHand:
@@ -40,99 +46,124 @@ std::string HandTrackerOptions::Validate() const {
     return "perturbation spreads must be >= 0";
   }
   if (!(lost_objective > 0)) return "lost_objective must be > 0";
-  if (init_orientations < 1 || init_generations < 1) return "initialization budget must be >= 1";
+  if (init_orientations < 1 || init_generations < 1 || init_screen_generations < 1 || init_refine < 1) {
+    return "initialization budget must be >= 1";
+  }
+  if (reinit_after < 0) return "reinit_after must be >= 0";
+  if (auto msg = verdict.Validate(); !msg.empty()) return msg;
   if (auto msg = objective.Validate(); !msg.empty()) return msg;
   return segmentation.Validate();
 }
 
 HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options,
                          int num_threads)
-    : camera_(camera),
-      options_(options),
-      team_(num_threads),
-      decoder_(std::make_shared<HandDecoder>(std::move(model))) {
+    : camera_(camera), options_(options), team_(num_threads) {
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  reinit_interval_ = next_reinit_ = options_.reinit_after;
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   camera_.cam_from_world = Eigen::Isometry3d::Identity();  // poses live in the camera frame
-  const auto decoder = decoder_;
-  objective_ = std::make_unique<DepthSkinObjective>(
-      decoder_, &team_, options_.objective,
-      [decoder](std::span<const double> p) { return AdjacentFingerPenalty(decoder->model(), p); });
+  const Side other = model.side() == Side::kRight ? Side::kLeft : Side::kRight;
+  const HandSpec spec = model.scaled_spec();
+  models_.push_back(MakeSideModel(std::move(model)));
+  if (options_.side_auto) models_.push_back(MakeSideModel(HandModel(spec, other)));
 }
 
 HandTracker::~HandTracker() = default;
 
+HandTracker::SideModel HandTracker::MakeSideModel(HandModel model) {
+  SideModel m;
+  auto decoder = std::make_shared<const HandDecoder>(std::move(model));
+  m.decoder = decoder;
+  m.objective = std::make_unique<DepthSkinObjective>(
+      decoder, &team_, options_.objective,
+      [decoder](std::span<const double> p) { return AdjacentFingerPenalty(decoder->model(), p); });
+  return m;
+}
+
+std::int64_t HandTracker::Evaluations() const {
+  std::int64_t n = 0;
+  for (const SideModel& m : models_) n += m.objective->evaluations();
+  return n;
+}
+
 void HandTracker::SetPose(std::span<const double> params) {
   if (params.size() != kHandParams) throw std::invalid_argument("SetPose: need 27 parameters");
-  std::array<double, kHandParams> p;
+  Params p;
   std::copy(params.begin(), params.end(), p.begin());
   for (double v : p) {
     if (!std::isfinite(v)) throw std::invalid_argument("SetPose: parameters must be finite");
   }
   NormalizeHandQuaternion(p);
+  Reset();
   pose_ = p;
 }
 
-void HandTracker::Reset() { pose_.reset(); }
+void HandTracker::Reset() {
+  pose_.reset();
+  unverified_frames_ = 0;
+  suspect_checked_ = false;
+  reinit_interval_ = next_reinit_ = options_.reinit_after;
+}
 
 void HandTracker::SetObservation(const HandSegmentation& seg, const double box[4]) {
   const Roi roi = SquareRoiAround(box[0], box[1], box[2], box[3], options_.roi_margin);
   const int t = options_.tile;
-  const Camera tile_camera = ZoomToRoi(camera_, roi, t, t);
-  objective_->SetObservations(
-      {tile_camera}, {ObservationTile::FromImages(ResampleNearest(seg.depth_mm, roi, t, t),
-                                                  ResampleNearest(seg.mask, roi, t, t))});
+  tile_camera_ = ZoomToRoi(camera_, roi, t, t);
+  tile_depth_mm_ = ResampleNearest(seg.depth_mm, roi, t, t);
+  tile_skin_ = ResampleNearest(seg.mask, roi, t, t);
+  const ObservationTile tile = ObservationTile::FromImages(tile_depth_mm_, tile_skin_);
+  for (SideModel& m : models_) m.objective->SetObservations({tile_camera_}, {tile});
 }
 
-std::array<double, kHandParams> HandTracker::Optimize(const std::vector<double>& initial_population,
-                                                      const Bounds& bounds, int generations,
-                                                      std::uint64_t seed, double* best_score) {
+FitQuality HandTracker::Measure(const SideModel& m, std::span<const double> params) const {
+  std::vector<Primitive> prims(kHandPrimitives);
+  m.decoder->Decode(params, prims);
+  std::array<std::uint8_t, 256> label_part{};
+  for (const Primitive& p : prims) label_part[p.label] = 1;
+  return MeasureFit(RenderImages(prims, tile_camera_), tile_depth_mm_, tile_skin_, label_part, 1,
+                    options_.objective.depth.clamp_mm);
+}
+
+HandTracker::Params HandTracker::Optimize(SideModel& m, std::span<const double> center, double spread_scale,
+                                          int generations, int search, double* best_score) {
   const bool free_hand[1] = {true};
-  const OptimizeSummary summary = MinimizeParticleSwarm(
-      *objective_, bounds, TrackingPso(options_, generations, seed, initial_population, free_hand));
-  std::array<double, kHandParams> best;
-  std::copy(summary.best.begin(), summary.best.end(), best.begin());
-  NormalizeHandQuaternion(best);
-  *best_score = summary.best_score;
-  return best;
+  const std::vector<double> best =
+      SearchHands(*m.objective, HandModel::ParamBounds(), options_, center, HandSpreads(options_, 1, spread_scale),
+                  generations, SearchSeed(options_.seed, frame_, search + 999), SearchSeed(options_.seed, frame_, search),
+                  free_hand, best_score);
+  Params p;
+  std::copy(best.begin(), best.end(), p.begin());
+  return p;
 }
 
-bool HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* result) {
-  SetObservation(seg, seg.box);
+void HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* result, int* model_index) {
   const Bounds bounds = HandModel::ParamBounds();
-  // The palm centre lies behind the visible surface, by about the palm's half-thickness.
-  const Eigen::Vector3d centre =
-      seg.centroid_mm + seg.centroid_mm.normalized() * model().scaled_spec().palm.half_thickness_mm;
-  const std::vector<double> spread = HandSpreads(options_, 1, 3.0);
-  double best_score = std::numeric_limits<double>::infinity();
-  std::array<double, kHandParams> best{};
-  for (int k = 0; k < options_.init_orientations; ++k) {
-    const Eigen::Quaterniond q = InitialOrientation(k, options_.init_orientations);
-    auto start = HandModel::OpenPalmPose(centre, model().side());
-    start[kHandQuaternion] = q.w();
-    start[kHandQuaternion + 1] = q.x();
-    start[kHandQuaternion + 2] = q.y();
-    start[kHandQuaternion + 3] = q.z();
-    Rng rng(SearchSeed(options_.seed, frame_, 1000 + k));
-    const auto population =
-        PerturbedPopulation(start, spread, options_.particles, bounds, &rng);
-    double score = 0;
-    const auto pose = Optimize(population, bounds, options_.init_generations,
-                               SearchSeed(options_.seed, frame_, k), &score);
-    if (score < best_score) {
-      best_score = score;
-      best = pose;
-    }
+  const std::uint64_t seed = SearchSeed(options_.seed, frame_, 1000);
+  std::vector<HandStart> starts;
+  // Until a verified start has chosen the side, side_auto tries both.
+  const int sides = side_decided_ ? 1 : static_cast<int>(models_.size());
+  for (int s = 0; s < sides; ++s) {
+    const int index = side_decided_ ? active_ : s;
+    const HandModel& model = models_[index].decoder->model();
+    // The palm centre lies behind the visible surface, by about the palm's half-thickness.
+    const Eigen::Vector3d centre =
+        seg.centroid_mm + seg.centroid_mm.normalized() * model.scaled_spec().palm.half_thickness_mm;
+    const auto open = HandModel::OpenPalmPose(centre, model.side());
+    ScreenHandStarts(*models_[index].objective, bounds, options_, open, 0, model.side(), centre, seed,
+                     100 * index, index, &starts);
   }
-  result->params = best;
-  result->objective = best_score;
-  result->status = TrackStatus::kInitialized;
-  return true;
+  const bool free_hand[1] = {true};
+  const HandStart best = RefineHandStarts(
+      std::move(starts), [this](int model) -> BatchObjective& { return *models_[model].objective; }, bounds,
+      options_, seed, 1000, free_hand);
+  std::copy(best.params.begin(), best.params.end(), result->params.begin());
+  result->objective = best.score;
+  *model_index = best.model;
 }
 
 HandTrackResult HandTracker::Track(const HandFrame& frame) {
   HandTrackResult result;
-  const std::int64_t evaluations_before = objective_->evaluations();
+  const std::int64_t evaluations_before = Evaluations();
   std::vector<Eigen::Vector3d> previous;
   if (pose_) previous.emplace_back((*pose_)[0], (*pose_)[1], (*pose_)[2]);
   using Clock = std::chrono::steady_clock;
@@ -141,40 +172,91 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
                                            camera_, previous, options_.segmentation);
   const auto t1 = Clock::now();
   result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  result.side = model().side();
   ++frame_;
   if (seg.valid_depth_pixels == 0 || !seg.found(options_.segmentation)) {
     result.status = seg.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
-    pose_.reset();  // when the hand comes back, start afresh
+    Reset();  // when the hand comes back, start afresh
     return result;
   }
+  bool initialized = false;
+  bool checked = false;  // a fresh start was compared with the tracked pose and lost
   if (!pose_) {
-    Initialize(seg, &result);
+    SetObservation(seg, seg.box);
+    Initialize(seg, &result, &active_);
+    initialized = true;
   } else {
     // Zoom on the previous solution (the motion between frames stays inside the margin).
     std::vector<Primitive> prims(kHandPrimitives);
-    decoder_->Decode(*pose_, prims);
+    active().decoder->Decode(*pose_, prims);
     double box[4];
     if (!ProjectedBox(prims, camera_, box)) std::copy(seg.box, seg.box + 4, box);
     SetObservation(seg, box);
-    const Bounds bounds = HandModel::ParamBounds();
-    Rng rng(SearchSeed(options_.seed, frame_, 999));
-    const auto population =
-        PerturbedPopulation(*pose_, HandSpreads(options_, 1, 1.0), options_.particles, bounds, &rng);
-    result.params = Optimize(population, bounds, options_.generations,
-                             SearchSeed(options_.seed, frame_, 0), &result.objective);
-    result.status = TrackStatus::kTracked;
+    result.params = Optimize(models_[active_], *pose_, 1.0, options_.generations, 0, &result.objective);
+    result.quality = Measure(active(), result.params);
+    const bool doubtful = JudgeFit(result.quality, options_.verdict) != FitVerdict::kGood;
+    // A fit that stays doubtful while the hand is in view: start again around where it is, and
+    // keep whichever explains the frame better.
+    if (doubtful && options_.reinit_after > 0 && unverified_frames_ + 1 >= next_reinit_) {
+      SetObservation(seg, seg.box);
+      HandTrackResult fresh;
+      int index = active_;
+      Initialize(seg, &fresh, &index);
+      // Both scored on the same (whole-region) tile.
+      std::vector<double> tracked(result.params.begin(), result.params.end());
+      double tracked_score = 0;
+      models_[active_].objective->Evaluate(tracked, std::span<double>(&tracked_score, 1));
+      if (fresh.objective < tracked_score) {
+        result.params = fresh.params;
+        result.objective = fresh.objective;
+        active_ = index;
+        initialized = true;
+        next_reinit_ = unverified_frames_ + 1 + options_.reinit_after;
+      } else {
+        // The tracked pose is still the best explanation: ask again later, less and less
+        // often, so a hand the model cannot fit well does not cost a start every few frames.
+        result.objective = tracked_score;
+        checked = true;
+        reinit_interval_ = std::min(2 * reinit_interval_, kMaxReinitInterval);
+        next_reinit_ = unverified_frames_ + 1 + reinit_interval_;
+      }
+    }
   }
+  result.quality = Measure(active(), result.params);
+  const FitVerdict verdict = result.objective > options_.lost_objective
+                                 ? FitVerdict::kBad
+                                 : JudgeFit(result.quality, options_.verdict);
+  // A suspect fit is trusted once a fresh start has failed to explain the frame better.
+  if (verdict == FitVerdict::kGood) {
+    suspect_checked_ = false;
+  } else if (checked) {
+    suspect_checked_ = true;
+  } else if (initialized || unverified_frames_ == 0) {
+    suspect_checked_ = false;
+  }
+  result.verified = verdict == FitVerdict::kGood || (verdict == FitVerdict::kSuspect && suspect_checked_);
+  if (verdict == FitVerdict::kGood && options_.side_auto) side_decided_ = true;
+  result.side = model().side();
   result.has_pose = true;
   result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   const auto kp = model().Keypoints(result.params);
   std::copy(kp.begin(), kp.end(), result.keypoints_mm.begin());
-  result.evaluations = objective_->evaluations() - evaluations_before;
+  result.evaluations = Evaluations() - evaluations_before;
   if (result.objective > options_.lost_objective) {
     result.status = TrackStatus::kLost;
-    pose_.reset();
-  } else {
-    pose_ = result.params;
+    Reset();  // nothing to track from: the next frame starts afresh
+    return result;
   }
+  pose_ = result.params;
+  if (verdict == FitVerdict::kGood) {
+    unverified_frames_ = 0;
+    reinit_interval_ = next_reinit_ = options_.reinit_after;
+  } else {
+    ++unverified_frames_;
+  }
+  result.status = !result.verified ? TrackStatus::kLost
+                  : initialized    ? TrackStatus::kInitialized
+                                   : TrackStatus::kTracked;
   return result;
 }
 

@@ -75,6 +75,60 @@ TEST(HandTracker, TracksASyntheticSequenceFromGroundTruth) {
   EXPECT_LT(sum / n, 8.0);
 }
 
+// A wrong start (the hand turned 180 degrees about the viewing axis, at the right place: the
+// fingers where the wrist is) is doubted by the verdict, compared with a fresh start within
+// `reinit_after` frames and replaced; the frames before are reported lost, not tracked.
+TEST(HandTracker, RecoversFromAWrongFit) {
+  const HandModel model;
+  Camera camera;
+  HandTrackerOptions options;
+  HandTracker tracker(camera, model, options, 2);
+  auto wrong = MotionPose(0);
+  const Eigen::Quaterniond q0(wrong[3], wrong[4], wrong[5], wrong[6]);
+  const Eigen::Quaterniond turned = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()) * q0;
+  wrong[3] = turned.w();
+  wrong[4] = turned.x();
+  wrong[5] = turned.y();
+  wrong[6] = turned.z();
+  tracker.SetPose(wrong);
+  int recovered_at = -1;
+  double error = 0;
+  for (int f = 1; f <= 12; ++f) {
+    const auto truth = MotionPose(f);
+    const HandTrackResult r = tracker.Track(RenderFrame(model, camera, truth));
+    ASSERT_TRUE(r.has_pose);
+    error = MeanKeypointError(r, model, truth);
+    if (recovered_at < 0 && r.status == TrackStatus::kInitialized) recovered_at = f;
+    if (recovered_at < 0) {
+      EXPECT_EQ(r.status, TrackStatus::kLost) << "frame " << f << ": a wrong fit reported as tracked, "
+                                              << error << " mm";
+    }
+  }
+  std::printf("re-initialized at frame %d, final error %.1f mm\n", recovered_at, error);
+  ASSERT_GT(recovered_at, 0);
+  EXPECT_LE(recovered_at, options.reinit_after);
+  EXPECT_LT(error, 10.0);
+}
+
+// --side auto: a left hand tracked with a tracker built for a right one.
+TEST(HandTracker, UnknownSideIsDecidedByTheStart) {
+  const HandModel left(HandSpec::Default(), Side::kLeft);
+  Camera camera;
+  HandTrackerOptions options;
+  options.side_auto = true;
+  HandTracker tracker(camera, HandModel(), options, 2);
+  double error = 0;
+  for (int f = 0; f < 6; ++f) {
+    const auto truth = MotionPose(f);
+    const HandTrackResult r = tracker.Track(RenderFrame(left, camera, truth));
+    ASSERT_TRUE(r.has_pose);
+    EXPECT_EQ(r.side, Side::kLeft) << "frame " << f;
+    error = MeanKeypointError(r, left, truth);
+  }
+  EXPECT_EQ(tracker.model().side(), Side::kLeft);
+  EXPECT_LT(error, 10.0);
+}
+
 }  // namespace
 }  // namespace mbtrack
 

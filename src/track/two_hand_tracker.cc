@@ -19,7 +19,6 @@ using Clock = std::chrono::steady_clock;
 // Pixels around a tracked hand's silhouette that the skin blob's dilation (5 px) may cover.
 constexpr int kExplainedMarginPx = 7;
 
-std::span<double> Hand(std::span<double> p, int hand) { return p.subspan(hand * kHandParams, kHandParams); }
 std::span<const double> Hand(std::span<const double> p, int hand) {
   return p.subspan(hand * kHandParams, kHandParams);
 }
@@ -60,9 +59,6 @@ std::array<double, kHandParams> ParkedHandPose(Side side) {
 std::string TwoHandTrackerOptions::Validate() const {
   if (auto msg = search.Validate(); !msg.empty()) return msg;
   if (!(collision_weight >= 0 && std::isfinite(collision_weight))) return "collision weight must be finite and >= 0";
-  if (!(min_hand_match >= 0 && min_hand_match <= 1)) return "min_hand_match must be in [0, 1]";
-  if (min_visible_pixels < 0) return "min_visible_pixels must be >= 0";
-  if (!(max_unexplained_skin >= 0 && max_unexplained_skin <= 1)) return "max_unexplained_skin must be in [0, 1]";
   return {};
 }
 
@@ -149,17 +145,13 @@ TwoHandTracker::Params TwoHandTracker::Search(const Params& center, const Bounds
   for (int h = 0; h < 2; ++h) {
     if (!free_hands[h]) std::fill_n(spread.begin() + h * kHandParams, kHandParams, 0.0);
   }
-  Rng rng(SearchSeed(options_.search.seed, frame_, 100000 + search));
-  std::vector<double> population = PerturbedPopulation(center, spread, options_.search.particles, bounds, &rng);
-  const OptimizeSummary summary = MinimizeParticleSwarm(
-      *objective_, bounds,
-      TrackingPso(options_.search, generations, SearchSeed(options_.search.seed, frame_, search),
-                  std::move(population), free_hands));
-  Params best;
-  std::copy(summary.best.begin(), summary.best.end(), best.begin());
-  for (int h = 0; h < 2; ++h) NormalizeHandQuaternion(Hand(std::span<double>(best), h));
-  *score = summary.best_score;
-  return best;
+  const std::vector<double> best =
+      SearchHands(*objective_, bounds, options_.search, center, spread, generations,
+                  SearchSeed(options_.search.seed, frame_, 100000 + search),
+                  SearchSeed(options_.search.seed, frame_, search), free_hands, score);
+  Params p;
+  std::copy(best.begin(), best.end(), p.begin());
+  return p;
 }
 
 TwoHandTracker::Params TwoHandTracker::InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre,
@@ -167,26 +159,17 @@ TwoHandTracker::Params TwoHandTracker::InitializeHand(int hand, const Params& ot
   Bounds bounds = decoder_->ParamBounds();
   FreezeHand(&bounds, 1 - hand, Hand(std::span<const double>(others), 1 - hand));
   const bool free_hands[2] = {hand == 0, hand == 1};
-  const int n = options_.search.init_orientations;
-  *score = std::numeric_limits<double>::infinity();
-  Params best = others;
-  for (int k = 0; k < n; ++k) {
-    Params start = others;
-    auto start_pose = HandModel::OpenPalmPose(centre, models_[hand].side());
-    const Eigen::Quaterniond q = InitialOrientation(k, n);
-    start_pose[kHandQuaternion] = q.w();
-    start_pose[kHandQuaternion + 1] = q.x();
-    start_pose[kHandQuaternion + 2] = q.y();
-    start_pose[kHandQuaternion + 3] = q.z();
-    std::copy(start_pose.begin(), start_pose.end(), start.begin() + hand * kHandParams);
-    double s = 0;
-    const Params pose = Search(start, bounds, 3.0, options_.search.init_generations, search_base + k, free_hands, &s);
-    if (s < *score) {
-      *score = s;
-      best = pose;
-    }
-  }
-  return best;
+  const std::uint64_t seed = SearchSeed(options_.search.seed, frame_, search_base);
+  std::vector<HandStart> starts;
+  ScreenHandStarts(*objective_, bounds, options_.search, others, hand, models_[hand].side(), centre, seed, 0, 0,
+                   &starts);
+  const HandStart best = RefineHandStarts(
+      std::move(starts), [this](int) -> BatchObjective& { return *objective_; }, bounds, options_.search, seed,
+      1, free_hands);
+  *score = best.score;
+  Params p;
+  std::copy(best.params.begin(), best.params.end(), p.begin());
+  return p;
 }
 
 void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result) {
@@ -303,32 +286,14 @@ void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandT
 void TwoHandTracker::Verify(const Params& p, TwoHandTrackResult* result) {
   std::vector<Primitive> prims(decoder_->num_primitives());
   decoder_->Decode(p, prims);
-  const RenderedImages r = RenderImages(prims, tile_camera_);
-  const double clamp = options_.search.objective.depth.clamp_mm;
-  int visible[2] = {0, 0}, matched[2] = {0, 0}, skin = 0, unexplained = 0;
-  for (size_t i = 0; i < r.labels.pixels().size(); ++i) {
-    const bool observed_skin = tile_skin_.pixels()[i] != 0;
-    const int h = label_hand_[r.labels.pixels()[i]] - 1;
-    skin += observed_skin;
-    if (h < 0) {
-      unexplained += observed_skin;
-      continue;
-    }
-    ++visible[h];
-    const float od = tile_depth_mm_.pixels()[i];
-    matched[h] += observed_skin && (od == 0 || std::abs(od - r.depth_mm.pixels()[i]) < clamp);
-  }
-  const double unexplained_fraction = skin > 0 ? static_cast<double>(unexplained) / skin : 0.0;
+  result->quality = MeasureFit(RenderImages(prims, tile_camera_), tile_depth_mm_, tile_skin_, label_hand_, 2,
+                               options_.search.objective.depth.clamp_mm);
   for (int h = 0; h < 2; ++h) {
     TrackedHand& out = result->hands[h];
     if (out.status == TrackStatus::kNoHand) continue;  // parked out of view: nothing to judge
-    out.visible_pixels = visible[h];
-    out.match = visible[h] > 0 ? static_cast<double>(matched[h]) / visible[h] : 0.0;
-    const bool hidden = visible[h] < options_.min_visible_pixels;
-    if ((!hidden && out.match < options_.min_hand_match) ||
-        (hidden && unexplained_fraction > options_.max_unexplained_skin)) {
-      out.status = TrackStatus::kLost;
-    }
+    out.visible_pixels = result->quality.parts[h].visible_pixels;
+    out.match = result->quality.parts[h].precision();
+    if (!PartVerified(result->quality, h, options_.search.verdict)) out.status = TrackStatus::kLost;
   }
 }
 

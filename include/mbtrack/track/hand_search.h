@@ -1,15 +1,18 @@
 // Pieces shared by the one- and two-hand trackers: reproducible per-search seeds, quaternion
-// normalisation, per-frame perturbation spreads, the PSO set-up of a tracking search and the
-// starting orientations of single-frame initialization.
+// normalisation, per-frame perturbation spreads, the PSO set-up of a tracking search, and the
+// multi-start search of single-frame initialization (orientations screened, the best refined).
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "mbtrack/core/bounds.h"
+#include "mbtrack/model/hand_model.h"
+#include "mbtrack/optimize/batch_objective.h"
 #include "mbtrack/optimize/particle_swarm.h"
 
 namespace mbtrack {
@@ -34,6 +37,38 @@ PsoOptions TrackingPso(const HandTrackerOptions& options, int generations, std::
 /// Start orientation k of `count` for single-frame initialization: palm towards the camera,
 /// then the back of the hand, each turned about the viewing axis in equal steps.
 Eigen::Quaterniond InitialOrientation(int k, int count);
+
+/// One PSO search of a tracking objective over all hands' parameters: the population is
+/// `center` perturbed by `spread` (seeded by `population_seed`), particle 0 `center` itself.
+/// `free_hands` (one flag per hand) selects the hands that move: partial randomization may
+/// redraw their finger angles and their quaternions are normalised in the result; the others
+/// must be frozen by `bounds` (FreezeHand).
+std::vector<double> SearchHands(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
+                                std::span<const double> center, std::span<const double> spread, int generations,
+                                std::uint64_t population_seed, std::uint64_t pso_seed,
+                                std::span<const bool> free_hands, double* score);
+
+/// A candidate start of single-frame initialization.
+struct HandStart {
+  double score = 0;
+  int model = 0;               // which model (objective) it belongs to, for callers with several
+  std::vector<double> params;  // all hands' parameters
+};
+
+/// Screening stage of initialization: hand `hand` of `params` (the other hands left as they
+/// are, e.g. frozen by `bounds`) placed open at `palm_centre_mm` in each of
+/// options.init_orientations orientations, each searched for options.init_screen_generations.
+/// Appends the results, tagged with `model`, to *starts. Seeds derive from `seed` and `search`.
+void ScreenHandStarts(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
+                      std::span<const double> params, int hand, Side side, const Eigen::Vector3d& palm_centre_mm,
+                      std::uint64_t seed, int search, int model, std::vector<HandStart>* starts);
+
+/// Refinement stage: the options.init_refine lowest-score starts (ties in order), each searched
+/// for options.init_generations by the objective `objective_of(start.model)`; the best result.
+HandStart RefineHandStarts(std::vector<HandStart> starts,
+                           const std::function<BatchObjective&(int model)>& objective_of,
+                           const Bounds& bounds, const HandTrackerOptions& options, std::uint64_t seed,
+                           int search, std::span<const bool> free_hands);
 
 /// `bounds` with hand h's 27 parameters fixed at `params` (lower = upper), so a search moves
 /// only the other hand while still rendering this one.

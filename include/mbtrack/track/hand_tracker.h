@@ -1,10 +1,19 @@
-// Single-hand 26-DOF tracking from depth (+ skin) frames: attachment B end to end.
+// Single-hand 26-DOF tracking from depth (+ skin) frames: attachment B end to end, with the
+// verdicts that keep it on track on real data.
 //
 // Per frame: segment the hand (observe) -> zoom a virtual camera on the previous solution ->
 // resample the observation into its tile -> PSO over the 27 parameters, particle 0 the previous
 // solution and the rest perturbations of it, every generation one batched evaluation of Eq. 1-2
-// -> the best pose. Automatic initialization (single-frame pose estimation: PSO runs from
-// several orientations near the hand region, the best kept) on the first frame and after loss.
+// -> the best pose -> the fit-quality verdict (objective/fit_quality.h: observed pixels
+// explained, the model's pixels confirmed).
+//
+// Automatic start (single-frame pose estimation): PSO screens many orientations near the hand
+// region (palm towards and away from the camera, turned about the viewing axis; both sides with
+// `side_auto`), the best few are refined, the lowest E is kept. A start counts only when the
+// verdict accepts it; until then the frames are reported lost. A fit the verdict doubts for
+// `reinit_after` frames while the hand is in view is compared with a fresh start around its
+// current position, and the better explanation kept; a doubtful fit that beats the fresh start
+// is trusted, and checked again less and less often while it stays doubtful.
 #pragma once
 
 #include <array>
@@ -18,18 +27,19 @@
 #include "mbtrack/core/parallel.h"
 #include "mbtrack/model/hand_model.h"
 #include "mbtrack/objective/depth_skin_objective.h"
+#include "mbtrack/objective/fit_quality.h"
 #include "mbtrack/observe/hand_segmentation.h"
 
 namespace mbtrack {
 
 enum class TrackStatus {
-  kTracked,      // pose estimated from the previous one
-  kInitialized,  // pose estimated from scratch (first frame or after loss)
-  kLost,         // a pose was estimated but fits badly; the next frame re-initializes
+  kTracked,      // pose estimated from the previous one, verified
+  kInitialized,  // pose estimated from scratch (start, or re-initialization), verified
+  kLost,         // a pose was estimated but the verdict rejects it (not trustworthy)
   kNoHand,       // too few hand pixels; no pose
   kNoDepth,      // the frame has no valid depth; no pose
 };
-/// "tracked", "initialized", "lost", "no_hand", "no_depth".
+/// "tracking", "reinitialized", "lost", "no_hand", "no_depth" (the poses file's statuses).
 const char* TrackStatusName(TrackStatus status);
 
 struct HandTrackerOptions {
@@ -46,11 +56,20 @@ struct HandTrackerOptions {
   double spread_position_mm = 12.0;
   double spread_quaternion = 0.06;
   double spread_angle_rad = 0.15;
-  /// E above this (after a frame's search) means the hand is lost.
+  /// E above this (after a frame's search) means the hand is lost: the next frame starts afresh.
   double lost_objective = 25.0;
-  /// Single-frame initialization: number of starting orientations and PSO budget per start.
-  int init_orientations = 12;
+  /// Single-frame initialization: starting orientations, each screened by a short PSO run of
+  /// `init_screen_generations`; the best `init_refine` are refined for `init_generations`.
+  int init_orientations = 24;
+  int init_screen_generations = 15;
+  int init_refine = 4;
   int init_generations = 40;
+  /// Unknown side: the start tries a right and a left hand and keeps the better fit.
+  bool side_auto = false;
+  /// Consecutive unverified frames with the hand in view before a re-initialization (and
+  /// between further ones while the fit stays bad); 0 = never re-initialize a tracked hand.
+  int reinit_after = 3;
+  FitVerdictOptions verdict;
   DepthSkinObjectiveOptions objective;
   HandSegmentationOptions segmentation;
 
@@ -71,6 +90,10 @@ struct HandTrackResult {
   std::array<double, kHandParams> params{};
   std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
   double objective = 0;
+  FitQuality quality;     // of the reported pose against this frame's observation
+  /// The verdict on it: good, or suspect but better than a fresh start (objective/fit_quality.h).
+  bool verified = false;
+  Side side = Side::kRight;  // of the model the pose belongs to (side_auto may change it)
   std::int64_t evaluations = 0;
   double segmentation_ms = 0;  // time spent isolating the hand
   double search_ms = 0;        // time spent in the PSO searches (rendering + comparison)
@@ -79,7 +102,8 @@ struct HandTrackResult {
 /// Tracks one hand through a sequence. Not thread-safe; uses `num_threads` workers internally.
 class HandTracker {
  public:
-  /// Throws std::invalid_argument for invalid options or camera.
+  /// Throws std::invalid_argument for invalid options or camera. With options.side_auto the
+  /// model's side is only the first guess.
   HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options,
               int num_threads = 0);
   ~HandTracker();
@@ -91,21 +115,42 @@ class HandTracker {
   /// Processes one frame. Throws std::invalid_argument if its size does not match the camera.
   HandTrackResult Track(const HandFrame& frame);
 
-  const HandModel& model() const { return decoder_->model(); }
+  /// The model the current pose belongs to.
+  const HandModel& model() const { return active().decoder->model(); }
 
  private:
-  std::array<double, kHandParams> Optimize(const std::vector<double>& initial_population,
-                                           const Bounds& bounds, int generations,
-                                           std::uint64_t seed, double* best_score);
+  using Params = std::array<double, kHandParams>;
+  // A hand model with its decoder and objective (one per side with side_auto).
+  struct SideModel {
+    std::shared_ptr<const HandDecoder> decoder;
+    std::unique_ptr<DepthSkinObjective> objective;
+  };
+  SideModel MakeSideModel(HandModel model);
+  const SideModel& active() const { return models_[active_]; }
+  // A tracking search of model m around `center`.
+  Params Optimize(SideModel& m, std::span<const double> center, double spread_scale, int generations, int search,
+                  double* best_score);
   void SetObservation(const HandSegmentation& seg, const double box[4]);
-  bool Initialize(const HandSegmentation& seg, HandTrackResult* result);
+  // The lowest-E start over orientations (and sides): its pose, E and model index.
+  void Initialize(const HandSegmentation& seg, HandTrackResult* result, int* model_index);
+  FitQuality Measure(const SideModel& m, std::span<const double> params) const;
+  std::int64_t Evaluations() const;
 
   Camera camera_;
   HandTrackerOptions options_;
   ThreadTeam team_;
-  std::shared_ptr<const HandDecoder> decoder_;
-  std::unique_ptr<DepthSkinObjective> objective_;
-  std::optional<std::array<double, kHandParams>> pose_;
+  std::vector<SideModel> models_;  // the given side first, then the other with side_auto
+  int active_ = 0;
+  bool side_decided_ = false;  // side_auto: a verified start chose the side
+  // The current observation tile (kept for the verdict).
+  Camera tile_camera_;
+  Image<float> tile_depth_mm_;
+  Image<std::uint8_t> tile_skin_;
+  std::optional<Params> pose_;
+  int unverified_frames_ = 0;  // consecutive frames whose fit the verdict did not call good
+  bool suspect_checked_ = false;  // since the fit became suspect, a fresh start did not beat it
+  int reinit_interval_ = 0;    // unverified frames between re-initializations (grows)
+  int next_reinit_ = 0;        // re-initialize when unverified_frames_ reaches this
   std::int64_t frame_ = 0;
 };
 

@@ -29,6 +29,7 @@
 #include "mbtrack/model/composite_decoder.h"
 #include "mbtrack/model/hand_model.h"
 #include "mbtrack/objective/depth_skin_objective.h"
+#include "mbtrack/objective/fit_quality.h"
 #include "mbtrack/track/hand_tracker.h"
 
 namespace mbtrack {
@@ -38,24 +39,19 @@ inline constexpr int kTwoHandParams = 2 * kHandParams;
 struct TwoHandTrackerOptions {
   /// The search and observation settings, attachment C's defaults: 64 particles x 45
   /// generations, randomization of the finger angles, the same objective constants.
+  /// The verdict's threshold on each hand's confirmed pixels is 0.5 here: where the hands
+  /// overlap, the dilated skin map confirms less of either.
   HandTrackerOptions search = [] {
     HandTrackerOptions o;
     o.generations = 45;
     o.segmentation.max_regions = 2;
+    o.verdict.min_precision = 0.5;
     return o;
   }();
   /// Weight of the two hands' collision-sphere interpenetration (mm) in the prior P, next to
   /// the finger penalty (radians); 0 = off, as in the paper. 0.01 measured best
   /// (docs/two_hands.md: 8.2 mm instead of 13.1 mm over three interaction sequences).
   double collision_weight = 0.01;
-  /// A hand whose visible rendered pixels match the observation (skin with depth within d_M,
-  /// or skin without depth) less than this fraction of the time is lost.
-  double min_hand_match = 0.5;
-  /// Fewer visible tile pixels than this: the hand is hidden and cannot be judged by itself.
-  int min_visible_pixels = 12;
-  /// A hidden hand is lost when more than this fraction of the observed skin is not explained
-  /// by any hand.
-  double max_unexplained_skin = 0.3;
 
   /// Empty when valid, else a message naming the option.
   std::string Validate() const;
@@ -78,6 +74,7 @@ struct TwoHandTrackResult {
   TrackStatus status = TrackStatus::kNoHand;
   std::array<TrackedHand, 2> hands;  // left, right
   double objective = 0;
+  FitQuality quality;  // of the reported poses against this frame's observation (parts: left, right)
   std::int64_t evaluations = 0;
   double segmentation_ms = 0;
   double search_ms = 0;

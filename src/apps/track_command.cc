@@ -96,6 +96,7 @@ class TwoHands final : public FrameTracker {
     t.search = o.tracker;
     t.search.segmentation.max_regions = 2;
     t.collision_weight = o.collision_weight;
+    t.view = o.view == "egocentric" ? CameraView::kEgocentric : CameraView::kFacing;
     return t;
   }
   void SetPose(std::span<const double> p) { tracker_.SetPose(p); }
@@ -253,6 +254,9 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--hands", o->hands, "1, or 2 (a left and a right hand, tracked jointly)");
   track->add_option("--collision-weight", o->collision_weight,
                     "Two hands: weight of their collision-sphere interpenetration (per mm; 0 = off, the paper)");
+  track->add_option("--view", o->view,
+                    "Two hands: facing (the camera faces the person: right hand on the image's left) | egocentric")
+      ->check(CLI::IsMember({"facing", "egocentric"}));
   track->add_option("--hand-spec", o->hand_spec_path, "Hand dimensions JSON");
   track->add_option("--max-frames", o->max_frames, "Track only the first N frames");
   track->add_option("--skin-model", o->skin_model_path, "Skin colour model JSON (default: built-in)");

@@ -12,12 +12,6 @@
 #include "mbtrack/track/hand_search.h"
 
 namespace mbtrack {
-namespace {
-
-// Longest wait, in unverified frames, between re-initializations of a fit that stays bad.
-constexpr int kMaxReinitInterval = 64;
-
-}  // namespace
 
 const char* TrackStatusName(TrackStatus status) {
   switch (status) {
@@ -59,7 +53,7 @@ HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTracke
                          int num_threads)
     : camera_(camera), options_(options), team_(num_threads) {
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  reinit_interval_ = next_reinit_ = options_.reinit_after;
+  reinit_ = ReinitSchedule(options_.reinit_after);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   camera_.cam_from_world = Eigen::Isometry3d::Identity();  // poses live in the camera frame
   const Side other = model.side() == Side::kRight ? Side::kLeft : Side::kRight;
@@ -100,9 +94,8 @@ void HandTracker::SetPose(std::span<const double> params) {
 
 void HandTracker::Reset() {
   pose_.reset();
-  unverified_frames_ = 0;
   suspect_checked_ = false;
-  reinit_interval_ = next_reinit_ = options_.reinit_after;
+  reinit_.Reset();
 }
 
 void HandTracker::SetObservation(const HandSegmentation& seg, const double box[4]) {
@@ -197,7 +190,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     const bool doubtful = JudgeFit(result.quality, options_.verdict) != FitVerdict::kGood;
     // A fit that stays doubtful while the hand is in view: start again around where it is, and
     // keep whichever explains the frame better.
-    if (doubtful && options_.reinit_after > 0 && unverified_frames_ + 1 >= next_reinit_) {
+    if (doubtful && reinit_.Due()) {
       SetObservation(seg, seg.box);
       HandTrackResult fresh;
       int index = active_;
@@ -211,14 +204,11 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
         result.objective = fresh.objective;
         active_ = index;
         initialized = true;
-        next_reinit_ = unverified_frames_ + 1 + options_.reinit_after;
+        reinit_.Replaced();
       } else {
-        // The tracked pose is still the best explanation: ask again later, less and less
-        // often, so a hand the model cannot fit well does not cost a start every few frames.
-        result.objective = tracked_score;
+        result.objective = tracked_score;  // the tracked pose is still the best explanation
         checked = true;
-        reinit_interval_ = std::min(2 * reinit_interval_, kMaxReinitInterval);
-        next_reinit_ = unverified_frames_ + 1 + reinit_interval_;
+        reinit_.Kept();
       }
     }
   }
@@ -231,7 +221,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     suspect_checked_ = false;
   } else if (checked) {
     suspect_checked_ = true;
-  } else if (initialized || unverified_frames_ == 0) {
+  } else if (initialized || reinit_.doubtful() == 0) {
     suspect_checked_ = false;
   }
   result.verified = verdict == FitVerdict::kGood || (verdict == FitVerdict::kSuspect && suspect_checked_);
@@ -248,12 +238,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     return result;
   }
   pose_ = result.params;
-  if (verdict == FitVerdict::kGood) {
-    unverified_frames_ = 0;
-    reinit_interval_ = next_reinit_ = options_.reinit_after;
-  } else {
-    ++unverified_frames_;
-  }
+  reinit_.Record(verdict == FitVerdict::kGood);
   result.status = !result.verified ? TrackStatus::kLost
                   : initialized    ? TrackStatus::kInitialized
                                    : TrackStatus::kTracked;

@@ -59,6 +59,7 @@ std::array<double, kHandParams> ParkedHandPose(Side side) {
 std::string TwoHandTrackerOptions::Validate() const {
   if (auto msg = search.Validate(); !msg.empty()) return msg;
   if (!(collision_weight >= 0 && std::isfinite(collision_weight))) return "collision weight must be finite and >= 0";
+  if (!(side_prior_margin >= 0 && side_prior_margin < 1)) return "side_prior_margin must be in [0, 1)";
   return {};
 }
 
@@ -67,6 +68,7 @@ TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel r
     : camera_(camera), options_(options), team_(num_threads) {
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  reinit_ = ReinitSchedule(options_.search.reinit_after);
   if (left.side() != Side::kLeft || right.side() != Side::kRight) {
     throw std::invalid_argument("TwoHandTracker needs a left and a right hand model, in that order");
   }
@@ -117,7 +119,10 @@ void TwoHandTracker::SetPose(std::span<const double> params) {
   }
 }
 
-void TwoHandTracker::Reset() { poses_ = {}; }
+void TwoHandTracker::Reset() {
+  poses_ = {};
+  reinit_.Reset();
+}
 
 void TwoHandTracker::ResetHand(int hand) { poses_.at(hand).reset(); }
 
@@ -194,10 +199,14 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
 
   // Both assignments of the sides to the image halves (a person facing the camera shows the
   // right hand on the left; an egocentric camera the other way round); the nearer hand first,
-  // so the farther one is searched with its occluder in place.
+  // so the farther one is searched with its occluder in place. A mirrored hand explains a depth
+  // image almost as well as the right one, so the view's convention wins unless the other
+  // assignment explains the frame clearly better.
+  const int prior = options_.view == CameraView::kFacing ? 0 : 1;
   double best_score = std::numeric_limits<double>::infinity();
   Params best{};
-  for (int assignment = 0; assignment < 2; ++assignment) {
+  for (int k = 0; k < 2; ++k) {
+    const int assignment = k == 0 ? prior : 1 - prior;
     Eigen::Vector3d centre[2];  // per hand (left, right)
     centre[1] = centres[assignment == 0 ? 0 : 1];
     centre[0] = centres[assignment == 0 ? 1 : 0];
@@ -213,6 +222,7 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
     p = InitializeHand(1 - first, p, PalmBehind(centre[1 - first], models_[1 - first]), base + 100, &s);
     const bool both[2] = {true, true};
     p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.init_generations, base + 200, both, &s);
+    if (k == 1) s *= 1 + options_.side_prior_margin;  // against the convention
     if (s < best_score) {
       best_score = s;
       best = p;
@@ -338,6 +348,32 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
   Params best;
   for (int h = 0; h < 2; ++h) std::copy(result.hands[h].params.begin(), result.hands[h].params.end(), best.begin() + h * kHandParams);
   Verify(best, &result);
+  // Both hands tracked but the frame stays doubtful (a finger, or the sides, wrong): compare
+  // with a fresh start of both, sides included, and keep the better explanation.
+  const bool tracked_both = result.hands[0].status == TrackStatus::kTracked &&
+                            result.hands[1].status == TrackStatus::kTracked;
+  const bool doubtful = JudgeFit(result.quality, options_.search.verdict) != FitVerdict::kGood;
+  if (tracked_both && doubtful && reinit_.Due()) {
+    TwoHandTrackResult fresh;
+    InitializeBoth(seg, &fresh);  // on the whole region's tile
+    std::vector<double> tracked(best.begin(), best.end());
+    double tracked_score = 0;
+    objective_->Evaluate(tracked, std::span<double>(&tracked_score, 1));
+    if (fresh.objective < tracked_score) {
+      for (int h = 0; h < 2; ++h) {
+        result.hands[h] = fresh.hands[h];
+        result.hands[h].side = models_[h].side();
+        std::copy(fresh.hands[h].params.begin(), fresh.hands[h].params.end(), best.begin() + h * kHandParams);
+      }
+      result.objective = fresh.objective;
+      reinit_.Replaced();
+    } else {
+      result.objective = tracked_score;
+      reinit_.Kept();
+    }
+    Verify(best, &result);
+  }
+  reinit_.Record(JudgeFit(result.quality, options_.search.verdict) == FitVerdict::kGood);
   result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   result.evaluations = objective_->evaluations() - evaluations_before;
   const bool fit_failed = result.objective > options_.search.lost_objective;

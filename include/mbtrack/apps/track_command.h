@@ -21,7 +21,8 @@ struct TrackOptions {
   std::string poses_path;          // output JSON lines
   std::string overlay_path;        // optional: OUT.mp4 | OUT.avi | OUTDIR
   std::string hand_spec_path;      // optional hand dimensions
-  std::string side = "right";      // one hand: which
+  std::string side = "right";      // one hand: right, left, or auto (the start decides)
+  std::string view = "facing";     // two hands: facing or egocentric (the sides' convention)
   int hands = 1;                   // 1 or 2 (left and right, tracked jointly)
   double collision_weight = TwoHandTrackerOptions{}.collision_weight;  // two hands: interpenetration weight
   std::string skin_model_path;     // optional skin colour model (default: the built-in prior)

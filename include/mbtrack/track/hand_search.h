@@ -3,6 +3,7 @@
 // multi-start search of single-frame initialization (orientations screened, the best refined).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -69,6 +70,41 @@ HandStart RefineHandStarts(std::vector<HandStart> starts,
                            const std::function<BatchObjective&(int model)>& objective_of,
                            const Bounds& bounds, const HandTrackerOptions& options, std::uint64_t seed,
                            int search, std::span<const bool> free_hands);
+
+/// When to compare a doubtful fit with a fresh start: after `after` consecutive doubtful
+/// frames, then (while the fresh starts keep losing) after 2x, 4x, ... that many more, up to 64;
+/// a good frame starts the count again. So a fit the model cannot make good (a real hand that
+/// differs from it) costs a start every few seconds, not every few frames.
+class ReinitSchedule {
+ public:
+  explicit ReinitSchedule(int after = 0) : after_(after) { Reset(); }
+  void Reset() {
+    doubtful_ = 0;
+    interval_ = next_ = after_;
+  }
+  /// Whether this frame, the next doubtful one in a row, is due for a comparison.
+  bool Due() const { return after_ > 0 && doubtful_ + 1 >= next_; }
+  /// The comparison's outcome on this frame.
+  void Replaced() { next_ = doubtful_ + 1 + after_; }
+  void Kept() {
+    interval_ = std::min(2 * interval_, 64);
+    next_ = doubtful_ + 1 + interval_;
+  }
+  /// The frame's verdict, after any comparison.
+  void Record(bool good) {
+    if (good) {
+      Reset();
+    } else {
+      ++doubtful_;
+    }
+  }
+  /// Consecutive doubtful frames before this one.
+  int doubtful() const { return doubtful_; }
+
+ private:
+  int after_;
+  int doubtful_ = 0, interval_ = 0, next_ = 0;
+};
 
 /// `bounds` with hand h's 27 parameters fixed at `params` (lower = upper), so a search moves
 /// only the other hand while still rendering this one.

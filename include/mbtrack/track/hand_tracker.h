@@ -29,6 +29,7 @@
 #include "mbtrack/objective/depth_skin_objective.h"
 #include "mbtrack/objective/fit_quality.h"
 #include "mbtrack/observe/hand_segmentation.h"
+#include "mbtrack/track/hand_search.h"
 
 namespace mbtrack {
 
@@ -147,10 +148,8 @@ class HandTracker {
   Image<float> tile_depth_mm_;
   Image<std::uint8_t> tile_skin_;
   std::optional<Params> pose_;
-  int unverified_frames_ = 0;  // consecutive frames whose fit the verdict did not call good
+  ReinitSchedule reinit_;
   bool suspect_checked_ = false;  // since the fit became suspect, a fresh start did not beat it
-  int reinit_interval_ = 0;    // unverified frames between re-initializations (grows)
-  int next_reinit_ = 0;        // re-initialize when unverified_frames_ reaches this
   std::int64_t frame_ = 0;
 };
 

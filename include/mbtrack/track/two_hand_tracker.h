@@ -30,11 +30,16 @@
 #include "mbtrack/model/hand_model.h"
 #include "mbtrack/objective/depth_skin_objective.h"
 #include "mbtrack/objective/fit_quality.h"
+#include "mbtrack/track/hand_search.h"
 #include "mbtrack/track/hand_tracker.h"
 
 namespace mbtrack {
 
 inline constexpr int kTwoHandParams = 2 * kHandParams;
+
+/// Where the camera is: facing the person (third-person: the right hand on the image's left,
+/// arms uncrossed) or at the person's eyes (egocentric: the right hand on the right).
+enum class CameraView { kFacing, kEgocentric };
 
 struct TwoHandTrackerOptions {
   /// The search and observation settings, attachment C's defaults: 64 particles x 45
@@ -52,6 +57,10 @@ struct TwoHandTrackerOptions {
   /// the finger penalty (radians); 0 = off, as in the paper. 0.01 measured best
   /// (docs/two_hands.md: 8.2 mm instead of 13.1 mm over three interaction sequences).
   double collision_weight = 0.01;
+  /// The view's convention for the sides at a start; the other assignment wins only when its E
+  /// is lower by more than this fraction.
+  CameraView view = CameraView::kFacing;
+  double side_prior_margin = 0.03;
 
   /// Empty when valid, else a message naming the option.
   std::string Validate() const;
@@ -129,6 +138,7 @@ class TwoHandTracker {
   Image<float> tile_depth_mm_;
   Image<std::uint8_t> tile_skin_;
   std::array<std::optional<std::array<double, kHandParams>>, 2> poses_;
+  ReinitSchedule reinit_;  // fresh starts of both hands compared with a doubtful frame
   std::int64_t frame_ = 0;
 };
 

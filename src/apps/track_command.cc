@@ -150,6 +150,9 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   if (auto msg = o.tracker.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (!(o.collision_weight >= 0)) throw std::invalid_argument("--collision-weight must be >= 0");
   if (o.poses_path.empty()) throw std::invalid_argument("--out is required");
+  if (o.side != "right" && o.side != "left" && o.side != "auto") {
+    throw std::invalid_argument("--side must be right, left or auto, got \"" + o.side + "\"");
+  }
   const auto start = Clock::now();
   const SequenceReader reader = SequenceReader::Open(o.input_dir, ParseSequenceFormat(o.format));
   const HandSpec spec = o.hand_spec_path.empty()

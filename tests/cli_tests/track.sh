@@ -22,3 +22,19 @@ expect_fail track_gt_hand_count "1 hand\(s\), --hands is 2" "$MBTRACK" track --h
 expect_fail track_missing_input "no_such_sequence" "$MBTRACK" track --hands 2 --input "$tmp/no_such_sequence" --out "$tmp/p.jsonl"
 expect_fail track_bad_collision "collision-weight must be >= 0" "$MBTRACK" track --hands 2 --input "$two" --out "$tmp/p.jsonl" --collision-weight -1
 expect_fail bench_tracking_baseline_one_hand "needs --hands 2" "$MBTRACK" bench tracking --experiment baseline --out "$tmp/exp"
+
+# Statuses and the verdict's figures in the poses file; eval's coverage line.
+if grep -q '"status":"tracking"' "$one/poses.jsonl" && grep -q '"unexplained_core"' "$one/poses.jsonl" &&
+   grep -q '"status":"tracking"' "$two/poses.jsonl"; then
+  echo "ok   track_statuses"; else echo "FAIL track_statuses: $(head -c 300 "$one/poses.jsonl")"; fail=1; fi
+out="$("$MBTRACK" eval --poses "$one/poses.jsonl" --groundtruth "$one/groundtruth.jsonl" 2>&1)"
+if grep -qE '^pose_coverage_pct: 100.00$' <<<"$out" && grep -qE '^keypoints_2_20_mean_mm: [0-9.]+$' <<<"$out"; then
+  echo "ok   eval_coverage"; else echo "FAIL eval_coverage: $out"; fail=1; fi
+# An unknown side decided by the start: the synthetic hand is a left one.
+left="$tmp/track_left"
+expect_ok track_synth_left "$MBTRACK" synth --out "$left" --frames 2 --seed 6 --side left --threads 2
+expect_ok track_side_auto "$MBTRACK" track --input "$left" --out "$left/poses.jsonl" --side auto --threads 2
+if grep -q '"side":"left"' "$left/poses.jsonl"; then
+  echo "ok   track_side_auto_left"; else echo "FAIL track_side_auto_left: $(head -c 300 "$left/poses.jsonl")"; fail=1; fi
+expect_fail track_bad_view "view" "$MBTRACK" track --hands 2 --input "$two" --out "$tmp/p.jsonl" --view sideways
+expect_fail track_bad_side "side" "$MBTRACK" track --input "$one" --out "$tmp/p.jsonl" --side middle

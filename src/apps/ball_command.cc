@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -20,6 +22,7 @@
 #include "mbtrack/io/plot.h"
 #include "mbtrack/physics/ball_fit.h"
 #include "mbtrack/physics/ball_synth.h"
+#include "mbtrack/physics/ball_table.h"
 
 namespace mbtrack {
 namespace {
@@ -275,6 +278,99 @@ void RunBallSynth(const BallSynthCommandOptions& o, std::ostream& out) {
   out << "\n";
 }
 
+namespace {
+
+// At least this many observations for a fit: 15 unknowns, 3 numbers per 3D observation.
+constexpr int kMinFitObservations = 6;
+
+// "A,B,..." as `count` finite numbers; throws naming the option.
+std::vector<double> ParseNumbers(const std::string& text, size_t count, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string field;
+  bool ok = !text.empty();
+  while (ok && std::getline(ss, field, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(field.c_str(), &end);
+    ok = !field.empty() && end == field.c_str() + field.size() && std::isfinite(v);
+    values.push_back(v);
+  }
+  if (!ok || values.size() != count) {
+    throw std::invalid_argument(option + " must be " + std::to_string(count) +
+                                " comma-separated numbers, got '" + text + "'");
+  }
+  return values;
+}
+
+// The table of a 3D fit and where its height came from.
+struct TableChoice {
+  std::string source;  // "option", "estimated from N bounces", "format default".
+  int observed_bounces = 0;
+};
+
+// Sets the world's table and the real presets (spin bound, priors) for 3D observations read
+// from `path` in `format`, as RunBallFit documents. Throws for "auto" without a bounce.
+TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format,
+                           const BallObservations3d& obs, const std::string& path,
+                           BallFitOptions* fo) {
+  const bool real = format != BallFileFormat::kCsv;
+  fo->world.radius_m = o.radius_m;
+  fo->mass_kg = o.mass_kg;
+  fo->air_density_kg_m3 = o.air_density_kg_m3;
+
+  const std::string priors = o.priors.empty() ? (real ? "table-tennis" : "none") : o.priors;
+  if (priors != "table-tennis" && priors != "none") {
+    throw std::invalid_argument("--priors must be none or table-tennis, got '" + priors + "'");
+  }
+  if (real) ApplyTableTennisPresets(fo);
+  if (o.max_spin_rad_s > 0) fo->max_spin_rad_s = o.max_spin_rad_s;
+  if (o.magnus_range == "physical") {
+    fo->magnus_per_mass_range.reset();
+  } else if (!o.magnus_range.empty()) {
+    const std::vector<double> k = ParseNumbers(o.magnus_range, 2, "--magnus-range");
+    if (!(k[0] <= k[1])) throw std::invalid_argument("--magnus-range must be LO,HI with LO <= HI");
+    fo->magnus_per_mass_range = std::make_pair(k[0], k[1]);
+  }
+  // After the Magnus range: the K/m prior sits in its middle.
+  fo->priors = priors == "table-tennis" ? BallTableTennisPriors(*fo) : std::vector<BallFitPrior>{};
+  if (o.table_xy_m == "none" || (o.table_xy_m.empty() && !real)) {
+    // Unbounded: the defaults.
+  } else if (o.table_xy_m.empty()) {
+    SetIttfTable(&fo->world);
+  } else {
+    const std::vector<double> t = ParseNumbers(o.table_xy_m, 4, "--table-xy-m");
+    if (!(t[0] < t[1] && t[2] < t[3])) {
+      throw std::invalid_argument("--table-xy-m must be XMIN,XMAX,YMIN,YMAX with MIN < MAX");
+    }
+    fo->world.table_min_xy_m = {t[0], t[2]};
+    fo->world.table_max_xy_m = {t[1], t[3]};
+  }
+  TableChoice choice;
+  const std::vector<BallObservedBounce> bounces = FindObservedBounces(fo->world, obs);
+  choice.observed_bounces = static_cast<int>(bounces.size());
+  const std::optional<double> estimate = EstimateTableZ(fo->world, bounces);
+  if (o.table_z_m == "auto" || (o.table_z_m.empty() && real && estimate)) {
+    if (!estimate) {
+      throw std::invalid_argument(path + ": no bounce found to estimate the table height from; "
+                                  "give --table-z-m");
+    }
+    fo->world.table_z_m = *estimate;
+    choice.source = "estimated from " + std::to_string(bounces.size()) + " observed bounce" +
+                    (bounces.size() == 1 ? "" : "s");
+  } else if (o.table_z_m.empty()) {
+    // TT3D's frame puts the table at z = 0; SpinDOE's bounce points have the ball centre near
+    // z = 0 (its README), so its table is a radius below.
+    fo->world.table_z_m = format == BallFileFormat::kSpindoe ? -o.radius_m : 0.0;
+    choice.source = "format default";
+  } else {
+    fo->world.table_z_m = ParseNumbers(o.table_z_m, 1, "--table-z-m")[0];
+    choice.source = "option";
+  }
+  return choice;
+}
+
+}  // namespace
+
 void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
   const bool three_d = !o.observations.empty();
   if (three_d == !o.observations2d.empty()) {
@@ -299,29 +395,60 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
   fo.depth_hops = o.depth_hops;
   fo.refine_loss = ParseLoss(o.loss);
   if (!o.scene.empty()) fo.known_scene = ReadBallThrow(o.scene).params.scene;
+  const std::string input = three_d ? o.observations : o.observations2d;
   BallFitResult fit;
   double last_time = 0.0;
+  std::vector<std::string> warnings;
+  BallFileFormat format = ParseBallFileFormat(o.format);
+  TableChoice table;
+  int observations = 0;
   if (three_d) {
-    const BallObservations3d obs = ReadBallObservations3d(o.observations);
+    if (format == BallFileFormat::kAuto) format = DetectBallFileFormat(o.observations);
+    const BallObservations3d obs = ReadBallObservations3d(o.observations, format, &warnings);
+    for (const std::string& w : warnings) std::cerr << "mbtrack: warning: " << w << "\n";
+    observations = static_cast<int>(obs.times_s.size());
+    if (observations < kMinFitObservations) {
+      throw std::invalid_argument(o.observations + ": too few observations for a fit: " +
+                                  std::to_string(observations) + ", need at least " +
+                                  std::to_string(kMinFitObservations));
+    }
+    table = ConfigureFit3d(o, format, obs, o.observations, &fo);
     last_time = obs.times_s.back();
     fit = FitBall3d(obs, fo);
   } else {
     if (o.cameras.empty()) throw std::invalid_argument("--observations2d needs --cameras");
+    if (o.format != "auto" && o.format != "csv") {
+      throw std::invalid_argument("--format " + o.format + " is for 3D observations");
+    }
+    format = BallFileFormat::kCsv;
     const std::vector<BallCamera> cameras = ReadBallCameras(o.cameras);
     if (o.camera < 0 || o.camera >= static_cast<int>(cameras.size())) {
       throw std::invalid_argument("unknown camera index " + std::to_string(o.camera) + ": " +
                                   o.cameras + " defines " + std::to_string(cameras.size()) +
                                   " cameras");
     }
-    const std::vector<BallObservations2d> obs = {ReadBallObservations2d(o.observations2d, o.camera)};
+    const std::vector<BallObservations2d> obs = {
+        ReadBallObservations2d(o.observations2d, o.camera, &warnings)};
+    for (const std::string& w : warnings) std::cerr << "mbtrack: warning: " << w << "\n";
+    observations = static_cast<int>(obs[0].times_s.size());
+    if (!o.table_z_m.empty() && o.table_z_m != "auto") {
+      fo.world.table_z_m = ParseNumbers(o.table_z_m, 1, "--table-z-m")[0];
+    }
+    if (o.max_spin_rad_s > 0) fo.max_spin_rad_s = o.max_spin_rad_s;
     last_time = obs[0].times_s.back();
     fit = FitBall2d(obs, cameras, fo);
   }
+  const BallState& start = fit.params.initial;
+  const Vector3d observable = ObservableSpin(start);
   BallThrowFile file{fo.world, fit.params, Sampled(fo.world, fit.params, last_time, o.trajectory_rate_hz),
                      nlohmann::json::object()};
+  file.extra["angular_velocity_observable_rad_s"] = {observable.x(), observable.y(), observable.z()};
+  file.extra["spin_along_flight_rad_s"] =
+      start.velocity_m_s.norm() > 0 ? start.angular_velocity_rad_s.dot(start.velocity_m_s.normalized()) : 0.0;
   file.extra["fit"] = {{"method", fit.summary.method},
                        {"mean_observation_error", fit.mean_observation_error},
                        {"unit", fit.error_unit},
+                       {"objective", fit.objective},
                        {"fit_seconds", fit.fit_seconds},
                        {"evaluations", fit.summary.evaluations},
                        {"generations", fit.summary.generations},
@@ -330,13 +457,29 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
                        {"threads", o.threads},
                        {"seed", o.seed},
                        {"bounces", fit.bounces},
-                       {"input", three_d ? o.observations : o.observations2d},
+                       {"input", input},
+                       {"format", BallFileFormatName(format)},
+                       {"observations", observations},
+                       {"input_warnings", warnings},
+                       {"magnus_per_mass_range", {BallMagnusPerMassRange(fo).first, BallMagnusPerMassRange(fo).second}},
+                       {"priors", fo.priors.size()},
                        {"top_spin_rad_s", TopSpin(fit.params.initial)}};
+  if (three_d) {
+    file.extra["fit"]["table"] = {{"z_m", fo.world.table_z_m},
+                                  {"source", table.source},
+                                  {"observed_bounces", table.observed_bounces},
+                                  {"bounded", fo.world.TableBounded()}};
+  }
   WriteBallThrow(o.out, file);
   out << fit.OneLine() << "\n";
   out << "restitution: " << fit.params.scene.restitution << "  friction: " << fit.params.scene.friction
       << "  spin: " << SpinKind(TopSpin(fit.params.initial)) << " "
       << Fmt("%.1f", TopSpin(fit.params.initial)) << " rad/s\n";
+  if (three_d) {
+    out << "table_z_m: " << Fmt("%.4f", fo.world.table_z_m) << " (" << table.source << ")\n";
+  }
+  out << "angular_velocity_observable_rad_s: " << Fmt("%.1f", observable.x()) << " "
+      << Fmt("%.1f", observable.y()) << " " << Fmt("%.1f", observable.z()) << "\n";
   out << "fit_seconds: " << Fmt("%.3f", fit.fit_seconds) << "\n";
   out << "mean_observation_error_" << fit.error_unit << ": " << Fmt("%.6g", fit.mean_observation_error)
       << "\n";
@@ -784,6 +927,21 @@ void RegisterBallCommands(CLI::App* app) {
   f->add_option("--radius-m", fit->radius_m, "Ball radius (m)");
   f->add_option("--mass-kg", fit->mass_kg, "Ball mass (kg)");
   f->add_option("--trajectory-rate-hz", fit->trajectory_rate_hz, "Sampling of the written trajectory");
+  f->add_option("--format", fit->format,
+                "Layout of --observations: auto (detected), csv, tt3d or spindoe; the real "
+                "layouts also choose the real presets (table, priors, spin bound)");
+  f->add_option("--table-z-m", fit->table_z_m,
+                "Table plane height (m), or auto (from the observed bounces); default: csv 0, "
+                "real formats estimated when they bounce");
+  f->add_option("--table-xy-m", fit->table_xy_m,
+                "Table extent XMIN,XMAX,YMIN,YMAX (m) or none; default: csv none, real formats "
+                "an ITTF table centred on the origin, long side along y");
+  f->add_option("--magnus-range", fit->magnus_range,
+                "K/m range LO,HI (1/rad) or physical (from radius, mass, air density); "
+                "default: csv -0.02,0.02 (the paper's), real formats physical");
+  f->add_option("--air-density", fit->air_density_kg_m3, "Air density for the Magnus range (kg/m^3)");
+  f->add_option("--max-spin-rad-s", fit->max_spin_rad_s, "Spin bound per axis (default: csv 300, real 600)");
+  f->add_option("--priors", fit->priors, "Scene priors: none or table-tennis (default: csv none, real table-tennis)");
   f->callback([fit] { RunBallFit(*fit, std::cout); });
 
   auto eval = std::make_shared<BallEvalCommandOptions>();
@@ -823,7 +981,443 @@ void RegisterBallCommands(CLI::App* app) {
   x->add_option("--seed", exp->seed, "Seed of scenes, throws and noise");
   x->add_option("--threads", exp->threads, "Parallel fits (default all cores)");
   x->add_option("--generations", exp->generations, "DE generations per fit");
-  x->callback([exp] { RunBallExperiments(*exp, std::cout); });
+  x->add_option("--real", exp->real,
+                "Real-data experiments instead: folder with tt3d/ and spindoe/ (e.g. "
+                "../shared/realdata/ball)");
+  auto parity = std::make_shared<int>(-1);
+  x->add_option("--parity", *parity, "--real: only even (0) or odd (1) numbered files");
+  x->callback([exp, parity] {
+    if (!exp->real.empty()) {
+      BallRealExperimentsOptions r;
+      r.data_dir = exp->real;
+      r.out_dir = exp->out_dir;
+      r.threads = exp->threads;
+      r.seed = exp->seed;
+      r.parity = *parity;
+      RunBallRealExperiments(r, std::cout);
+    } else {
+      RunBallExperiments(*exp, std::cout);
+    }
+  });
+}
+
+}  // namespace mbtrack
+
+namespace mbtrack {
+namespace {
+
+// One real trajectory of the real-data experiments and what its fits scored.
+struct RealRun {
+  std::string dataset;  // "spindoe" or "tt3d".
+  std::string name;     // File stem, e.g. "125".
+  std::string path;
+  int observations = 0;
+  int warnings = 0;           // Merged repeated times.
+  int observed_bounces = 0;
+  std::string error;          // Non-empty when a fit threw.
+  // Fit of the whole trajectory.
+  BallWorld world;
+  BallParams params;
+  std::string table_source;
+  double fit_error_m = 0.0;
+  double fit_seconds = 0.0;
+  int fitted_bounces = 0;
+  // SpinDOE: spin against the measured one, perpendicular to the fitted flight direction.
+  bool has_spin = false;
+  Vector3d measured = Vector3d::Zero();
+  Vector3d estimated_perp = Vector3d::Zero();
+  Vector3d measured_perp = Vector3d::Zero();
+  double cosine = 0.0;
+  double angle_deg = 0.0;
+  double ratio = 0.0;  // |estimated ⊥| / |measured ⊥|.
+  // TT3D: fit before the first bounce, prediction after the last fitted sample.
+  bool predicted = false;
+  int fit_samples = 0;
+  double prefit_seconds = 0.0;
+  double prefit_error_m = 0.0;
+  BallParams prefit;
+  BallWorld prefit_world;
+  std::vector<double> predict_dt_s;   // After the last fitted sample.
+  std::vector<double> predict_error_m;
+  double predict_mean_m = 0.0;
+  double predict_max_m = 0.0;
+};
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(pos));
+  const size_t j = std::min(i + 1, v.size() - 1);
+  return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+// Numbered CSV files of a folder (index.csv and other names left out), by number.
+std::vector<std::pair<int, fs::path>> NumberedCsvs(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": no such folder");
+  std::vector<std::pair<int, fs::path>> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string stem = entry.path().stem().string();
+    if (entry.path().extension() != ".csv" || stem.empty() ||
+        stem.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    files.emplace_back(std::stoi(stem), entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// SpinDOE's index.csv: traj_file,x_spin,y_spin,z_spin (rad/s).
+std::map<std::string, Vector3d> ReadSpinIndex(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::map<std::string, Vector3d> spins;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (number == 1 || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::stringstream ss(line);
+    std::string name, field;
+    std::getline(ss, name, ',');
+    Vector3d w;
+    for (int a = 0; a < 3; ++a) {
+      if (!std::getline(ss, field, ',')) {
+        throw std::invalid_argument(path + ":" + std::to_string(number) + ": expected 4 fields");
+      }
+      w[a] = std::stod(field);
+    }
+    spins[name] = w;
+  }
+  return spins;
+}
+
+std::string Mm(double m) { return Fmt("%.1f", 1000 * m); }
+
+}  // namespace
+
+void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& out) {
+  if (o.data_dir.empty()) throw std::invalid_argument("--real needs the data folder");
+  if (!(o.predict_s > 0)) throw std::invalid_argument("predict_s must be positive");
+  const auto start_all = std::chrono::steady_clock::now();
+  const fs::path data(o.data_dir);
+  const std::map<std::string, Vector3d> spins =
+      ReadSpinIndex((data / "spindoe" / "index.csv").string());
+  std::vector<RealRun> runs;
+  for (const char* dataset : {"spindoe", "tt3d"}) {
+    for (const auto& [number, path] : NumberedCsvs(data / dataset)) {
+      if (o.parity >= 0 && number % 2 != o.parity) continue;
+      RealRun r;
+      r.dataset = dataset;
+      r.name = path.stem().string();
+      r.path = path.string();
+      runs.push_back(r);
+    }
+  }
+  MakeDirectories(o.out_dir);
+  const fs::path dir(o.out_dir);
+  ThreadTeam team(o.threads);
+  out << "ball experiments --real: " << runs.size() << " trajectories on " << team.num_threads()
+      << " threads\n";
+  team.ParallelFor(static_cast<int>(runs.size()), 1, [&](int begin, int end, int) {
+    for (int k = begin; k < end; ++k) {
+      RealRun& r = runs[k];
+      const BallFileFormat format =
+          r.dataset == "tt3d" ? BallFileFormat::kTt3d : BallFileFormat::kSpindoe;
+      try {
+        std::vector<std::string> warnings;
+        const BallObservations3d obs = ReadBallObservations3d(r.path, format, &warnings);
+        r.warnings = static_cast<int>(warnings.size());
+        r.observations = static_cast<int>(obs.times_s.size());
+        BallFitCommandOptions co;
+        co.format = BallFileFormatName(format);
+        BallFitOptions fo;
+        fo.threads = 1;
+        fo.de.seed = o.seed;
+        const TableChoice table = ConfigureFit3d(co, format, obs, r.path, &fo);
+        r.observed_bounces = table.observed_bounces;
+        r.table_source = table.source;
+        const BallFitResult fit = FitBall3d(obs, fo);
+        r.world = fo.world;
+        r.params = fit.params;
+        r.fit_error_m = fit.mean_observation_error;
+        r.fit_seconds = fit.fit_seconds;
+        r.fitted_bounces = fit.bounces;
+        const auto spin = spins.find(r.name);
+        if (r.dataset == "spindoe" && spin != spins.end()) {
+          r.has_spin = true;
+          r.measured = spin->second;
+          const BallState& s0 = fit.params.initial;
+          r.estimated_perp = ObservableSpin(s0);
+          r.measured_perp = ObservableSpin({s0.position_m, s0.velocity_m_s, r.measured});
+          const double ne = r.estimated_perp.norm(), nm = r.measured_perp.norm();
+          r.cosine = ne > 0 && nm > 0 ? r.estimated_perp.dot(r.measured_perp) / (ne * nm) : 0.0;
+          r.angle_deg = std::acos(std::clamp(r.cosine, -1.0, 1.0)) * 180.0 / M_PI;
+          r.ratio = nm > 0 ? ne / nm : 0.0;
+        }
+        if (r.dataset == "tt3d") {
+          const std::vector<BallObservedBounce> bounces = FindObservedBounces(fo.world, obs);
+          if (!bounces.empty()) {
+            BallObservations3d pre;
+            for (size_t i = 0; i < obs.times_s.size() && obs.times_s[i] < bounces[0].time_s; ++i) {
+              pre.times_s.push_back(obs.times_s[i]);
+              pre.positions_m.push_back(obs.positions_m[i]);
+            }
+            r.fit_samples = static_cast<int>(pre.times_s.size());
+            if (r.fit_samples >= kMinFitObservations) {
+              BallFitOptions po;
+              po.threads = 1;
+              po.de.seed = o.seed;
+              ConfigureFit3d(co, format, pre, r.path, &po);
+              const BallFitResult prefit = FitBall3d(pre, po);
+              r.prefit = prefit.params;
+              r.prefit_world = po.world;
+              r.prefit_seconds = prefit.fit_seconds;
+              r.prefit_error_m = prefit.mean_observation_error;
+              const double t_last = pre.times_s.back();
+              std::vector<double> times;
+              std::vector<Vector3d> expected;
+              for (size_t i = 0; i < obs.times_s.size(); ++i) {
+                if (obs.times_s[i] > t_last && obs.times_s[i] <= t_last + o.predict_s + 1e-9) {
+                  times.push_back(obs.times_s[i]);
+                  expected.push_back(obs.positions_m[i]);
+                }
+              }
+              std::vector<Vector3d> predicted(times.size());
+              SimulateBallPositions(po.world, prefit.params, times, predicted);
+              for (size_t i = 0; i < times.size(); ++i) {
+                r.predict_dt_s.push_back(times[i] - t_last);
+                r.predict_error_m.push_back((predicted[i] - expected[i]).norm());
+                r.predict_mean_m += r.predict_error_m.back() / static_cast<double>(times.size());
+                r.predict_max_m = std::max(r.predict_max_m, r.predict_error_m.back());
+              }
+              r.predicted = !times.empty();
+            }
+          }
+        }
+      } catch (const std::exception& e) {
+        r.error = e.what();
+      }
+    }
+  });
+  const double total_seconds = Seconds(start_all);
+
+  auto pick = [&](const std::string& dataset, auto pred) {
+    std::vector<const RealRun*> v;
+    for (const RealRun& r : runs) {
+      if (r.dataset == dataset && r.error.empty() && pred(r)) v.push_back(&r);
+    }
+    return v;
+  };
+  auto even = [](const RealRun& r) { return std::stoi(r.name) % 2 == 0; };
+  std::ostringstream md;
+  md << "# Bouncing ball on real trajectories (generated)\n\n"
+     << "Command: `mbtrack ball experiments --real " << o.data_dir << " --out " << o.out_dir
+     << " --threads " << team.num_threads() << " --seed " << o.seed
+     << (o.parity >= 0 ? " --parity " + std::to_string(o.parity) : std::string()) << "`\n\n"
+     << "Every trajectory of the folders, none left out; `ball fit`'s defaults for the real "
+        "formats (physically signed Magnus term in its prior range, table from the observed "
+        "bounces or the dataset's nominal height, ITTF table extent, table-tennis priors, "
+        "spin <= 600 rad/s per axis, default budget 21,600 simulations, seed "
+     << o.seed << "). Run time " << Fmt("%.1f", total_seconds) << " s for " << runs.size()
+     << " trajectories.\n\n";
+  for (const RealRun& r : runs) {
+    if (!r.error.empty()) md << "- **" << r.dataset << " " << r.name << ": failed**: " << r.error << "\n";
+  }
+
+  // SpinDOE.
+  auto spin_summary = [&](const std::string& label, const std::vector<const RealRun*>& v) {
+    std::vector<double> cosines, ratios, errors, seconds;
+    int within = 0, ratio_ok = 0;
+    for (const RealRun* r : v) {
+      cosines.push_back(r->cosine);
+      ratios.push_back(r->ratio);
+      errors.push_back(r->fit_error_m);
+      seconds.push_back(r->fit_seconds);
+      within += r->angle_deg <= 30.0;
+      ratio_ok += r->ratio >= 1 / 1.5 && r->ratio <= 1.5;
+    }
+    const double n = std::max<double>(1, static_cast<double>(v.size()));
+    md << "| " << label << " | " << v.size() << " | " << Fmt("%.2f", Percentile(cosines, 0.5))
+       << " | " << Fmt("%.0f", 100 * within / n) << " % | " << Fmt("%.2f", Percentile(ratios, 0.5))
+       << " | " << Fmt("%.0f", 100 * ratio_ok / n) << " % | " << Mm(Percentile(errors, 0.5))
+       << " / " << Mm(Percentile(errors, 1.0)) << " | " << Fmt("%.2f", Percentile(seconds, 1.0))
+       << " |\n";
+  };
+  auto spin_runs = [&](auto pred) {
+    return pick("spindoe", [&](const RealRun& r) { return r.has_spin && pred(r); });
+  };
+  md << "## SpinDOE: spin against the measured spin\n\n"
+     << "Measured spin: `index.csv` (from the ball's printed dots, independent of the "
+        "trajectory). Both spins are compared on their component perpendicular to the fitted "
+        "initial velocity (the only part the Magnus force sees): cosine, angle within 30°, and "
+        "the magnitude ratio |estimated⊥| / |measured⊥|. Target set: trajectories with at least "
+        "one observed bounce.\n\n"
+     << "| trajectories | n | median cosine | within 30° | median magnitude ratio | ratio in "
+        "[1/1.5, 1.5] | fit error median / worst (mm) | slowest fit (s) |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  spin_summary("with a bounce (target set)", spin_runs([](const RealRun& r) { return r.observed_bounces > 0; }));
+  spin_summary("with a bounce, even files", spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && even(r); }));
+  spin_summary("with a bounce, odd files", spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && !even(r); }));
+  spin_summary("without a bounce", spin_runs([](const RealRun& r) { return r.observed_bounces == 0; }));
+  spin_summary("all", spin_runs([](const RealRun&) { return true; }));
+  md << "\nEvery SpinDOE trajectory:\n\n"
+     << "| file | samples | merged | bounces seen | table z (mm) | fit error (mm) | fit (s) | "
+        "measured⊥ (rad/s) | estimated⊥ (rad/s) | cosine | angle (°) | ratio |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const RealRun& r : runs) {
+    if (r.dataset != "spindoe") continue;
+    if (!r.error.empty()) {
+      md << "| " << r.name << " | failed | | | | | | | | | | |\n";
+      continue;
+    }
+    md << "| " << r.name << " | " << r.observations << " | " << r.warnings << " | "
+       << r.observed_bounces << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m)
+       << " | " << Fmt("%.2f", r.fit_seconds) << " | " << Fmt("%.0f", r.measured_perp.norm())
+       << " | " << Fmt("%.0f", r.estimated_perp.norm()) << " | " << Fmt("%.2f", r.cosine)
+       << " | " << Fmt("%.0f", r.angle_deg) << " | " << Fmt("%.2f", r.ratio) << " |\n";
+  }
+
+  // TT3D.
+  md << "\n## TT3D: fit and bounce prediction\n\n"
+     << "Fit of the whole trajectory (position error), and the prediction: fit the samples "
+        "before the first observed bounce (the table at the dataset's z = 0: the fitted part "
+        "shows no bounce), then predict the next " << Fmt("%.2f", o.predict_s)
+     << " s after the last fitted sample, bounce included, against the measured positions.\n\n";
+  auto tt_summary = [&](const std::string& label, const std::vector<const RealRun*>& v) {
+    std::vector<double> means, pooled, fit_errors;
+    for (const RealRun* r : v) {
+      means.push_back(r->predict_mean_m);
+      pooled.insert(pooled.end(), r->predict_error_m.begin(), r->predict_error_m.end());
+      fit_errors.push_back(r->prefit_error_m);
+    }
+    md << "| " << label << " | " << v.size() << " | " << Mm(Percentile(means, 0.5)) << " | "
+       << Mm(Percentile(means, 0.25)) << " / " << Mm(Percentile(means, 0.75)) << " / "
+       << Mm(Percentile(means, 0.9)) << " / " << Mm(Percentile(means, 1.0)) << " | "
+       << Mm(Percentile(pooled, 0.5)) << " / " << Mm(Percentile(pooled, 0.9)) << " | "
+       << Mm(Percentile(fit_errors, 0.5)) << " |\n";
+  };
+  md << "| trajectories | n | median of per-trajectory mean error (mm) | p25 / p75 / p90 / worst "
+        "(mm) | all samples: median / p90 (mm) | fit error before the bounce, median (mm) |\n"
+     << "|---|---|---|---|---|---|\n";
+  tt_summary("all with a bounce", pick("tt3d", [](const RealRun& r) { return r.predicted; }));
+  tt_summary("even files", pick("tt3d", [&](const RealRun& r) { return r.predicted && even(r); }));
+  tt_summary("odd files", pick("tt3d", [&](const RealRun& r) { return r.predicted && !even(r); }));
+  {
+    std::vector<double> e, sec;
+    for (const RealRun* r : pick("tt3d", [](const RealRun&) { return true; })) {
+      e.push_back(r->fit_error_m);
+      sec.push_back(r->fit_seconds);
+    }
+    md << "\nWhole-trajectory fits: mean observation error median " << Mm(Percentile(e, 0.5))
+       << " mm, worst " << Mm(Percentile(e, 1.0)) << " mm over " << e.size()
+       << " trajectories; slowest fit " << Fmt("%.2f", Percentile(sec, 1.0)) << " s.\n";
+  }
+  md << "\nEvery TT3D trajectory:\n\n"
+     << "| file | samples | bounces seen | table z (mm) | whole fit error (mm) | fitted before "
+        "bounce | prediction mean / worst (mm) |\n|---|---|---|---|---|---|---|\n";
+  for (const RealRun& r : runs) {
+    if (r.dataset != "tt3d") continue;
+    if (!r.error.empty()) {
+      md << "| " << r.name << " | failed | | | | | |\n";
+      continue;
+    }
+    md << "| " << r.name << " | " << r.observations << " | " << r.observed_bounces << " | "
+       << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m) << " | " << r.fit_samples << " | "
+       << (r.predicted ? Mm(r.predict_mean_m) + " / " + Mm(r.predict_max_m)
+                       : std::string(r.observed_bounces == 0 ? "no bounce" : "too few samples"))
+       << " |\n";
+  }
+
+  // real_runs.csv.
+  {
+    std::ostringstream csv;
+    csv << "dataset,file,samples,merged,observed_bounces,table_z_m,fit_error_m,fit_seconds,"
+           "cosine,angle_deg,ratio,measured_perp_rad_s,estimated_perp_rad_s,predict_mean_m,"
+           "predict_max_m,error\n";
+    for (const RealRun& r : runs) {
+      csv << r.dataset << "," << r.name << "," << r.observations << "," << r.warnings << ","
+          << r.observed_bounces << "," << r.world.table_z_m << "," << r.fit_error_m << ","
+          << r.fit_seconds << "," << r.cosine << "," << r.angle_deg << "," << r.ratio << ","
+          << r.measured_perp.norm() << "," << r.estimated_perp.norm() << "," << r.predict_mean_m
+          << "," << r.predict_max_m << "," << (r.error.empty() ? "" : "failed") << "\n";
+    }
+    WriteTextFile((dir / "real_runs.csv").string(), csv.str());
+  }
+
+  // Plots.
+  {
+    const auto v = spin_runs([](const RealRun& r) { return r.observed_bounces > 0; });
+    std::vector<double> cos_sorted;
+    for (const RealRun* r : v) cos_sorted.push_back(r->cosine);
+    std::sort(cos_sorted.begin(), cos_sorted.end());
+    std::vector<double> rank(cos_sorted.size());
+    for (size_t i = 0; i < rank.size(); ++i) rank[i] = static_cast<double>(i + 1);
+    PlotPanel a{"SpinDOE (with a bounce): cosine, estimated vs measured spin perpendicular to flight",
+                "trajectory (sorted)", "cosine", {}, false, false};
+    a.series.push_back(Series("cosine", rank, cos_sorted, 30, 90, 200, false));
+    a.series.push_back(Series("cos 30 deg", {1.0, std::max(1.0, static_cast<double>(rank.size()))},
+                              {std::cos(M_PI / 6), std::cos(M_PI / 6)}, 200, 30, 30, true));
+    std::vector<double> mx, my;
+    double top = 1.0;
+    for (const RealRun* r : v) {
+      mx.push_back(r->measured_perp.norm());
+      my.push_back(r->estimated_perp.norm());
+      top = std::max({top, mx.back(), my.back()});
+    }
+    PlotPanel b{"SpinDOE (with a bounce): spin magnitude perpendicular to flight",
+                "measured (rad/s)", "estimated (rad/s)", {}, false, false};
+    b.series.push_back(Series("trajectories", mx, my, 30, 90, 200, false));
+    b.series.push_back(Series("equal", {0.0, top}, {0.0, top}, 40, 160, 40, true));
+    b.series.push_back(Series("x 1.5", {0.0, top / 1.5}, {0.0, top}, 200, 30, 30, true));
+    b.series.push_back(Series("/ 1.5", {0.0, top}, {0.0, top / 1.5}, 200, 30, 30, true));
+    PlotFigure fig;
+    fig.panels = {a, b};
+    fig.panel_height = 420;
+    if (!v.empty()) WritePlotPng((dir / "real_spindoe_spin.png").string(), fig);
+  }
+  {
+    const auto v = pick("tt3d", [](const RealRun& r) { return r.predicted; });
+    PlotPanel a{"TT3D: prediction error after the last sample before the bounce",
+                "time after the last fitted sample (s)", "error (m)", {}, false, false};
+    std::vector<double> means;
+    for (const RealRun* r : v) {
+      a.series.push_back(Series("", r->predict_dt_s, r->predict_error_m, 120, 140, 200, true));
+      means.push_back(r->predict_mean_m);
+    }
+    std::sort(means.begin(), means.end());
+    std::vector<double> rank(means.size());
+    for (size_t i = 0; i < rank.size(); ++i) rank[i] = static_cast<double>(i + 1);
+    PlotPanel b{"TT3D: mean prediction error per trajectory (sorted)", "trajectory (sorted)",
+                "mean error over the prediction (m)", {}, false, false};
+    b.series.push_back(Series("trajectories", rank, means, 30, 90, 200, false));
+    b.series.push_back(Series("5 cm", {1.0, std::max(1.0, static_cast<double>(rank.size()))},
+                              {0.05, 0.05}, 200, 30, 30, true));
+    PlotFigure fig;
+    fig.panels = {a, b};
+    fig.panel_height = 420;
+    if (!v.empty()) WritePlotPng((dir / "real_tt3d_prediction.png").string(), fig);
+    // The trajectory with the median prediction error, fitted part and prediction.
+    if (!v.empty()) {
+      std::vector<const RealRun*> sorted = v;
+      std::sort(sorted.begin(), sorted.end(), [](const RealRun* x, const RealRun* y) {
+        return x->predict_mean_m < y->predict_mean_m;
+      });
+      const RealRun& r = *sorted[sorted.size() / 2];
+      const BallObservations3d obs = ReadBallObservations3d(r.path, BallFileFormat::kTt3d);
+      const double t_end = obs.times_s[r.fit_samples - 1] + r.predict_dt_s.back();
+      WritePlotPng((dir / "real_tt3d_example.png").string(),
+                   TrajectoryFigure("TT3D " + r.name + " (median prediction error): fit before the "
+                                    "bounce, predicted after",
+                                    &obs, Sampled(r.prefit_world, r.prefit, t_end, 500.0), nullptr));
+      md << "\nMedian case (" << r.name << "): ![TT3D prediction](real_tt3d_example.png)\n";
+    }
+  }
+  md << "\n![SpinDOE spin](real_spindoe_spin.png)\n\n![TT3D prediction](real_tt3d_prediction.png)\n";
+  WriteTextFile((dir / "real.md").string(), md.str());
+  out << md.str();
+  out << "total_seconds: " << Fmt("%.1f", total_seconds) << "\n";
 }
 
 }  // namespace mbtrack

@@ -1,5 +1,6 @@
 #include "mbtrack/io/ball_files.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -20,12 +21,12 @@ std::string Trim(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
-// Splits a CSV row on commas and parses each field as a finite number.
-std::vector<double> ParseRow(const std::string& line, const std::string& where) {
+// Splits a row on `separator` and parses each field as a finite number.
+std::vector<double> ParseRow(const std::string& line, char separator, const std::string& where) {
   std::vector<double> values;
   std::stringstream ss(line);
   std::string field;
-  while (std::getline(ss, field, ',')) {
+  while (std::getline(ss, field, separator)) {
     const std::string f = Trim(field);
     char* end = nullptr;
     errno = 0;
@@ -39,53 +40,82 @@ std::vector<double> ParseRow(const std::string& line, const std::string& where) 
   return values;
 }
 
-// Reads a CSV of `columns` numbers per row under the exact header `header`, with strictly
-// increasing first column. Calls add(row) per row.
-template <typename AddFn>
-void ReadCsv(const std::string& path, const std::string& header, size_t columns, AddFn add) {
+std::string Compact(const std::string& row) {
+  std::string compact;
+  for (char c : row) {
+    if (c != ' ' && c != '\t') compact += c;
+  }
+  return compact;
+}
+
+// One data row of an observation file and the line it came from.
+struct Row {
+  int line = 0;
+  std::vector<double> values;
+};
+
+// Reads the rows of `columns` numbers separated by `separator`, after the exact header `header`
+// (empty: no header). Time (the first column) must not go back; rows that repeat a time are
+// merged into their mean, with a warning naming their lines (real recordings have them).
+std::vector<Row> ReadRows(const std::string& path, const std::string& header, char separator,
+                          size_t columns, std::vector<std::string>* warnings) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open file");
   std::string line;
   int line_number = 0;
-  bool have_header = false;
-  double last_t = 0;
-  int rows = 0;
+  bool have_header = header.empty();
+  std::vector<Row> rows;
+  std::vector<int> merged_lines;  // Lines of the current run of equal times.
+  auto flush_merge = [&]() {
+    if (merged_lines.size() < 2) return;
+    std::ostringstream w;
+    w << path << ": lines";
+    for (int l : merged_lines) w << " " << l;
+    w << " repeat the time t = " << rows.back().values[0] << " s; merged into their mean";
+    if (warnings != nullptr) warnings->push_back(w.str());
+    for (size_t c = 1; c < columns; ++c) rows.back().values[c] /= static_cast<double>(merged_lines.size());
+  };
   while (std::getline(in, line)) {
     ++line_number;
     const std::string row = Trim(line);
     if (row.empty()) continue;
     const std::string where = path + ":" + std::to_string(line_number);
     if (!have_header) {
-      std::string compact;
-      for (char c : row) {
-        if (c != ' ' && c != '\t') compact += c;
-      }
-      if (compact != header) {
+      if (Compact(row) != header) {
         throw std::invalid_argument(where + ": expected the header '" + header + "', got '" +
                                     row + "'");
       }
       have_header = true;
       continue;
     }
-    const std::vector<double> values = ParseRow(row, where);
+    std::vector<double> values = ParseRow(row, separator, where);
     if (values.size() != columns) {
       throw std::invalid_argument(where + ": expected " + std::to_string(columns) +
                                   " values, got " + std::to_string(values.size()));
     }
-    if (rows > 0 && values[0] <= last_t) {
-      std::ostringstream s;
-      s << where << ": time must increase strictly, got t = " << values[0] << " after t = "
-        << last_t;
-      throw std::invalid_argument(s.str());
+    if (!rows.empty() && values[0] < rows.back().values[0]) {
+      std::ostringstream m;
+      m << where << ": time must increase, got t = " << values[0] << " after t = "
+        << rows.back().values[0];
+      throw std::invalid_argument(m.str());
     }
-    last_t = values[0];
-    ++rows;
-    add(values);
+    if (!rows.empty() && values[0] == rows.back().values[0]) {
+      if (merged_lines.empty()) merged_lines.push_back(rows.back().line);
+      merged_lines.push_back(line_number);
+      for (size_t c = 1; c < columns; ++c) rows.back().values[c] += values[c];
+      continue;
+    }
+    flush_merge();
+    merged_lines.clear();
+    rows.push_back({line_number, std::move(values)});
   }
+  flush_merge();
   if (!have_header) throw std::invalid_argument(path + ": empty file, expected the header '" + header + "'");
-  if (rows < 2) {
-    throw std::invalid_argument(path + ": needs at least 2 observations, got " + std::to_string(rows));
+  if (rows.size() < 2) {
+    throw std::invalid_argument(path + ": needs at least 2 observations, got " +
+                                std::to_string(rows.size()));
   }
+  return rows;
 }
 
 FILE* OpenForWriting(const std::string& path) {
@@ -137,12 +167,56 @@ json StateToJson(const BallState& s) {
 
 }  // namespace
 
-BallObservations3d ReadBallObservations3d(const std::string& path) {
+std::string BallFileFormatName(BallFileFormat format) {
+  switch (format) {
+    case BallFileFormat::kAuto: return "auto";
+    case BallFileFormat::kCsv: return "csv";
+    case BallFileFormat::kTt3d: return "tt3d";
+    case BallFileFormat::kSpindoe: return "spindoe";
+  }
+  return "?";
+}
+
+BallFileFormat ParseBallFileFormat(const std::string& name) {
+  for (BallFileFormat f : {BallFileFormat::kAuto, BallFileFormat::kCsv, BallFileFormat::kTt3d,
+                           BallFileFormat::kSpindoe}) {
+    if (name == BallFileFormatName(f)) return f;
+  }
+  throw std::invalid_argument("--format must be auto, csv, tt3d or spindoe, got '" + name + "'");
+}
+
+BallFileFormat DetectBallFileFormat(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::string row = Compact(Trim(line));
+    if (row.empty()) continue;
+    if (row == "t,x,y,z") return BallFileFormat::kCsv;
+    if (row == "Timestamp,X,Y,Z") return BallFileFormat::kTt3d;
+    if (std::count(row.begin(), row.end(), ';') == 3) return BallFileFormat::kSpindoe;
+    throw std::invalid_argument(path + ":1: unknown 3D observation format: expected the header "
+                                "'t,x,y,z' (csv) or 'Timestamp,X,Y,Z' (tt3d), or rows 't;x;y;z' "
+                                "(spindoe), got '" + Trim(line) + "'");
+  }
+  throw std::invalid_argument(path + ": empty file, expected the header 't,x,y,z'");
+}
+
+BallObservations3d ReadBallObservations3d(const std::string& path, BallFileFormat format,
+                                          std::vector<std::string>* warnings) {
+  if (format == BallFileFormat::kAuto) format = DetectBallFileFormat(path);
+  std::string header = "t,x,y,z";
+  char separator = ',';
+  if (format == BallFileFormat::kTt3d) header = "Timestamp,X,Y,Z";
+  if (format == BallFileFormat::kSpindoe) {
+    header.clear();
+    separator = ';';
+  }
   BallObservations3d obs;
-  ReadCsv(path, "t,x,y,z", 4, [&](const std::vector<double>& v) {
-    obs.times_s.push_back(v[0]);
-    obs.positions_m.emplace_back(v[1], v[2], v[3]);
-  });
+  for (const Row& row : ReadRows(path, header, separator, 4, warnings)) {
+    obs.times_s.push_back(row.values[0]);
+    obs.positions_m.emplace_back(row.values[1], row.values[2], row.values[3]);
+  }
   return obs;
 }
 
@@ -156,13 +230,14 @@ void WriteBallObservations3d(const std::string& path, const BallObservations3d& 
   CloseWritten(f, path);
 }
 
-BallObservations2d ReadBallObservations2d(const std::string& path, int camera) {
+BallObservations2d ReadBallObservations2d(const std::string& path, int camera,
+                                          std::vector<std::string>* warnings) {
   BallObservations2d obs;
   obs.camera = camera;
-  ReadCsv(path, "t,u,v", 3, [&](const std::vector<double>& v) {
-    obs.times_s.push_back(v[0]);
-    obs.pixels.emplace_back(v[1], v[2]);
-  });
+  for (const Row& row : ReadRows(path, "t,u,v", ',', 3, warnings)) {
+    obs.times_s.push_back(row.values[0]);
+    obs.pixels.emplace_back(row.values[1], row.values[2]);
+  }
   return obs;
 }
 
@@ -272,7 +347,18 @@ json BallThrowToJson(const BallThrowFile& file) {
   j["world"] = {{"gravity_m_s2", file.world.gravity_m_s2},
                 {"radius_m", file.world.radius_m},
                 {"step_s", file.world.step_s},
-                {"rest_speed_m_s", file.world.rest_speed_m_s}};
+                {"rest_speed_m_s", file.world.rest_speed_m_s},
+                {"table_z_m", file.world.table_z_m}};
+  // Infinite edges (an unbounded table) are left out: JSON has no infinity.
+  for (int a = 0; a < 2; ++a) {
+    const char* axis = a == 0 ? "x" : "y";
+    if (std::isfinite(file.world.table_min_xy_m[a])) {
+      j["world"][std::string("table_min_") + axis + "_m"] = file.world.table_min_xy_m[a];
+    }
+    if (std::isfinite(file.world.table_max_xy_m[a])) {
+      j["world"][std::string("table_max_") + axis + "_m"] = file.world.table_max_xy_m[a];
+    }
+  }
   json t = json::array(), pos = json::array(), vel = json::array(), spin = json::array();
   for (size_t i = 0; i < file.trajectory.times_s.size(); ++i) {
     const BallState& st = file.trajectory.states[i];
@@ -317,6 +403,14 @@ BallThrowFile BallThrowFromJson(const json& j, const std::string& source) {
     file.world.radius_m = NumberOr(w, "radius_m", file.world.radius_m, ws);
     file.world.step_s = NumberOr(w, "step_s", file.world.step_s, ws);
     file.world.rest_speed_m_s = NumberOr(w, "rest_speed_m_s", file.world.rest_speed_m_s, ws);
+    file.world.table_z_m = NumberOr(w, "table_z_m", file.world.table_z_m, ws);
+    for (int a = 0; a < 2; ++a) {
+      const std::string axis = a == 0 ? "x" : "y";
+      file.world.table_min_xy_m[a] =
+          NumberOr(w, "table_min_" + axis + "_m", file.world.table_min_xy_m[a], ws);
+      file.world.table_max_xy_m[a] =
+          NumberOr(w, "table_max_" + axis + "_m", file.world.table_max_xy_m[a], ws);
+    }
     if (auto msg = file.world.Validate(); !msg.empty()) throw std::invalid_argument(ws + ": " + msg);
   }
   if (j.contains("trajectory")) {

@@ -120,5 +120,71 @@ TEST_F(BallFilesTest, ThrowRoundTripKeepsParametersAndTrajectory) {
             std::string::npos);
 }
 
+TEST_F(BallFilesTest, RealFormatsAreReadAndDetected) {
+  const std::string tt3d = Write("t.csv", "Timestamp,X,Y,Z\n493.5,0.1,1.1,0.2\n493.51,0.2,1.0,0.21\n");
+  const std::string spindoe = Write("s.csv", "0.000;0.002;0.898;0.440\n0.007;0.005;0.846;0.456\n");
+  const std::string csv = Write("c.csv", "t,x,y,z\n0,1,2,3\n0.1,1,2,3\n");
+  EXPECT_EQ(DetectBallFileFormat(tt3d), BallFileFormat::kTt3d);
+  EXPECT_EQ(DetectBallFileFormat(spindoe), BallFileFormat::kSpindoe);
+  EXPECT_EQ(DetectBallFileFormat(csv), BallFileFormat::kCsv);
+  const BallObservations3d a = ReadBallObservations3d(tt3d, BallFileFormat::kAuto);
+  ASSERT_EQ(a.times_s.size(), 2u);
+  EXPECT_DOUBLE_EQ(a.times_s[1], 493.51);
+  EXPECT_DOUBLE_EQ(a.positions_m[1].z(), 0.21);
+  const BallObservations3d b = ReadBallObservations3d(spindoe, BallFileFormat::kSpindoe);
+  ASSERT_EQ(b.times_s.size(), 2u);
+  EXPECT_DOUBLE_EQ(b.positions_m[0].y(), 0.898);
+  // A file read in the wrong layout names what it expected.
+  EXPECT_NE(ErrorOf([&] { ReadBallObservations3d(spindoe, BallFileFormat::kTt3d); }).find("Timestamp,X,Y,Z"),
+            std::string::npos);
+  const std::string odd = Write("odd.csv", "a b c\n");
+  EXPECT_NE(ErrorOf([&] { DetectBallFileFormat(odd); }).find("unknown 3D observation format"),
+            std::string::npos);
+  EXPECT_EQ(ParseBallFileFormat("spindoe"), BallFileFormat::kSpindoe);
+  EXPECT_NE(ErrorOf([] { ParseBallFileFormat("xyz"); }).find("--format"), std::string::npos);
+}
+
+TEST_F(BallFilesTest, RepeatedTimesAreMergedWithAWarningNamingTheLines) {
+  const std::string path = Write("dup.csv",
+                                 "0.000;0;0;0.4\n0.007;0;1;0.5\n0.007;0;3;0.7\n0.014;0;2;0.6\n");
+  std::vector<std::string> warnings;
+  const BallObservations3d obs = ReadBallObservations3d(path, BallFileFormat::kSpindoe, &warnings);
+  ASSERT_EQ(obs.times_s.size(), 3u);
+  EXPECT_DOUBLE_EQ(obs.positions_m[1].y(), 2.0);
+  EXPECT_DOUBLE_EQ(obs.positions_m[1].z(), 0.6);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("dup.csv: lines 2 3"), std::string::npos) << warnings[0];
+  // Time that goes back is an error naming the line; so is NaN.
+  const std::string back = Write("back.csv", "0.000;0;0;0.4\n0.007;0;1;0.5\n0.003;0;3;0.7\n");
+  const std::string msg = ErrorOf([&] { ReadBallObservations3d(back, BallFileFormat::kSpindoe); });
+  EXPECT_NE(msg.find("back.csv:3"), std::string::npos) << msg;
+  const std::string nan = Write("nan.csv", "0.000;0;0;0.4\n0.007;nan;1;0.5\n");
+  EXPECT_NE(ErrorOf([&] { ReadBallObservations3d(nan, BallFileFormat::kSpindoe); }).find("nan.csv:2"),
+            std::string::npos);
+}
+
+TEST_F(BallFilesTest, TheSharedSpinDoeRepeatsAreMerged) {
+  const std::string path = std::string(MBTRACK_SOURCE_DIR) + "/../shared/realdata/ball/spindoe/109.csv";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " not present";
+  std::vector<std::string> warnings;
+  const BallObservations3d obs = ReadBallObservations3d(path, BallFileFormat::kAuto, &warnings);
+  EXPECT_EQ(warnings.size(), 1u);
+  EXPECT_TRUE(obs.Validate().empty()) << obs.Validate();
+}
+
+TEST_F(BallFilesTest, TheWorldsTableRoundTrips) {
+  BallThrowFile file;
+  file.world.table_z_m = -0.025;
+  file.world.table_min_xy_m = {-0.7625, -1.37};
+  file.world.table_max_xy_m = {0.7625, 1.37};
+  const BallThrowFile back = BallThrowFromJson(BallThrowToJson(file), "test");
+  EXPECT_EQ(back.world.table_z_m, -0.025);
+  EXPECT_EQ(back.world.table_min_xy_m, file.world.table_min_xy_m);
+  EXPECT_EQ(back.world.table_max_xy_m, file.world.table_max_xy_m);
+  // Unbounded stays unbounded (no key written).
+  const BallThrowFile open = BallThrowFromJson(BallThrowToJson(BallThrowFile{}), "test");
+  EXPECT_FALSE(open.world.TableBounded());
+}
+
 }  // namespace
 }  // namespace mbtrack

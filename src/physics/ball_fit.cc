@@ -160,14 +160,57 @@ std::string BallFitOptions::Validate() const {
       !(std::isfinite(max_angular_damping_per_s) && max_angular_damping_per_s >= 0)) {
     return "damping limits must be >= 0";
   }
-  if (!(std::isfinite(max_magnus_per_mass) && max_magnus_per_mass >= 0)) {
-    return "max_magnus_per_mass must be >= 0";
+  if (magnus_per_mass_range) {
+    const auto [lo, hi] = *magnus_per_mass_range;
+    if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi)) {
+      return "magnus_per_mass_range must be finite with lo <= hi";
+    }
+  } else if (!(std::isfinite(air_density_kg_m3) && air_density_kg_m3 >= 0 &&
+               std::isfinite(max_lift_slope) && min_lift_slope >= 0 &&
+               min_lift_slope <= max_lift_slope)) {
+    return "Magnus prior needs air_density_kg_m3 >= 0 and 0 <= min_lift_slope <= max_lift_slope";
+  }
+  if (!(std::isfinite(prior_noise) && prior_noise > 0)) return "prior_noise must be positive";
+  for (const BallFitPrior& p : priors) {
+    if (p.index < kFitRestitution || p.index >= kBallFitDim) {
+      return "priors are on scene properties only (index " + std::to_string(p.index) + ")";
+    }
+    if (!(std::isfinite(p.mean) && std::isfinite(p.sigma) && p.sigma > 0)) {
+      return "a prior needs a finite mean and a positive sigma";
+    }
   }
   if (!(min_inertia_ratio > 0 && max_inertia_ratio >= min_inertia_ratio &&
         std::isfinite(max_inertia_ratio))) {
     return "inertia ratio range must satisfy 0 < min <= max";
   }
   return {};
+}
+
+std::pair<double, double> BallMagnusPerMassRange(const BallFitOptions& o) {
+  if (o.magnus_per_mass_range) return *o.magnus_per_mass_range;
+  const double r = o.world.radius_m;
+  const double per_slope = o.air_density_kg_m3 * M_PI * r * r * r / (2.0 * o.mass_kg);
+  return {-o.max_lift_slope * per_slope, -o.min_lift_slope * per_slope};
+}
+
+std::vector<BallFitPrior> BallTableTennisPriors(const BallFitOptions& o) {
+  // K/m per unit lift slope c (BallFitOptions): c = 0.5 ± 0.2, the median and spread of what
+  // SpinDOE's even-numbered throws imply (their curvature with the measured spin, docs/ball.md).
+  const double r = o.world.radius_m;
+  const double per_slope = o.air_density_kg_m3 * M_PI * r * r * r / (2.0 * o.mass_kg);
+  return {{kFitRestitution, 0.88, 0.05},
+          {kFitFriction, 0.2, 0.3},
+          {kFitInertiaRatio, 2.0 / 3.0, 0.05},
+          {kFitAngularDamping, 0.5, 0.5},
+          {kFitMagnusPerMass, -0.5 * per_slope, 0.2 * per_slope}};
+}
+
+void ApplyTableTennisPresets(BallFitOptions* o) {
+  o->magnus_per_mass_range.reset();
+  o->max_spin_rad_s = 600.0;
+  o->max_speed_m_s = 30.0;
+  o->max_linear_damping_per_s = 3.0;  // Drag of a 10 m/s table-tennis ball is about 1.4 /s.
+  o->priors = BallTableTennisPriors(*o);
 }
 
 BallFitObjective::BallFitObjective(const BallObservations3d& observations,
@@ -194,10 +237,19 @@ BallFitObjective::BallFitObjective(const BallObservations3d& observations,
     const double velocity_margin = std::max(kStartSigmas * fit.rate_sigma, options.velocity_margin_m_s);
     lo[a] = fit.value - std::min(position_margin, options.max_position_margin_m);
     hi[a] = fit.value + std::min(position_margin, options.max_position_margin_m);
-    velocity_lo_[a] = std::clamp(fit.rate - velocity_margin, -options.max_speed_m_s, options.max_speed_m_s);
-    velocity_hi_[a] = std::clamp(fit.rate + velocity_margin, -options.max_speed_m_s, options.max_speed_m_s);
+    // The centre is clamped first, so a throw faster than max_speed_m_s keeps a box of width.
+    const double rate = std::clamp(fit.rate, -options.max_speed_m_s, options.max_speed_m_s);
+    velocity_lo_[a] = std::max(rate - velocity_margin, -options.max_speed_m_s);
+    velocity_hi_[a] = std::min(rate + velocity_margin, options.max_speed_m_s);
+    if (!(velocity_lo_[a] < velocity_hi_[a])) {  // A rate too fast to be a throw: stay valid.
+      velocity_lo_[a] = -options.max_speed_m_s;
+      velocity_hi_[a] = options.max_speed_m_s;
+    }
   }
-  lo.z() = std::max(lo.z(), options.world.radius_m);
+  // A throw over the table starts on or above it (one off its edge may start lower).
+  if (options.world.OverTable(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()))) {
+    lo.z() = std::max(lo.z(), options.world.ContactZ());
+  }
   hi.z() = std::max(hi.z(), lo.z());
   Setup(options, lo, hi);
 }
@@ -255,7 +307,7 @@ BallFitObjective::BallFitObjective(std::span<const BallObservations2d> observati
   const Vector3d ray = world_from_ray_cam_.linear() * cam.Unproject(uv.x(), uv.y(), 1.0);
   double near = options.min_depth_m;
   double far = options.max_depth_m;
-  const Vector3d box_lo = options.scene_box_lo_m.cwiseMax(Vector3d(-1e9, -1e9, options.world.radius_m));
+  const Vector3d box_lo = options.scene_box_lo_m.cwiseMax(Vector3d(-1e9, -1e9, options.world.ContactZ()));
   for (int a = 0; a < 3; ++a) {
     if (std::abs(ray[a]) < 1e-12) {
       if (centre[a] < box_lo[a] || centre[a] > options.scene_box_hi_m[a]) far = -1.0;
@@ -281,6 +333,8 @@ void BallFitObjective::Setup(const BallFitOptions& options, const Vector3d& posi
                              const Vector3d& position_hi) {
   world_ = options.world;
   mass_kg_ = options.mass_kg;
+  prior_noise_ = options.prior_noise;
+  if (!options.known_scene) priors_ = options.priors;
   Bounds full;
   full.lower.assign(kBallFitDim, 0.0);
   full.upper.assign(kBallFitDim, 0.0);
@@ -297,7 +351,8 @@ void BallFitObjective::Setup(const BallFitOptions& options, const Vector3d& posi
   set(kFitFriction, -1.0, 1.0);
   set(kFitLinearDamping, 0.0, options.max_linear_damping_per_s);
   set(kFitAngularDamping, 0.0, options.max_angular_damping_per_s);
-  set(kFitMagnusPerMass, -options.max_magnus_per_mass, options.max_magnus_per_mass);
+  const auto [magnus_lo, magnus_hi] = BallMagnusPerMassRange(options);
+  set(kFitMagnusPerMass, magnus_lo, magnus_hi);
   set(kFitInertiaRatio, options.min_inertia_ratio, options.max_inertia_ratio);
 
   full_defaults_.assign(kBallFitDim, 0.0);
@@ -363,8 +418,40 @@ BallParams BallFitObjective::Decode(std::span<const double> x) const {
   return p;
 }
 
+double BallFitObjective::PriorSquares(const BallParams& params) const {
+  if (priors_.empty()) return 0.0;
+  std::array<double, kBallFitDim> v{};
+  EncodeScene(params.scene, world_.radius_m, v);
+  double sum = 0.0;
+  for (const BallFitPrior& p : priors_) {
+    const double z = (v[p.index] - p.mean) / p.sigma;
+    sum += z * z;
+  }
+  return sum;
+}
+
+void BallFitObjective::PriorResiduals(const BallParams& params, double* r) const {
+  if (priors_.empty()) return;
+  std::array<double, kBallFitDim> v{};
+  EncodeScene(params.scene, world_.radius_m, v);
+  for (const BallFitPrior& p : priors_) *r++ = prior_noise_ * (v[p.index] - p.mean) / p.sigma;
+}
+
+double BallFitObjective::Objective(const BallParams& params) const {
+  std::vector<Vector3d> positions(times_.size());
+  return Score(params, positions);
+}
+
 double BallFitObjective::Score(const BallParams& params,
                                std::span<Eigen::Vector3d> positions) const {
+  const double data = DataScore(params, positions);
+  if (!std::isfinite(data)) return std::numeric_limits<double>::max();  // Worse than any throw.
+  if (priors_.empty()) return data;
+  return data + prior_noise_ * PriorSquares(params) / (2.0 * active_targets_);
+}
+
+double BallFitObjective::DataScore(const BallParams& params,
+                                   std::span<Eigen::Vector3d> positions) const {
   SimulateBallPositions(world_, params, std::span(times_).first(active_times_),
                         positions.first(active_times_));
   double sum = 0.0;
@@ -411,9 +498,12 @@ void BallFitObjective::TargetResiduals(const BallParams& params,
     *r++ = d.x();
     *r++ = d.y();
   }
+  PriorResiduals(params, r);
 }
 
-int BallFitObjective::num_residuals() const { return active_targets_ * (two_d_ ? 2 : 3); }
+int BallFitObjective::num_residuals() const {
+  return active_targets_ * (two_d_ ? 2 : 3) + static_cast<int>(priors_.size());
+}
 
 void BallFitObjective::Residuals(std::span<const double> params, std::span<double> residuals) {
   const size_t d = free_.size();
@@ -464,7 +554,7 @@ void BallFitObjective::Evaluate(std::span<const double> params, std::span<double
 
 double BallFitObjective::MeanError(const BallParams& params) const {
   std::vector<Vector3d> positions(times_.size());
-  return Score(params, positions);
+  return DataScore(params, positions);
 }
 
 std::string BallFitResult::OneLine() const {
@@ -477,13 +567,19 @@ std::string BallFitResult::OneLine() const {
 
 namespace {
 
-// Loss of a residual vector (groups of `k` per observation).
-double LossOf(std::span<const double> r, int k, BallFitLoss loss) {
+// Loss of a residual vector: groups of `k` per observation, then `priors` prior residuals
+// ρ = prior_noise z, which add ρ² (squared loss) or ρ² / (2 prior_noise) (distance loss: the
+// same posterior as DE's score, scaled by the number of observations).
+double LossOf(std::span<const double> r, int k, int priors, double prior_noise, BallFitLoss loss) {
   double sum = 0.0;
-  for (size_t i = 0; i < r.size(); i += k) {
+  const size_t data = r.size() - static_cast<size_t>(priors);
+  for (size_t i = 0; i < data; i += k) {
     double q = 0.0;
     for (int j = 0; j < k; ++j) q += r[i + j] * r[i + j];
     sum += loss == BallFitLoss::kSquared ? q : std::sqrt(q);
+  }
+  for (size_t i = data; i < r.size(); ++i) {
+    sum += loss == BallFitLoss::kSquared ? r[i] * r[i] : r[i] * r[i] / (2.0 * prior_noise);
   }
   return sum;
 }
@@ -497,6 +593,8 @@ std::int64_t Refine(BallFitObjective& objective, std::int64_t budget, BallFitLos
   const int d = objective.dim();
   const int m = objective.num_residuals();
   const int k = objective.residuals_per_observation();
+  const int priors = objective.num_priors();
+  const double prior_noise = objective.prior_noise();
   const Bounds& bounds = objective.bounds();
   Eigen::VectorXd scale(d);
   for (int j = 0; j < d; ++j) scale[j] = bounds.upper[j] - bounds.lower[j];
@@ -506,7 +604,7 @@ std::int64_t Refine(BallFitObjective& objective, std::int64_t budget, BallFitLos
   if (budget < d + 2) return used;
   objective.Residuals(*x, r);
   ++used;
-  double cost = LossOf(r, k, loss);
+  double cost = LossOf(r, k, priors, prior_noise, loss);
   double lambda = 1e-3;
   Eigen::MatrixXd jac(m, d);
   std::vector<double> steps(d);
@@ -522,15 +620,18 @@ std::int64_t Refine(BallFitObjective& objective, std::int64_t budget, BallFitLos
     used += d;
     Eigen::VectorXd weights = Eigen::VectorXd::Ones(m);
     if (loss == BallFitLoss::kDistance) {
-      for (int i = 0; i < m; i += k) {
+      for (int i = 0; i < m - priors; i += k) {
         double q = 0.0;
         for (int j = 0; j < k; ++j) q += r[i + j] * r[i + j];
         weights.segment(i, k).setConstant(1.0 / std::max(std::sqrt(q), 1e-9));
       }
+      weights.tail(priors).setConstant(1.0 / prior_noise);
     }
     for (int j = 0; j < d; ++j) {
       for (int i = 0; i < m; ++i) {
-        jac(i, j) = (jac_r[static_cast<size_t>(j) * m + i] - r[i]) / steps[j] * scale[j];
+        // A dimension of zero width (its box collapsed) has no step and no column.
+        const double dr = jac_r[static_cast<size_t>(j) * m + i] - r[i];
+        jac(i, j) = steps[j] != 0.0 && std::isfinite(dr) ? dr / steps[j] * scale[j] : 0.0;
       }
     }
     const Eigen::Map<const Eigen::VectorXd> rv(r.data(), m);
@@ -541,12 +642,13 @@ std::int64_t Refine(BallFitObjective& objective, std::int64_t budget, BallFitLos
       Eigen::MatrixXd damped = a;
       for (int j = 0; j < d; ++j) damped(j, j) += lambda * std::max(a(j, j), 1e-12);
       const Eigen::VectorXd delta = -damped.ldlt().solve(g);
+      if (!delta.allFinite()) break;
       for (int j = 0; j < d; ++j) {
         trial[j] = std::clamp((*x)[j] + delta[j] * scale[j], bounds.lower[j], bounds.upper[j]);
       }
       objective.Residuals(trial, trial_r);
       ++used;
-      const double trial_cost = LossOf(trial_r, k, loss);
+      const double trial_cost = LossOf(trial_r, k, priors, prior_noise, loss);
       if (std::isfinite(trial_cost) && trial_cost < cost) {
         accepted = true;
         const bool tiny = cost - trial_cost <= 1e-12 * cost;
@@ -638,7 +740,7 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
     const int hops = two_d ? options.depth_hops : 0;
     const std::int64_t each = (budget - total.evaluations) / (1 + hops);
     total.evaluations += Refine(objective, each, options.refine_loss, &x);
-    double score = objective.MeanError(objective.Decode(x));
+    double score = objective.Objective(objective.Decode(x));
     for (int h = 0; h < hops; ++h) {
       // The whole throw scaled about the camera centre: same image at t0, other depth.
       const double f = 1.0 + options.depth_hop * (h % 2 == 0 ? 1 : -1) * (1 + h / 2);
@@ -648,7 +750,7 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
       const Bounds& b = objective.bounds();
       for (int j : {kFitPosition + 2, kFitVelocity + 2}) y[j] = std::clamp(y[j], b.lower[j], b.upper[j]);
       total.evaluations += Refine(objective, each, options.refine_loss, &y);
-      const double s = objective.MeanError(objective.Decode(y));
+      const double s = objective.Objective(objective.Decode(y));
       if (s < score) {
         score = s;
         x = y;
@@ -657,7 +759,7 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
     total.best = x;
     total.method += ", Levenberg-Marquardt refinement";
   }
-  total.best_score = objective.MeanError(objective.Decode(total.best));
+  total.best_score = objective.Objective(objective.Decode(total.best));
   return total;
 }
 
@@ -706,6 +808,7 @@ BallFitResult RunFit(const BallFitOptions& options, MakeObjective make_objective
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   total.seconds = result.fit_seconds;
   result.mean_observation_error = objective.MeanError(result.params);
+  result.objective = objective.Objective(result.params);
   result.error_unit = objective.error_unit();
   result.restart = chosen;
   const std::vector<double>& times = objective.times();

@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <vector>
 
+#include "mbtrack/core/random.h"
 #include "mbtrack/physics/ball_synth.h"
 
 namespace mbtrack {
@@ -256,6 +260,129 @@ TEST(BallFit, BadInputIsRejectedWithAMessage) {
   BallFitOptions no_candidate = options;
   no_candidate.stage_refine_candidates = 0;
   EXPECT_NE(no_candidate.Validate().find("stage_refine_candidates"), std::string::npos);
+}
+
+// A table-tennis throw recorded like SpinDOE (144 Hz, 3D, table below the frame's z = 0): fast,
+// strong spin, one bounce, `duration_s` long.
+BallObservations3d RealLikeThrow(const BallParams& truth, const BallWorld& world, double duration_s,
+                                 double noise_m, std::uint64_t seed) {
+  const std::vector<double> times = UniformTimes(0.0, duration_s, 1.0 / 144);
+  std::vector<Eigen::Vector3d> x(times.size());
+  SimulateBallPositions(world, truth, times, x);
+  Rng rng(seed);
+  BallObservations3d obs;
+  obs.times_s = times;
+  for (Eigen::Vector3d& v : x) v += noise_m * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+  obs.positions_m = x;
+  return obs;
+}
+
+BallParams SpinningThrow(const Eigen::Vector3d& spin) {
+  BallParams p;
+  p.scene.restitution = 0.88;
+  p.scene.friction = 0.2;
+  p.scene.linear_damping_per_s = 1.0;
+  p.scene.angular_damping_per_s = 0.5;
+  p.scene.magnus_kg = -0.003 * p.scene.mass_kg;
+  p.initial.position_m = {0.1, 1.2, 0.35};
+  p.initial.velocity_m_s = {-0.3, -6.0, 0.8};
+  p.initial.angular_velocity_rad_s = spin;
+  return p;
+}
+
+TEST(BallFit, ThePhysicallySignedMagnusTermFindsTheSpinDirection) {
+  BallWorld world;
+  world.table_z_m = -0.02;
+  // Back-spin, top-spin and side-spin, each with some spin along the flight: the
+  // perpendicular part must point the right way (with K of either sign, (K, ω) and (-K, -ω)
+  // explained the flight equally).
+  const Eigen::Vector3d spins[] = {{-200, 10, 30}, {220, -20, 10}, {20, 40, 180}};
+  for (const Eigen::Vector3d& spin : spins) {
+    const BallParams truth = SpinningThrow(spin);
+    const BallObservations3d obs = RealLikeThrow(truth, world, 0.45, 0.001, 3);
+    BallFitOptions o;
+    o.world = world;
+    o.threads = 1;
+    ApplyTableTennisPresets(&o);
+    const BallFitResult fit = FitBall3d(obs, o);
+    EXPECT_LT(fit.params.scene.magnus_kg, 0.0);
+    const Eigen::Vector3d e = ObservableSpin(fit.params.initial);
+    const Eigen::Vector3d m =
+        ObservableSpin({truth.initial.position_m, fit.params.initial.velocity_m_s, spin});
+    EXPECT_GT(e.dot(m) / (e.norm() * m.norm()), 0.95) << spin.transpose() << " vs " << e.transpose();
+    // The flight shows K |ω⊥|; the bounce separates the two for spin about a horizontal axis
+    // (side-spin about the vertical does not change the contact velocity).
+    if (std::abs(spin.z()) < 100) {
+      EXPECT_NEAR(e.norm() / m.norm(), 1.0, 0.35) << spin.transpose() << " vs " << e.transpose();
+    }
+    EXPECT_LT(fit.mean_observation_error, 0.002);
+  }
+}
+
+TEST(BallFit, PriorsFixWhatTheObservationsDoNotShow) {
+  // Seen only before its bounce, a throw shows nothing of restitution and friction: with the
+  // priors they take the prior's values, and the flight is explained as well as without.
+  BallWorld world;
+  const BallParams truth = SpinningThrow({-150, 0, 0});
+  BallObservations3d obs = RealLikeThrow(truth, world, 0.12, 0.0, 1);
+  BallFitOptions o;
+  o.world = world;
+  o.threads = 1;
+  o.de.generations = 200;
+  o.priors = BallTableTennisPriors(o);
+  const BallFitResult fit = FitBall3d(obs, o);
+  EXPECT_EQ(fit.bounces, 0);
+  EXPECT_NEAR(fit.params.scene.restitution, 0.88, 0.01);
+  EXPECT_NEAR(fit.params.scene.friction, 0.2, 0.03);
+  EXPECT_LT(fit.mean_observation_error, 0.001);
+  EXPECT_GE(fit.objective, fit.mean_observation_error);
+  BallFitOptions bad = o;
+  bad.priors = {{kFitPosition, 0.0, 1.0}};
+  EXPECT_NE(bad.Validate().find("scene properties"), std::string::npos);
+  bad.priors = {{kFitRestitution, 0.9, 0.0}};
+  EXPECT_NE(bad.Validate().find("sigma"), std::string::npos);
+}
+
+TEST(BallFit, AShortThrowWithoutBounceStaysInTheBudget) {
+  // SpinDOE's short throws (about 30 samples, no bounce) once made a fit run for minutes.
+  BallWorld world;
+  world.table_z_m = -0.02;
+  BallParams truth = SpinningThrow({300, -20, 60});
+  truth.initial.velocity_m_s = {0.05, -12.0, 0.9};
+  const BallObservations3d obs = RealLikeThrow(truth, world, 0.2, 0.001, 2);
+  BallFitOptions o;
+  o.world = world;
+  o.threads = 1;
+  ApplyTableTennisPresets(&o);
+  const BallFitResult fit = FitBall3d(obs, o);
+  EXPECT_LE(fit.summary.evaluations, 21600);
+  EXPECT_LT(fit.mean_observation_error, 0.003);
+}
+
+TEST(BallFit, RealShortSpinDoeThrowsStayInTheBudget) {
+  const std::string dir = std::string(MBTRACK_SOURCE_DIR) + "/../shared/realdata/ball/spindoe";
+  if (!std::filesystem::exists(dir + "/125.csv")) GTEST_SKIP() << dir << " not present";
+  for (const char* name : {"125", "171"}) {
+    BallObservations3d obs;
+    std::ifstream in(dir + "/" + name + ".csv");
+    std::string line;
+    while (std::getline(in, line)) {
+      double t, x, y, z;
+      if (std::sscanf(line.c_str(), "%lf;%lf;%lf;%lf", &t, &x, &y, &z) != 4) continue;
+      if (!obs.times_s.empty() && t <= obs.times_s.back()) continue;
+      obs.times_s.push_back(t);
+      obs.positions_m.emplace_back(x, y, z);
+    }
+    ASSERT_GE(obs.times_s.size(), 20u) << name;
+    BallFitOptions o;
+    o.world.table_z_m = -0.02;
+    o.threads = 1;
+    ApplyTableTennisPresets(&o);
+    const BallFitResult fit = FitBall3d(obs, o);
+    EXPECT_LE(fit.summary.evaluations, 21600) << name;
+    // SpinDOE's times are rounded to 1 ms: at 11 m/s that alone is up to 5.5 mm.
+    EXPECT_LT(fit.mean_observation_error, 0.012) << name;
+  }
 }
 
 }  // namespace

@@ -27,6 +27,14 @@ std::string BallWorld::Validate() const {
   if (!Finite(rest_speed_m_s) || rest_speed_m_s < 0) {
     return Describe("rest_speed_m_s", rest_speed_m_s, "finite and >= 0");
   }
+  if (!Finite(table_z_m)) return Describe("table_z_m", table_z_m, "finite");
+  for (int a = 0; a < 2; ++a) {
+    // Infinite edges are allowed (an unbounded table), NaN and empty ranges are not.
+    if (std::isnan(table_min_xy_m[a]) || std::isnan(table_max_xy_m[a]) ||
+        !(table_min_xy_m[a] < table_max_xy_m[a])) {
+      return std::string("table extent must satisfy min < max in ") + (a == 0 ? "x" : "y");
+    }
+  }
   return {};
 }
 
@@ -79,6 +87,13 @@ void ApplyBounce(const BallWorld& world, const BallScene& scene, BallState* stat
   w.x() += r * jy / scene.inertia_kg_m2;
   w.y() -= r * jx / scene.inertia_kg_m2;
   u.z() = -scene.restitution * u.z();
+}
+
+Eigen::Vector3d ObservableSpin(const BallState& state) {
+  const double speed = state.velocity_m_s.norm();
+  if (!(speed > 0)) return state.angular_velocity_rad_s;
+  const Eigen::Vector3d d = state.velocity_m_s / speed;
+  return state.angular_velocity_rad_s - d.dot(state.angular_velocity_rad_s) * d;
 }
 
 double KineticEnergy(const BallScene& scene, const BallState& state) {

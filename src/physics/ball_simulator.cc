@@ -18,6 +18,9 @@ struct Segment {
   Vector3d w = Vector3d::Zero();
 };
 
+// Bounces within one integration step after which the ball is put to rest on the table.
+constexpr int kMaxBouncesPerStep = 64;
+
 // Constants of the flight equations, computed once per simulation.
 class Flight {
  public:
@@ -129,11 +132,20 @@ int Integrate(const BallWorld& world, const BallParams& params, std::span<const 
               SampleFn&& sample, BounceFn&& bounce) {
   const int n = static_cast<int>(times.size());
   if (n == 0) return 0;
-  const double radius = world.radius_m;
+  if (!params.initial.position_m.allFinite() || !params.initial.velocity_m_s.allFinite() ||
+      !params.initial.angular_velocity_rad_s.allFinite() || !std::isfinite(params.start_time_s)) {
+    // No motion to integrate (and a NaN time would never reach the samples): every sample
+    // takes the (non-finite) start, which scores as the worst explanation.
+    const Segment start{params.start_time_s, params.initial.position_m, params.initial.velocity_m_s,
+                        params.initial.angular_velocity_rad_s};
+    for (int i = 0; i < n; ++i) sample(i, start, 0.0, start.x, start.u, false);
+    return 0;
+  }
+  const double floor = world.ContactZ();
   const Flight flight(world, params);
   Segment s{params.start_time_s, params.initial.position_m, params.initial.velocity_m_s,
             params.initial.angular_velocity_rad_s};
-  s.x.z() = std::max(s.x.z(), radius);
+  if (world.OverTable(s.x.x(), s.x.y())) s.x.z() = std::max(s.x.z(), floor);
   bool rolling = false;
   int bounces = 0;
 
@@ -154,7 +166,7 @@ int Integrate(const BallWorld& world, const BallParams& params, std::span<const 
     ++bounces;
     bounce(event);
   };
-  if (s.x.z() <= radius && s.u.z() <= 0.0) do_bounce();
+  if (s.x.z() <= floor && s.u.z() <= 0.0 && world.OverTable(s.x.x(), s.x.y())) do_bounce();
 
   int i = 0;
   // Samples at (or, against the contract, before) the start take the initial state.
@@ -164,26 +176,37 @@ int Integrate(const BallWorld& world, const BallParams& params, std::span<const 
   }
   for (std::int64_t k = 1; i < n; ++k) {
     const double grid_end = params.start_time_s + static_cast<double>(k) * world.step_s;
-    // A step may be cut by bounces; each piece is integrated from the last event.
+    // A step may be cut by bounces; each piece is integrated from the last event. More than
+    // kMaxBouncesPerStep bounces in one step (a ball settling into ever smaller hops) put it to
+    // rest on the table, so the loop always ends.
+    int step_bounces = 0;
     while (s.t < grid_end && i < n) {
       double dt = grid_end - s.t;
       Vector3d x1, u1, w1;
       flight.Rk4(s, dt, rolling, &x1, &u1, &w1);
       bool hit = false;
-      if (!rolling) {
-        const double cross = FirstCrossing(s.x.z(), dt * s.u.z(), x1.z(), dt * u1.z(), radius);
+      // Only a ball that starts the piece on or above the plane can land on it (one that fell
+      // past the table's edge stays below).
+      if (!rolling && s.x.z() >= floor - 1e-9) {
+        const double cross = FirstCrossing(s.x.z(), dt * s.u.z(), x1.z(), dt * u1.z(), floor);
         if (cross > 0) {
           // Newton on the true sub-step from the Hermite guess; the height is then exact.
           double tau = cross * dt;
+          Vector3d xh, uh, wh;
           for (int it = 0; it < 3; ++it) {
-            flight.Rk4(s, tau, false, &x1, &u1, &w1);
-            if (u1.z() >= 0) break;
-            tau = std::clamp(tau - (x1.z() - radius) / u1.z(), 0.0, dt);
+            flight.Rk4(s, tau, false, &xh, &uh, &wh);
+            if (uh.z() >= 0) break;
+            tau = std::clamp(tau - (xh.z() - floor) / uh.z(), 0.0, dt);
           }
-          flight.Rk4(s, tau, false, &x1, &u1, &w1);
-          x1.z() = radius;
-          dt = tau;
-          hit = true;
+          flight.Rk4(s, tau, false, &xh, &uh, &wh);
+          if (world.OverTable(xh.x(), xh.y())) {
+            x1 = xh;
+            u1 = uh;
+            w1 = wh;
+            x1.z() = floor;
+            dt = tau;
+            hit = true;
+          }
         }
       }
       const double t1 = hit ? s.t + dt : grid_end;
@@ -192,8 +215,21 @@ int Integrate(const BallWorld& world, const BallParams& params, std::span<const 
         ++i;
       }
       s = {t1, x1, u1, w1};
-      if (rolling) s.x.z() = radius;
-      if (hit && i < n) do_bounce();
+      if (rolling) {
+        s.x.z() = floor;
+        // Rolling off the table's edge: the ball falls again.
+        if (!world.OverTable(s.x.x(), s.x.y())) rolling = false;
+      }
+      if (hit && i < n) {
+        do_bounce();
+        if (++step_bounces >= kMaxBouncesPerStep && !rolling) {
+          s.u.z() = 0.0;
+          rolling = true;
+        }
+      }
+      if (!std::isfinite(s.t)) {  // A state that blew up: the rest of the samples keep it.
+        for (; i < n; ++i) sample(i, s, 0.0, s.x, s.u, rolling);
+      }
     }
   }
   return bounces;

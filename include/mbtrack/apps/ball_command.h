@@ -49,6 +49,27 @@ struct BallFitCommandOptions {
   double radius_m = 0.02;
   double mass_kg = 0.0027;
   double trajectory_rate_hz = 200.0;  // Sampling of the fitted trajectory in FIT.json.
+  /// Layout of --observations: "auto" (detected), "csv", "tt3d" or "spindoe". The real
+  /// datasets' layouts also choose their defaults below ("real" presets); csv keeps the
+  /// synthetic defaults (table plane z = 0, unbounded, no priors, spin <= 300 rad/s).
+  std::string format = "auto";
+  /// Table plane height: empty = the format's default (csv: 0; real: estimated from the
+  /// observed bounces, else the dataset's nominal height), "auto" = estimated from the bounces
+  /// (an error without one), or a number (m).
+  std::string table_z_m;
+  /// Table extent "XMIN,XMAX,YMIN,YMAX" (m), "none" (unbounded), or empty = the format's
+  /// default (csv: unbounded; real: an ITTF table centred on the origin, long side along y).
+  std::string table_xy_m;
+  /// K/m range "LO,HI" (1/rad, any sign), "physical" (the prior range from the ball's radius,
+  /// mass and air_density, BallFitOptions), or empty = the format's default (csv: the paper's
+  /// -0.02,0.02; real: physical).
+  std::string magnus_range;
+  double air_density_kg_m3 = 1.204;
+  /// Per-axis spin bound (rad/s); <= 0: the format's default (csv 300, real 600).
+  double max_spin_rad_s = 0.0;
+  /// Scene priors: "none", "table-tennis" (BallTableTennisPriors), or empty = the format's
+  /// default (csv none, real table-tennis).
+  std::string priors;
 };
 void RunBallFit(const BallFitCommandOptions& options, std::ostream& out);
 
@@ -93,8 +114,26 @@ struct BallExperimentsCommandOptions {
   std::uint64_t seed = 1;
   int threads = 0;           // Fits run in parallel, one thread each.
   int generations = 600;     // Per fit (population 36).
+  /// When set, the real-data experiments instead (RunBallRealExperiments): the folder with
+  /// tt3d/ and spindoe/ (e.g. ../shared/realdata/ball).
+  std::string real;
 };
 void RunBallExperiments(const BallExperimentsCommandOptions& options, std::ostream& out);
+
+/// `ball experiments --real DIR`: every trajectory of DIR/spindoe (spin against the measured
+/// spin of index.csv, perpendicular to the flight) and DIR/tt3d (fit of the whole trajectory;
+/// fit before the first bounce, prediction of the next `predict_s`), with `ball fit`'s real
+/// presets; writes real.md, real_runs.csv and PNG plots into out_dir.
+struct BallRealExperimentsOptions {
+  std::string data_dir;
+  std::string out_dir = "docs/ball";
+  int threads = 0;
+  std::uint64_t seed = 1;
+  double predict_s = 0.2;
+  /// Only files whose number has this parity (0 even, 1 odd; -1 all): for tuning on a half.
+  int parity = -1;
+};
+void RunBallRealExperiments(const BallRealExperimentsOptions& options, std::ostream& out);
 
 /// Parses "T0,T1" (seconds, T0 < T1); throws std::invalid_argument naming the value.
 std::pair<double, double> ParseTimeWindow(const std::string& text);

@@ -2,8 +2,10 @@
 // or ground truth) with its trajectory.
 //
 // Formats (issue 5):
-// - 3D observations: CSV with header `t,x,y,z` (s, m, table frame); 2D observations: CSV
-//   `t,u,v` (s, px) per camera. Missing samples are absent rows; time increases strictly.
+// - 3D observations: CSV with header `t,x,y,z` (s, m, table frame), or the real datasets'
+//   layouts (TT3D `Timestamp,X,Y,Z`, SpinDOE `t;x;y;z` without header); 2D observations: CSV
+//   `t,u,v` (s, px) per camera. Missing samples are absent rows; time never goes back, and rows
+//   that repeat a time are merged with a warning.
 // - Cameras: JSON list of {"width", "height", "fx", "fy", "cx", "cy", "cam_from_world": 4x4
 //   row-major (table frame in metres to camera in metres), "fps", optional "phase_s"}.
 // - A throw: JSON object with named keys, "position_m", "velocity_m_s",
@@ -24,13 +26,33 @@
 
 namespace mbtrack {
 
-/// Reads a `t,x,y,z` CSV.
-BallObservations3d ReadBallObservations3d(const std::string& path);
+/// Layouts of 3D observation files.
+enum class BallFileFormat {
+  kAuto,     // Detected from the first line (DetectBallFileFormat).
+  kCsv,      // The project's: header `t,x,y,z`, commas.
+  kTt3d,     // TT3D's 3D ground truth: header `Timestamp,X,Y,Z`, commas (s, m, table frame).
+  kSpindoe,  // SpinDOE's trajectories: no header, rows `t;x;y;z` (s, m).
+};
+/// "auto", "csv", "tt3d", "spindoe".
+std::string BallFileFormatName(BallFileFormat format);
+/// The inverse of BallFileFormatName; throws std::invalid_argument naming the value.
+BallFileFormat ParseBallFileFormat(const std::string& name);
+/// The format of a 3D observation file, from its first non-empty line. Throws
+/// std::runtime_error for a missing file, std::invalid_argument for an unknown layout.
+BallFileFormat DetectBallFileFormat(const std::string& path);
+
+/// Reads 3D observations in `format`. Time must not go back (an error naming the line); rows
+/// that repeat a time are merged into their mean and a warning naming their lines is appended
+/// to `warnings` (when not null). At least 2 distinct times.
+BallObservations3d ReadBallObservations3d(const std::string& path,
+                                          BallFileFormat format = BallFileFormat::kCsv,
+                                          std::vector<std::string>* warnings = nullptr);
 /// Writes a `t,x,y,z` CSV.
 void WriteBallObservations3d(const std::string& path, const BallObservations3d& observations);
 
-/// Reads a `t,u,v` CSV of camera `camera`.
-BallObservations2d ReadBallObservations2d(const std::string& path, int camera);
+/// Reads a `t,u,v` CSV of camera `camera`; repeated times are merged as for 3D files.
+BallObservations2d ReadBallObservations2d(const std::string& path, int camera,
+                                          std::vector<std::string>* warnings = nullptr);
 /// Writes a `t,u,v` CSV.
 void WriteBallObservations2d(const std::string& path, const BallObservations2d& observations);
 

@@ -18,6 +18,7 @@
 
 #include <optional>
 #include <span>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,14 @@ enum BallFitIndex : int {
   kFitMagnusPerMass = 13,  // K / m (1/rad).
   kFitInertiaRatio = 14,   // I / (m r²).
   kBallFitDim = 15,
+};
+
+/// A Gaussian prior on one entry of the fit vector (a scene property: kFitRestitution and up;
+/// K/m for kFitMagnusPerMass).
+struct BallFitPrior {
+  BallFitIndex index = kFitRestitution;
+  double mean = 0.0;
+  double sigma = 1.0;
 };
 
 /// What the local refinement after DE minimizes.
@@ -133,13 +142,52 @@ struct BallFitOptions {
   double max_restitution = 1.0;
   double max_linear_damping_per_s = 2.0;
   double max_angular_damping_per_s = 3.0;
-  double max_magnus_per_mass = 0.02;  // |K/m|; about 0.005 for a table-tennis ball in air.
+  /// The Magnus term is physically signed: the force K (u × ω) has K < 0 (back-spin lifts),
+  /// so (K, ω) and (-K, -ω) no longer explain a flight equally and the spin's direction is
+  /// identifiable. K's range comes from the lift of a spinning sphere: with the spin parameter
+  /// S = r |ω⊥| / |u| and a lift coefficient C_L = c S, the force ½ ρ π r² C_L |u|² is
+  /// c ρ π r³ / 2 |ω⊥| |u|, so K/m = -c ρ π r³ / (2 m) (BallMagnusPerMassRange). c from
+  /// min_lift_slope to max_lift_slope covers measured sphere lift (C_L ≈ S at small S, less at
+  /// large S); for a 40 mm, 2.7 g ball in air of 1.204 kg/m³ that is K/m in
+  /// [-0.0084, -0.0011] /rad. The synthetic scenes (K/m in [-0.008, -0.002]) lie inside it.
+  double air_density_kg_m3 = 1.204;  // Dry air at 20 °C and sea level.
+  double min_lift_slope = 0.2;
+  double max_lift_slope = 1.5;
+  /// Replaces the range above when set: [first, second] of K/m (1/rad), any sign. The default
+  /// is the paper's unsigned search |K/m| <= 0.02, kept for the synthetic protocol (with the
+  /// physical range the 24 synthetic 3D scenes' worst fit went from 1.60 to 2.03 cm,
+  /// docs/ball.md); real recordings use the physical range (ApplyTableTennisPresets resets it).
+  std::optional<std::pair<double, double>> magnus_per_mass_range = std::make_pair(-0.02, 0.02);
   double min_inertia_ratio = 0.3;     // 0.4 solid sphere, 0.667 thin shell.
   double max_inertia_ratio = 0.8;
+
+  /// Gaussian priors on scene properties (empty: none, the paper's pure data fit). A property
+  /// that the observations do not determine (restitution and friction of a throw seen only
+  /// before its bounce) then takes its prior value instead of an arbitrary one, and one they
+  /// determine barely moves. Weighed as a maximum a-posteriori fit with observation noise
+  /// prior_noise (m for 3D, px for 2D): DE scores mean error + prior_noise Σ z² / (2 N) for N
+  /// observations and z = (value - mean) / sigma; the refinement appends prior_noise z to its
+  /// residuals.
+  std::vector<BallFitPrior> priors;
+  double prior_noise = 0.005;
 
   /// Empty when valid, else a message naming the option.
   std::string Validate() const;
 };
+
+/// Priors of a table-tennis ball bouncing on a table (for real recordings, where a throw seen
+/// only before its bounce does not show restitution and friction): restitution 0.88 ± 0.05
+/// (ITTF: dropped from 30.5 cm it rebounds to about 23 cm), friction and inertia as measured on
+/// full real trajectories (docs/ball.md), K/m at the middle of its physical range.
+std::vector<BallFitPrior> BallTableTennisPriors(const BallFitOptions& options);
+
+/// The settings for real table-tennis recordings (`ball fit`'s tt3d and spindoe formats):
+/// the physically signed Magnus range, spin up to 600 rad/s per axis (SpinDOE measures up to 440 rad/s across the flight), speed
+/// up to 30 m/s, linear damping up to 3 /s, and BallTableTennisPriors. The table is not set.
+void ApplyTableTennisPresets(BallFitOptions* options);
+
+/// The searched range [lo, hi] of K/m (1/rad) under `options` (see BallFitOptions).
+std::pair<double, double> BallMagnusPerMassRange(const BallFitOptions& options);
 
 /// Scores hypotheses of a fit; one instance per fit. Thread safety: Evaluate runs the batch on
 /// the ThreadTeam with one scratch buffer per thread; scores do not depend on the thread count.
@@ -163,6 +211,8 @@ class BallFitObjective final : public BatchObjective {
   BallParams Decode(std::span<const double> x) const;
   /// Mean back-projection error of a throw (m for 3D fits, px for 2D fits).
   double MeanError(const BallParams& params) const;
+  /// What the search minimizes: MeanError plus the priors' penalty (BallFitOptions::priors).
+  double Objective(const BallParams& params) const;
   /// "m" or "px".
   const char* error_unit() const { return two_d_ ? "px" : "m"; }
   /// Distinct observation times, ascending (where the simulation is sampled).
@@ -174,10 +224,13 @@ class BallFitObjective final : public BatchObjective {
   /// the bounds are kept, not clamped).
   std::vector<double> Encode(const BallParams& params) const;
   /// Number of residuals of the observations within the horizon: 3 per 3D and 2 per 2D
-  /// observation.
+  /// observation, then one per prior.
   int num_residuals() const;
   /// 3 (3D observations) or 2 (pixels).
   int residuals_per_observation() const { return two_d_ ? 2 : 3; }
+  /// Prior residuals at the end of Residuals' rows (BallFitOptions::priors).
+  int num_priors() const { return static_cast<int>(priors_.size()); }
+  double prior_noise() const { return prior_noise_; }
   /// Residuals (simulated minus observed, m or px) of a batch: params n x dim(), residuals
   /// n x num_residuals(), both row-major; run on the ThreadTeam like Evaluate.
   void Residuals(std::span<const double> params, std::span<double> residuals);
@@ -192,6 +245,12 @@ class BallFitObjective final : public BatchObjective {
   void Setup(const BallFitOptions& options, const Eigen::Vector3d& position_lo,
              const Eigen::Vector3d& position_hi);
   double Score(const BallParams& params, std::span<Eigen::Vector3d> positions) const;
+  double DataScore(const BallParams& params, std::span<Eigen::Vector3d> positions) const;
+  // Sum of z² over the priors, and their residuals prior_noise z (one each).
+  double PriorSquares(const BallParams& params) const;
+  void PriorResiduals(const BallParams& params, double* residuals) const;
+  std::vector<BallFitPrior> priors_;
+  double prior_noise_ = 0.0;
   void TargetResiduals(const BallParams& params, std::span<Eigen::Vector3d> positions,
                        std::span<double> residuals) const;
   // Targets, sorted by time, and sample times within the horizon: prefixes of both lists.
@@ -226,6 +285,7 @@ struct BallFitResult {
   double fit_seconds = 0.0;
   int bounces = 0;                       // Of the fitted throw, up to the last observation.
   int restart = 0;                       // Which restart won.
+  double objective = 0.0;                // MeanError plus the priors' penalty.
 
   /// E.g. "ball fit: 0.0123 m mean error, 3 bounces, 21600 simulations in 0.91 s".
   std::string OneLine() const;

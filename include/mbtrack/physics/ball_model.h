@@ -2,8 +2,10 @@
 // in, its scene properties, its state and the parameter vector of one simulated throw.
 //
 // Units: metres, seconds, kilograms, radians. The table frame has z up and the table plane at
-// z = 0; the ball's centre touches the table at z = radius. (The hand trackers work in
-// millimetres; nothing here shares geometry with them.)
+// z = BallWorld::table_z_m (0 by default); the ball's centre touches the table at
+// z = table_z_m + radius. The table is unbounded by default (the paper's plane) or a rectangle
+// in x, y: a ball outside it falls past the plane. (The hand trackers work in millimetres;
+// nothing here shares geometry with them.)
 //
 // Flight (Sec. 3.1): gravity, linear damping du/dt = -d_l u, angular damping dω/dt = -d_a ω and
 // the Magnus force K (u × ω), written exactly as in the paper. With this sign a physical ball in
@@ -20,6 +22,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <string>
 
 namespace mbtrack {
@@ -33,6 +36,25 @@ struct BallWorld {
   /// then rolls or slides on the table (vertical motion stopped), which avoids the endless
   /// sequence of ever smaller bounces of an ideal model.
   double rest_speed_m_s = 0.05;
+  /// Height of the table plane (m). Real recordings do not always put it at 0 (the data's own
+  /// frame), so fits can estimate it from the bounces (EstimateBallTable, ball_table.h).
+  double table_z_m = 0.0;
+  /// The table's extent (m, table frame): a ball whose centre is outside [min, max] in x or y
+  /// does not bounce on the plane (it misses the table). Unbounded by default.
+  Eigen::Vector2d table_min_xy_m{-std::numeric_limits<double>::infinity(),
+                                 -std::numeric_limits<double>::infinity()};
+  Eigen::Vector2d table_max_xy_m{std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::infinity()};
+
+  /// Height of the ball's centre when it touches the table.
+  double ContactZ() const { return table_z_m + radius_m; }
+  /// True when a ball centred at (x, y) is above the table (edges included).
+  bool OverTable(double x, double y) const {
+    return x >= table_min_xy_m.x() && x <= table_max_xy_m.x() && y >= table_min_xy_m.y() &&
+           y <= table_max_xy_m.y();
+  }
+  /// True when the table has finite edges.
+  bool TableBounded() const { return table_min_xy_m.allFinite() || table_max_xy_m.allFinite(); }
 
   /// Empty when valid, else a message naming the field.
   std::string Validate() const;
@@ -73,6 +95,10 @@ struct BallParams {
 /// velocity becomes -β u_z, and α scales the contact point's horizontal velocity. Position is
 /// unchanged.
 void ApplyBounce(const BallWorld& world, const BallScene& scene, BallState* state);
+
+/// The part of the spin that the flight shows: the component of ω perpendicular to the
+/// velocity (the Magnus force K (u × ω) does not depend on the rest). Zero velocity: all of ω.
+Eigen::Vector3d ObservableSpin(const BallState& state);
 
 /// Kinetic energy (translational + rotational, J) of `state`.
 double KineticEnergy(const BallScene& scene, const BallState& state);

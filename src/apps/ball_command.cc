@@ -302,6 +302,23 @@ std::vector<double> ParseNumbers(const std::string& text, size_t count, const st
   return values;
 }
 
+// Real recordings end where the ball hits something that is not the table (a net, a
+// catcher): the observations from there on are left out, with a warning.
+BallObservations3d UntilNonTableImpact(const BallObservations3d& obs, const BallWorld& world,
+                                       const std::string& path, std::vector<std::string>* warnings) {
+  const int cut = FindNonTableImpact(world, obs);
+  if (cut < 0) return obs;
+  BallObservations3d kept;
+  kept.times_s.assign(obs.times_s.begin(), obs.times_s.begin() + cut + 1);
+  kept.positions_m.assign(obs.positions_m.begin(), obs.positions_m.begin() + cut + 1);
+  std::ostringstream w;
+  w << path << ": the ball hits something that is not the table after t = " << obs.times_s[cut]
+    << " s (observation " << cut + 1 << "): the " << obs.times_s.size() - kept.times_s.size()
+    << " observations after it are left out";
+  warnings->push_back(w.str());
+  return kept;
+}
+
 // The table of a 3D fit and where its height came from.
 struct TableChoice {
   std::string source;  // "option", "estimated from N bounces", "format default".
@@ -333,6 +350,7 @@ TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format
   }
   // After the Magnus range: the K/m prior sits in its middle.
   fo->priors = priors == "table-tennis" ? BallTableTennisPriors(*fo) : std::vector<BallFitPrior>{};
+  fo->along_flight_spin_sigma_rad_s = priors == "table-tennis" ? 30.0 : 0.0;
   if (o.table_xy_m == "none" || (o.table_xy_m.empty() && !real)) {
     // Unbounded: the defaults.
   } else if (o.table_xy_m.empty()) {
@@ -404,7 +422,12 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
   int observations = 0;
   if (three_d) {
     if (format == BallFileFormat::kAuto) format = DetectBallFileFormat(o.observations);
-    const BallObservations3d obs = ReadBallObservations3d(o.observations, format, &warnings);
+    BallObservations3d obs = ReadBallObservations3d(o.observations, format, &warnings);
+    if (format != BallFileFormat::kCsv) {
+      BallWorld world;
+      world.table_z_m = format == BallFileFormat::kSpindoe ? -o.radius_m : 0.0;
+      obs = UntilNonTableImpact(obs, world, o.observations, &warnings);
+    }
     for (const std::string& w : warnings) std::cerr << "mbtrack: warning: " << w << "\n";
     observations = static_cast<int>(obs.times_s.size());
     if (observations < kMinFitObservations) {
@@ -1013,6 +1036,7 @@ struct RealRun {
   std::string path;
   int observations = 0;
   int warnings = 0;           // Merged repeated times.
+  int cut = 0;                // Observations after a non-table impact, left out.
   int observed_bounces = 0;
   std::string error;          // Non-empty when a fit threw.
   // Fit of the whole trajectory.
@@ -1127,8 +1151,15 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
           r.dataset == "tt3d" ? BallFileFormat::kTt3d : BallFileFormat::kSpindoe;
       try {
         std::vector<std::string> warnings;
-        const BallObservations3d obs = ReadBallObservations3d(r.path, format, &warnings);
+        BallObservations3d obs = ReadBallObservations3d(r.path, format, &warnings);
         r.warnings = static_cast<int>(warnings.size());
+        {
+          BallWorld world;
+          world.table_z_m = format == BallFileFormat::kSpindoe ? -0.02 : 0.0;
+          const size_t all = obs.times_s.size();
+          obs = UntilNonTableImpact(obs, world, r.path, &warnings);
+          r.cut = static_cast<int>(all - obs.times_s.size());
+        }
         r.observations = static_cast<int>(obs.times_s.size());
         BallFitCommandOptions co;
         co.format = BallFileFormatName(format);
@@ -1263,17 +1294,17 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
   spin_summary("without a bounce", spin_runs([](const RealRun& r) { return r.observed_bounces == 0; }));
   spin_summary("all", spin_runs([](const RealRun&) { return true; }));
   md << "\nEvery SpinDOE trajectory:\n\n"
-     << "| file | samples | merged | bounces seen | table z (mm) | fit error (mm) | fit (s) | "
+     << "| file | samples | merged | cut | bounces seen | table z (mm) | fit error (mm) | fit (s) | "
         "measured⊥ (rad/s) | estimated⊥ (rad/s) | cosine | angle (°) | ratio |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RealRun& r : runs) {
     if (r.dataset != "spindoe") continue;
     if (!r.error.empty()) {
-      md << "| " << r.name << " | failed | | | | | | | | | | |\n";
+      md << "| " << r.name << " | failed | | | | | | | | | | | |\n";
       continue;
     }
-    md << "| " << r.name << " | " << r.observations << " | " << r.warnings << " | "
-       << r.observed_bounces << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m)
+    md << "| " << r.name << " | " << r.observations << " | " << r.warnings << " | " << r.cut
+       << " | " << r.observed_bounces << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m)
        << " | " << Fmt("%.2f", r.fit_seconds) << " | " << Fmt("%.0f", r.measured_perp.norm())
        << " | " << Fmt("%.0f", r.estimated_perp.norm()) << " | " << Fmt("%.2f", r.cosine)
        << " | " << Fmt("%.0f", r.angle_deg) << " | " << Fmt("%.2f", r.ratio) << " |\n";
@@ -1315,16 +1346,16 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
        << " trajectories; slowest fit " << Fmt("%.2f", Percentile(sec, 1.0)) << " s.\n";
   }
   md << "\nEvery TT3D trajectory:\n\n"
-     << "| file | samples | bounces seen | table z (mm) | whole fit error (mm) | fitted before "
-        "bounce | prediction mean / worst (mm) |\n|---|---|---|---|---|---|---|\n";
+     << "| file | samples | cut | bounces seen | table z (mm) | whole fit error (mm) | fitted before "
+        "bounce | prediction mean / worst (mm) |\n|---|---|---|---|---|---|---|---|\n";
   for (const RealRun& r : runs) {
     if (r.dataset != "tt3d") continue;
     if (!r.error.empty()) {
-      md << "| " << r.name << " | failed | | | | | |\n";
+      md << "| " << r.name << " | failed | | | | | | |\n";
       continue;
     }
-    md << "| " << r.name << " | " << r.observations << " | " << r.observed_bounces << " | "
-       << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m) << " | " << r.fit_samples << " | "
+    md << "| " << r.name << " | " << r.observations << " | " << r.cut << " | " << r.observed_bounces
+       << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m) << " | " << r.fit_samples << " | "
        << (r.predicted ? Mm(r.predict_mean_m) + " / " + Mm(r.predict_max_m)
                        : std::string(r.observed_bounces == 0 ? "no bounce" : "too few samples"))
        << " |\n";
@@ -1333,15 +1364,21 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
   // real_runs.csv.
   {
     std::ostringstream csv;
-    csv << "dataset,file,samples,merged,observed_bounces,table_z_m,fit_error_m,fit_seconds,"
+    csv << "dataset,file,samples,merged,cut,observed_bounces,table_z_m,fit_error_m,fit_seconds,"
            "cosine,angle_deg,ratio,measured_perp_rad_s,estimated_perp_rad_s,predict_mean_m,"
-           "predict_max_m,error\n";
+           "predict_max_m,restitution,friction,inertia_ratio,magnus_per_mass,linear_damping,"
+           "angular_damping,error\n";
     for (const RealRun& r : runs) {
       csv << r.dataset << "," << r.name << "," << r.observations << "," << r.warnings << ","
-          << r.observed_bounces << "," << r.world.table_z_m << "," << r.fit_error_m << ","
+          << r.cut << "," << r.observed_bounces << "," << r.world.table_z_m << "," << r.fit_error_m << ","
           << r.fit_seconds << "," << r.cosine << "," << r.angle_deg << "," << r.ratio << ","
           << r.measured_perp.norm() << "," << r.estimated_perp.norm() << "," << r.predict_mean_m
-          << "," << r.predict_max_m << "," << (r.error.empty() ? "" : "failed") << "\n";
+          << "," << r.predict_max_m << "," << r.params.scene.restitution << ","
+          << r.params.scene.friction << ","
+          << r.params.scene.inertia_kg_m2 / (r.params.scene.mass_kg * r.world.radius_m * r.world.radius_m)
+          << "," << r.params.scene.magnus_kg / r.params.scene.mass_kg << ","
+          << r.params.scene.linear_damping_per_s << "," << r.params.scene.angular_damping_per_s << ","
+          << (r.error.empty() ? "" : "failed") << "\n";
     }
     WriteTextFile((dir / "real_runs.csv").string(), csv.str());
   }

@@ -171,6 +171,9 @@ std::string BallFitOptions::Validate() const {
     return "Magnus prior needs air_density_kg_m3 >= 0 and 0 <= min_lift_slope <= max_lift_slope";
   }
   if (!(std::isfinite(prior_noise) && prior_noise > 0)) return "prior_noise must be positive";
+  if (!(std::isfinite(along_flight_spin_sigma_rad_s) && along_flight_spin_sigma_rad_s >= 0)) {
+    return "along_flight_spin_sigma_rad_s must be >= 0";
+  }
   for (const BallFitPrior& p : priors) {
     if (p.index < kFitRestitution || p.index >= kBallFitDim) {
       return "priors are on scene properties only (index " + std::to_string(p.index) + ")";
@@ -198,8 +201,8 @@ std::vector<BallFitPrior> BallTableTennisPriors(const BallFitOptions& o) {
   // SpinDOE's even-numbered throws imply (their curvature with the measured spin, docs/ball.md).
   const double r = o.world.radius_m;
   const double per_slope = o.air_density_kg_m3 * M_PI * r * r * r / (2.0 * o.mass_kg);
-  return {{kFitRestitution, 0.88, 0.05},
-          {kFitFriction, 0.2, 0.3},
+  return {{kFitRestitution, 0.96, 0.04},
+          {kFitFriction, 0.5, 0.3},
           {kFitInertiaRatio, 2.0 / 3.0, 0.05},
           {kFitAngularDamping, 0.5, 0.5},
           {kFitMagnusPerMass, -0.5 * per_slope, 0.2 * per_slope}};
@@ -211,6 +214,7 @@ void ApplyTableTennisPresets(BallFitOptions* o) {
   o->max_speed_m_s = 30.0;
   o->max_linear_damping_per_s = 3.0;  // Drag of a 10 m/s table-tennis ball is about 1.4 /s.
   o->priors = BallTableTennisPriors(*o);
+  o->along_flight_spin_sigma_rad_s = 30.0;
 }
 
 BallFitObjective::BallFitObjective(const BallObservations3d& observations,
@@ -335,6 +339,7 @@ void BallFitObjective::Setup(const BallFitOptions& options, const Vector3d& posi
   mass_kg_ = options.mass_kg;
   prior_noise_ = options.prior_noise;
   if (!options.known_scene) priors_ = options.priors;
+  along_flight_spin_sigma_ = options.along_flight_spin_sigma_rad_s;
   Bounds full;
   full.lower.assign(kBallFitDim, 0.0);
   full.upper.assign(kBallFitDim, 0.0);
@@ -419,22 +424,25 @@ BallParams BallFitObjective::Decode(std::span<const double> x) const {
 }
 
 double BallFitObjective::PriorSquares(const BallParams& params) const {
-  if (priors_.empty()) return 0.0;
-  std::array<double, kBallFitDim> v{};
-  EncodeScene(params.scene, world_.radius_m, v);
+  if (num_priors() == 0) return 0.0;
+  std::array<double, kBallFitDim + 1> r{};
+  PriorResiduals(params, r.data());
   double sum = 0.0;
-  for (const BallFitPrior& p : priors_) {
-    const double z = (v[p.index] - p.mean) / p.sigma;
-    sum += z * z;
-  }
-  return sum;
+  for (int i = 0; i < num_priors(); ++i) sum += r[i] * r[i];
+  return sum / (prior_noise_ * prior_noise_);
 }
 
 void BallFitObjective::PriorResiduals(const BallParams& params, double* r) const {
-  if (priors_.empty()) return;
+  if (num_priors() == 0) return;
   std::array<double, kBallFitDim> v{};
   EncodeScene(params.scene, world_.radius_m, v);
   for (const BallFitPrior& p : priors_) *r++ = prior_noise_ * (v[p.index] - p.mean) / p.sigma;
+  if (along_flight_spin_sigma_ > 0) {
+    const BallState& s = params.initial;
+    const double speed = s.velocity_m_s.norm();
+    const double along = speed > 0 ? s.angular_velocity_rad_s.dot(s.velocity_m_s) / speed : 0.0;
+    *r++ = prior_noise_ * along / along_flight_spin_sigma_;
+  }
 }
 
 double BallFitObjective::Objective(const BallParams& params) const {
@@ -446,7 +454,7 @@ double BallFitObjective::Score(const BallParams& params,
                                std::span<Eigen::Vector3d> positions) const {
   const double data = DataScore(params, positions);
   if (!std::isfinite(data)) return std::numeric_limits<double>::max();  // Worse than any throw.
-  if (priors_.empty()) return data;
+  if (num_priors() == 0) return data;
   return data + prior_noise_ * PriorSquares(params) / (2.0 * active_targets_);
 }
 
@@ -502,7 +510,7 @@ void BallFitObjective::TargetResiduals(const BallParams& params,
 }
 
 int BallFitObjective::num_residuals() const {
-  return active_targets_ * (two_d_ ? 2 : 3) + static_cast<int>(priors_.size());
+  return active_targets_ * (two_d_ ? 2 : 3) + num_priors();
 }
 
 void BallFitObjective::Residuals(std::span<const double> params, std::span<double> residuals) {

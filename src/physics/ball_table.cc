@@ -102,6 +102,48 @@ std::optional<double> EstimateTableZ(const BallWorld& world,
 
 namespace mbtrack {
 
+int FindNonTableImpact(const BallWorld& world, const BallObservations3d& obs,
+                       const BallImpactSearch& search) {
+  const int n = static_cast<int>(obs.times_s.size());
+  const int w = search.window;
+  // Horizontal velocity of samples [a, b) by least squares.
+  auto velocity = [&](int a, int b) {
+    std::vector<double> tau, h;
+    Eigen::Vector2d v;
+    for (int axis = 0; axis < 2; ++axis) {
+      tau.clear();
+      h.clear();
+      for (int k = a; k < b; ++k) {
+        tau.push_back(obs.times_s[k] - obs.times_s[a]);
+        h.push_back(obs.positions_m[k][axis]);
+      }
+      v[axis] = FitLine(tau, h).b;
+    }
+    return v;
+  };
+  const std::vector<BallObservedBounce> bounces = FindObservedBounces(world, obs);
+  if (bounces.empty()) return -1;
+  // Searched after the first table bounce only: before it, recordings are the stroke's flight
+  // onto the table, and their first samples are often the noisiest.
+  for (int i = std::max(w, bounces[0].index + 1); i + 2 * w < n; ++i) {
+    if (obs.positions_m[i].z() < world.ContactZ() + search.min_height_m) continue;
+    // Windows across a table bounce see its friction, not an impact.
+    bool across_bounce = false;
+    for (const BallObservedBounce& b : bounces) {
+      across_bounce = across_bounce || (b.time_s >= obs.times_s[i - w] && b.time_s <= obs.times_s[i + w]);
+    }
+    if (across_bounce) continue;
+    const Eigen::Vector2d before = velocity(i - w, i);
+    const Eigen::Vector2d after = velocity(i + 1, i + 1 + w);
+    const double change = (after - before).norm();
+    const double threshold = std::max(search.min_change_m_s, search.relative_change * before.norm());
+    // An impact lasts: the next window moves like the first after it, not like before.
+    const Eigen::Vector2d later = velocity(i + 1 + w, i + 1 + 2 * w);
+    if (change > threshold && (later - before).norm() > threshold) return i;
+  }
+  return -1;
+}
+
 void SetIttfTable(BallWorld* world) {
   world->table_min_xy_m = {-1.525 / 2, -2.74 / 2};
   world->table_max_xy_m = {1.525 / 2, 2.74 / 2};

@@ -84,3 +84,43 @@ expect_fail ball_fit_restarts "restarts must be >= 1" "$MBTRACK" ball fit \
   --observations "$ball/s/observations3d.csv" --restarts 0 --out "$ball/x.json"
 expect_fail ball_fit_loss "loss must be squared or distance" "$MBTRACK" ball fit \
   --observations "$ball/s/observations3d.csv" --loss cubic --out "$ball/x.json"
+
+# Real layouts (issue 11): SpinDOE-style rows `t;x;y;z` without header, a repeated time merged
+# with a warning naming its lines, the table estimated from the bounce, the observable spin.
+awk 'BEGIN { g = 9.81; zt = -0.02 + 0.02; z0 = 0.3; vz = 0.5; t0 = -1;
+  for (i = 0; i < 60; i++) { t = i / 144; x = 0.1; y = 1.0 - 5 * t;
+    # Bounce where z first reaches the contact height (restitution 0.9).
+    if (t0 < 0) { z = z0 + vz * t - g * t * t / 2; if (z <= zt) { t0 = t; v0 = -(vz - g * t) * 0.9; z = zt } }
+    else { d = t - t0; z = zt + v0 * d - g * d * d / 2 }
+    printf "%.4f;%.5f;%.5f;%.5f\n", t, x, y, z; if (i == 5) printf "%.4f;%.5f;%.5f;%.5f\n", t, x, y, z } }' \
+  >"$ball/spindoe.csv"
+out="$("$MBTRACK" ball fit --observations "$ball/spindoe.csv" --out "$ball/real.json" --threads 1 \
+  --generations 120 --population 24 2>&1)"
+if [ $? -ne 0 ] || ! grep -qE 'warning: .*spindoe.csv: lines 6 7 repeat the time' <<<"$out" ||
+   ! grep -qE '^table_z_m: -0\.0[0-9]+ \(estimated from 1 observed bounce\)' <<<"$out" ||
+   ! grep -q '"angular_velocity_observable_rad_s"' "$ball/real.json"; then
+  echo "FAIL ball_fit_spindoe: $out"; fail=1
+else
+  echo "ok   ball_fit_spindoe"
+fi
+printf '0.0;0;0;0.3\n0.01;0;0.1;0.3\n0.02;0;0.2;0.3\n0.03;0;0.3;0.3\n' >"$ball/few.csv"
+printf '0.0;0;0;0.3\n0.01;0;0.1;0.3\n0.005;0;0.2;0.3\n' >"$ball/back.csv"
+awk 'BEGIN { for (i = 0; i < 20; i++) { t = i / 144; printf "%.4f;0;%.4f;%.4f\n", t, -5 * t, 0.4 + t - 4.9 * t * t } }' \
+  >"$ball/flight.csv"
+expect_fail ball_fit_few "few.csv: too few observations" "$MBTRACK" ball fit --observations "$ball/few.csv" --out "$ball/x.json"
+expect_fail ball_fit_back "back.csv:3: time must increase" "$MBTRACK" ball fit --observations "$ball/back.csv" --out "$ball/x.json"
+expect_fail ball_fit_no_bounce "flight.csv: no bounce found" "$MBTRACK" ball fit --observations "$ball/flight.csv" \
+  --table-z-m auto --out "$ball/x.json"
+expect_fail ball_fit_format "format must be auto, csv, tt3d or spindoe" "$MBTRACK" ball fit \
+  --observations "$ball/flight.csv" --format xyz --out "$ball/x.json"
+expect_fail ball_fit_wrong_format "expected the header 'Timestamp,X,Y,Z'" "$MBTRACK" ball fit \
+  --observations "$ball/flight.csv" --format tt3d --out "$ball/x.json"
+expect_fail ball_fit_table_xy "table-xy-m must be 4" "$MBTRACK" ball fit --observations "$ball/flight.csv" \
+  --table-xy-m 1,2 --out "$ball/x.json"
+# A real short throw without bounce (once a fit that never ended) ends, when the data are here.
+real="$(dirname "$0")/../../shared/realdata/ball/spindoe/136.csv"
+if [ -f "$real" ]; then
+  expect_ok ball_fit_real_short timeout 60 "$MBTRACK" ball fit --observations "$real" --out "$ball/x.json" --threads 1
+else
+  echo "skip ball_fit_real_short: $real not present"
+fi

@@ -170,6 +170,12 @@ struct BallFitOptions {
   /// residuals.
   std::vector<BallFitPrior> priors;
   double prior_noise = 0.005;
+  /// > 0: a zero-mean Gaussian prior (rad/s) on the initial spin's component along the
+  /// velocity. The flight does not show it at all (ω ∥ u gives no Magnus force), but a bounce
+  /// turns it into a sideways kick (r ω), so left free it takes any value in its box and
+  /// wrecks predictions after a bounce the fit has not seen. Table-tennis strokes put little
+  /// spin about the flight direction. 0: none (the default, the paper's fit).
+  double along_flight_spin_sigma_rad_s = 0.0;
 
   /// Empty when valid, else a message naming the option.
   std::string Validate() const;
@@ -183,7 +189,8 @@ std::vector<BallFitPrior> BallTableTennisPriors(const BallFitOptions& options);
 
 /// The settings for real table-tennis recordings (`ball fit`'s tt3d and spindoe formats):
 /// the physically signed Magnus range, spin up to 600 rad/s per axis (SpinDOE measures up to 440 rad/s across the flight), speed
-/// up to 30 m/s, linear damping up to 3 /s, and BallTableTennisPriors. The table is not set.
+/// up to 30 m/s, linear damping up to 3 /s, BallTableTennisPriors and a 30 rad/s prior on the
+/// spin along the flight. The table is not set.
 void ApplyTableTennisPresets(BallFitOptions* options);
 
 /// The searched range [lo, hi] of K/m (1/rad) under `options` (see BallFitOptions).
@@ -229,7 +236,9 @@ class BallFitObjective final : public BatchObjective {
   /// 3 (3D observations) or 2 (pixels).
   int residuals_per_observation() const { return two_d_ ? 2 : 3; }
   /// Prior residuals at the end of Residuals' rows (BallFitOptions::priors).
-  int num_priors() const { return static_cast<int>(priors_.size()); }
+  int num_priors() const {
+    return static_cast<int>(priors_.size()) + (along_flight_spin_sigma_ > 0 ? 1 : 0);
+  }
   double prior_noise() const { return prior_noise_; }
   /// Residuals (simulated minus observed, m or px) of a batch: params n x dim(), residuals
   /// n x num_residuals(), both row-major; run on the ThreadTeam like Evaluate.
@@ -250,6 +259,7 @@ class BallFitObjective final : public BatchObjective {
   double PriorSquares(const BallParams& params) const;
   void PriorResiduals(const BallParams& params, double* residuals) const;
   std::vector<BallFitPrior> priors_;
+  double along_flight_spin_sigma_ = 0.0;
   double prior_noise_ = 0.0;
   void TargetResiduals(const BallParams& params, std::span<Eigen::Vector3d> positions,
                        std::span<double> residuals) const;

@@ -50,6 +50,23 @@ std::optional<double> EstimateTableZ(const BallWorld& world,
 
 namespace mbtrack {
 
+/// Index of the first observation after which the ball no longer flies freely over the table
+/// (it hits a net, a wall, a racket, a catcher): where the horizontal velocity, fitted over
+/// `window` samples on each side, changes by more than max(min_change_m_s, relative_change x
+/// the speed before) while the ball is at least `min_height_m` above the table (a table
+/// bounce changes it too, by friction, but at the table; windows across an observed bounce are
+/// skipped; searched after the first observed bounce, and the change must last over the next
+/// window too). -1 when the whole recording is a free
+/// flight. The model explains none of what follows such an impact.
+struct BallImpactSearch {
+  int window = 4;
+  double min_change_m_s = 1.5;
+  double relative_change = 0.3;
+  double min_height_m = 0.05;
+};
+int FindNonTableImpact(const BallWorld& world, const BallObservations3d& observations,
+                       const BallImpactSearch& search = {});
+
 /// An ITTF table (2.74 x 1.525 m) centred on the origin with its long side along y, as in the
 /// TT3D and SpinDOE frames: sets world->table_min_xy_m and table_max_xy_m.
 void SetIttfTable(BallWorld* world);

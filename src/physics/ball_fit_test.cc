@@ -332,8 +332,8 @@ TEST(BallFit, PriorsFixWhatTheObservationsDoNotShow) {
   o.priors = BallTableTennisPriors(o);
   const BallFitResult fit = FitBall3d(obs, o);
   EXPECT_EQ(fit.bounces, 0);
-  EXPECT_NEAR(fit.params.scene.restitution, 0.88, 0.01);
-  EXPECT_NEAR(fit.params.scene.friction, 0.2, 0.03);
+  EXPECT_NEAR(fit.params.scene.restitution, 0.96, 0.01);
+  EXPECT_NEAR(fit.params.scene.friction, 0.5, 0.03);
   EXPECT_LT(fit.mean_observation_error, 0.001);
   EXPECT_GE(fit.objective, fit.mean_observation_error);
   BallFitOptions bad = o;

@@ -182,14 +182,17 @@ struct BallFitOptions {
 };
 
 /// Priors of a table-tennis ball bouncing on a table (for real recordings, where a throw seen
-/// only before its bounce does not show restitution and friction): restitution 0.88 ± 0.05
-/// (ITTF: dropped from 30.5 cm it rebounds to about 23 cm), friction and inertia as measured on
-/// full real trajectories (docs/ball.md), K/m at the middle of its physical range.
+/// only before its bounce does not show restitution and friction). Tuned on the even-numbered
+/// files of the shared TT3D and SpinDOE sets (docs/ball.md): restitution 0.96 ± 0.04 and
+/// friction 0.5 ± 0.3 (medians of whole-trajectory fits; ITTF's drop test, 30.5 cm to 23 cm,
+/// would say 0.87 at low speed), inertia ratio 2/3 ± 0.05 (thin shell), angular damping
+/// 0.5 ± 0.5 /s, K/m at lift slope 0.5 ± 0.2 (what the throws' curvature and measured spin
+/// imply).
 std::vector<BallFitPrior> BallTableTennisPriors(const BallFitOptions& options);
 
 /// The settings for real table-tennis recordings (`ball fit`'s tt3d and spindoe formats):
-/// the physically signed Magnus range, spin up to 600 rad/s per axis (SpinDOE measures up to 440 rad/s across the flight), speed
-/// up to 30 m/s, linear damping up to 3 /s, BallTableTennisPriors and a 30 rad/s prior on the
+/// the physically signed Magnus range, spin up to 600 rad/s per axis (SpinDOE measures up to
+/// 440 rad/s across the flight), speed up to 30 m/s, linear damping up to 3 /s, BallTableTennisPriors and a 30 rad/s prior on the
 /// spin along the flight. The table is not set.
 void ApplyTableTennisPresets(BallFitOptions* options);
 

@@ -1,5 +1,7 @@
 #include "mbtrack/physics/ball_fit.h"
 
+#include "mbtrack/physics/ball_table.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -215,6 +217,7 @@ void ApplyTableTennisPresets(BallFitOptions* o) {
   o->max_linear_damping_per_s = 3.0;  // Drag of a 10 m/s table-tennis ball is about 1.4 /s.
   o->priors = BallTableTennisPriors(*o);
   o->along_flight_spin_sigma_rad_s = 30.0;
+  o->start_before_first_bounce = true;
 }
 
 BallFitObjective::BallFitObjective(const BallObservations3d& observations,
@@ -229,7 +232,12 @@ BallFitObjective::BallFitObjective(const BallObservations3d& observations,
   // The start is bounded by a ballistic least-squares fit of the first observations,
   // x(t) = x0 + u0 t + g t² / 2, whose residuals set the scale of the bounds: noise, or a bounce
   // inside the window, widens them, clean data narrows them.
-  const int n = StartWindow(times_);
+  int n = StartWindow(times_);
+  if (options.start_before_first_bounce) {
+    // A bounce inside the window bends the ballistic fit: end the window before it.
+    const std::vector<BallObservedBounce> bounces = FindObservedBounces(options.world, observations);
+    if (!bounces.empty() && bounces[0].index < n) n = std::max(bounces[0].index, 3);
+  }
   const double g = options.world.gravity_m_s2;
   Vector3d lo, hi;
   for (int a = 0; a < 3; ++a) {

@@ -124,6 +124,10 @@ struct BallFitOptions {
   /// first 0.15 s of observations, at least within the margins around it and at most within
   /// max_position_margin_m and max_speed_m_s.
   double position_margin_m = 0.1;
+  /// 3D: the window of that ballistic fit ends before the first observed bounce
+  /// (FindObservedBounces) when there is one inside it. Real throws often bounce within 0.15 s
+  /// of the first sample; off by default (noise of 3 cm fakes bounces in synthetic data).
+  bool start_before_first_bounce = false;
   double max_position_margin_m = 1.5;
   double velocity_margin_m_s = 1.0;
   /// 2D: likewise in the image of the earliest camera, from a quadratic fit of its first pixels.

@@ -1054,6 +1054,7 @@ struct RealRun {
   double cosine = 0.0;
   double angle_deg = 0.0;
   double ratio = 0.0;  // |estimated ⊥| / |measured ⊥|.
+  double curvature_cosine = 0.0;  // The spin-free reference (CurvatureCosine).
   // TT3D: fit before the first bounce, prediction after the last fitted sample.
   bool predicted = false;
   int fit_samples = 0;
@@ -1118,6 +1119,32 @@ std::map<std::string, Vector3d> ReadSpinIndex(const std::string& path) {
 }
 
 std::string Mm(double m) { return Fmt("%.1f", 1000 * m); }
+
+// The spin-free reference of the SpinDOE table: a parabola fitted to the samples before the
+// first bounce (all of them without one); its acceleration less gravity, perpendicular to the
+// mean velocity, against the measured ω × u (the direction a lifting Magnus force takes).
+// Returns the cosine, or NaN with fewer than 6 samples.
+double CurvatureCosine(const BallWorld& world, const BallObservations3d& obs,
+                       const std::vector<BallObservedBounce>& bounces, const Vector3d& measured) {
+  const int n = bounces.empty() ? static_cast<int>(obs.times_s.size()) : bounces[0].index;
+  if (n < 6) return std::numeric_limits<double>::quiet_NaN();
+  Eigen::MatrixXd a(n, 3);
+  Eigen::MatrixXd b(n, 3);
+  const double mid = 0.5 * (obs.times_s[0] + obs.times_s[n - 1]);
+  for (int i = 0; i < n; ++i) {
+    const double tau = obs.times_s[i] - mid;
+    a.row(i) << 1.0, tau, tau * tau;
+    b.row(i) = obs.positions_m[i].transpose();
+  }
+  const Eigen::MatrixXd c = (a.transpose() * a).ldlt().solve(a.transpose() * b);  // (3 x 3)
+  const Vector3d u = c.row(1).transpose();
+  Vector3d acc = 2.0 * c.row(2).transpose();
+  acc.z() += world.gravity_m_s2;
+  const Vector3d d = u.normalized();
+  const Vector3d curvature = acc - acc.dot(d) * d;
+  const Vector3d lift = measured.cross(u);
+  return curvature.dot(lift) / (curvature.norm() * lift.norm());
+}
 
 }  // namespace
 
@@ -1186,6 +1213,8 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
           r.cosine = ne > 0 && nm > 0 ? r.estimated_perp.dot(r.measured_perp) / (ne * nm) : 0.0;
           r.angle_deg = std::acos(std::clamp(r.cosine, -1.0, 1.0)) * 180.0 / M_PI;
           r.ratio = nm > 0 ? ne / nm : 0.0;
+          r.curvature_cosine =
+              CurvatureCosine(fo.world, obs, FindObservedBounces(fo.world, obs), r.measured);
         }
         if (r.dataset == "tt3d") {
           const std::vector<BallObservedBounce> bounces = FindObservedBounces(fo.world, obs);
@@ -1259,9 +1288,11 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
 
   // SpinDOE.
   auto spin_summary = [&](const std::string& label, const std::vector<const RealRun*>& v) {
-    std::vector<double> cosines, ratios, errors, seconds;
-    int within = 0, ratio_ok = 0;
+    std::vector<double> cosines, ratios, errors, seconds, curvature;
+    int within = 0, ratio_ok = 0, curvature_within = 0;
     for (const RealRun* r : v) {
+      curvature.push_back(std::isfinite(r->curvature_cosine) ? r->curvature_cosine : -1.0);
+      curvature_within += r->curvature_cosine >= std::cos(M_PI / 6);
       cosines.push_back(r->cosine);
       ratios.push_back(r->ratio);
       errors.push_back(r->fit_error_m);
@@ -1274,7 +1305,8 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
        << " | " << Fmt("%.0f", 100 * within / n) << " % | " << Fmt("%.2f", Percentile(ratios, 0.5))
        << " | " << Fmt("%.0f", 100 * ratio_ok / n) << " % | " << Mm(Percentile(errors, 0.5))
        << " / " << Mm(Percentile(errors, 1.0)) << " | " << Fmt("%.2f", Percentile(seconds, 1.0))
-       << " |\n";
+       << " | " << Fmt("%.2f", Percentile(curvature, 0.5)) << " / "
+       << Fmt("%.0f", 100 * curvature_within / n) << " % |\n";
   };
   auto spin_runs = [&](auto pred) {
     return pick("spindoe", [&](const RealRun& r) { return r.has_spin && pred(r); });
@@ -1285,9 +1317,13 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
         "initial velocity (the only part the Magnus force sees): cosine, angle within 30°, and "
         "the magnitude ratio |estimated⊥| / |measured⊥|. Target set: trajectories with at least "
         "one observed bounce.\n\n"
+     << "The last column is a reference without physics: the curvature of a parabola fitted "
+        "before the first bounce (gravity removed, perpendicular to the flight) against the "
+        "measured ω × u, median cosine / share within 30°. Where the measured spin disagrees "
+        "with the flight's own curvature, no fit of the flight can agree with it.\n\n"
      << "| trajectories | n | median cosine | within 30° | median magnitude ratio | ratio in "
-        "[1/1.5, 1.5] | fit error median / worst (mm) | slowest fit (s) |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+        "[1/1.5, 1.5] | fit error median / worst (mm) | slowest fit (s) | curvature reference |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
   spin_summary("with a bounce (target set)", spin_runs([](const RealRun& r) { return r.observed_bounces > 0; }));
   spin_summary("with a bounce, even files", spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && even(r); }));
   spin_summary("with a bounce, odd files", spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && !even(r); }));
@@ -1295,19 +1331,20 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
   spin_summary("all", spin_runs([](const RealRun&) { return true; }));
   md << "\nEvery SpinDOE trajectory:\n\n"
      << "| file | samples | merged | cut | bounces seen | table z (mm) | fit error (mm) | fit (s) | "
-        "measured⊥ (rad/s) | estimated⊥ (rad/s) | cosine | angle (°) | ratio |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "measured⊥ (rad/s) | estimated⊥ (rad/s) | cosine | angle (°) | ratio | curvature cosine |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RealRun& r : runs) {
     if (r.dataset != "spindoe") continue;
     if (!r.error.empty()) {
-      md << "| " << r.name << " | failed | | | | | | | | | | | |\n";
+      md << "| " << r.name << " | failed | | | | | | | | | | | | |\n";
       continue;
     }
     md << "| " << r.name << " | " << r.observations << " | " << r.warnings << " | " << r.cut
        << " | " << r.observed_bounces << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m)
        << " | " << Fmt("%.2f", r.fit_seconds) << " | " << Fmt("%.0f", r.measured_perp.norm())
        << " | " << Fmt("%.0f", r.estimated_perp.norm()) << " | " << Fmt("%.2f", r.cosine)
-       << " | " << Fmt("%.0f", r.angle_deg) << " | " << Fmt("%.2f", r.ratio) << " |\n";
+       << " | " << Fmt("%.0f", r.angle_deg) << " | " << Fmt("%.2f", r.ratio) << " | "
+       << Fmt("%.2f", r.curvature_cosine) << " |\n";
   }
 
   // TT3D.
@@ -1367,7 +1404,7 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
     csv << "dataset,file,samples,merged,cut,observed_bounces,table_z_m,fit_error_m,fit_seconds,"
            "cosine,angle_deg,ratio,measured_perp_rad_s,estimated_perp_rad_s,predict_mean_m,"
            "predict_max_m,restitution,friction,inertia_ratio,magnus_per_mass,linear_damping,"
-           "angular_damping,error\n";
+           "angular_damping,curvature_cosine,error\n";
     for (const RealRun& r : runs) {
       csv << r.dataset << "," << r.name << "," << r.observations << "," << r.warnings << ","
           << r.cut << "," << r.observed_bounces << "," << r.world.table_z_m << "," << r.fit_error_m << ","
@@ -1378,7 +1415,7 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
           << r.params.scene.inertia_kg_m2 / (r.params.scene.mass_kg * r.world.radius_m * r.world.radius_m)
           << "," << r.params.scene.magnus_kg / r.params.scene.mass_kg << ","
           << r.params.scene.linear_damping_per_s << "," << r.params.scene.angular_damping_per_s << ","
-          << (r.error.empty() ? "" : "failed") << "\n";
+          << r.curvature_cosine << "," << (r.error.empty() ? "" : "failed") << "\n";
     }
     WriteTextFile((dir / "real_runs.csv").string(), csv.str());
   }

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -305,7 +305,8 @@ std::vector<double> ParseNumbers(const std::string& text, size_t count, const st
 // Real recordings end where the ball hits something that is not the table (a net, a
 // catcher): the observations from there on are left out, with a warning.
 BallObservations3d UntilNonTableImpact(const BallObservations3d& obs, const BallWorld& world,
-                                       const std::string& path, std::vector<std::string>* warnings) {
+                                       const std::string& path,
+                                       std::vector<std::string>* warnings) {
   const int cut = FindNonTableImpact(world, obs);
   if (cut < 0) return obs;
   BallObservations3d kept;
@@ -369,7 +370,8 @@ TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format
   const std::optional<double> estimate = EstimateTableZ(fo->world, bounces);
   if (o.table_z_m == "auto" || (o.table_z_m.empty() && real && estimate)) {
     if (!estimate) {
-      throw std::invalid_argument(path + ": no bounce found to estimate the table height from; "
+      throw std::invalid_argument(path +
+                                  ": no bounce found to estimate the table height from; "
                                   "give --table-z-m");
     }
     fo->world.table_z_m = *estimate;
@@ -431,9 +433,9 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
     for (const std::string& w : warnings) std::cerr << "mbtrack: warning: " << w << "\n";
     observations = static_cast<int>(obs.times_s.size());
     if (observations < kMinFitObservations) {
-      throw std::invalid_argument(o.observations + ": too few observations for a fit: " +
-                                  std::to_string(observations) + ", need at least " +
-                                  std::to_string(kMinFitObservations));
+      throw std::invalid_argument(
+          o.observations + ": too few observations for a fit: " + std::to_string(observations) +
+          ", need at least " + std::to_string(kMinFitObservations));
     }
     table = ConfigureFit3d(o, format, obs, o.observations, &fo);
     last_time = obs.times_s.back();
@@ -465,9 +467,12 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
   const Vector3d observable = ObservableSpin(start);
   BallThrowFile file{fo.world, fit.params, Sampled(fo.world, fit.params, last_time, o.trajectory_rate_hz),
                      nlohmann::json::object()};
-  file.extra["angular_velocity_observable_rad_s"] = {observable.x(), observable.y(), observable.z()};
+  file.extra["angular_velocity_observable_rad_s"] = {observable.x(), observable.y(),
+                                                     observable.z()};
   file.extra["spin_along_flight_rad_s"] =
-      start.velocity_m_s.norm() > 0 ? start.angular_velocity_rad_s.dot(start.velocity_m_s.normalized()) : 0.0;
+      start.velocity_m_s.norm() > 0
+          ? start.angular_velocity_rad_s.dot(start.velocity_m_s.normalized())
+          : 0.0;
   file.extra["fit"] = {{"method", fit.summary.method},
                        {"mean_observation_error", fit.mean_observation_error},
                        {"unit", fit.error_unit},
@@ -484,7 +489,8 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
                        {"format", BallFileFormatName(format)},
                        {"observations", observations},
                        {"input_warnings", warnings},
-                       {"magnus_per_mass_range", {BallMagnusPerMassRange(fo).first, BallMagnusPerMassRange(fo).second}},
+                       {"magnus_per_mass_range",
+                        {BallMagnusPerMassRange(fo).first, BallMagnusPerMassRange(fo).second}},
                        {"priors", fo.priors.size()},
                        {"top_spin_rad_s", TopSpin(fit.params.initial)}};
   if (three_d) {
@@ -962,9 +968,12 @@ void RegisterBallCommands(CLI::App* app) {
   f->add_option("--magnus-range", fit->magnus_range,
                 "K/m range LO,HI (1/rad) or physical (from radius, mass, air density); "
                 "default: csv -0.02,0.02 (the paper's), real formats physical");
-  f->add_option("--air-density", fit->air_density_kg_m3, "Air density for the Magnus range (kg/m^3)");
-  f->add_option("--max-spin-rad-s", fit->max_spin_rad_s, "Spin bound per axis (default: csv 300, real 600)");
-  f->add_option("--priors", fit->priors, "Scene priors: none or table-tennis (default: csv none, real table-tennis)");
+  f->add_option("--air-density", fit->air_density_kg_m3,
+                "Air density for the Magnus range (kg/m^3)");
+  f->add_option("--max-spin-rad-s", fit->max_spin_rad_s,
+                "Spin bound per axis (default: csv 300, real 600)");
+  f->add_option("--priors", fit->priors,
+                "Scene priors: none or table-tennis (default: csv none, real table-tennis)");
   f->callback([fit] { RunBallFit(*fit, std::cout); });
 
   auto eval = std::make_shared<BallEvalCommandOptions>();
@@ -1035,10 +1044,10 @@ struct RealRun {
   std::string name;     // File stem, e.g. "125".
   std::string path;
   int observations = 0;
-  int warnings = 0;           // Merged repeated times.
-  int cut = 0;                // Observations after a non-table impact, left out.
+  int warnings = 0;  // Merged repeated times.
+  int cut = 0;       // Observations after a non-table impact, left out.
   int observed_bounces = 0;
-  std::string error;          // Non-empty when a fit threw.
+  std::string error;  // Non-empty when a fit threw.
   // Fit of the whole trajectory.
   BallWorld world;
   BallParams params;
@@ -1053,7 +1062,7 @@ struct RealRun {
   Vector3d measured_perp = Vector3d::Zero();
   double cosine = 0.0;
   double angle_deg = 0.0;
-  double ratio = 0.0;  // |estimated ⊥| / |measured ⊥|.
+  double ratio = 0.0;             // |estimated ⊥| / |measured ⊥|.
   double curvature_cosine = 0.0;  // The spin-free reference (CurvatureCosine).
   // TT3D: fit before the first bounce, prediction after the last fitted sample.
   bool predicted = false;
@@ -1062,7 +1071,7 @@ struct RealRun {
   double prefit_error_m = 0.0;
   BallParams prefit;
   BallWorld prefit_world;
-  std::vector<double> predict_dt_s;   // After the last fitted sample.
+  std::vector<double> predict_dt_s;  // After the last fitted sample.
   std::vector<double> predict_error_m;
   double predict_mean_m = 0.0;
   double predict_max_m = 0.0;
@@ -1283,7 +1292,8 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
      << o.seed << "). Run time " << Fmt("%.1f", total_seconds) << " s for " << runs.size()
      << " trajectories.\n\n";
   for (const RealRun& r : runs) {
-    if (!r.error.empty()) md << "- **" << r.dataset << " " << r.name << ": failed**: " << r.error << "\n";
+    if (!r.error.empty())
+      md << "- **" << r.dataset << " " << r.name << ": failed**: " << r.error << "\n";
   }
 
   // SpinDOE.
@@ -1324,13 +1334,18 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
      << "| trajectories | n | median cosine | within 30° | median magnitude ratio | ratio in "
         "[1/1.5, 1.5] | fit error median / worst (mm) | slowest fit (s) | curvature reference |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
-  spin_summary("with a bounce (target set)", spin_runs([](const RealRun& r) { return r.observed_bounces > 0; }));
-  spin_summary("with a bounce, even files", spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && even(r); }));
-  spin_summary("with a bounce, odd files", spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && !even(r); }));
-  spin_summary("without a bounce", spin_runs([](const RealRun& r) { return r.observed_bounces == 0; }));
+  spin_summary("with a bounce (target set)",
+               spin_runs([](const RealRun& r) { return r.observed_bounces > 0; }));
+  spin_summary("with a bounce, even files",
+               spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && even(r); }));
+  spin_summary("with a bounce, odd files",
+               spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && !even(r); }));
+  spin_summary("without a bounce",
+               spin_runs([](const RealRun& r) { return r.observed_bounces == 0; }));
   spin_summary("all", spin_runs([](const RealRun&) { return true; }));
   md << "\nEvery SpinDOE trajectory:\n\n"
-     << "| file | samples | merged | cut | bounces seen | table z (mm) | fit error (mm) | fit (s) | "
+     << "| file | samples | merged | cut | bounces seen | table z (mm) | fit error (mm) | fit (s) "
+        "| "
         "measured⊥ (rad/s) | estimated⊥ (rad/s) | cosine | angle (°) | ratio | curvature cosine |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RealRun& r : runs) {
@@ -1340,18 +1355,19 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       continue;
     }
     md << "| " << r.name << " | " << r.observations << " | " << r.warnings << " | " << r.cut
-       << " | " << r.observed_bounces << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m)
-       << " | " << Fmt("%.2f", r.fit_seconds) << " | " << Fmt("%.0f", r.measured_perp.norm())
-       << " | " << Fmt("%.0f", r.estimated_perp.norm()) << " | " << Fmt("%.2f", r.cosine)
-       << " | " << Fmt("%.0f", r.angle_deg) << " | " << Fmt("%.2f", r.ratio) << " | "
-       << Fmt("%.2f", r.curvature_cosine) << " |\n";
+       << " | " << r.observed_bounces << " | " << Mm(r.world.table_z_m) << " | "
+       << Mm(r.fit_error_m) << " | " << Fmt("%.2f", r.fit_seconds) << " | "
+       << Fmt("%.0f", r.measured_perp.norm()) << " | " << Fmt("%.0f", r.estimated_perp.norm())
+       << " | " << Fmt("%.2f", r.cosine) << " | " << Fmt("%.0f", r.angle_deg) << " | "
+       << Fmt("%.2f", r.ratio) << " | " << Fmt("%.2f", r.curvature_cosine) << " |\n";
   }
 
   // TT3D.
   md << "\n## TT3D: fit and bounce prediction\n\n"
      << "Fit of the whole trajectory (position error), and the prediction: fit the samples "
         "before the first observed bounce (the table at the dataset's z = 0: the fitted part "
-        "shows no bounce), then predict the next " << Fmt("%.2f", o.predict_s)
+        "shows no bounce), then predict the next "
+     << Fmt("%.2f", o.predict_s)
      << " s after the last fitted sample, bounce included, against the measured positions.\n\n";
   auto tt_summary = [&](const std::string& label, const std::vector<const RealRun*>& v) {
     std::vector<double> means, pooled, fit_errors;
@@ -1383,7 +1399,8 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
        << " trajectories; slowest fit " << Fmt("%.2f", Percentile(sec, 1.0)) << " s.\n";
   }
   md << "\nEvery TT3D trajectory:\n\n"
-     << "| file | samples | cut | bounces seen | table z (mm) | whole fit error (mm) | fitted before "
+     << "| file | samples | cut | bounces seen | table z (mm) | whole fit error (mm) | fitted "
+        "before "
         "bounce | prediction mean / worst (mm) |\n|---|---|---|---|---|---|---|---|\n";
   for (const RealRun& r : runs) {
     if (r.dataset != "tt3d") continue;
@@ -1392,7 +1409,8 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       continue;
     }
     md << "| " << r.name << " | " << r.observations << " | " << r.cut << " | " << r.observed_bounces
-       << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m) << " | " << r.fit_samples << " | "
+       << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m) << " | " << r.fit_samples
+       << " | "
        << (r.predicted ? Mm(r.predict_mean_m) + " / " + Mm(r.predict_max_m)
                        : std::string(r.observed_bounces == 0 ? "no bounce" : "too few samples"))
        << " |\n";
@@ -1407,15 +1425,16 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
            "angular_damping,curvature_cosine,error\n";
     for (const RealRun& r : runs) {
       csv << r.dataset << "," << r.name << "," << r.observations << "," << r.warnings << ","
-          << r.cut << "," << r.observed_bounces << "," << r.world.table_z_m << "," << r.fit_error_m << ","
-          << r.fit_seconds << "," << r.cosine << "," << r.angle_deg << "," << r.ratio << ","
+          << r.cut << "," << r.observed_bounces << "," << r.world.table_z_m << "," << r.fit_error_m
+          << "," << r.fit_seconds << "," << r.cosine << "," << r.angle_deg << "," << r.ratio << ","
           << r.measured_perp.norm() << "," << r.estimated_perp.norm() << "," << r.predict_mean_m
           << "," << r.predict_max_m << "," << r.params.scene.restitution << ","
           << r.params.scene.friction << ","
-          << r.params.scene.inertia_kg_m2 / (r.params.scene.mass_kg * r.world.radius_m * r.world.radius_m)
+          << r.params.scene.inertia_kg_m2 /
+                 (r.params.scene.mass_kg * r.world.radius_m * r.world.radius_m)
           << "," << r.params.scene.magnus_kg / r.params.scene.mass_kg << ","
-          << r.params.scene.linear_damping_per_s << "," << r.params.scene.angular_damping_per_s << ","
-          << r.curvature_cosine << "," << (r.error.empty() ? "" : "failed") << "\n";
+          << r.params.scene.linear_damping_per_s << "," << r.params.scene.angular_damping_per_s
+          << "," << r.curvature_cosine << "," << (r.error.empty() ? "" : "failed") << "\n";
     }
     WriteTextFile((dir / "real_runs.csv").string(), csv.str());
   }
@@ -1428,8 +1447,13 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
     std::sort(cos_sorted.begin(), cos_sorted.end());
     std::vector<double> rank(cos_sorted.size());
     for (size_t i = 0; i < rank.size(); ++i) rank[i] = static_cast<double>(i + 1);
-    PlotPanel a{"SpinDOE (with a bounce): cosine, estimated vs measured spin perpendicular to flight",
-                "trajectory (sorted)", "cosine", {}, false, false};
+    PlotPanel a{
+        "SpinDOE (with a bounce): cosine, estimated vs measured spin perpendicular to flight",
+        "trajectory (sorted)",
+        "cosine",
+        {},
+        false,
+        false};
     a.series.push_back(Series("cosine", rank, cos_sorted, 30, 90, 200, false));
     a.series.push_back(Series("cos 30 deg", {1.0, std::max(1.0, static_cast<double>(rank.size()))},
                               {std::cos(M_PI / 6), std::cos(M_PI / 6)}, 200, 30, 30, true));
@@ -1441,7 +1465,11 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       top = std::max({top, mx.back(), my.back()});
     }
     PlotPanel b{"SpinDOE (with a bounce): spin magnitude perpendicular to flight",
-                "measured (rad/s)", "estimated (rad/s)", {}, false, false};
+                "measured (rad/s)",
+                "estimated (rad/s)",
+                {},
+                false,
+                false};
     b.series.push_back(Series("trajectories", mx, my, 30, 90, 200, false));
     b.series.push_back(Series("equal", {0.0, top}, {0.0, top}, 40, 160, 40, true));
     b.series.push_back(Series("x 1.5", {0.0, top / 1.5}, {0.0, top}, 200, 30, 30, true));
@@ -1454,7 +1482,11 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
   {
     const auto v = pick("tt3d", [](const RealRun& r) { return r.predicted; });
     PlotPanel a{"TT3D: prediction error after the last sample before the bounce",
-                "time after the last fitted sample (s)", "error (m)", {}, false, false};
+                "time after the last fitted sample (s)",
+                "error (m)",
+                {},
+                false,
+                false};
     std::vector<double> means;
     for (const RealRun* r : v) {
       a.series.push_back(Series("", r->predict_dt_s, r->predict_error_m, 120, 140, 200, true));
@@ -1463,8 +1495,12 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
     std::sort(means.begin(), means.end());
     std::vector<double> rank(means.size());
     for (size_t i = 0; i < rank.size(); ++i) rank[i] = static_cast<double>(i + 1);
-    PlotPanel b{"TT3D: mean prediction error per trajectory (sorted)", "trajectory (sorted)",
-                "mean error over the prediction (m)", {}, false, false};
+    PlotPanel b{"TT3D: mean prediction error per trajectory (sorted)",
+                "trajectory (sorted)",
+                "mean error over the prediction (m)",
+                {},
+                false,
+                false};
     b.series.push_back(Series("trajectories", rank, means, 30, 90, 200, false));
     b.series.push_back(Series("5 cm", {1.0, std::max(1.0, static_cast<double>(rank.size()))},
                               {0.05, 0.05}, 200, 30, 30, true));
@@ -1481,14 +1517,17 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       const RealRun& r = *sorted[sorted.size() / 2];
       const BallObservations3d obs = ReadBallObservations3d(r.path, BallFileFormat::kTt3d);
       const double t_end = obs.times_s[r.fit_samples - 1] + r.predict_dt_s.back();
-      WritePlotPng((dir / "real_tt3d_example.png").string(),
-                   TrajectoryFigure("TT3D " + r.name + " (median prediction error): fit before the "
-                                    "bounce, predicted after",
-                                    &obs, Sampled(r.prefit_world, r.prefit, t_end, 500.0), nullptr));
+      WritePlotPng(
+          (dir / "real_tt3d_example.png").string(),
+          TrajectoryFigure("TT3D " + r.name +
+                               " (median prediction error): fit before the "
+                               "bounce, predicted after",
+                           &obs, Sampled(r.prefit_world, r.prefit, t_end, 500.0), nullptr));
       md << "\nMedian case (" << r.name << "): ![TT3D prediction](real_tt3d_example.png)\n";
     }
   }
-  md << "\n![SpinDOE spin](real_spindoe_spin.png)\n\n![TT3D prediction](real_tt3d_prediction.png)\n";
+  md << "\n![SpinDOE spin](real_spindoe_spin.png)\n\n![TT3D "
+        "prediction](real_tt3d_prediction.png)\n";
   WriteTextFile((dir / "real.md").string(), md.str());
   out << md.str();
   out << "total_seconds: " << Fmt("%.1f", total_seconds) << "\n";

@@ -73,7 +73,8 @@ std::vector<Row> ReadRows(const std::string& path, const std::string& header, ch
     for (int l : merged_lines) w << " " << l;
     w << " repeat the time t = " << rows.back().values[0] << " s; merged into their mean";
     if (warnings != nullptr) warnings->push_back(w.str());
-    for (size_t c = 1; c < columns; ++c) rows.back().values[c] /= static_cast<double>(merged_lines.size());
+    for (size_t c = 1; c < columns; ++c)
+      rows.back().values[c] /= static_cast<double>(merged_lines.size());
   };
   while (std::getline(in, line)) {
     ++line_number;
@@ -95,8 +96,8 @@ std::vector<Row> ReadRows(const std::string& path, const std::string& header, ch
     }
     if (!rows.empty() && values[0] < rows.back().values[0]) {
       std::ostringstream m;
-      m << where << ": time must increase, got t = " << values[0] << " after t = "
-        << rows.back().values[0];
+      m << where << ": time must increase, got t = " << values[0]
+        << " after t = " << rows.back().values[0];
       throw std::invalid_argument(m.str());
     }
     if (!rows.empty() && values[0] == rows.back().values[0]) {
@@ -169,10 +170,14 @@ json StateToJson(const BallState& s) {
 
 std::string BallFileFormatName(BallFileFormat format) {
   switch (format) {
-    case BallFileFormat::kAuto: return "auto";
-    case BallFileFormat::kCsv: return "csv";
-    case BallFileFormat::kTt3d: return "tt3d";
-    case BallFileFormat::kSpindoe: return "spindoe";
+    case BallFileFormat::kAuto:
+      return "auto";
+    case BallFileFormat::kCsv:
+      return "csv";
+    case BallFileFormat::kTt3d:
+      return "tt3d";
+    case BallFileFormat::kSpindoe:
+      return "spindoe";
   }
   return "?";
 }
@@ -195,9 +200,11 @@ BallFileFormat DetectBallFileFormat(const std::string& path) {
     if (row == "t,x,y,z") return BallFileFormat::kCsv;
     if (row == "Timestamp,X,Y,Z") return BallFileFormat::kTt3d;
     if (std::count(row.begin(), row.end(), ';') == 3) return BallFileFormat::kSpindoe;
-    throw std::invalid_argument(path + ":1: unknown 3D observation format: expected the header "
+    throw std::invalid_argument(path +
+                                ":1: unknown 3D observation format: expected the header "
                                 "'t,x,y,z' (csv) or 'Timestamp,X,Y,Z' (tt3d), or rows 't;x;y;z' "
-                                "(spindoe), got '" + Trim(line) + "'");
+                                "(spindoe), got '" +
+                                Trim(line) + "'");
   }
   throw std::invalid_argument(path + ": empty file, expected the header 't,x,y,z'");
 }

@@ -121,7 +121,8 @@ TEST_F(BallFilesTest, ThrowRoundTripKeepsParametersAndTrajectory) {
 }
 
 TEST_F(BallFilesTest, RealFormatsAreReadAndDetected) {
-  const std::string tt3d = Write("t.csv", "Timestamp,X,Y,Z\n493.5,0.1,1.1,0.2\n493.51,0.2,1.0,0.21\n");
+  const std::string tt3d =
+      Write("t.csv", "Timestamp,X,Y,Z\n493.5,0.1,1.1,0.2\n493.51,0.2,1.0,0.21\n");
   const std::string spindoe = Write("s.csv", "0.000;0.002;0.898;0.440\n0.007;0.005;0.846;0.456\n");
   const std::string csv = Write("c.csv", "t,x,y,z\n0,1,2,3\n0.1,1,2,3\n");
   EXPECT_EQ(DetectBallFileFormat(tt3d), BallFileFormat::kTt3d);
@@ -135,7 +136,9 @@ TEST_F(BallFilesTest, RealFormatsAreReadAndDetected) {
   ASSERT_EQ(b.times_s.size(), 2u);
   EXPECT_DOUBLE_EQ(b.positions_m[0].y(), 0.898);
   // A file read in the wrong layout names what it expected.
-  EXPECT_NE(ErrorOf([&] { ReadBallObservations3d(spindoe, BallFileFormat::kTt3d); }).find("Timestamp,X,Y,Z"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadBallObservations3d(spindoe, BallFileFormat::kTt3d);
+            }).find("Timestamp,X,Y,Z"),
             std::string::npos);
   const std::string odd = Write("odd.csv", "a b c\n");
   EXPECT_NE(ErrorOf([&] { DetectBallFileFormat(odd); }).find("unknown 3D observation format"),
@@ -145,8 +148,8 @@ TEST_F(BallFilesTest, RealFormatsAreReadAndDetected) {
 }
 
 TEST_F(BallFilesTest, RepeatedTimesAreMergedWithAWarningNamingTheLines) {
-  const std::string path = Write("dup.csv",
-                                 "0.000;0;0;0.4\n0.007;0;1;0.5\n0.007;0;3;0.7\n0.014;0;2;0.6\n");
+  const std::string path =
+      Write("dup.csv", "0.000;0;0;0.4\n0.007;0;1;0.5\n0.007;0;3;0.7\n0.014;0;2;0.6\n");
   std::vector<std::string> warnings;
   const BallObservations3d obs = ReadBallObservations3d(path, BallFileFormat::kSpindoe, &warnings);
   ASSERT_EQ(obs.times_s.size(), 3u);
@@ -159,12 +162,14 @@ TEST_F(BallFilesTest, RepeatedTimesAreMergedWithAWarningNamingTheLines) {
   const std::string msg = ErrorOf([&] { ReadBallObservations3d(back, BallFileFormat::kSpindoe); });
   EXPECT_NE(msg.find("back.csv:3"), std::string::npos) << msg;
   const std::string nan = Write("nan.csv", "0.000;0;0;0.4\n0.007;nan;1;0.5\n");
-  EXPECT_NE(ErrorOf([&] { ReadBallObservations3d(nan, BallFileFormat::kSpindoe); }).find("nan.csv:2"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { ReadBallObservations3d(nan, BallFileFormat::kSpindoe); }).find("nan.csv:2"),
+      std::string::npos);
 }
 
 TEST_F(BallFilesTest, TheSharedSpinDoeRepeatsAreMerged) {
-  const std::string path = std::string(MBTRACK_SOURCE_DIR) + "/../shared/realdata/ball/spindoe/109.csv";
+  const std::string path =
+      std::string(MBTRACK_SOURCE_DIR) + "/../shared/realdata/ball/spindoe/109.csv";
   if (!fs::exists(path)) GTEST_SKIP() << path << " not present";
   std::vector<std::string> warnings;
   const BallObservations3d obs = ReadBallObservations3d(path, BallFileFormat::kAuto, &warnings);

@@ -1,7 +1,5 @@
 #include "mbtrack/physics/ball_fit.h"
 
-#include "mbtrack/physics/ball_table.h"
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -11,6 +9,8 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+
+#include "mbtrack/physics/ball_table.h"
 
 namespace mbtrack {
 namespace {
@@ -235,7 +235,8 @@ BallFitObjective::BallFitObjective(const BallObservations3d& observations,
   int n = StartWindow(times_);
   if (options.start_before_first_bounce) {
     // A bounce inside the window bends the ballistic fit: end the window before it.
-    const std::vector<BallObservedBounce> bounces = FindObservedBounces(options.world, observations);
+    const std::vector<BallObservedBounce> bounces =
+        FindObservedBounces(options.world, observations);
     if (!bounces.empty() && bounces[0].index < n) n = std::max(bounces[0].index, 3);
   }
   const double g = options.world.gravity_m_s2;
@@ -319,7 +320,8 @@ BallFitObjective::BallFitObjective(std::span<const BallObservations2d> observati
   const Vector3d ray = world_from_ray_cam_.linear() * cam.Unproject(uv.x(), uv.y(), 1.0);
   double near = options.min_depth_m;
   double far = options.max_depth_m;
-  const Vector3d box_lo = options.scene_box_lo_m.cwiseMax(Vector3d(-1e9, -1e9, options.world.ContactZ()));
+  const Vector3d box_lo =
+      options.scene_box_lo_m.cwiseMax(Vector3d(-1e9, -1e9, options.world.ContactZ()));
   for (int a = 0; a < 3; ++a) {
     if (std::abs(ray[a]) < 1e-12) {
       if (centre[a] < box_lo[a] || centre[a] > options.scene_box_hi_m[a]) far = -1.0;

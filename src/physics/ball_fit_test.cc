@@ -272,7 +272,8 @@ BallObservations3d RealLikeThrow(const BallParams& truth, const BallWorld& world
   Rng rng(seed);
   BallObservations3d obs;
   obs.times_s = times;
-  for (Eigen::Vector3d& v : x) v += noise_m * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+  for (Eigen::Vector3d& v : x)
+    v += noise_m * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
   obs.positions_m = x;
   return obs;
 }
@@ -309,7 +310,8 @@ TEST(BallFit, ThePhysicallySignedMagnusTermFindsTheSpinDirection) {
     const Eigen::Vector3d e = ObservableSpin(fit.params.initial);
     const Eigen::Vector3d m =
         ObservableSpin({truth.initial.position_m, fit.params.initial.velocity_m_s, spin});
-    EXPECT_GT(e.dot(m) / (e.norm() * m.norm()), 0.95) << spin.transpose() << " vs " << e.transpose();
+    EXPECT_GT(e.dot(m) / (e.norm() * m.norm()), 0.95)
+        << spin.transpose() << " vs " << e.transpose();
     // The flight shows K |ω⊥|; the bounce separates the two for spin about a horizontal axis
     // (side-spin about the vertical does not change the contact velocity).
     if (std::abs(spin.z()) < 100) {

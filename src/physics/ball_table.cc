@@ -130,13 +130,15 @@ int FindNonTableImpact(const BallWorld& world, const BallObservations3d& obs,
     // Windows across a table bounce see its friction, not an impact.
     bool across_bounce = false;
     for (const BallObservedBounce& b : bounces) {
-      across_bounce = across_bounce || (b.time_s >= obs.times_s[i - w] && b.time_s <= obs.times_s[i + w]);
+      across_bounce =
+          across_bounce || (b.time_s >= obs.times_s[i - w] && b.time_s <= obs.times_s[i + w]);
     }
     if (across_bounce) continue;
     const Eigen::Vector2d before = velocity(i - w, i);
     const Eigen::Vector2d after = velocity(i + 1, i + 1 + w);
     const double change = (after - before).norm();
-    const double threshold = std::max(search.min_change_m_s, search.relative_change * before.norm());
+    const double threshold =
+        std::max(search.min_change_m_s, search.relative_change * before.norm());
     // An impact lasts: the next window moves like the first after it, not like before.
     const Eigen::Vector2d later = velocity(i + 1 + w, i + 1 + 2 * w);
     if (change > threshold && (later - before).norm() > threshold) return i;

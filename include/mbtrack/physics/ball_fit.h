@@ -18,8 +18,8 @@
 
 #include <optional>
 #include <span>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mbtrack/core/bounds.h"
@@ -196,8 +196,9 @@ std::vector<BallFitPrior> BallTableTennisPriors(const BallFitOptions& options);
 
 /// The settings for real table-tennis recordings (`ball fit`'s tt3d and spindoe formats):
 /// the physically signed Magnus range, spin up to 600 rad/s per axis (SpinDOE measures up to
-/// 440 rad/s across the flight), speed up to 30 m/s, linear damping up to 3 /s, BallTableTennisPriors and a 30 rad/s prior on the
-/// spin along the flight. The table is not set.
+/// 440 rad/s across the flight), speed up to 30 m/s, linear damping up to 3 /s,
+/// BallTableTennisPriors, a 30 rad/s prior on the spin along the flight, and the 3D start box
+/// fitted before the first observed bounce. The table is not set (ball_table.h).
 void ApplyTableTennisPresets(BallFitOptions* options);
 
 /// The searched range [lo, hi] of K/m (1/rad) under `options` (see BallFitOptions).

@@ -21,17 +21,17 @@ namespace mbtrack {
 
 /// A bounce seen in 3D observations.
 struct BallObservedBounce {
-  int index = 0;          // The observation nearest to it (the height minimum).
-  double time_s = 0.0;    // Where the two arcs meet.
+  int index = 0;        // The observation nearest to it (the height minimum).
+  double time_s = 0.0;  // Where the two arcs meet.
   Eigen::Vector3d contact_m = Eigen::Vector3d::Zero();  // Ball centre at that time.
-  double speed_in_m_s = 0.0;   // Vertical speed before (> 0, falling).
-  double speed_out_m_s = 0.0;  // Vertical speed after (> 0, rising).
+  double speed_in_m_s = 0.0;                            // Vertical speed before (> 0, falling).
+  double speed_out_m_s = 0.0;                           // Vertical speed after (> 0, rising).
 };
 
 /// Options of the bounce search.
 struct BallBounceSearch {
-  double window_s = 0.04;            // Each arc is fitted over at most this long.
-  int min_samples = 3;               // Per arc.
+  double window_s = 0.04;               // Each arc is fitted over at most this long.
+  int min_samples = 3;                  // Per arc.
   double min_vertical_speed_m_s = 0.3;  // Both arcs at least this fast (noise is not a bounce).
 };
 

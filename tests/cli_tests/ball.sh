@@ -124,3 +124,17 @@ if [ -f "$real" ]; then
 else
   echo "skip ball_fit_real_short: $real not present"
 fi
+# The real-data experiments on a miniature copy of the layout (one file per dataset).
+mkdir -p "$ball/realdata/spindoe" "$ball/realdata/tt3d"
+cp "$ball/spindoe.csv" "$ball/realdata/spindoe/100.csv"
+printf 'traj_file,x_spin,y_spin,z_spin\n100,-150,0,0\n' >"$ball/realdata/spindoe/index.csv"
+{ echo 'Timestamp,X,Y,Z'; tr ';' ',' <"$ball/spindoe.csv" | awk -F, '!seen[$1]++ { printf "%s,%s,%s,%.5f\n", $1, $2, $3, $4 + 0.02 }'; } \
+  >"$ball/realdata/tt3d/100.csv"
+out="$("$MBTRACK" ball experiments --real "$ball/realdata" --out "$ball/realout" --threads 1 2>&1)"
+if [ $? -ne 0 ] || [ ! -s "$ball/realout/real.md" ] || [ ! -s "$ball/realout/real_runs.csv" ] ||
+   ! grep -q '^| with a bounce (target set) | 1 |' "$ball/realout/real.md" ||
+   ! grep -q '^| all with a bounce | 1 |' "$ball/realout/real.md"; then
+  echo "FAIL ball_experiments_real: $out"; fail=1
+else
+  echo "ok   ball_experiments_real"
+fi

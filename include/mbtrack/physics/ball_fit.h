@@ -19,6 +19,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mbtrack/core/bounds.h"
@@ -44,6 +45,14 @@ enum BallFitIndex : int {
   kFitMagnusPerMass = 13,  // K / m (1/rad).
   kFitInertiaRatio = 14,   // I / (m r²).
   kBallFitDim = 15,
+};
+
+/// A Gaussian prior on one entry of the fit vector (a scene property: kFitRestitution and up;
+/// K/m for kFitMagnusPerMass).
+struct BallFitPrior {
+  BallFitIndex index = kFitRestitution;
+  double mean = 0.0;
+  double sigma = 1.0;
 };
 
 /// What the local refinement after DE minimizes.
@@ -115,6 +124,10 @@ struct BallFitOptions {
   /// first 0.15 s of observations, at least within the margins around it and at most within
   /// max_position_margin_m and max_speed_m_s.
   double position_margin_m = 0.1;
+  /// 3D: the window of that ballistic fit ends before the first observed bounce
+  /// (FindObservedBounces) when there is one inside it. Real throws often bounce within 0.15 s
+  /// of the first sample; off by default (noise of 3 cm fakes bounces in synthetic data).
+  bool start_before_first_bounce = false;
   double max_position_margin_m = 1.5;
   double velocity_margin_m_s = 1.0;
   /// 2D: likewise in the image of the earliest camera, from a quadratic fit of its first pixels.
@@ -133,13 +146,63 @@ struct BallFitOptions {
   double max_restitution = 1.0;
   double max_linear_damping_per_s = 2.0;
   double max_angular_damping_per_s = 3.0;
-  double max_magnus_per_mass = 0.02;  // |K/m|; about 0.005 for a table-tennis ball in air.
+  /// The Magnus term is physically signed: the force K (u × ω) has K < 0 (back-spin lifts),
+  /// so (K, ω) and (-K, -ω) no longer explain a flight equally and the spin's direction is
+  /// identifiable. K's range comes from the lift of a spinning sphere: with the spin parameter
+  /// S = r |ω⊥| / |u| and a lift coefficient C_L = c S, the force ½ ρ π r² C_L |u|² is
+  /// c ρ π r³ / 2 |ω⊥| |u|, so K/m = -c ρ π r³ / (2 m) (BallMagnusPerMassRange). c from
+  /// min_lift_slope to max_lift_slope covers measured sphere lift (C_L ≈ S at small S, less at
+  /// large S); for a 40 mm, 2.7 g ball in air of 1.204 kg/m³ that is K/m in
+  /// [-0.0084, -0.0011] /rad. The synthetic scenes (K/m in [-0.008, -0.002]) lie inside it.
+  double air_density_kg_m3 = 1.204;  // Dry air at 20 °C and sea level.
+  double min_lift_slope = 0.2;
+  double max_lift_slope = 1.5;
+  /// Replaces the range above when set: [first, second] of K/m (1/rad), any sign. The default
+  /// is the paper's unsigned search |K/m| <= 0.02, kept for the synthetic protocol (with the
+  /// physical range the 24 synthetic 3D scenes' worst fit went from 1.60 to 2.03 cm,
+  /// docs/ball.md); real recordings use the physical range (ApplyTableTennisPresets resets it).
+  std::optional<std::pair<double, double>> magnus_per_mass_range = std::make_pair(-0.02, 0.02);
   double min_inertia_ratio = 0.3;     // 0.4 solid sphere, 0.667 thin shell.
   double max_inertia_ratio = 0.8;
+
+  /// Gaussian priors on scene properties (empty: none, the paper's pure data fit). A property
+  /// that the observations do not determine (restitution and friction of a throw seen only
+  /// before its bounce) then takes its prior value instead of an arbitrary one, and one they
+  /// determine barely moves. Weighed as a maximum a-posteriori fit with observation noise
+  /// prior_noise (m for 3D, px for 2D): DE scores mean error + prior_noise Σ z² / (2 N) for N
+  /// observations and z = (value - mean) / sigma; the refinement appends prior_noise z to its
+  /// residuals.
+  std::vector<BallFitPrior> priors;
+  double prior_noise = 0.005;
+  /// > 0: a zero-mean Gaussian prior (rad/s) on the initial spin's component along the
+  /// velocity. The flight does not show it at all (ω ∥ u gives no Magnus force), but a bounce
+  /// turns it into a sideways kick (r ω), so left free it takes any value in its box and
+  /// wrecks predictions after a bounce the fit has not seen. Table-tennis strokes put little
+  /// spin about the flight direction. 0: none (the default, the paper's fit).
+  double along_flight_spin_sigma_rad_s = 0.0;
 
   /// Empty when valid, else a message naming the option.
   std::string Validate() const;
 };
+
+/// Priors of a table-tennis ball bouncing on a table (for real recordings, where a throw seen
+/// only before its bounce does not show restitution and friction). Tuned on the even-numbered
+/// files of the shared TT3D and SpinDOE sets (docs/ball.md): restitution 0.96 ± 0.04 and
+/// friction 0.5 ± 0.3 (medians of whole-trajectory fits; ITTF's drop test, 30.5 cm to 23 cm,
+/// would say 0.87 at low speed), inertia ratio 2/3 ± 0.05 (thin shell), angular damping
+/// 0.5 ± 0.5 /s, K/m at lift slope 0.5 ± 0.2 (what the throws' curvature and measured spin
+/// imply).
+std::vector<BallFitPrior> BallTableTennisPriors(const BallFitOptions& options);
+
+/// The settings for real table-tennis recordings (`ball fit`'s tt3d and spindoe formats):
+/// the physically signed Magnus range, spin up to 600 rad/s per axis (SpinDOE measures up to
+/// 440 rad/s across the flight), speed up to 30 m/s, linear damping up to 3 /s,
+/// BallTableTennisPriors, a 30 rad/s prior on the spin along the flight, and the 3D start box
+/// fitted before the first observed bounce. The table is not set (ball_table.h).
+void ApplyTableTennisPresets(BallFitOptions* options);
+
+/// The searched range [lo, hi] of K/m (1/rad) under `options` (see BallFitOptions).
+std::pair<double, double> BallMagnusPerMassRange(const BallFitOptions& options);
 
 /// Scores hypotheses of a fit; one instance per fit. Thread safety: Evaluate runs the batch on
 /// the ThreadTeam with one scratch buffer per thread; scores do not depend on the thread count.
@@ -163,6 +226,8 @@ class BallFitObjective final : public BatchObjective {
   BallParams Decode(std::span<const double> x) const;
   /// Mean back-projection error of a throw (m for 3D fits, px for 2D fits).
   double MeanError(const BallParams& params) const;
+  /// What the search minimizes: MeanError plus the priors' penalty (BallFitOptions::priors).
+  double Objective(const BallParams& params) const;
   /// "m" or "px".
   const char* error_unit() const { return two_d_ ? "px" : "m"; }
   /// Distinct observation times, ascending (where the simulation is sampled).
@@ -174,10 +239,15 @@ class BallFitObjective final : public BatchObjective {
   /// the bounds are kept, not clamped).
   std::vector<double> Encode(const BallParams& params) const;
   /// Number of residuals of the observations within the horizon: 3 per 3D and 2 per 2D
-  /// observation.
+  /// observation, then one per prior.
   int num_residuals() const;
   /// 3 (3D observations) or 2 (pixels).
   int residuals_per_observation() const { return two_d_ ? 2 : 3; }
+  /// Prior residuals at the end of Residuals' rows (BallFitOptions::priors).
+  int num_priors() const {
+    return static_cast<int>(priors_.size()) + (along_flight_spin_sigma_ > 0 ? 1 : 0);
+  }
+  double prior_noise() const { return prior_noise_; }
   /// Residuals (simulated minus observed, m or px) of a batch: params n x dim(), residuals
   /// n x num_residuals(), both row-major; run on the ThreadTeam like Evaluate.
   void Residuals(std::span<const double> params, std::span<double> residuals);
@@ -192,6 +262,13 @@ class BallFitObjective final : public BatchObjective {
   void Setup(const BallFitOptions& options, const Eigen::Vector3d& position_lo,
              const Eigen::Vector3d& position_hi);
   double Score(const BallParams& params, std::span<Eigen::Vector3d> positions) const;
+  double DataScore(const BallParams& params, std::span<Eigen::Vector3d> positions) const;
+  // Sum of z² over the priors, and their residuals prior_noise z (one each).
+  double PriorSquares(const BallParams& params) const;
+  void PriorResiduals(const BallParams& params, double* residuals) const;
+  std::vector<BallFitPrior> priors_;
+  double along_flight_spin_sigma_ = 0.0;
+  double prior_noise_ = 0.0;
   void TargetResiduals(const BallParams& params, std::span<Eigen::Vector3d> positions,
                        std::span<double> residuals) const;
   // Targets, sorted by time, and sample times within the horizon: prefixes of both lists.
@@ -226,6 +303,7 @@ struct BallFitResult {
   double fit_seconds = 0.0;
   int bounces = 0;                       // Of the fitted throw, up to the last observation.
   int restart = 0;                       // Which restart won.
+  double objective = 0.0;                // MeanError plus the priors' penalty.
 
   /// E.g. "ball fit: 0.0123 m mean error, 3 bounces, 21600 simulations in 0.91 s".
   std::string OneLine() const;

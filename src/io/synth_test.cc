@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -64,6 +65,56 @@ TEST(Synth, SameSeedSameFilesWhateverTheThreads) {
   o.frames = 2;
   WriteSynthSequence(a.string(), o);
   EXPECT_EQ(SequenceReader::Open(a.string(), SequenceFormat::kMbtrack).num_frames(), 2);
+}
+
+// FNV-1a over a frame's sensor depth (float bits), colour and mask.
+std::uint64_t FrameHash(const SynthFrame& f) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto eat = [&](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001b3ULL;
+  };
+  eat(f.depth_mm.pixels().data(), f.depth_mm.pixels().size() * sizeof(float));
+  eat(f.rgb.pixels().data(), f.rgb.pixels().size() * sizeof(Rgb8));
+  eat(f.hand_mask.pixels().data(), f.hand_mask.pixels().size());
+  return h;
+}
+
+// The default sensor and scenes are what the project's recorded results were made with: new
+// sensor presets and scenes must leave them bit for bit as they were. The hashes were taken
+// before the presets existed (x86-64, this project's toolchain; another libm or compiler may
+// legitimately differ: then regenerate them from a commit before the change).
+TEST(Synth, DefaultOutputIsUnchanged) {
+  struct Case {
+    const char* name;
+    SynthOptions options;
+    std::uint64_t hash;
+  };
+  std::vector<Case> cases;
+  SynthOptions one = Small(3);
+  one.depth_noise_mm = 3;
+  one.skin_flip_pct = 2;
+  cases.push_back({"one hand, noise and flips", one, 0xefbd9364ea7c3028ULL});
+  SynthOptions plain = Small(3);
+  plain.distance_mm = 1200;
+  plain.view_azimuth_deg = 30;
+  cases.push_back({"one hand, 1.2 m, view 30", plain, 0x76498a35595607c2ULL});
+  SynthOptions two = Small(3);
+  two.hands = 2;
+  two.motion = HandMotion::kInteraction;
+  two.distance_mm = 600;
+  cases.push_back({"two hands", two, 0x0ab829d667c631dcULL});
+  SynthOptions clean = Small(3);
+  clean.DisableSensorEffects();
+  clean.scene = SynthScene::kNone;
+  clean.side = Side::kLeft;
+  cases.push_back({"clean, no scene, left", clean, 0xebadc276139511daULL});
+  for (const Case& c : cases) {
+    const SequenceSynthesizer synth(c.options);
+    std::uint64_t h = 0;
+    for (int i = 0; i < 3; ++i) h = h * 31 + FrameHash(synth.Render(i));
+    EXPECT_EQ(h, c.hash) << c.name << ": got 0x" << std::hex << h;
+  }
 }
 
 TEST(Synth, GroundTruthKeypointsProjectOntoTheRenderedHand) {

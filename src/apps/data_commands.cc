@@ -47,12 +47,15 @@ std::string RunSynth(const SynthCommandOptions& c) {
     throw std::invalid_argument("--side must be right or left, got \"" + c.side + "\"");
   }
   o.skin_tone = ParseSkinTone(c.skin_tone);
-  if (c.scene == "wall_desk") {
-    o.scene = SynthScene::kWallAndDesk;
-  } else if (c.scene == "none") {
-    o.scene = SynthScene::kNone;
-  } else {
-    throw std::invalid_argument("--scene must be wall_desk or none, got \"" + c.scene + "\"");
+  o.scene = ParseSynthScene(c.scene);
+  const SensorPreset sensor = ParseSensorPreset(c.sensor);
+  if (c.clean && sensor != SensorPreset::kDefault && sensor != SensorPreset::kClean) {
+    throw std::invalid_argument("--clean contradicts --sensor " + c.sensor);
+  }
+  if (sensor != SensorPreset::kDefault) {
+    o.ApplySensorPreset(sensor);
+    if (c.depth_noise_given) o.depth_noise_mm = c.synth.depth_noise_mm;
+    if (c.dropout_given) o.dropout_pct = c.synth.dropout_pct;
   }
   if (c.clean) o.DisableSensorEffects();
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
@@ -160,11 +163,19 @@ void RegisterDataCommands(CLI::App* app) {
   s->add_option("--view", synth->view, "Camera position AZ,EL in degrees on the sphere around the hand");
   s->add_option("--side", synth->side, "right or left hand (one hand)");
   s->add_option("--skin-tone", synth->skin_tone, "light, medium, tan, brown or dark");
-  s->add_option("--scene", synth->scene, "wall_desk or none (only the hand)");
+  s->add_option("--scene", synth->scene,
+                "wall_desk, none (only the hand) or person (face, torso, arms; the hand in front or beside)");
   s->add_option("--dropout-pct", synth->synth.dropout_pct, "Random depth dropouts (percent of pixels)");
   s->add_flag("--clean", synth->clean, "No quantisation, shadows, silhouette band or dropouts");
+  s->add_option("--sensor", synth->sensor,
+                "default, kinect1 (Kinect v1: noise, silhouette/grazing/hole losses) or clean (= --clean); "
+                "--depth-noise-mm and --dropout-pct override the preset's");
   s->add_option("--threads", synth->synth.threads, "Threads (0 = all cores)");
-  s->callback([synth] { std::printf("%s\n", RunSynth(*synth).c_str()); });
+  s->callback([synth, s] {
+    synth->depth_noise_given = s->count("--depth-noise-mm") > 0;
+    synth->dropout_given = s->count("--dropout-pct") > 0;
+    std::printf("%s\n", RunSynth(*synth).c_str());
+  });
 
   auto eval = std::make_shared<EvalCommandOptions>();
   CLI::App* e = app->add_subcommand("eval", "Keypoint errors of pose estimates against ground truth");

@@ -522,6 +522,38 @@ double Vignette(int x, int y, const Intrinsics& k) {
   return 1.0 - 0.18 * (dx * dx + dy * dy);
 }
 
+// Marks depth lost at grazing angles: the angle between the surface normal (from the clean
+// depth's neighbours on the same surface) and the viewing ray exceeds `angle_deg`, lost with a
+// probability rising linearly to 1 at 90 degrees.
+void MarkGrazingLosses(const Image<float>& clean, const Camera& camera, double angle_deg, Rng& rng,
+                       Image<std::uint8_t>* lost) {
+  const int w = clean.width(), h = clean.height();
+  const double cos_start = std::cos(angle_deg * kDeg);
+  const Intrinsics& k = camera.intrinsics;
+  auto same = [&](int x, int y, float z) {
+    return x >= 0 && y >= 0 && x < w && y < h && clean(x, y) > 0 && std::abs(clean(x, y) - z) < 15;
+  };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const float z = clean(x, y);
+      if (z <= 0) continue;
+      const int xl = same(x - 1, y, z) ? x - 1 : x, xr = same(x + 1, y, z) ? x + 1 : x;
+      const int yu = same(x, y - 1, z) ? y - 1 : y, yd = same(x, y + 1, z) ? y + 1 : y;
+      if (xl == xr || yu == yd) continue;  // a silhouette: the band's business
+      const Eigen::Vector3d n = (camera.Unproject(xr, y, clean(xr, y)) - camera.Unproject(xl, y, clean(xl, y)))
+                                    .cross(camera.Unproject(x, yd, clean(x, yd)) -
+                                           camera.Unproject(x, yu, clean(x, yu)));
+      const Eigen::Vector3d ray((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0);
+      const double nn = n.norm();
+      if (nn <= 0) continue;
+      const double c = std::abs(n.dot(ray)) / (nn * ray.norm());  // cos of the angle to the ray
+      if (c >= cos_start) continue;
+      const double p = 1.0 - c / cos_start;  // ~linear in the angle near 90 degrees
+      if (rng.Uniform() < p) (*lost)(x, y) = 1;
+    }
+  }
+}
+
 }  // namespace
 
 const char* HandMotionName(HandMotion motion) {
@@ -577,6 +609,69 @@ void SynthOptions::DisableSensorEffects() {
   projector_shadows = false;
   silhouette_band_px = 0;
   dropout_pct = 0;
+  silhouette_drop_probability = 1.0;
+  grazing_angle_deg = 0;
+  holes_per_frame = 0;
+}
+
+void SynthOptions::ApplySensorPreset(SensorPreset preset) {
+  const SynthOptions defaults;
+  depth_noise_mm = defaults.depth_noise_mm;
+  disparity_step_px = defaults.disparity_step_px;
+  baseline_mm = defaults.baseline_mm;
+  projector_shadows = defaults.projector_shadows;
+  silhouette_band_px = defaults.silhouette_band_px;
+  silhouette_drop_probability = defaults.silhouette_drop_probability;
+  dropout_pct = defaults.dropout_pct;
+  grazing_angle_deg = defaults.grazing_angle_deg;
+  holes_per_frame = defaults.holes_per_frame;
+  switch (preset) {
+    case SensorPreset::kDefault:
+      break;
+    case SensorPreset::kKinect1:  // as ../shared/realdata/hand/*-kinect (meta.json "realism")
+      depth_noise_mm = 1.5;
+      silhouette_band_px = 2;
+      silhouette_drop_probability = 0.6;
+      dropout_pct = 0.5;
+      grazing_angle_deg = 72;
+      holes_per_frame = 12;
+      break;
+    case SensorPreset::kClean:
+      DisableSensorEffects();
+      break;
+  }
+}
+
+const char* SensorPresetName(SensorPreset preset) {
+  switch (preset) {
+    case SensorPreset::kDefault: return "default";
+    case SensorPreset::kKinect1: return "kinect1";
+    case SensorPreset::kClean: return "clean";
+  }
+  return "?";
+}
+
+SensorPreset ParseSensorPreset(const std::string& name) {
+  for (SensorPreset p : {SensorPreset::kDefault, SensorPreset::kKinect1, SensorPreset::kClean}) {
+    if (name == SensorPresetName(p)) return p;
+  }
+  throw std::invalid_argument("unknown sensor \"" + name + "\" (default, kinect1 or clean)");
+}
+
+const char* SynthSceneName(SynthScene scene) {
+  switch (scene) {
+    case SynthScene::kWallAndDesk: return "wall_desk";
+    case SynthScene::kNone: return "none";
+    case SynthScene::kPerson: return "person";
+  }
+  return "?";
+}
+
+SynthScene ParseSynthScene(const std::string& name) {
+  for (SynthScene s : {SynthScene::kWallAndDesk, SynthScene::kNone, SynthScene::kPerson}) {
+    if (name == SynthSceneName(s)) return s;
+  }
+  throw std::invalid_argument("--scene must be wall_desk, none or person, got \"" + name + "\"");
 }
 
 std::string SynthOptions::Validate() const {
@@ -603,6 +698,13 @@ std::string SynthOptions::Validate() const {
   if (!(baseline_mm > 0 && baseline_mm <= 500)) return "baseline must be in (0, 500] mm";
   if (silhouette_band_px < 0 || silhouette_band_px > 20) return "silhouette band must be in [0, 20] px";
   if (!(dropout_pct >= 0 && dropout_pct <= 100)) return "--dropout-pct must be in [0, 100]";
+  if (!(silhouette_drop_probability >= 0 && silhouette_drop_probability <= 1)) {
+    return "silhouette drop probability must be in [0, 1]";
+  }
+  if (!(grazing_angle_deg == 0 || (grazing_angle_deg >= 30 && grazing_angle_deg < 90))) {
+    return "grazing angle must be 0 (off) or in [30, 90) degrees";
+  }
+  if (!(holes_per_frame >= 0 && holes_per_frame <= 10000)) return "holes per frame must be in [0, 10000]";
   if (!(min_range_mm >= 0 && max_range_mm > min_range_mm && max_range_mm <= 16000)) {
     return "the depth range must satisfy 0 <= min < max <= 16000 mm";
   }
@@ -784,6 +886,9 @@ void SequenceSynthesizer::Render(int i, SynthFrame* frame, SynthScratch* scratch
   }
   const Image<float>& clean = f.clean_depth_mm;
   Rng rng(frame_seeds_[i]);
+  // Sensor effects added after the first release draw from a stream of their own, so the
+  // default sensor's frames stay bit for bit as they were.
+  Rng extra_rng(frame_seeds_[i] ^ 0xC1A55E7EC1A55E7EULL);
 
   // Depth: noise, then the losses computed from the clean scene, then quantisation and range.
   f.depth_mm = clean;
@@ -825,12 +930,35 @@ void SequenceSynthesizer::Render(int i, SynthFrame* frame, SynthScratch* scratch
       }
     }
     const int r = o.silhouette_band_px - 1;
+    // A probabilistic band is drawn into `band` first, so each pixel is decided once.
+    const bool all = o.silhouette_drop_probability >= 1.0;
+    Image<std::uint8_t>& band = all ? lost : scratch->band;
+    if (!all) Reset(&band, w, h);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         if (!edge(x, y)) continue;
         for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
-          for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) lost(xx, yy) = 1;
+          for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) band(xx, yy) = 1;
       }
+    }
+    if (!all) {
+      for (size_t p = 0; p < band.pixels().size(); ++p) {
+        if (band.pixels()[p] && extra_rng.Uniform() < o.silhouette_drop_probability) lost.pixels()[p] = 1;
+      }
+    }
+  }
+  if (o.grazing_angle_deg > 0) MarkGrazingLosses(clean, camera_, o.grazing_angle_deg, extra_rng, &lost);
+  if (o.holes_per_frame > 0) {
+    // Poisson count by inversion (Knuth), then discs at uniform positions.
+    const double limit = std::exp(-o.holes_per_frame);
+    int holes = 0;
+    for (double prod = extra_rng.Uniform(); prod > limit && holes < 100000; prod *= extra_rng.Uniform()) ++holes;
+    for (int n = 0; n < holes; ++n) {
+      const int cx = static_cast<int>(extra_rng.UniformInt(w)), cy = static_cast<int>(extra_rng.UniformInt(h));
+      const int r = 1 + static_cast<int>(extra_rng.UniformInt(4));
+      for (int yy = std::max(0, cy - r); yy <= std::min(h - 1, cy + r); ++yy)
+        for (int xx = std::max(0, cx - r); xx <= std::min(w - 1, cx + r); ++xx)
+          if ((xx - cx) * (xx - cx) + (yy - cy) * (yy - cy) <= r * r) lost(xx, yy) = 1;
     }
   }
   const double dropout = o.dropout_pct / 100.0;

@@ -291,6 +291,109 @@ TEST(Synth, SensorLossesAreWhereAKinectLosesDepth) {
   EXPECT_NEAR(100.0 * dropped / valid, 5.0, 0.3);
 }
 
+TEST(Synth, SensorPresetsSetTheSensorAlone) {
+  SynthOptions o = Small(1);
+  o.distance_mm = 800;
+  o.ApplySensorPreset(SensorPreset::kKinect1);
+  EXPECT_EQ(o.depth_noise_mm, 1.5);
+  EXPECT_EQ(o.silhouette_band_px, 2);
+  EXPECT_EQ(o.silhouette_drop_probability, 0.6);
+  EXPECT_GT(o.grazing_angle_deg, 0);
+  EXPECT_GT(o.holes_per_frame, 0);
+  EXPECT_EQ(o.distance_mm, 800);  // not a sensor field
+  EXPECT_TRUE(o.Validate().empty());
+  // The default preset is the default sensor: the same frame, bit for bit.
+  o.ApplySensorPreset(SensorPreset::kDefault);
+  SynthOptions d = Small(1);
+  d.distance_mm = 800;
+  EXPECT_EQ(FrameHash(SequenceSynthesizer(o).Render(0)), FrameHash(SequenceSynthesizer(d).Render(0)));
+  // Clean is the paper's clean setting: sensor depth = rendered depth.
+  o.ApplySensorPreset(SensorPreset::kClean);
+  const SynthFrame clean = SequenceSynthesizer(o).Render(0);
+  for (size_t i = 0; i < clean.depth_mm.pixels().size(); ++i) {
+    ASSERT_EQ(clean.depth_mm.pixels()[i], clean.clean_depth_mm.pixels()[i]);
+  }
+  EXPECT_EQ(ParseSensorPreset("kinect1"), SensorPreset::kKinect1);
+  EXPECT_THROW(ParseSensorPreset("kinect2"), std::invalid_argument);
+}
+
+// Kinect v1 losses: a probabilistic silhouette band, grazing angles, holes.
+TEST(Synth, Kinect1LosesDepthAlongSilhouettesAtGrazingAnglesAndInHoles) {
+  SynthOptions o = Small(1);
+  o.DisableSensorEffects();
+  o.silhouette_band_px = 2;
+  o.silhouette_drop_probability = 0.6;
+  const SynthFrame f = SequenceSynthesizer(o).Render(0);
+  const int w = f.depth_mm.width(), h = f.depth_mm.height();
+  const auto is_edge = [&](int x, int y) {
+    const float z = f.clean_depth_mm(x, y);
+    if (z <= 0) return false;
+    for (auto [dx, dy] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+      const float zn = f.clean_depth_mm(x + dx, y + dy);
+      if (zn <= 0 || std::abs(zn - z) > 30) return true;
+    }
+    return false;
+  };
+  int band = 0, band_lost = 0, far_lost = 0;
+  for (int y = 3; y + 3 < h; ++y) {
+    for (int x = 3; x + 3 < w; ++x) {
+      if (f.clean_depth_mm(x, y) <= 0) continue;
+      int near_edge = 0;  // Chebyshev distance to the nearest edge pixel: 0, 1 or more
+      bool on_edge = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) near_edge += is_edge(x + dx, y + dy);
+      on_edge = near_edge > 0;
+      bool within3 = false;
+      for (int dy = -3; dy <= 3 && !within3; ++dy)
+        for (int dx = -3; dx <= 3 && !within3; ++dx) within3 = is_edge(x + dx, y + dy);
+      const bool lost = f.depth_mm(x, y) == 0;
+      if (on_edge) {
+        ++band;
+        band_lost += lost;
+      } else if (!within3) {
+        far_lost += lost;
+      }
+    }
+  }
+  ASSERT_GT(band, 2000);
+  EXPECT_NEAR(static_cast<double>(band_lost) / band, 0.6, 0.03);
+  EXPECT_EQ(far_lost, 0);
+
+  // Grazing angles: the desk, seen ever more obliquely with distance, loses depth far away;
+  // the wall, facing the camera, keeps it.
+  o.silhouette_band_px = 0;
+  o.grazing_angle_deg = 72;
+  const SynthFrame g = SequenceSynthesizer(o).Render(0);
+  int wall = 0, wall_lost = 0, graze_lost = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (g.clean_depth_mm(x, y) <= 0 || g.hand_mask(x, y)) continue;
+      const bool lost = g.depth_mm(x, y) == 0;
+      if (std::abs(g.clean_depth_mm(x, y) - 1200.0f) < 1 && std::abs(x - w / 2) < 100) {
+        ++wall;
+        wall_lost += lost;
+      }
+      graze_lost += lost;
+    }
+  }
+  EXPECT_GT(wall, 1000);
+  EXPECT_EQ(wall_lost, 0);
+  EXPECT_GT(graze_lost, 500);
+
+  // Holes: discs of missing depth, about holes_per_frame of them.
+  o.grazing_angle_deg = 0;
+  o.holes_per_frame = 20;
+  o.scene = SynthScene::kWallAndDesk;
+  int lost = 0;
+  const SynthFrame hf = SequenceSynthesizer(o).Render(0);
+  for (size_t p = 0; p < hf.depth_mm.pixels().size(); ++p) {
+    lost += hf.clean_depth_mm.pixels()[p] > 0 && hf.depth_mm.pixels()[p] == 0;
+  }
+  // 20 discs of radius 1-4 px: 5 to 49 px each, mostly on the wall and desk.
+  EXPECT_GT(lost, 100);
+  EXPECT_LT(lost, 2000);
+}
+
 // The default skin model finds the synthetic hand: the colour images are realistic enough.
 TEST(Synth, DefaultSkinDetectorFindsTheHand) {
   SkinDetectorOptions d;

@@ -22,8 +22,12 @@ struct SynthCommandOptions {
   std::string view;          // "AZ,EL" in degrees; empty = 0,0
   std::string side = "right";
   std::string skin_tone = "medium";
-  std::string scene = "wall_desk";  // or "none"
-  bool clean = false;        // SynthOptions::DisableSensorEffects
+  std::string scene = "wall_desk";  // or "none", "person"
+  bool clean = false;        // SynthOptions::DisableSensorEffects (= sensor "clean")
+  std::string sensor = "default";   // SensorPreset: "default", "kinect1" or "clean"
+  /// Set when --depth-noise-mm / --dropout-pct were given: they then override the preset's.
+  bool depth_noise_given = false;
+  bool dropout_given = false;
 };
 /// Writes a synthetic sequence; returns SynthSummary::Report(). Throws std::invalid_argument for
 /// bad options (naming the option), std::runtime_error for files that cannot be written.

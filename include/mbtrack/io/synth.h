@@ -59,8 +59,25 @@ bool IsTwoHandMotion(HandMotion motion);
 HandMotion DefaultMotion(int hands);
 
 /// What surrounds the hand: a wall 700 mm behind the hand's mean position and a desk 300 mm
-/// below it (both seen in depth and colour), or nothing (depth 0, a dark grey colour).
-enum class SynthScene { kWallAndDesk, kNone };
+/// below it (both seen in depth and colour), or nothing (depth 0, a dark grey colour), or a
+/// person facing the camera (kPerson: head with hair, neck, clothed torso and upper arms, a
+/// skin-coloured forearm joined at each hand's wrist, a wall behind; the hand in front of the
+/// body or beside the face, drawn per seed; docs/data.md).
+enum class SynthScene { kWallAndDesk, kNone, kPerson };
+/// "wall_desk", "none", "person" and back (throws std::invalid_argument naming the choices).
+const char* SynthSceneName(SynthScene scene);
+SynthScene ParseSynthScene(const std::string& name);
+
+/// Named settings of the sensor model (docs/data.md, "Sensor presets"). kDefault: what the
+/// project's recorded synthetic results use (1 px silhouette band, 0.2 % dropouts, shadows,
+/// 1/8 px disparity steps, no noise); kKinect1: a Kinect v1 as in ../shared/realdata/hand/*-kinect
+/// (sigma 1.5 mm noise, depth dropped with p = 0.6 within 2 px of silhouettes, at grazing angles
+/// and in small holes, 0.5 % dropouts, shadows, 1/8 px disparity steps); kClean: the paper's
+/// clean setting (no sensor effect at all).
+enum class SensorPreset { kDefault, kKinect1, kClean };
+/// "default", "kinect1", "clean" and back (throws std::invalid_argument naming the choices).
+const char* SensorPresetName(SensorPreset preset);
+SensorPreset ParseSensorPreset(const std::string& name);
 
 /// Skin tones of the rendered hand, light to dark.
 enum class SkinTone { kLight, kMedium, kTan, kBrown, kDark };
@@ -99,6 +116,14 @@ struct SynthOptions {
   double baseline_mm = 75.0;        // camera to IR projector, along +x
   bool projector_shadows = true;
   int silhouette_band_px = 1;       // missing depth within this of a > 30 mm depth edge
+  /// Each pixel of the silhouette band loses its depth with this probability (1: all of them).
+  double silhouette_drop_probability = 1.0;
+  /// 0 = off. Else depth is lost where the angle between the surface normal and the viewing
+  /// ray exceeds this, with a probability rising from 0 there to 1 at 90 degrees (linearly in
+  /// the angle's cosine).
+  double grazing_angle_deg = 0.0;
+  /// Mean number of holes per frame (Poisson): discs of radius 1 to 4 px without depth.
+  double holes_per_frame = 0.0;
   double dropout_pct = 0.2;         // random single-pixel dropouts
   double min_range_mm = 300.0;      // nearer or farther than these: no depth
   double max_range_mm = 8000.0;
@@ -111,6 +136,9 @@ struct SynthOptions {
 
   /// The clean setting of the paper: no quantisation, shadows, silhouette band or dropouts.
   void DisableSensorEffects();
+  /// Sets every sensor field (noise, quantisation, shadows, band, dropouts, grazing angles,
+  /// holes) to the preset's values; the scene, motion, camera and colour stay as they are.
+  void ApplySensorPreset(SensorPreset preset);
   /// Empty when valid, else a message naming the option.
   std::string Validate() const;
 };
@@ -129,7 +157,7 @@ struct SynthFrame {
 /// frame and scratch again allocates nothing (fresh pages cost more than the rendering).
 struct SynthScratch {
   std::vector<std::uint32_t> keys;
-  Image<std::uint8_t> labels, lost, edge;
+  Image<std::uint8_t> labels, lost, edge, band;
 };
 
 /// Maximum interpenetration of the two hands' collision spheres (HandInterpenetrationMm, a sum

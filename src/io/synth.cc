@@ -15,6 +15,8 @@
 #include "mbtrack/objective/hand_priors.h"
 #include "mbtrack/render/tile_renderer.h"
 
+#include <opencv2/imgcodecs.hpp>
+
 namespace mbtrack {
 namespace {
 
@@ -522,6 +524,219 @@ double Vignette(int x, int y, const Intrinsics& k) {
   return 1.0 - 0.18 * (dx * dx + dy * dy);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The person scene: static head, hair, neck, torso (and, with one hand, the other arm hanging),
+// rendered once; per frame a forearm from each wrist towards its elbow and a sleeve from the
+// elbow to the shoulder, rendered with the hands so they occlude each other.
+
+constexpr std::uint8_t kForearmLabel = 100;  // + hand index; kForearmLabel + 2: the hanging arm
+constexpr std::uint8_t kHeadLabel = 110;
+constexpr std::uint8_t kNeckLabel = 111;
+constexpr std::uint8_t kSleeveLabel = kNonSkinLabelBit | 10;  // elbows and upper arms
+constexpr std::uint8_t kHairLabel = kNonSkinLabelBit | 20;
+constexpr std::uint8_t kTorsoLabel = kNonSkinLabelBit | 21;
+constexpr int kArmPrimitives = 3;          // forearm, elbow, upper arm
+constexpr double kForearmThickness = 0.65;  // of its width
+constexpr double kForearmIntoPalmMm = 14;   // the forearm starts inside the palm's wrist cap
+
+SceneEntity EntityOfLabel(std::uint8_t label) {
+  if (label >= 1 && label <= kHandPrimitives) return SceneEntity::kHand;
+  if (label > kHandPrimitives && label <= 2 * kHandPrimitives) return SceneEntity::kSecondHand;
+  switch (label) {
+    case kForearmLabel:
+    case kForearmLabel + 1:
+    case kForearmLabel + 2: return SceneEntity::kForearm;
+    case kHeadLabel: return SceneEntity::kHead;
+    case kNeckLabel: return SceneEntity::kNeck;
+    case kSleeveLabel: return SceneEntity::kSleeve;
+    case kHairLabel: return SceneEntity::kHair;
+    case kTorsoLabel: return SceneEntity::kTorso;
+    default: return SceneEntity::kNothing;
+  }
+}
+
+bool IsSkinEntity(SceneEntity e) {
+  return e == SceneEntity::kHand || e == SceneEntity::kSecondHand || e == SceneEntity::kForearm ||
+         e == SceneEntity::kHead || e == SceneEntity::kNeck;
+}
+
+Primitive MakeEllipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, std::uint8_t label) {
+  Primitive p;
+  p.kind = PrimitiveKind::kEllipsoid;
+  p.label = label;
+  p.world_from_unit = Eigen::Translation3d(centre) * Eigen::Scaling(radii);
+  return p;
+}
+
+// A truncated cone from a to b with an elliptic cross-section: half-width `half_width` along
+// `width_dir` (made orthogonal to b - a), `thickness` times that across, both scaled by `taper`
+// at b.
+Primitive MakeEllipticCone(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double half_width,
+                           double thickness, double taper, const Eigen::Vector3d& width_dir,
+                           std::uint8_t label, bool capped) {
+  const Eigen::Vector3d axis = b - a;
+  const Eigen::Vector3d along = axis.normalized();
+  Eigen::Vector3d e1 = width_dir - width_dir.dot(along) * along;
+  if (e1.norm() < 1e-6) e1 = along.unitOrthogonal();
+  e1.normalize();
+  const Eigen::Vector3d e2 = along.cross(e1);
+  Primitive p;
+  p.kind = PrimitiveKind::kCone;
+  p.capped = capped;
+  p.label = label;
+  p.taper = taper;
+  Eigen::Matrix3d m;
+  m.col(0) = half_width * e1;
+  m.col(1) = half_width * thickness * e2;
+  m.col(2) = axis;
+  p.world_from_unit.linear() = m;
+  p.world_from_unit.translation() = a;
+  return p;
+}
+
+// Lambert shading 0..1 at (x, y) from the depth of neighbours with the same entity and a
+// depth within 15 mm (central differences where possible); 0.8 when there are none.
+double LambertAt(const Image<float>& depth, const Image<std::uint8_t>& entity, const Camera& camera,
+                 int x, int y) {
+  const int w = depth.width(), h = depth.height();
+  const float z = depth(x, y);
+  const std::uint8_t e = entity(x, y);
+  auto same = [&](int u, int v) {
+    return u >= 0 && v >= 0 && u < w && v < h && entity(u, v) == e && std::abs(depth(u, v) - z) < 15;
+  };
+  const int xl = same(x - 1, y) ? x - 1 : x, xr = same(x + 1, y) ? x + 1 : x;
+  const int yu = same(x, y - 1) ? y - 1 : y, yd = same(x, y + 1) ? y + 1 : y;
+  if (xl == xr || yu == yd) return 0.8;
+  Eigen::Vector3d n = (camera.Unproject(xr, y, depth(xr, y)) - camera.Unproject(xl, y, depth(xl, y)))
+                          .cross(camera.Unproject(x, yd, depth(x, yd)) - camera.Unproject(x, yu, depth(x, yu)));
+  if (n.z() > 0) n = -n;  // towards the camera
+  const Eigen::Vector3d to_light = Eigen::Vector3d(0.3, -0.7, -0.65).normalized();
+  return std::max(0.0, n.normalized().dot(to_light));
+}
+
+// Draws the person of a kPerson scene around the hands of the first frame (stage frame = the
+// camera frame of the (0, 0) view; y down, z away from the camera) and returns it in the camera
+// frame, with its static primitives. Its own random stream: the hands' motion is that of the
+// other scenes for the same seed.
+PersonLayout DrawPerson(const SynthOptions& o, std::span<const HandModel> models, std::span<const double> params0,
+                        const Eigen::Isometry3d& stage_from_cam, std::vector<Primitive>* statics) {
+  Rng rng(o.seed ^ 0x9E250A1157A6E5ULL);
+  PersonLayout person;
+  const int hands = static_cast<int>(models.size());
+  std::vector<Eigen::Vector3d> palm(hands), down(hands), width_dir(hands);
+  std::vector<double> side(hands);  // +1: the body lies to +x of this hand (a right hand)
+  Eigen::Vector3d palms_mean = Eigen::Vector3d::Zero();
+  for (int h = 0; h < hands; ++h) {
+    const std::span<const double> p = params0.subspan(h * kHandParams, kHandParams);
+    const Eigen::Matrix3d r =
+        stage_from_cam.linear() * Eigen::Quaterniond(p[3], p[4], p[5], p[6]).normalized().toRotationMatrix();
+    palm[h] = stage_from_cam * Eigen::Vector3d(p[0], p[1], p[2]);
+    down[h] = -r.col(1);  // from the fingers towards the wrist
+    width_dir[h] = r.col(0);
+    side[h] = models[h].side() == Side::kRight ? 1.0 : -1.0;
+    palms_mean += palm[h] / hands;
+  }
+  const Eigen::Vector3d radii(rng.Uniform(70, 80), rng.Uniform(96, 108), rng.Uniform(86, 95));
+  Eigen::Vector3d head;
+  person.beside_face = hands == 1 && rng.Uniform() < 0.3;
+  if (hands == 2) {
+    head = palms_mean + Eigen::Vector3d(rng.Uniform(-50, 50), -rng.Uniform(50, 260), radii.z() + rng.Uniform(150, 400));
+  } else if (person.beside_face) {  // waving beside the face, the face front -40 to +80 mm from the palm
+    head = palm[0] + Eigen::Vector3d(side[0] * rng.Uniform(190, 280), rng.Uniform(-60, 40),
+                                     radii.z() + rng.Uniform(-40, 80));
+  } else {  // in front of the body, the face 150-400 mm behind the hand
+    head = palm[0] + Eigen::Vector3d(side[0] * rng.Uniform(-40, 220), -rng.Uniform(-20, 320),
+                                     radii.z() + rng.Uniform(150, 400));
+  }
+  // Keep the face in view (of the (0, 0) view): its centre at least 70 px inside the image.
+  const Intrinsics& k = o.intrinsics;
+  const double margin = 70;
+  head.x() = std::clamp(head.x(), (margin - k.cx) * head.z() / k.fx, (k.width - 1 - margin - k.cx) * head.z() / k.fx);
+  head.y() = std::clamp(head.y(), (margin - k.cy) * head.z() / k.fy, (k.height - 1 - margin - k.cy) * head.z() / k.fy);
+
+  const double torso_half_width = rng.Uniform(165, 195), torso_half_depth = rng.Uniform(95, 115);
+  const double shoulder_y = head.y() + radii.y() + 60;
+  const double torso_z = head.z() + 40;
+  person.forearm_length_mm = rng.Uniform(240, 270);
+  person.wrist_half_width_mm = rng.Uniform(28, 33);
+  person.elbow_half_width_mm = rng.Uniform(38, 44);
+  static const Rgb8 kClothes[] = {{38, 48, 92}, {112, 112, 118}, {42, 82, 56}, {32, 32, 36}, {218, 220, 224}, {58, 92, 158}};
+  static const Rgb8 kHair[] = {{28, 24, 22}, {58, 40, 30}, {128, 126, 124}};
+  person.clothing = kClothes[rng.UniformInt(std::size(kClothes))];
+  person.hair = kHair[rng.UniformInt(std::size(kHair))];
+  const double wall_z = head.z() + rng.Uniform(500, 1300);
+  for (int h = 0; h < hands; ++h) {
+    // Down the hand's axis, tilted back towards the body and out to the hand's side.
+    const double back = (person.beside_face ? rng.Uniform(10, 30) : rng.Uniform(20, 50)) * kDeg;
+    const double out = rng.Uniform(0, 25) * kDeg;
+    const Eigen::Vector3d dir =
+        (down[h] + std::tan(back) * Eigen::Vector3d::UnitZ() - side[h] * std::tan(out) * Eigen::Vector3d::UnitX())
+            .normalized();
+    person.forearm_dir.push_back(dir);
+    person.shoulder_mm.push_back({head.x() - side[h] * (torso_half_width - 45), shoulder_y + 35, torso_z});
+  }
+  person.head_mm = head;
+  person.head_radii_mm = radii;
+  person.wall_depth_mm = wall_z;
+
+  // Static primitives, stage frame.
+  statics->clear();
+  statics->push_back(MakeEllipsoid(head, radii, kHeadLabel));
+  statics->push_back(MakeEllipsoid(head + Eigen::Vector3d(0, -0.25 * radii.y(), 0.12 * radii.z()),
+                                   Eigen::Vector3d(1.07 * radii.x(), 0.9 * radii.y(), 1.05 * radii.z()), kHairLabel));
+  const double neck = rng.Uniform(50, 57);
+  statics->push_back(MakeEllipticCone(head + Eigen::Vector3d(0, 0.5 * radii.y(), 0.12 * radii.z()),
+                                      head + Eigen::Vector3d(0, radii.y() + 80, 0.15 * radii.z()), neck, 0.95, 1.0,
+                                      Eigen::Vector3d::UnitX(), kNeckLabel, false));
+  const Eigen::Vector3d torso_top(head.x(), shoulder_y + 70, torso_z);
+  statics->push_back(MakeEllipsoid(torso_top, {torso_half_width, 75, torso_half_depth}, kTorsoLabel));
+  statics->push_back(MakeEllipticCone(torso_top, torso_top + Eigen::Vector3d(0, 1000, 0), torso_half_width,
+                                      torso_half_depth / torso_half_width, 1.0, Eigen::Vector3d::UnitX(),
+                                      kTorsoLabel, true));
+  if (hands == 1) {  // the other arm hangs at the body's side: sleeve, then a skin forearm
+    const Eigen::Vector3d shoulder(head.x() + side[0] * (torso_half_width - 45), shoulder_y + 35, torso_z);
+    const Eigen::Vector3d elbow = shoulder + Eigen::Vector3d(side[0] * 25, 300, 10);
+    const double r = person.elbow_half_width_mm;
+    statics->push_back(MakeEllipticCone(shoulder, elbow, 50, 1.0, (r + 3) / 50, Eigen::Vector3d::UnitX(),
+                                        kSleeveLabel, false));
+    statics->push_back(MakeEllipsoid(elbow, Eigen::Vector3d::Constant(r + 3), kSleeveLabel));
+    statics->push_back(MakeEllipticCone(elbow, elbow + Eigen::Vector3d(side[0] * 10, person.forearm_length_mm, -20),
+                                        r, kForearmThickness, person.wrist_half_width_mm / r,
+                                        Eigen::Vector3d::UnitX(), kForearmLabel + 2, true));
+  }
+  // To the camera frame.
+  const Eigen::Isometry3d cam_from_stage = stage_from_cam.inverse();
+  for (Primitive& p : *statics) p.world_from_unit = cam_from_stage * p.world_from_unit;
+  person.head_mm = cam_from_stage * person.head_mm;
+  for (int h = 0; h < hands; ++h) {
+    person.forearm_dir[h] = cam_from_stage.linear() * person.forearm_dir[h];
+    person.shoulder_mm[h] = cam_from_stage * person.shoulder_mm[h];
+  }
+  return person;
+}
+
+// The arms of frame `params` (camera frame): per hand a skin forearm from inside the palm's
+// wrist cap towards the elbow, an elbow and an upper arm to the shoulder (clothing).
+int MakeArms(const PersonLayout& person, std::span<const HandModel> models, std::span<const double> params,
+             std::span<Primitive> out) {
+  int n = 0;
+  for (size_t h = 0; h < models.size(); ++h) {
+    const std::span<const double> p = params.subspan(h * kHandParams, kHandParams);
+    const Eigen::Vector3d wrist = models[h].Keypoints(p)[0];
+    const Eigen::Matrix3d r = Eigen::Quaterniond(p[3], p[4], p[5], p[6]).normalized().toRotationMatrix();
+    const Eigen::Vector3d dir = person.forearm_dir[h];
+    const Eigen::Vector3d start = wrist - kForearmIntoPalmMm * dir;
+    const Eigen::Vector3d elbow = wrist + person.forearm_length_mm * dir;
+    const double we = person.wrist_half_width_mm, ee = person.elbow_half_width_mm;
+    out[n++] = MakeEllipticCone(start, elbow, we, kForearmThickness, ee / we, r.col(0),
+                                static_cast<std::uint8_t>(kForearmLabel + h), true);
+    out[n++] = MakeEllipsoid(elbow, Eigen::Vector3d::Constant(ee + 3), kSleeveLabel);
+    out[n++] = MakeEllipticCone(elbow, person.shoulder_mm[h], ee + 3, 1.0, 50 / (ee + 3), Eigen::Vector3d::UnitX(),
+                                kSleeveLabel, false);
+  }
+  return n;
+}
+
 // Marks depth lost at grazing angles: the angle between the surface normal (from the clean
 // depth's neighbours on the same surface) and the viewing ray exceeds `angle_deg`, lost with a
 // probability rising linearly to 1 at 90 degrees.
@@ -552,6 +767,18 @@ void MarkGrazingLosses(const Image<float>& clean, const Camera& camera, double a
       if (rng.Uniform() < p) (*lost)(x, y) = 1;
     }
   }
+}
+
+// An 8-bit single-channel PNG of the values themselves (the label/ images).
+void WriteLabelValuesPng(const std::string& path, const Image<std::uint8_t>& values) {
+  const cv::Mat m(values.height(), values.width(), CV_8UC1, const_cast<std::uint8_t*>(values.row(0)));
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, m, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+  }
+  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
 }
 
 }  // namespace
@@ -796,6 +1023,8 @@ SequenceSynthesizer::SequenceSynthesizer(const SynthOptions& o) : options_(o) {
     decoders_.emplace_back(models_[h], static_cast<std::uint8_t>(1 + h * kHandPrimitives));
   }
   camera_.intrinsics = o.intrinsics;
+  std::vector<Primitive> statics;
+  if (o.scene == SynthScene::kPerson) person_ = DrawPerson(o, models_, params_[0], StageFromCam(o), &statics);
   // Frame seeds come after the motion's draws, from a stream of their own.
   Rng rng(o.seed ^ 0x5EED5EED5EED5EEDULL);
   frame_seeds_.resize(o.frames);
@@ -808,14 +1037,14 @@ SequenceSynthesizer::SequenceSynthesizer(const SynthOptions& o) : options_(o) {
   background_rgb_ = Image<Rgb8>(k.width, k.height);
   const Eigen::Isometry3d stage_from_cam = StageFromCam(o);
   const Eigen::Vector3d origin = stage_from_cam.translation();
-  const double wall_z = o.distance_mm + kWallBehindMm;
+  const double wall_z = o.scene == SynthScene::kPerson ? person_.wall_depth_mm : o.distance_mm + kWallBehindMm;
   const std::uint64_t salt = Mix64(o.seed);
   for (int y = 0; y < k.height; ++y) {
     for (int x = 0; x < k.width; ++x) {
       const Eigen::Vector3d dir = stage_from_cam.linear() * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0);
       double depth = 0;
       Rgb8 color{38, 40, 44};  // nothing: a dark, distant room
-      if (o.scene == SynthScene::kWallAndDesk) {
+      if (o.scene == SynthScene::kWallAndDesk || o.scene == SynthScene::kPerson) {
         if (origin.z() < wall_z && dir.z() > 0) {
           const double s = (wall_z - origin.z()) / dir.z();
           const Eigen::Vector3d p = origin + s * dir;
@@ -826,7 +1055,7 @@ SequenceSynthesizer::SequenceSynthesizer(const SynthOptions& o) : options_(o) {
             color = Scaled({112, 124, 146}, tex);
           }
         }
-        if (origin.y() < kDeskBelowMm && dir.y() > 0) {
+        if (o.scene == SynthScene::kWallAndDesk && origin.y() < kDeskBelowMm && dir.y() > 0) {
           const double s = (kDeskBelowMm - origin.y()) / dir.y();
           const Eigen::Vector3d p = origin + s * dir;
           if ((depth == 0 || s < depth) && std::abs(p.x()) < 900 && p.z() > o.distance_mm - 100 &&
@@ -841,6 +1070,40 @@ SequenceSynthesizer::SequenceSynthesizer(const SynthOptions& o) : options_(o) {
       background_rgb_(x, y) = Scaled(color, Vignette(x, y, k));
     }
   }
+  if (o.scene == SynthScene::kPerson) RenderPersonBackground(statics);
+}
+
+void SequenceSynthesizer::RenderPersonBackground(std::span<const Primitive> statics) {
+  const Intrinsics& k = options_.intrinsics;
+  const int w = k.width, h = k.height;
+  background_entities_ = Image<std::uint8_t>(w, h, 0);
+  std::vector<std::uint32_t> keys(static_cast<size_t>(w) * h);
+  RenderTile(statics, camera_, keys);
+  Image<float> depth = background_depth_mm_;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t key = keys[static_cast<size_t>(y) * w + x];
+      const float bg = background_depth_mm_(x, y);
+      if (bg > 0) background_entities_(x, y) = static_cast<std::uint8_t>(SceneEntity::kWall);
+      if (key == kBackgroundKey) continue;
+      const float z = KeyDepth(key);
+      if (bg == 0 || z < bg) {
+        depth(x, y) = z;
+        background_entities_(x, y) = static_cast<std::uint8_t>(EntityOfLabel(KeyLabel(key)));
+      }
+    }
+  }
+  const Rgb8 tone = SkinToneColor(options_.skin_tone);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const auto e = static_cast<SceneEntity>(background_entities_(x, y));
+      if (e == SceneEntity::kWall || e == SceneEntity::kNothing) continue;
+      const Rgb8 base = IsSkinEntity(e) ? tone : e == SceneEntity::kHair ? person_.hair : person_.clothing;
+      const double lambert = LambertAt(depth, background_entities_, camera_, x, y);
+      background_rgb_(x, y) = Scaled(base, (0.45 + 0.55 * lambert) * Vignette(x, y, k));
+    }
+  }
+  background_depth_mm_ = std::move(depth);
 }
 
 SynthFrame SequenceSynthesizer::Render(int i) const {
@@ -855,15 +1118,18 @@ void SequenceSynthesizer::Render(int i, SynthFrame* frame, SynthScratch* scratch
   const Intrinsics& k = o.intrinsics;
   const int w = k.width, h = k.height;
   // Both hands in one primitive list, so the renderer resolves their mutual occlusions.
-  std::array<Primitive, 2 * kHandPrimitives> prims;
+  std::array<Primitive, 2 * (kHandPrimitives + kArmPrimitives)> prims;
   const std::span<const double> params = params_.at(i);
   for (int hand = 0; hand < num_hands(); ++hand) {
     decoders_[hand].Decode(params.subspan(hand * kHandParams, kHandParams),
                            std::span(prims).subspan(hand * kHandPrimitives, kHandPrimitives));
   }
+  int num_prims = num_hands() * kHandPrimitives;
+  const bool person = o.scene == SynthScene::kPerson;
+  if (person) num_prims += MakeArms(person_, models_, params, std::span(prims).subspan(num_prims));
   std::vector<std::uint32_t>& keys = scratch->keys;
   keys.resize(static_cast<size_t>(w) * h);
-  RenderTile(std::span<const Primitive>(prims.data(), num_hands() * kHandPrimitives), camera_, keys);
+  RenderTile(std::span<const Primitive>(prims.data(), num_prims), camera_, keys);
 
   // Same-size assignments below reuse the buffers of *frame and *scratch.
   SynthFrame& f = *frame;
@@ -871,6 +1137,11 @@ void SequenceSynthesizer::Render(int i, SynthFrame* frame, SynthScratch* scratch
   Reset(&f.hand_mask, w, h);
   Image<std::uint8_t>& labels = scratch->labels;
   Reset(&labels, w, h);
+  if (person) {
+    f.scene_labels = background_entities_;
+  } else {
+    f.scene_labels = Image<std::uint8_t>();
+  }
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::uint32_t key = keys[static_cast<size_t>(y) * w + x];
@@ -879,8 +1150,10 @@ void SequenceSynthesizer::Render(int i, SynthFrame* frame, SynthScratch* scratch
       const float bg = background_depth_mm_(x, y);
       if (bg == 0 || z < bg) {
         f.clean_depth_mm(x, y) = z;
-        labels(x, y) = KeyLabel(key);
-        f.hand_mask(x, y) = labels(x, y) > kHandPrimitives ? 2 : 1;
+        const std::uint8_t label = KeyLabel(key);
+        labels(x, y) = label;
+        f.hand_mask(x, y) = label <= kHandPrimitives ? 1 : label <= 2 * kHandPrimitives ? 2 : 0;
+        if (person) f.scene_labels(x, y) = static_cast<std::uint8_t>(EntityOfLabel(label));
       }
     }
   }
@@ -1003,6 +1276,17 @@ void SequenceSynthesizer::Render(int i, SynthFrame* frame, SynthScratch* scratch
       f.rgb(x, y) = Scaled(tone, (0.45 + 0.55 * lambert) * tint * Vignette(x, y, k));
     }
   }
+  if (person) {  // the arms
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::uint8_t label = labels(x, y);
+        if (label == 0 || f.hand_mask(x, y)) continue;
+        const SceneEntity e = EntityOfLabel(label);
+        const Rgb8 base = IsSkinEntity(e) ? tone : person_.clothing;
+        f.rgb(x, y) = Scaled(base, (0.45 + 0.55 * LambertAt(clean, f.scene_labels, camera_, x, y)) * Vignette(x, y, k));
+      }
+    }
+  }
   const double flip = o.skin_flip_pct / 100.0;
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -1032,7 +1316,7 @@ SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& o) {
   const SequenceSynthesizer synth(o);
   WriteSequenceCamera(dir, o.intrinsics, o.depth_scale_mm);
   // Replace an earlier sequence in the folder: stale frames would outnumber the ground truth.
-  for (const char* sub : {"depth", "color", "mask"}) {
+  for (const char* sub : {"depth", "color", "mask", "label"}) {
     const fs::path p = fs::path(dir) / sub;
     if (!fs::is_directory(p)) continue;
     for (const fs::directory_entry& e : fs::directory_iterator(p)) {
@@ -1041,6 +1325,8 @@ SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& o) {
     }
   }
   if (o.write_masks) fs::create_directories(fs::path(dir) / "mask");
+  const bool labels = o.scene == SynthScene::kPerson && o.write_masks;
+  if (labels) fs::create_directories(fs::path(dir) / "label");
 
   std::vector<std::int64_t> hand_pixels(o.frames, 0), missing(o.frames, 0);
   ThreadTeam team(o.threads);
@@ -1063,6 +1349,7 @@ SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& o) {
       std::swap(frame.depth_mm, f.depth_mm);  // hand the buffers back for the next frame
       std::swap(frame.rgb, f.rgb);
       if (o.write_masks) WriteMaskPng(SequenceFramePath(dir, "mask", i), f.hand_mask);
+      if (labels) WriteLabelValuesPng(SequenceFramePath(dir, "label", i), f.scene_labels);
     }
   });
   PoseRecordWriter gt((fs::path(dir) / "groundtruth.jsonl").string());

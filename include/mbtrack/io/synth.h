@@ -143,6 +143,39 @@ struct SynthOptions {
   std::string Validate() const;
 };
 
+/// What a pixel of a person scene shows (SynthFrame::scene_labels, the label/ PNGs).
+enum class SceneEntity : std::uint8_t {
+  kNothing = 0,
+  kHand = 1,        // the one hand; with two hands the left one
+  kSecondHand = 2,  // the right hand of two
+  kForearm = 10,    // skin, from a wrist towards its elbow (also the other, hanging arm's)
+  kSleeve = 11,     // elbow and upper arm, clothing
+  kHead = 12,       // face and head, skin
+  kHair = 13,
+  kNeck = 14,       // skin
+  kTorso = 15,      // clothing
+  kWall = 16,       // behind the person (and the wall/desk of the other scenes)
+};
+
+/// The person of a kPerson scene, drawn per seed (camera frame, mm). Plain data for tests and
+/// experiments: where the face is, and how the hands relate to it.
+struct PersonLayout {
+  /// The hand is beside the face at a similar depth (else in front of the body, the face
+  /// 150-400 mm behind it). Two hands are always in front of the body.
+  bool beside_face = false;
+  Eigen::Vector3d head_mm = Eigen::Vector3d::Zero();     // centre of the head ellipsoid
+  Eigen::Vector3d head_radii_mm = Eigen::Vector3d::Zero();
+  /// Per hand: unit direction from the wrist to its elbow, and the forearm's length (mm) and
+  /// half-widths at the wrist and the elbow (its cross-section is 0.72 as thick as wide).
+  std::vector<Eigen::Vector3d> forearm_dir;
+  std::vector<Eigen::Vector3d> shoulder_mm;  // per hand: where its upper arm ends
+  double forearm_length_mm = 250;
+  double wrist_half_width_mm = 30;
+  double elbow_half_width_mm = 42;
+  Rgb8 clothing{}, hair{};
+  double wall_depth_mm = 0;  // of the wall behind the person, on the optical axis (view 0,0)
+};
+
 /// One synthesized frame.
 struct SynthFrame {
   Image<float> depth_mm;            // as the sensor reports it (0 = none)
@@ -151,6 +184,8 @@ struct SynthFrame {
   /// the left, 2 for the right. The mask PNGs are binary (WriteMaskPng: 0/255).
   Image<std::uint8_t> hand_mask;
   Image<float> clean_depth_mm;      // rendered scene depth, no sensor effects
+  /// Person scenes: the SceneEntity of every pixel (before any sensor effect); empty otherwise.
+  Image<std::uint8_t> scene_labels;
 };
 
 /// Reusable buffers of SequenceSynthesizer::Render, one per thread: rendering into the same
@@ -186,6 +221,8 @@ class SequenceSynthesizer {
   int num_frames() const { return static_cast<int>(params_.size()); }
   /// Ground-truth parameters of frame i (camera frame): kHandParams x num_hands() values.
   std::span<const double> params(int i) const { return params_.at(i); }
+  /// The person of a kPerson scene (empty forearm_dir for other scenes).
+  const PersonLayout& person() const { return person_; }
   SynthFrame Render(int i) const;
   /// Renders frame i into *frame, reusing its buffers and those of *scratch.
   void Render(int i, SynthFrame* frame, SynthScratch* scratch) const;
@@ -199,6 +236,11 @@ class SequenceSynthesizer {
   std::vector<std::uint64_t> frame_seeds_;
   Image<float> background_depth_mm_;  // the static scene, 0 where nothing
   Image<Rgb8> background_rgb_;
+  /// Renders the person's static primitives over the wall into the background images.
+  void RenderPersonBackground(std::span<const Primitive> statics);
+
+  PersonLayout person_;
+  Image<std::uint8_t> background_entities_;  // person scenes: SceneEntity of the static scene
 };
 
 /// What WriteSynthSequence did.
@@ -214,7 +256,8 @@ struct SynthSummary {
 };
 
 /// Synthesizes options.frames frames into `dir` (created): camera.json, depth/, color/,
-/// mask/ (when write_masks) and groundtruth.jsonl. Throws std::invalid_argument for invalid
+/// mask/ (when write_masks), label/ (person scenes: SceneEntity values, 8-bit) and
+/// groundtruth.jsonl. Throws std::invalid_argument for invalid
 /// options, std::runtime_error naming the file when writing fails.
 SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& options);
 

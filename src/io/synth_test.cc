@@ -394,6 +394,100 @@ TEST(Synth, Kinect1LosesDepthAlongSilhouettesAtGrazingAnglesAndInHoles) {
   EXPECT_LT(lost, 2000);
 }
 
+// A person facing the camera: face, neck, torso and forearm in view; the hand mask is the hand
+// alone; the forearm meets the hand at the wrist; the face is 150-400 mm behind the hand or
+// beside it at a similar depth; skin where there is skin, clothes are not.
+TEST(SynthPerson, FaceTorsoAndForearmAroundTheHand) {
+  const SkinModel model = DefaultSkinModel();
+  int beside = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    SynthOptions o = Small(1);
+    o.seed = seed;
+    o.scene = SynthScene::kPerson;
+    o.distance_mm = 500 + 40.0 * seed;
+    const SequenceSynthesizer synth(o);
+    const SynthFrame f = synth.Render(0);
+    const PersonLayout& person = synth.person();
+    ASSERT_EQ(person.forearm_dir.size(), 1u);
+    beside += person.beside_face;
+    const int w = f.rgb.width(), h = f.rgb.height();
+    ASSERT_EQ(f.scene_labels.width(), w);
+    std::array<int, 17> count{};
+    int forearm_touching_hand = 0, skin_right = 0, skin_total = 0, cloth_skin = 0, cloth_total = 0;
+    for (int y = 1; y + 1 < h; ++y) {
+      for (int x = 1; x + 1 < w; ++x) {
+        const auto e = static_cast<SceneEntity>(f.scene_labels(x, y));
+        ++count[static_cast<int>(e)];
+        ASSERT_EQ(f.hand_mask(x, y) != 0, e == SceneEntity::kHand) << x << "," << y;
+        if (e == SceneEntity::kForearm && (f.hand_mask(x - 1, y) || f.hand_mask(x + 1, y) ||
+                                           f.hand_mask(x, y - 1) || f.hand_mask(x, y + 1))) {
+          ++forearm_touching_hand;
+        }
+        const bool skin = model.Probability(f.rgb(x, y)) > 0.5;
+        if (e == SceneEntity::kHead || e == SceneEntity::kForearm || e == SceneEntity::kHand) {
+          ++skin_total;
+          skin_right += skin;
+        } else if (e == SceneEntity::kTorso || e == SceneEntity::kSleeve) {  // dark brown hair is skin-like
+          ++cloth_total;
+          cloth_skin += skin;
+        }
+      }
+    }
+    EXPECT_GT(count[static_cast<int>(SceneEntity::kHead)], 400) << "seed " << seed;  // the hand may hide it
+    EXPECT_GT(count[static_cast<int>(SceneEntity::kTorso)], 5000) << "seed " << seed;
+    EXPECT_GT(count[static_cast<int>(SceneEntity::kForearm)], 2000) << "seed " << seed;
+    EXPECT_GT(count[static_cast<int>(SceneEntity::kHand)], 3000) << "seed " << seed;
+    EXPECT_GT(forearm_touching_hand, 10) << "seed " << seed;
+    EXPECT_GT(skin_right, 0.97 * skin_total) << "seed " << seed;
+    EXPECT_LT(cloth_skin, 0.01 * cloth_total) << "seed " << seed;
+    // Where the face is relative to the hand.
+    const std::span<const double> p = synth.params(0);
+    const double face_front = person.head_mm.z() - person.head_radii_mm.z();
+    if (person.beside_face) {
+      EXPECT_NEAR(face_front - p[2], 20, 61) << "seed " << seed;
+    } else {
+      EXPECT_GE(face_front - p[2], 149) << "seed " << seed;
+      EXPECT_LE(face_front - p[2], 401) << "seed " << seed;
+    }
+    // The forearm goes back towards the body.
+    EXPECT_GT(person.forearm_dir[0].z(), 0.1) << "seed " << seed;
+  }
+  EXPECT_GT(beside, 0);
+  EXPECT_LT(beside, 12);
+}
+
+TEST(SynthPerson, TwoHandsEachWithAForearmAndLabelsWritten) {
+  SynthOptions o = Small(2);
+  o.hands = 2;
+  o.motion = HandMotion::kInteraction;
+  o.scene = SynthScene::kPerson;
+  o.distance_mm = 650;
+  const SequenceSynthesizer synth(o);
+  ASSERT_EQ(synth.person().forearm_dir.size(), 2u);
+  const SynthFrame f = synth.Render(1);
+  std::array<int, 17> count{};
+  for (size_t i = 0; i < f.scene_labels.pixels().size(); ++i) {
+    const auto e = static_cast<SceneEntity>(f.scene_labels.pixels()[i]);
+    ++count[static_cast<int>(e)];
+    ASSERT_EQ(f.hand_mask.pixels()[i], e == SceneEntity::kHand ? 1 : e == SceneEntity::kSecondHand ? 2 : 0);
+  }
+  EXPECT_GT(count[static_cast<int>(SceneEntity::kHand)], 2000);
+  EXPECT_GT(count[static_cast<int>(SceneEntity::kSecondHand)], 2000);
+  EXPECT_GT(count[static_cast<int>(SceneEntity::kForearm)], 4000);
+  EXPECT_GT(count[static_cast<int>(SceneEntity::kHead)], 2000);
+  // Written: label/ beside depth/, color/ and mask/; other scenes write no label/.
+  const fs::path dir = fs::temp_directory_path() / ("mbtrack_synth_person_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  WriteSynthSequence(dir.string(), o);
+  EXPECT_TRUE(fs::exists(dir / "label" / "000001.png"));
+  o.scene = SynthScene::kWallAndDesk;
+  WriteSynthSequence(dir.string(), o);
+  EXPECT_FALSE(fs::exists(dir / "label" / "000001.png"));
+  fs::remove_all(dir);
+  EXPECT_EQ(ParseSynthScene("person"), SynthScene::kPerson);
+  EXPECT_THROW(ParseSynthScene("beach"), std::invalid_argument);
+}
+
 // The default skin model finds the synthetic hand: the colour images are realistic enough.
 TEST(Synth, DefaultSkinDetectorFindsTheHand) {
   SkinDetectorOptions d;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <exception>
 
+#include "mbtrack/apps/selection_bench.h"
+
 namespace mbtrack {
 
 int RunCli(int argc, char** argv) {
@@ -19,6 +21,7 @@ int RunCli(int argc, char** argv) {
   RegisterBallCommands(&app);
   RegisterTrackCommands(&app);
   RegisterTrackingExperimentsCommand(bench);
+  RegisterSelectionBenchCommand(bench);
   RegisterDemoCommand(&app);
   RegisterDataCommands(&app);
 

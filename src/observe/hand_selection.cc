@@ -1,0 +1,540 @@
+#include "mbtrack/observe/hand_selection.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace mbtrack {
+namespace {
+
+constexpr double kBinMm = 5.0;  // width-profile bins along the principal axis
+
+// Union-find over pixel indices (path halving; the smaller index is the root).
+int Find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+void Unite(std::vector<int>& parent, int a, int b) {
+  a = Find(parent, a);
+  b = Find(parent, b);
+  if (a == b) return;
+  if (a < b) {
+    parent[b] = a;
+  } else {
+    parent[a] = b;
+  }
+}
+
+// Sums over a region's pixels: count, 3D first and second moments, image-plane area (mm^2),
+// pixel box.
+struct Moments {
+  double n = 0, area = 0;
+  double s[3] = {0, 0, 0};
+  double ss[6] = {0, 0, 0, 0, 0, 0};  // xx, xy, xz, yy, yz, zz
+  int u0 = 1 << 30, v0 = 1 << 30, u1 = -1, v1 = -1;
+
+  void Add(int u, int v, const Eigen::Vector3d& p, double pixel_area) {
+    n += 1;
+    area += pixel_area;
+    for (int k = 0; k < 3; ++k) s[k] += p[k];
+    ss[0] += p.x() * p.x();
+    ss[1] += p.x() * p.y();
+    ss[2] += p.x() * p.z();
+    ss[3] += p.y() * p.y();
+    ss[4] += p.y() * p.z();
+    ss[5] += p.z() * p.z();
+    u0 = std::min(u0, u);
+    v0 = std::min(v0, v);
+    u1 = std::max(u1, u);
+    v1 = std::max(v1, v);
+  }
+  Eigen::Vector3d Mean() const { return Eigen::Vector3d(s[0], s[1], s[2]) / n; }
+  Eigen::Matrix3d Covariance() const {
+    const Eigen::Vector3d m = Mean();
+    Eigen::Matrix3d c;
+    c << ss[0] / n, ss[1] / n, ss[2] / n, ss[1] / n, ss[3] / n, ss[4] / n, ss[2] / n, ss[4] / n, ss[5] / n;
+    return c - m * m.transpose();
+  }
+};
+
+// 1 inside [lo, hi], falling linearly to 0 over `soft` outside.
+double Soft(double x, double lo, double hi, double soft) {
+  if (x < lo) return std::max(0.0, 1.0 - (lo - x) / soft);
+  if (x > hi) return std::max(0.0, 1.0 - (x - hi) / soft);
+  return 1.0;
+}
+
+double Percentile(std::vector<float>& v, double q) {
+  if (v.empty()) return 0;
+  const auto k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * (v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+// Everything one call needs: the frame, its camera and the per-pixel component labels.
+struct Frame {
+  const Image<float>& depth;
+  const Camera& camera;
+  const HandSelectionOptions& options;
+  int w, h;
+  int box[4];  // u0, v0, u1, v1 considered (the init box, else the image)
+  std::vector<int> labels;  // component per pixel, -1 = none
+
+  Eigen::Vector3d Point(int u, int v) const { return camera.Unproject(u, v, depth(u, v)); }
+  double PixelArea(float z) const {
+    return static_cast<double>(z) * z / (camera.intrinsics.fx * camera.intrinsics.fy);
+  }
+  double Jump(float z) const { return options.depth_jump_mm * std::max(1.0, z / 750.0); }
+};
+
+// Labels the 4-connected components of the `valid` pixels in which neighbours' depths differ by
+// at most Frame::Jump; returns the number of components (labels 0..n-1, -1 elsewhere).
+int LabelComponents(const std::vector<std::uint8_t>& valid, Frame* f) {
+  const int w = f->w;
+  thread_local std::vector<int> parent;
+  parent.assign(static_cast<size_t>(w) * f->h, -1);
+  for (int v = f->box[1]; v <= f->box[3]; ++v) {
+    const float* row = f->depth.row(v);
+    const float* up = v > f->box[1] ? f->depth.row(v - 1) : nullptr;
+    for (int u = f->box[0]; u <= f->box[2]; ++u) {
+      const int i = v * w + u;
+      if (!valid[i]) continue;
+      parent[i] = i;
+      const float z = row[u];
+      const double jump = f->Jump(z);
+      if (u > f->box[0] && valid[i - 1] && std::abs(row[u - 1] - z) <= jump) Unite(parent, i, i - 1);
+      if (up && valid[i - w] && std::abs(up[u] - z) <= jump) Unite(parent, i, i - w);
+    }
+  }
+  // A set's root is its smallest index, so in index order it is labelled before its members.
+  std::vector<int>& labels = f->labels;
+  labels.assign(static_cast<size_t>(w) * f->h, -1);
+  int n = 0;
+  for (int v = f->box[1]; v <= f->box[3]; ++v) {
+    for (int u = f->box[0]; u <= f->box[2]; ++u) {
+      const int i = v * w + u;
+      if (parent[i] < 0) continue;
+      const int root = Find(parent, i);
+      labels[i] = root == i ? n++ : labels[root];
+    }
+  }
+  return n;
+}
+
+// The analysis of one region (a component, or its hand part).
+struct RegionPixels {
+  std::vector<int> index;  // pixel indices
+  Moments m;
+};
+
+void Accumulate(const Frame& f, RegionPixels* r) {
+  r->m = Moments();
+  for (int i : r->index) {
+    const int u = i % f.w, v = i / f.w;
+    const float z = f.depth.pixels()[i];
+    r->m.Add(u, v, f.Point(u, v), f.PixelArea(z));
+  }
+}
+
+// Principal axis of a region's 3D points (unit; largest spread).
+Eigen::Vector3d MajorAxis(const Moments& m) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m.Covariance());
+  return eig.eigenvectors().col(2);
+}
+
+// Length of a region along `axis`: the span of 1 %-99 % of its area.
+double LengthAlong(const Frame& f, const RegionPixels& r, const Eigen::Vector3d& axis, double* t_lo = nullptr,
+                   double* t_hi = nullptr, std::vector<double>* t_out = nullptr) {
+  const Eigen::Vector3d mean = r.m.Mean();
+  std::vector<double> t(r.index.size());
+  double lo = 1e300, hi = -1e300;
+  for (size_t k = 0; k < r.index.size(); ++k) {
+    const int i = r.index[k];
+    t[k] = (f.Point(i % f.w, i / f.w) - mean).dot(axis);
+    lo = std::min(lo, t[k]);
+    hi = std::max(hi, t[k]);
+  }
+  const int bins = std::clamp(static_cast<int>((hi - lo) / kBinMm) + 1, 1, 2000);
+  std::vector<double> area(bins, 0.0);
+  for (size_t k = 0; k < t.size(); ++k) {
+    const int b = std::clamp(static_cast<int>((t[k] - lo) / kBinMm), 0, bins - 1);
+    area[b] += f.PixelArea(f.depth.pixels()[r.index[k]]);
+  }
+  double cum = 0, a_lo = lo, a_hi = hi;
+  bool found_lo = false;
+  for (int b = 0; b < bins; ++b) {
+    cum += area[b];
+    if (!found_lo && cum >= 0.01 * r.m.area) {
+      a_lo = lo + b * kBinMm;
+      found_lo = true;
+    }
+    if (cum >= 0.99 * r.m.area) {
+      a_hi = lo + (b + 1) * kBinMm;
+      break;
+    }
+  }
+  if (t_lo) *t_lo = a_lo;
+  if (t_hi) *t_hi = a_hi;
+  if (t_out) *t_out = std::move(t);
+  return a_hi - a_lo;
+}
+
+// Cuts an arm at the wrist. The hand's end of the region is the one that does not continue
+// into a surface beyond the region (a sleeve, the rest of the arm) nor leave the image, and the
+// nearer one; from that end the width profile along the principal axis (the extent across it,
+// so missing depth inside the hand does not narrow it) is followed to the narrowest point 80 mm
+// or more from the tip: the wrist.
+bool CutAtWrist(const Frame& f, int component, RegionPixels* r) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(r->m.Covariance());
+  const Eigen::Vector3d axis = eig.eigenvectors().col(2), across = eig.eigenvectors().col(1);
+  double t_lo = 0, t_hi = 0;
+  std::vector<double> t;
+  const double length = LengthAlong(f, *r, axis, &t_lo, &t_hi, &t);
+  const HandSelectionOptions& o = f.options;
+  if (length <= o.max_hand_length_mm) return false;
+  // Which end is the hand.
+  constexpr double kEndMm = 40;
+  double z_end[2] = {0, 0}, n_end[2] = {0, 0}, border_end[2] = {0, 0}, edge_end[2] = {0, 0}, cont_end[2] = {0, 0};
+  const int w = f.w;
+  for (size_t k = 0; k < t.size(); ++k) {
+    const int e = t[k] < t_lo + kEndMm ? 0 : t[k] > t_hi - kEndMm ? 1 : -1;
+    if (e < 0) continue;
+    const int i = r->index[k];
+    const int u = i % w, v = i / w;
+    const float z = f.depth.pixels()[i];
+    z_end[e] += z;
+    n_end[e] += 1;
+    border_end[e] += u <= f.box[0] + 1 || v <= f.box[1] + 1 || u >= f.box[2] - 1 || v >= f.box[3] - 1;
+    // A boundary pixel continues when, within 3 px outwards, a pixel outside the region has
+    // depth on the same surface.
+    static constexpr int kDu[4] = {-1, 1, 0, 0}, kDv[4] = {0, 0, -1, 1};
+    bool boundary = false, continues = false;
+    for (int d = 0; d < 4; ++d) {
+      const int un = u + kDu[d], vn = v + kDv[d];
+      if (un < 0 || vn < 0 || un >= w || vn >= f.h) continue;
+      if (f.labels[vn * w + un] == component) continue;
+      boundary = true;
+      for (int step = 1; step <= 3 && !continues; ++step) {
+        const int us = u + step * kDu[d], vs = v + step * kDv[d];
+        if (us < 0 || vs < 0 || us >= w || vs >= f.h) break;
+        const float zs = f.depth(us, vs);
+        continues = f.labels[vs * w + us] != component && zs > 0 && std::abs(zs - z) <= 2 * f.Jump(z);
+      }
+    }
+    edge_end[e] += boundary;
+    cont_end[e] += continues;
+  }
+  double cost[2];
+  for (int e = 0; e < 2; ++e) {
+    const double continuation = edge_end[e] > 0 ? cont_end[e] / edge_end[e] : 0;
+    cost[e] = n_end[e] > 0 ? z_end[e] / n_end[e] + 300.0 * std::min(1.0, 10 * border_end[e] / n_end[e]) +
+                                 400.0 * continuation
+                           : 1e300;
+  }
+  const int hand_end = cost[0] <= cost[1] ? 0 : 1;
+  // Extent across the axis per bin of s, the distance from the hand's end.
+  const double tip = hand_end == 0 ? t_lo : t_hi;
+  const int bins = std::clamp(static_cast<int>(length / kBinMm) + 2, 1, 2000);
+  std::vector<double> q_min(bins, 1e300), q_max(bins, -1e300);
+  const Eigen::Vector3d mean = r->m.Mean();
+  for (size_t k = 0; k < t.size(); ++k) {
+    const double s = hand_end == 0 ? t[k] - tip : tip - t[k];
+    const int b = static_cast<int>(s / kBinMm);
+    if (b < 0 || b >= bins) continue;
+    const int i = r->index[k];
+    const double q = (f.Point(i % w, i / w) - mean).dot(across);
+    q_min[b] = std::min(q_min[b], q);
+    q_max[b] = std::max(q_max[b], q);
+  }
+  std::vector<double> extent(bins, 0.0), width(bins, 0.0);
+  for (int b = 0; b < bins; ++b) extent[b] = q_max[b] > q_min[b] ? q_max[b] - q_min[b] : 0.0;
+  for (int b = 0; b < bins; ++b) {
+    const double prev = extent[std::max(0, b - 1)], next = extent[std::min(bins - 1, b + 1)];
+    width[b] = (prev + 2 * extent[b] + next) / 4;
+  }
+  const int b_lo = static_cast<int>(80 / kBinMm);
+  const int b_hi = std::min(static_cast<int>(o.max_hand_length_mm / kBinMm), static_cast<int>((length - 30) / kBinMm));
+  int cut = b_hi;
+  if (b_hi > b_lo) {
+    double w_min = 1e300;
+    for (int b = b_lo; b <= b_hi; ++b) w_min = std::min(w_min, width[b]);
+    for (int b = b_lo; b <= b_hi; ++b) {
+      if (width[b] <= w_min + 3.0) {
+        cut = b;
+        break;
+      }
+    }
+  }
+  const double s_cut = (cut + 0.5) * kBinMm;
+  if (std::getenv("MBTRACK_SELECTION_DEBUG")) {
+    std::fprintf(stderr, "cut: length %.0f end %d (cost %.0f %.0f) cut at %.0f; widths:", length, hand_end, cost[0],
+                 cost[1], s_cut);
+    for (int b = 0; b < bins; b += 2) std::fprintf(stderr, " %.0f", width[b]);
+    std::fprintf(stderr, "\n");
+  }
+  std::vector<int> kept;
+  kept.reserve(r->index.size());
+  for (size_t k = 0; k < t.size(); ++k) {
+    const double s = hand_end == 0 ? t[k] - tip : tip - t[k];
+    if (s < s_cut) kept.push_back(r->index[k]);
+  }
+  r->index = std::move(kept);
+  Accumulate(f, r);
+  return true;
+}
+
+// Features and score of a hand part.
+HandCandidate Describe(const Frame& f, const RegionPixels& r, int component) {
+  HandCandidate c;
+  const Intrinsics& k = f.camera.intrinsics;
+  c.pixels = static_cast<int>(r.index.size());
+  c.box[0] = r.m.u0;
+  c.box[1] = r.m.v0;
+  c.box[2] = r.m.u1;
+  c.box[3] = r.m.v1;
+  c.centroid_mm = r.m.Mean();
+  c.area_mm2 = r.m.area;
+  std::vector<float> z;
+  z.reserve(r.index.size());
+  int border = 0;
+  for (int i : r.index) {
+    z.push_back(f.depth.pixels()[i]);
+    const int u = i % f.w, v = i / f.w;
+    border += u <= 1 || v <= 1 || u >= f.w - 2 || v >= f.h - 2;
+  }
+  c.border_fraction = static_cast<double>(border) / std::max<size_t>(1, r.index.size());
+  c.median_depth_mm = Percentile(z, 0.5);
+  const double z_near = Percentile(z, 0.05), z_far = Percentile(z, 0.95);
+  c.length_mm = std::max(1.0, LengthAlong(f, r, MajorAxis(r.m)));
+  c.width_mm = c.area_mm2 / c.length_mm;
+  const double mm_per_px = c.median_depth_mm / std::sqrt(k.fx * k.fy);
+
+  // The part's mask in a padded box: closed (dropouts and small holes are unknown, not
+  // background), its inscribed circle, contour, hull, fingers; and its surroundings.
+  constexpr int kPad = 10;
+  const int u0 = std::max(0, r.m.u0 - kPad), v0 = std::max(0, r.m.v0 - kPad);
+  const int u1 = std::min(f.w - 1, r.m.u1 + kPad), v1 = std::min(f.h - 1, r.m.v1 + kPad);
+  cv::Mat roi = cv::Mat::zeros(v1 - v0 + 1, u1 - u0 + 1, CV_8UC1);
+  for (int i : r.index) roi.at<std::uint8_t>(i / f.w - v0, i % f.w - u0) = 255;
+  cv::Mat closed;
+  cv::morphologyEx(roi, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  cv::Mat dist;
+  cv::distanceTransform(closed, dist, cv::DIST_L2, cv::DIST_MASK_5);
+  double r_px = 0;
+  cv::Point at;
+  cv::minMaxLoc(dist, nullptr, &r_px, nullptr, &at);
+  c.palm_radius_mm = r_px * mm_per_px;
+  {
+    // The surface depth around the circle's centre (median of the part's depths within r/2).
+    std::vector<float> around;
+    const int pu = at.x + u0, pv = at.y + v0;
+    const int rad = std::max(2, static_cast<int>(0.5 * r_px));
+    for (int v = std::max(0, pv - rad); v <= std::min(f.h - 1, pv + rad); ++v) {
+      for (int u = std::max(0, pu - rad); u <= std::min(f.w - 1, pu + rad); ++u) {
+        if (f.labels[v * f.w + u] == component && u >= u0 && u <= u1 && v >= v0 && v <= v1 &&
+            roi.at<std::uint8_t>(v - v0, u - u0)) {
+          around.push_back(f.depth(u, v));
+        }
+      }
+    }
+    const double zs = around.empty() ? c.median_depth_mm : Percentile(around, 0.5);
+    c.palm_mm = f.camera.Unproject(pu, pv, zs + f.options.palm_depth_offset_mm);
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(closed, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  size_t best = 0;
+  for (size_t i = 1; i < contours.size(); ++i) {
+    if (contours[i].size() > contours[best].size()) best = i;
+  }
+  if (!contours.empty() && contours[best].size() >= 5) {
+    std::vector<int> hull;
+    cv::convexHull(contours[best], hull, false, false);
+    std::vector<cv::Point> hull_points;
+    for (int i : hull) hull_points.push_back(contours[best][i]);
+    const double hull_area = cv::contourArea(hull_points);
+    c.solidity = hull_area > 0 ? cv::countNonZero(closed) / hull_area : 0;
+    if (hull.size() >= 3) {
+      std::sort(hull.begin(), hull.end());
+      std::vector<cv::Vec4i> defects;
+      try {
+        cv::convexityDefects(contours[best], hull, defects);
+      } catch (const cv::Exception&) {
+        defects.clear();  // self-intersecting hulls of odd shapes: no fingers counted
+      }
+      const double gap_px = 18.0 / mm_per_px;
+      for (const cv::Vec4i& d : defects) c.fingers += d[3] / 256.0 > gap_px;
+      c.fingers = std::min(c.fingers, 5);
+    }
+  }
+  // Surroundings: pixels with depth within ~8 px outside the part, not of the same region.
+  cv::Mat grown;
+  cv::dilate(closed, grown, cv::getStructuringElement(cv::MORPH_RECT, {17, 17}));
+  int ring = 0, behind = 0, occluders = 0;
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) {
+      if (!grown.at<std::uint8_t>(v - v0, u - u0) || closed.at<std::uint8_t>(v - v0, u - u0)) continue;
+      const float zr = f.depth(u, v);
+      if (!(zr > 0) || f.labels[v * f.w + u] == component) continue;
+      ++ring;
+      behind += zr > z_far + 50;
+      occluders += zr < z_near - 30;
+    }
+  }
+  c.behind_fraction = ring > 0 ? static_cast<double>(behind) / ring : 1.0;
+  c.occluder_fraction = ring > 0 ? static_cast<double>(occluders) / ring : 0.0;
+
+  // The score: a product of soft memberships (docs/hand_selection.md).
+  const double size = Soft(c.length_mm, 70, 230, 40) * Soft(c.area_mm2, 3500, 19000, 5000) *
+                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 22, 55, 10);
+  const double front = (0.3 + 0.7 * c.behind_fraction) * (1.0 - 0.8 * c.occluder_fraction);
+  const double fingers = 0.75 + 0.125 * std::min(c.fingers, 2);
+  const double inside = 1.0 - 0.5 * std::min(1.0, 20 * c.border_fraction);
+  c.score = size * front * fingers * inside;
+  return c;
+}
+
+}  // namespace
+
+std::string HandSelectionOptions::Validate() const {
+  if (init_box && !((*init_box)[2] > 0 && (*init_box)[3] > 0 && std::isfinite((*init_box)[0]) &&
+                    std::isfinite((*init_box)[1]) && std::isfinite((*init_box)[2]) && std::isfinite((*init_box)[3]))) {
+    return "--init-box needs a positive width and height (x,y,w,h in pixels)";
+  }
+  if (!(depth_jump_mm > 0 && depth_jump_mm <= 500)) return "depth jump must be in (0, 500] mm";
+  if (min_pixels < 1) return "min_pixels must be >= 1";
+  if (!(near_band_mm > 0)) return "near band must be positive";
+  if (!(max_hand_length_mm >= 100 && max_hand_length_mm <= 500)) return "max hand length must be in [100, 500] mm";
+  if (!(palm_depth_offset_mm >= 0 && palm_depth_offset_mm <= 50)) return "palm depth offset must be in [0, 50] mm";
+  if (!(min_score >= 0 && min_score <= 1)) return "min_score must be in [0, 1]";
+  if (max_candidates < 1 || max_candidates > 64) return "max_candidates must be in [1, 64]";
+  return {};
+}
+
+std::string HandCandidate::Describe() const {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "score %.3f cut %d pixels %d z %.0f len %.0f width %.0f area %.0f palm_r %.0f solid %.2f "
+                "fingers %d behind %.2f occluded %.2f border %.3f region_len %.0f",
+                score, forearm_cut ? 1 : 0, pixels, median_depth_mm, length_mm, width_mm, area_mm2,
+                palm_radius_mm, solidity, fingers, behind_fraction, occluder_fraction, border_fraction,
+                region_length_mm);
+  return buf;
+}
+
+std::vector<HandCandidate> SelectHandCandidates(const Image<float>& depth_mm, const Image<std::uint8_t>* skin,
+                                                const Camera& camera, const HandSelectionOptions& options) {
+  if (auto msg = options.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  const int w = depth_mm.width(), h = depth_mm.height();
+  if (w != camera.intrinsics.width || h != camera.intrinsics.height) {
+    throw std::invalid_argument("depth image is " + std::to_string(w) + "x" + std::to_string(h) +
+                                " but the camera is " + std::to_string(camera.intrinsics.width) + "x" +
+                                std::to_string(camera.intrinsics.height));
+  }
+  if (skin && (skin->width() != w || skin->height() != h)) {
+    throw std::invalid_argument("skin mask and depth image differ in size");
+  }
+  std::vector<HandCandidate> out;
+  if (w == 0 || h == 0) return out;
+  Frame f{depth_mm, camera, options, w, h, {0, 0, w - 1, h - 1}, {}};
+  if (options.init_box) {
+    const auto& b = *options.init_box;
+    f.box[0] = std::clamp(static_cast<int>(std::floor(b[0])), 0, w - 1);
+    f.box[1] = std::clamp(static_cast<int>(std::floor(b[1])), 0, h - 1);
+    f.box[2] = std::clamp(static_cast<int>(std::ceil(b[0] + b[2])) - 1, 0, w - 1);
+    f.box[3] = std::clamp(static_cast<int>(std::ceil(b[1] + b[3])) - 1, 0, h - 1);
+  }
+  std::vector<std::uint8_t> valid(static_cast<size_t>(w) * h, 0);
+  int any = 0;
+  for (int v = f.box[1]; v <= f.box[3]; ++v) {
+    for (int u = f.box[0]; u <= f.box[2]; ++u) {
+      const int i = v * w + u;
+      const float z = depth_mm.pixels()[i];
+      valid[i] = std::isfinite(z) && z > 0 && (!skin || skin->pixels()[i]);
+      any += valid[i];
+    }
+  }
+  if (any == 0) return out;
+  int n = LabelComponents(valid, &f);
+
+  // Components' pixel lists and moments.
+  auto collect = [&](int count) {
+    std::vector<RegionPixels> regions(count);
+    for (int v = f.box[1]; v <= f.box[3]; ++v) {
+      for (int u = f.box[0]; u <= f.box[2]; ++u) {
+        const int i = v * w + u;
+        const int l = f.labels[i];
+        if (l >= 0) regions[l].index.push_back(i);
+      }
+    }
+    for (RegionPixels& r : regions) {
+      if (static_cast<int>(r.index.size()) >= options.min_pixels) Accumulate(f, &r);
+    }
+    return regions;
+  };
+  std::vector<RegionPixels> regions = collect(n);
+
+  // Components far larger than a hand with its forearm (a body in depth alone, a skin-coloured
+  // wall): keep their near layer (the hand held in front), then split again.
+  constexpr double kHugeMm2 = 50000;
+  bool reduced = false;
+  for (RegionPixels& r : regions) {
+    if (static_cast<int>(r.index.size()) < options.min_pixels || r.m.area <= kHugeMm2) continue;
+    std::vector<float> z;
+    z.reserve(r.index.size());
+    for (int i : r.index) z.push_back(depth_mm.pixels()[i]);
+    const double near = Percentile(z, 0.005);
+    for (int i : r.index) valid[i] = depth_mm.pixels()[i] <= near + options.near_band_mm;
+    reduced = true;
+  }
+  if (reduced) {
+    n = LabelComponents(valid, &f);
+    regions = collect(n);
+  }
+
+  // Analyse the plausible components, largest area first.
+  std::vector<int> order;
+  for (int l = 0; l < n; ++l) {
+    const RegionPixels& r = regions[l];
+    if (static_cast<int>(r.index.size()) >= options.min_pixels && r.m.area >= 1500 && r.m.area <= kHugeMm2) {
+      order.push_back(l);
+    }
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return regions[a].m.area > regions[b].m.area; });
+  if (static_cast<int>(order.size()) > options.max_candidates) order.resize(options.max_candidates);
+  for (int l : order) {
+    RegionPixels& r = regions[l];
+    const int region_pixels = static_cast<int>(r.index.size());
+    const double region_length = LengthAlong(f, r, MajorAxis(r.m));
+    const bool cut = CutAtWrist(f, l, &r);
+    if (static_cast<int>(r.index.size()) < options.min_pixels) continue;
+    HandCandidate c = Describe(f, r, l);
+    c.forearm_cut = cut;
+    c.region_pixels = region_pixels;
+    c.region_length_mm = region_length;
+    if (c.score < options.min_score && !options.keep_rejected) continue;
+    c.mask = Image<std::uint8_t>(w, h, 0);
+    for (int i : r.index) c.mask.pixels()[i] = 1;
+    out.push_back(std::move(c));
+  }
+  std::sort(out.begin(), out.end(), [&](const HandCandidate& a, const HandCandidate& b) {
+    if (options.mode == HandSelectionMode::kNearest) {
+      const bool aa = a.score >= options.min_score, ba = b.score >= options.min_score;
+      if (aa != ba) return aa;
+      if (aa && a.median_depth_mm != b.median_depth_mm) return a.median_depth_mm < b.median_depth_mm;
+    }
+    return a.score > b.score;
+  });
+  return out;
+}
+
+}  // namespace mbtrack

@@ -29,6 +29,7 @@ struct Outcome {
   bool correct = false;
   int candidates = 0;
   double error_mm = -1;     // palm estimate to the true palm of the matched hand (first hand)
+  double centroid_error_mm = -1;  // the same for the candidate's centroid
   double precision = 0;     // of the chosen mask, the share of the hand's pixels
   double recall = 0;        // of the hand, the share in the chosen mask
   double ms = 0;
@@ -91,9 +92,13 @@ Outcome Judge(const std::vector<HandCandidate>& candidates, const Image<std::uin
     const double error = (cand.palm_mm - palms[best - 1]).norm();
     if (c == 0) {
       out.error_mm = error;
+      out.centroid_error_mm = (cand.centroid_mm - palms[best - 1]).norm();
       out.precision = precision;
       out.recall = recall;
-      out.describe = cand.Describe();
+      const Eigen::Vector3d d = cand.palm_mm - palms[best - 1];
+      char xyz[64];
+      std::snprintf(xyz, sizeof xyz, "palm - truth (%.0f, %.0f, %.0f) mm; ", d.x(), d.y(), d.z());
+      out.describe = xyz + cand.Describe();
     }
     if (error <= o.max_error_mm && precision >= o.min_precision) matched[best - 1] = true;
   }
@@ -159,6 +164,7 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
   char line[1024];
 
   // Synthetic person scenes.
+  int centroid_within = 0;
   int correct = 0, face = 0, none = 0, beside = 0, beside_correct = 0;
   double ms_total = 0, ms_max = 0;
   std::vector<double> errors;
@@ -191,6 +197,7 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
     Outcome r = Judge(candidates, f.hand_mask, palms, o);
     if (!candidates.empty()) r.chosen = MajorityEntity(candidates[0], f.scene_labels);
     correct += r.correct;
+    centroid_within += r.precision >= o.min_precision && r.centroid_error_mm >= 0 && r.centroid_error_mm <= o.max_error_mm;
     face += r.chosen == "face" || r.chosen == "neck";
     none += candidates.empty();
     beside += synth.person().beside_face;
@@ -205,11 +212,11 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
     }
     if (!r.correct || o.verbose) {
       std::snprintf(line, sizeof line,
-                    "%s seed %llu frame %d (%s, hand at %.0f mm, %s): chose %s, palm error %.0f mm, "
+                    "%s seed %llu frame %d (%s, hand at %.0f mm, %s): chose %s, palm error %.0f mm (centroid %.0f), "
                     "precision %.2f, recall %.2f, %d candidates; %s\n",
                     r.correct ? "ok  " : "MISS", static_cast<unsigned long long>(seed), frame,
                     synth.person().beside_face ? "beside the face" : "in front", s.distance_mm,
-                    SkinToneName(s.skin_tone), r.chosen.c_str(), r.error_mm, r.precision, r.recall,
+                    SkinToneName(s.skin_tone), r.chosen.c_str(), r.error_mm, r.centroid_error_mm, r.precision, r.recall,
                     r.candidates, r.describe.c_str());
       report << line;
     }
@@ -263,11 +270,12 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
                   "hand_beside_face_scenes: %d (%d correct)\n"
                   "face_or_neck_chosen: %d\nno_candidate: %d\n"
                   "palm_error_mm_median: %.1f\npalm_error_mm_p90: %.1f\n"
+                  "centroid_correct_pct: %.1f (the centroid instead of the palm estimate)\n"
                   "selection_ms_mean: %.2f\nselection_ms_max: %.2f\n",
                   o.scenes, static_cast<unsigned long long>(o.seed),
                   static_cast<unsigned long long>(o.seed + o.scenes - 1), o.hands, o.sensor.c_str(),
                   o.depth_only ? "depth only" : "skin + depth", beside, beside_correct, face, none, pct(0.5),
-                  pct(0.9), ms_total / o.scenes, ms_max);
+                  pct(0.9), 100.0 * centroid_within / o.scenes, ms_total / o.scenes, ms_max);
     report << line;
   }
   if (real_total > 0) {

@@ -135,6 +135,8 @@ int LabelComponents(const std::vector<std::uint8_t>& valid, Frame* f) {
 struct RegionPixels {
   std::vector<int> index;  // pixel indices
   Moments m;
+  bool has_wrist = false;
+  Eigen::Vector3d wrist_mm = Eigen::Vector3d::Zero();  // where the cut went (surface points' mean)
 };
 
 void Accumulate(const Frame& f, RegionPixels* r) {
@@ -284,10 +286,19 @@ bool CutAtWrist(const Frame& f, int component, RegionPixels* r) {
   }
   std::vector<int> kept;
   kept.reserve(r->index.size());
+  Eigen::Vector3d wrist = Eigen::Vector3d::Zero();
+  int wrist_n = 0;
   for (size_t k = 0; k < t.size(); ++k) {
     const double s = hand_end == 0 ? t[k] - tip : tip - t[k];
     if (s < s_cut) kept.push_back(r->index[k]);
+    if (std::abs(s - s_cut) < kBinMm) {
+      const int i = r->index[k];
+      wrist += f.Point(i % w, i / w);
+      ++wrist_n;
+    }
   }
+  r->has_wrist = wrist_n > 0;
+  if (wrist_n > 0) r->wrist_mm = wrist / wrist_n;
   r->index = std::move(kept);
   Accumulate(f, r);
   return true;
@@ -303,6 +314,8 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component) {
   c.box[2] = r.m.u1;
   c.box[3] = r.m.v1;
   c.centroid_mm = r.m.Mean();
+  c.has_wrist = r.has_wrist;
+  c.wrist_mm = r.wrist_mm;
   c.area_mm2 = r.m.area;
   std::vector<float> z;
   z.reserve(r.index.size());
@@ -349,6 +362,13 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component) {
     }
     const double zs = around.empty() ? c.median_depth_mm : Percentile(around, 0.5);
     c.palm_mm = f.camera.Unproject(pu, pv, zs + f.options.palm_depth_offset_mm);
+  }
+  if (r.has_wrist) {
+    // With the wrist known the palm centre is half a palm from it, towards the hand: closer than
+    // the inscribed circle, which slides into closed fingers or a remnant of forearm.
+    const Eigen::Vector3d dir = (c.centroid_mm - r.wrist_mm).normalized();
+    c.palm_mm = r.wrist_mm + f.options.wrist_to_palm_mm * dir +
+                f.options.palm_depth_offset_mm * r.wrist_mm.normalized();
   }
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(closed, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -415,6 +435,7 @@ std::string HandSelectionOptions::Validate() const {
   if (!(near_band_mm > 0)) return "near band must be positive";
   if (!(max_hand_length_mm >= 100 && max_hand_length_mm <= 500)) return "max hand length must be in [100, 500] mm";
   if (!(palm_depth_offset_mm >= 0 && palm_depth_offset_mm <= 50)) return "palm depth offset must be in [0, 50] mm";
+  if (!(wrist_to_palm_mm >= 0 && wrist_to_palm_mm <= 150)) return "wrist to palm distance must be in [0, 150] mm";
   if (!(min_score >= 0 && min_score <= 1)) return "min_score must be in [0, 1]";
   if (max_candidates < 1 || max_candidates > 64) return "max_candidates must be in [1, 64]";
   return {};

@@ -51,6 +51,8 @@ struct HandSelectionOptions {
   double max_hand_length_mm = 235.0;
   /// The palm centre lies this far behind the palm's visible surface (half the palm's thickness).
   double palm_depth_offset_mm = 12.0;
+  /// After a forearm cut the palm centre is placed this far from the wrist towards the hand.
+  double wrist_to_palm_mm = 46.0;
   /// Candidates scoring below this are not returned (unless keep_rejected).
   double min_score = 0.25;
   bool keep_rejected = false;
@@ -66,10 +68,14 @@ struct HandCandidate {
   Image<std::uint8_t> mask;  // 1 on the hand part's pixels (full frame; forearm cut away)
   double box[4] = {0, 0, 0, 0};  // pixel box u0, v0, u1, v1 of the mask (as HandSegmentation)
   Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();  // of the hand part's 3D points
-  /// Palm centre estimate: the centre of the largest inscribed circle of the hand part, at the
-  /// surface depth there plus palm_depth_offset_mm (camera frame). Within ~20 mm of the true palm
-  /// centre where the centroid is pulled towards the fingers.
+  /// Palm centre estimate (camera frame): after a forearm cut, wrist_to_palm_mm from the wrist
+  /// towards the hand part's centroid; else the centre of the hand part's largest inscribed
+  /// circle at the surface depth there; both palm_depth_offset_mm behind the surface. Closer to
+  /// the true palm centre than the centroid, which the fingers pull away from it.
   Eigen::Vector3d palm_mm = Eigen::Vector3d::Zero();
+  /// Where the forearm was cut (the mean of the surface points along the cut), when it was.
+  bool has_wrist = false;
+  Eigen::Vector3d wrist_mm = Eigen::Vector3d::Zero();
   int pixels = 0;          // of the hand part
   double score = 0;        // 0..1, higher = more hand-like
   bool forearm_cut = false;

@@ -415,7 +415,7 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component) {
 
   // The score: a product of soft memberships (docs/hand_selection.md).
   const double size = Soft(c.length_mm, 70, 230, 40) * Soft(c.area_mm2, 3500, 19000, 5000) *
-                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 22, 55, 10);
+                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 12, 55, 8);
   const double front = (0.3 + 0.7 * c.behind_fraction) * (1.0 - 0.8 * c.occluder_fraction);
   const double fingers = 0.75 + 0.125 * std::min(c.fingers, 2);
   const double inside = 1.0 - 0.5 * std::min(1.0, 20 * c.border_fraction);

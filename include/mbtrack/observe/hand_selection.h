@@ -41,7 +41,7 @@ struct HandSelectionOptions {
   std::optional<std::array<double, 4>> init_box;
   /// Neighbouring pixels further apart in depth than this (mm, at 0.75 m; scaled with depth
   /// beyond that, as the sensor's steps grow) belong to different surfaces.
-  double depth_jump_mm = 30.0;
+  double depth_jump_mm = 50.0;
   /// Components with fewer pixels are ignored.
   int min_pixels = 120;
   /// Depth only (no skin mask): a component larger than a hand is reduced to its pixels within

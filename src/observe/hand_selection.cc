@@ -264,8 +264,33 @@ bool CutAtWrist(const Frame& f, int component, RegionPixels* r) {
     const double prev = extent[std::max(0, b - 1)], next = extent[std::min(bins - 1, b + 1)];
     width[b] = (prev + 2 * extent[b] + next) / 4;
   }
-  const int b_lo = static_cast<int>(80 / kBinMm);
+  // Closing (max then min over +-10 mm): dips shorter than ~25 mm are missing depth (a shadow
+  // across the palm, a gap between curled fingers and the palm), not the wrist, which narrows
+  // for good.
+  {
+    constexpr int kHalf = 2;
+    std::vector<double> grown(bins), closed(bins);
+    for (int b = 0; b < bins; ++b) {
+      grown[b] = 0;
+      for (int d = std::max(0, b - kHalf); d <= std::min(bins - 1, b + kHalf); ++d) grown[b] = std::max(grown[b], width[d]);
+    }
+    for (int b = 0; b < bins; ++b) {
+      closed[b] = 1e300;
+      for (int d = std::max(0, b - kHalf); d <= std::min(bins - 1, b + kHalf); ++d) closed[b] = std::min(closed[b], grown[d]);
+    }
+    width = std::move(closed);
+  }
+  // The wrist lies beyond the hand's widest part (the palm with the thumb, or spread fingers).
+  int b_lo = static_cast<int>(80 / kBinMm);
   const int b_hi = std::min(static_cast<int>(o.max_hand_length_mm / kBinMm), static_cast<int>((length - 30) / kBinMm));
+  {
+    int widest = b_lo;
+    const int b_palm = std::min(b_hi, static_cast<int>(170 / kBinMm));
+    for (int b = static_cast<int>(50 / kBinMm); b <= b_palm; ++b) {
+      if (width[b] > width[widest]) widest = b;
+    }
+    b_lo = std::max(b_lo, widest);
+  }
   int cut = b_hi;
   if (b_hi > b_lo) {
     double w_min = 1e300;

@@ -284,23 +284,36 @@ bool CutAtWrist(const Frame& f, int component, RegionPixels* r) {
   int b_lo = static_cast<int>(80 / kBinMm);
   const int b_hi = std::min(static_cast<int>(o.max_hand_length_mm / kBinMm), static_cast<int>((length - 30) / kBinMm));
   {
-    int widest = b_lo;
     const int b_palm = std::min(b_hi, static_cast<int>(170 / kBinMm));
-    for (int b = static_cast<int>(50 / kBinMm); b <= b_palm; ++b) {
-      if (width[b] > width[widest]) widest = b;
+    double widest = 0;
+    for (int b = 0; b <= b_palm; ++b) widest = std::max(widest, width[b]);
+    for (int b = 0; b <= b_palm; ++b) {
+      if (width[b] >= widest - 3.0) {
+        b_lo = std::max(b_lo, b);
+        break;
+      }
     }
-    b_lo = std::max(b_lo, widest);
   }
+  // The most distal point about as narrow as the narrowest, after which the width does not
+  // grow back by more than 8 mm within 40 mm (a thumb or knuckles further down would).
   int cut = b_hi;
   if (b_hi > b_lo) {
     double w_min = 1e300;
     for (int b = b_lo; b <= b_hi; ++b) w_min = std::min(w_min, width[b]);
+    int first = -1;
     for (int b = b_lo; b <= b_hi; ++b) {
-      if (width[b] <= w_min + 3.0) {
+      if (width[b] > w_min + 3.0) continue;
+      if (first < 0) first = b;
+      double rebound = 0;
+      for (int d = b + 1; d <= std::min(bins - 1, b + static_cast<int>(40 / kBinMm)); ++d) {
+        rebound = std::max(rebound, width[d] - width[b]);
+      }
+      if (rebound <= 8.0) {
         cut = b;
         break;
       }
     }
+    if (cut == b_hi && first >= 0) cut = first;
   }
   const double s_cut = (cut + 0.5) * kBinMm;
   if (std::getenv("MBTRACK_SELECTION_DEBUG")) {

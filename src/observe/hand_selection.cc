@@ -89,6 +89,7 @@ struct Frame {
   int w, h;
   int box[4];  // u0, v0, u1, v1 considered (the init box, else the image)
   std::vector<int> labels;  // component per pixel, -1 = none
+  std::vector<int> sizes;   // pixels per component
 
   Eigen::Vector3d Point(int u, int v) const { return camera.Unproject(u, v, depth(u, v)); }
   double PixelArea(float z) const {
@@ -437,18 +438,25 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component) {
   // Surroundings: pixels with depth within ~8 px outside the part, not of the same region.
   cv::Mat grown;
   cv::dilate(closed, grown, cv::getStructuringElement(cv::MORPH_RECT, {17, 17}));
-  int ring = 0, behind = 0, occluders = 0;
+  // Missing depth there, and specks too small to be a surface (sensor noise along silhouettes),
+  // are unknown: they count 0.6 towards "behind" (out of range, or lost at the silhouette).
+  int ring = 0, unknown = 0, behind = 0, occluders = 0;
   for (int v = v0; v <= v1; ++v) {
     for (int u = u0; u <= u1; ++u) {
       if (!grown.at<std::uint8_t>(v - v0, u - u0) || closed.at<std::uint8_t>(v - v0, u - u0)) continue;
-      const float zr = f.depth(u, v);
-      if (!(zr > 0) || f.labels[v * f.w + u] == component) continue;
+      const int l = f.labels[v * f.w + u];
+      if (l == component) continue;
       ++ring;
+      const float zr = f.depth(u, v);
+      if (!(zr > 0) || (l >= 0 && f.sizes[l] < f.options.min_pixels)) {
+        ++unknown;
+        continue;
+      }
       behind += zr > z_far + 50;
       occluders += zr < z_near - 30;
     }
   }
-  c.behind_fraction = ring > 0 ? static_cast<double>(behind) / ring : 1.0;
+  c.behind_fraction = ring > 0 ? (behind + 0.6 * unknown) / ring : 0.6;
   c.occluder_fraction = ring > 0 ? static_cast<double>(occluders) / ring : 0.0;
 
   // The score: a product of soft memberships (docs/hand_selection.md).
@@ -504,7 +512,7 @@ std::vector<HandCandidate> SelectHandCandidates(const Image<float>& depth_mm, co
   }
   std::vector<HandCandidate> out;
   if (w == 0 || h == 0) return out;
-  Frame f{depth_mm, camera, options, w, h, {0, 0, w - 1, h - 1}, {}};
+  Frame f{depth_mm, camera, options, w, h, {0, 0, w - 1, h - 1}, {}, {}};
   if (options.init_box) {
     const auto& b = *options.init_box;
     f.box[0] = std::clamp(static_cast<int>(std::floor(b[0])), 0, w - 1);
@@ -535,8 +543,11 @@ std::vector<HandCandidate> SelectHandCandidates(const Image<float>& depth_mm, co
         if (l >= 0) regions[l].index.push_back(i);
       }
     }
-    for (RegionPixels& r : regions) {
-      if (static_cast<int>(r.index.size()) >= options.min_pixels) Accumulate(f, &r);
+    f.sizes.assign(count, 0);
+    for (int l = 0; l < count; ++l) {
+      RegionPixels& r = regions[l];
+      f.sizes[l] = static_cast<int>(r.index.size());
+      if (f.sizes[l] >= options.min_pixels) Accumulate(f, &r);
     }
     return regions;
   };
@@ -544,18 +555,22 @@ std::vector<HandCandidate> SelectHandCandidates(const Image<float>& depth_mm, co
 
   // Components far larger than a hand with its forearm (a body in depth alone, a skin-coloured
   // wall): keep their near layer (the hand held in front), then split again.
+  // The band narrows in rounds (x 0.6) while a component stays huge: a hand beside the face is
+  // as near as the face, and joined to it through the arm, shoulders and neck.
   constexpr double kHugeMm2 = 50000;
-  bool reduced = false;
-  for (RegionPixels& r : regions) {
-    if (static_cast<int>(r.index.size()) < options.min_pixels || r.m.area <= kHugeMm2) continue;
-    std::vector<float> z;
-    z.reserve(r.index.size());
-    for (int i : r.index) z.push_back(depth_mm.pixels()[i]);
-    const double near = Percentile(z, 0.005);
-    for (int i : r.index) valid[i] = depth_mm.pixels()[i] <= near + options.near_band_mm;
-    reduced = true;
-  }
-  if (reduced) {
+  double band = options.near_band_mm;
+  for (int round = 0; round < 3; ++round, band *= 0.6) {
+    bool reduced = false;
+    for (RegionPixels& r : regions) {
+      if (static_cast<int>(r.index.size()) < options.min_pixels || r.m.area <= kHugeMm2) continue;
+      std::vector<float> z;
+      z.reserve(r.index.size());
+      for (int i : r.index) z.push_back(depth_mm.pixels()[i]);
+      const double near = Percentile(z, 0.005);
+      for (int i : r.index) valid[i] = depth_mm.pixels()[i] <= near + band;
+      reduced = true;
+    }
+    if (!reduced) break;
     n = LabelComponents(valid, &f);
     regions = collect(n);
   }

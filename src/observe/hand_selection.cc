@@ -81,6 +81,26 @@ double Percentile(std::vector<float>& v, double q) {
   return v[k];
 }
 
+// Percentiles q[k] (ascending) of depths from a 1 mm histogram: linear time, to within 1 mm.
+template <size_t N>
+std::array<double, N> DepthPercentiles(const std::vector<float>& z, const std::array<double, N>& q) {
+  std::array<double, N> out{};
+  if (z.empty()) return out;
+  const auto [lo_it, hi_it] = std::minmax_element(z.begin(), z.end());
+  const double lo = std::floor(*lo_it);
+  const int bins = static_cast<int>(std::min(20000.0, *hi_it - lo + 1));
+  thread_local std::vector<int> hist;
+  hist.assign(bins, 0);
+  for (float v : z) ++hist[std::clamp(static_cast<int>(v - lo), 0, bins - 1)];
+  size_t cum = 0, k = 0;
+  for (int b = 0; b < bins && k < N; ++b) {
+    cum += hist[b];
+    while (k < N && cum > q[k] * (z.size() - 1)) out[k++] = lo + b + 0.5;
+  }
+  while (k < N) out[k++] = lo + bins - 0.5;
+  return out;
+}
+
 // Everything one call needs: the frame, its camera and the per-pixel component labels.
 struct Frame {
   const Image<float>& depth;
@@ -98,11 +118,43 @@ struct Frame {
   double Jump(float z) const { return options.depth_jump_mm * std::max(1.0, z / 750.0); }
 };
 
+// The analysis of one region (a component, or its hand part).
+struct RegionPixels {
+  std::vector<int> index;  // pixel indices
+  std::vector<Eigen::Vector3f> points;  // their 3D points (camera frame, mm), once analysed
+  double area = 0;         // image-plane area, mm^2 (before analysis: of every pixel)
+  Moments m;
+  bool has_wrist = false;
+  Eigen::Vector3d wrist_mm = Eigen::Vector3d::Zero();  // where the cut went (surface points' mean)
+};
+
+void Accumulate(const Frame& f, RegionPixels* r) {
+  if (r->points.size() != r->index.size()) {
+    r->points.resize(r->index.size());
+    const Intrinsics& k = f.camera.intrinsics;
+    const float ifx = static_cast<float>(1 / k.fx), ify = static_cast<float>(1 / k.fy);
+    for (size_t j = 0; j < r->index.size(); ++j) {
+      const int i = r->index[j];
+      const float z = f.depth.pixels()[i];
+      r->points[j] = {(static_cast<float>(i % f.w) - static_cast<float>(k.cx)) * ifx * z,
+                      (static_cast<float>(i / f.w) - static_cast<float>(k.cy)) * ify * z, z};
+    }
+  }
+  r->m = Moments();
+  for (size_t j = 0; j < r->index.size(); ++j) {
+    const int i = r->index[j];
+    const Eigen::Vector3d p = r->points[j].cast<double>();
+    r->m.Add(i % f.w, i / f.w, p, f.PixelArea(static_cast<float>(p.z())));
+  }
+  r->area = r->m.area;
+}
+
 // Labels the 4-connected components of the `valid` pixels in which neighbours' depths differ by
-// at most Frame::Jump; returns the number of components (labels 0..n-1, -1 elsewhere).
-int LabelComponents(const std::vector<std::uint8_t>& valid, Frame* f) {
+// at most Frame::Jump (f->labels: 0..n-1, -1 elsewhere) and returns them with their pixels and
+// image-plane areas (f->sizes: pixels per component).
+std::vector<RegionPixels> LabelComponents(const std::vector<std::uint8_t>& valid, Frame* f) {
   const int w = f->w;
-  thread_local std::vector<int> parent;
+  std::vector<int>& parent = f->labels;  // union-find first, labels in the end
   parent.assign(static_cast<size_t>(w) * f->h, -1);
   for (int v = f->box[1]; v <= f->box[3]; ++v) {
     const float* row = f->depth.row(v);
@@ -117,36 +169,29 @@ int LabelComponents(const std::vector<std::uint8_t>& valid, Frame* f) {
       if (up && valid[i - w] && std::abs(up[u] - z) <= jump) Unite(parent, i, i - w);
     }
   }
-  // A set's root is its smallest index, so in index order it is labelled before its members.
-  std::vector<int>& labels = f->labels;
-  labels.assign(static_cast<size_t>(w) * f->h, -1);
-  int n = 0;
+  // Parents point to smaller indices (a root is its set's smallest index), so in index order a
+  // pixel's parent already holds its label when the pixel is reached: labels replace parents.
+  std::vector<RegionPixels> regions;
   for (int v = f->box[1]; v <= f->box[3]; ++v) {
     for (int u = f->box[0]; u <= f->box[2]; ++u) {
       const int i = v * w + u;
-      if (parent[i] < 0) continue;
-      const int root = Find(parent, i);
-      labels[i] = root == i ? n++ : labels[root];
+      const int p = parent[i];
+      if (p == -1) continue;
+      int label;
+      if (p == i) {
+        label = static_cast<int>(regions.size());
+        regions.emplace_back();
+      } else {
+        label = parent[p];
+      }
+      parent[i] = label;
+      regions[label].index.push_back(i);
+      regions[label].area += f->PixelArea(f->depth.pixels()[i]);
     }
   }
-  return n;
-}
-
-// The analysis of one region (a component, or its hand part).
-struct RegionPixels {
-  std::vector<int> index;  // pixel indices
-  Moments m;
-  bool has_wrist = false;
-  Eigen::Vector3d wrist_mm = Eigen::Vector3d::Zero();  // where the cut went (surface points' mean)
-};
-
-void Accumulate(const Frame& f, RegionPixels* r) {
-  r->m = Moments();
-  for (int i : r->index) {
-    const int u = i % f.w, v = i / f.w;
-    const float z = f.depth.pixels()[i];
-    r->m.Add(u, v, f.Point(u, v), f.PixelArea(z));
-  }
+  f->sizes.resize(regions.size());
+  for (size_t l = 0; l < regions.size(); ++l) f->sizes[l] = static_cast<int>(regions[l].index.size());
+  return regions;
 }
 
 // Principal axis of a region's 3D points (unit; largest spread).
@@ -162,8 +207,7 @@ double LengthAlong(const Frame& f, const RegionPixels& r, const Eigen::Vector3d&
   std::vector<double> t(r.index.size());
   double lo = 1e300, hi = -1e300;
   for (size_t k = 0; k < r.index.size(); ++k) {
-    const int i = r.index[k];
-    t[k] = (f.Point(i % f.w, i / f.w) - mean).dot(axis);
+    t[k] = (r.points[k].cast<double>() - mean).dot(axis);
     lo = std::min(lo, t[k]);
     hi = std::max(hi, t[k]);
   }
@@ -197,12 +241,13 @@ double LengthAlong(const Frame& f, const RegionPixels& r, const Eigen::Vector3d&
 // nearer one; from that end the width profile along the principal axis (the extent across it,
 // so missing depth inside the hand does not narrow it) is followed to the narrowest point 80 mm
 // or more from the tip: the wrist.
-bool CutAtWrist(const Frame& f, int component, RegionPixels* r) {
+bool CutAtWrist(const Frame& f, int component, RegionPixels* r, double* region_length) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(r->m.Covariance());
   const Eigen::Vector3d axis = eig.eigenvectors().col(2), across = eig.eigenvectors().col(1);
   double t_lo = 0, t_hi = 0;
   std::vector<double> t;
   const double length = LengthAlong(f, *r, axis, &t_lo, &t_hi, &t);
+  *region_length = length;
   const HandSelectionOptions& o = f.options;
   if (length <= o.max_hand_length_mm) return false;
   // Which end is the hand.
@@ -254,8 +299,7 @@ bool CutAtWrist(const Frame& f, int component, RegionPixels* r) {
     const double s = hand_end == 0 ? t[k] - tip : tip - t[k];
     const int b = static_cast<int>(s / kBinMm);
     if (b < 0 || b >= bins) continue;
-    const int i = r->index[k];
-    const double q = (f.Point(i % w, i / w) - mean).dot(across);
+    const double q = (r->points[k].cast<double>() - mean).dot(across);
     q_min[b] = std::min(q_min[b], q);
     q_max[b] = std::max(q_max[b], q);
   }
@@ -324,27 +368,32 @@ bool CutAtWrist(const Frame& f, int component, RegionPixels* r) {
     std::fprintf(stderr, "\n");
   }
   std::vector<int> kept;
+  std::vector<Eigen::Vector3f> kept_points;
   kept.reserve(r->index.size());
+  kept_points.reserve(r->index.size());
   Eigen::Vector3d wrist = Eigen::Vector3d::Zero();
   int wrist_n = 0;
   for (size_t k = 0; k < t.size(); ++k) {
     const double s = hand_end == 0 ? t[k] - tip : tip - t[k];
-    if (s < s_cut) kept.push_back(r->index[k]);
+    if (s < s_cut) {
+      kept.push_back(r->index[k]);
+      kept_points.push_back(r->points[k]);
+    }
     if (std::abs(s - s_cut) < kBinMm) {
-      const int i = r->index[k];
-      wrist += f.Point(i % w, i / w);
+      wrist += r->points[k].cast<double>();
       ++wrist_n;
     }
   }
   r->has_wrist = wrist_n > 0;
   if (wrist_n > 0) r->wrist_mm = wrist / wrist_n;
   r->index = std::move(kept);
+  r->points = std::move(kept_points);
   Accumulate(f, r);
   return true;
 }
 
 // Features and score of a hand part.
-HandCandidate Describe(const Frame& f, const RegionPixels& r, int component) {
+HandCandidate Describe(const Frame& f, const RegionPixels& r, int component, double known_length) {
   HandCandidate c;
   const Intrinsics& k = f.camera.intrinsics;
   c.pixels = static_cast<int>(r.index.size());
@@ -365,9 +414,10 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component) {
     border += u <= 1 || v <= 1 || u >= f.w - 2 || v >= f.h - 2;
   }
   c.border_fraction = static_cast<double>(border) / std::max<size_t>(1, r.index.size());
-  c.median_depth_mm = Percentile(z, 0.5);
-  const double z_near = Percentile(z, 0.05), z_far = Percentile(z, 0.95);
-  c.length_mm = std::max(1.0, LengthAlong(f, r, MajorAxis(r.m)));
+  const auto zq = DepthPercentiles<3>(z, {0.05, 0.5, 0.95});
+  c.median_depth_mm = zq[1];
+  const double z_near = zq[0], z_far = zq[2];
+  c.length_mm = std::max(1.0, known_length > 0 ? known_length : LengthAlong(f, r, MajorAxis(r.m)));
   c.width_mm = c.area_mm2 / c.length_mm;
   const double mm_per_px = c.median_depth_mm / std::sqrt(k.fx * k.fy);
 
@@ -381,7 +431,7 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component) {
   cv::Mat closed;
   cv::morphologyEx(roi, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
   cv::Mat dist;
-  cv::distanceTransform(closed, dist, cv::DIST_L2, cv::DIST_MASK_5);
+  cv::distanceTransform(closed, dist, cv::DIST_L2, cv::DIST_MASK_3);
   double r_px = 0;
   cv::Point at;
   cv::minMaxLoc(dist, nullptr, &r_px, nullptr, &at);
@@ -531,27 +581,9 @@ std::vector<HandCandidate> SelectHandCandidates(const Image<float>& depth_mm, co
     }
   }
   if (any == 0) return out;
-  int n = LabelComponents(valid, &f);
 
   // Components' pixel lists and moments.
-  auto collect = [&](int count) {
-    std::vector<RegionPixels> regions(count);
-    for (int v = f.box[1]; v <= f.box[3]; ++v) {
-      for (int u = f.box[0]; u <= f.box[2]; ++u) {
-        const int i = v * w + u;
-        const int l = f.labels[i];
-        if (l >= 0) regions[l].index.push_back(i);
-      }
-    }
-    f.sizes.assign(count, 0);
-    for (int l = 0; l < count; ++l) {
-      RegionPixels& r = regions[l];
-      f.sizes[l] = static_cast<int>(r.index.size());
-      if (f.sizes[l] >= options.min_pixels) Accumulate(f, &r);
-    }
-    return regions;
-  };
-  std::vector<RegionPixels> regions = collect(n);
+  std::vector<RegionPixels> regions = LabelComponents(valid, &f);
 
   // Components far larger than a hand with its forearm (a body in depth alone, a skin-coloured
   // wall): keep their near layer (the hand held in front), then split again.
@@ -562,36 +594,36 @@ std::vector<HandCandidate> SelectHandCandidates(const Image<float>& depth_mm, co
   for (int round = 0; round < 3; ++round, band *= 0.6) {
     bool reduced = false;
     for (RegionPixels& r : regions) {
-      if (static_cast<int>(r.index.size()) < options.min_pixels || r.m.area <= kHugeMm2) continue;
+      if (static_cast<int>(r.index.size()) < options.min_pixels || r.area <= kHugeMm2) continue;
       std::vector<float> z;
       z.reserve(r.index.size());
       for (int i : r.index) z.push_back(depth_mm.pixels()[i]);
-      const double near = Percentile(z, 0.005);
+      const double near = DepthPercentiles<1>(z, {0.005})[0];
       for (int i : r.index) valid[i] = depth_mm.pixels()[i] <= near + band;
       reduced = true;
     }
     if (!reduced) break;
-    n = LabelComponents(valid, &f);
-    regions = collect(n);
+    regions = LabelComponents(valid, &f);
   }
 
   // Analyse the plausible components, largest area first.
   std::vector<int> order;
-  for (int l = 0; l < n; ++l) {
+  for (int l = 0; l < static_cast<int>(regions.size()); ++l) {
     const RegionPixels& r = regions[l];
-    if (static_cast<int>(r.index.size()) >= options.min_pixels && r.m.area >= 1500 && r.m.area <= kHugeMm2) {
+    if (static_cast<int>(r.index.size()) >= options.min_pixels && r.area >= 1500 && r.area <= kHugeMm2) {
       order.push_back(l);
     }
   }
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return regions[a].m.area > regions[b].m.area; });
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return regions[a].area > regions[b].area; });
   if (static_cast<int>(order.size()) > options.max_candidates) order.resize(options.max_candidates);
   for (int l : order) {
     RegionPixels& r = regions[l];
+    Accumulate(f, &r);
     const int region_pixels = static_cast<int>(r.index.size());
-    const double region_length = LengthAlong(f, r, MajorAxis(r.m));
-    const bool cut = CutAtWrist(f, l, &r);
+    double region_length = 0;
+    const bool cut = CutAtWrist(f, l, &r, &region_length);
     if (static_cast<int>(r.index.size()) < options.min_pixels) continue;
-    HandCandidate c = Describe(f, r, l);
+    HandCandidate c = Describe(f, r, l, cut ? 0.0 : region_length);
     c.forearm_cut = cut;
     c.region_pixels = region_pixels;
     c.region_length_mm = region_length;

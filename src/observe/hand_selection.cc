@@ -529,6 +529,7 @@ std::string HandSelectionOptions::Validate() const {
   if (!(depth_jump_mm > 0 && depth_jump_mm <= 500)) return "depth jump must be in (0, 500] mm";
   if (min_pixels < 1) return "min_pixels must be >= 1";
   if (!(near_band_mm > 0)) return "near band must be positive";
+  if (!(depth_only_max_behind_mm > 0)) return "depth-only range behind the nearest surface must be positive";
   if (!(max_hand_length_mm >= 100 && max_hand_length_mm <= 500)) return "max hand length must be in [100, 500] mm";
   if (!(palm_depth_offset_mm >= 0 && palm_depth_offset_mm <= 50)) return "palm depth offset must be in [0, 50] mm";
   if (!(wrist_to_palm_mm >= 0 && wrist_to_palm_mm <= 150)) return "wrist to palm distance must be in [0, 150] mm";
@@ -581,6 +582,17 @@ std::vector<HandCandidate> SelectHandCandidates(const Image<float>& depth_mm, co
     }
   }
   if (any == 0) return out;
+  if (!skin) {
+    // Depth alone: the hand is held towards the camera; surfaces far behind the nearest one (the
+    // room) are not searched.
+    std::vector<float> z;
+    z.reserve(any);
+    for (size_t i = 0; i < valid.size(); ++i) {
+      if (valid[i]) z.push_back(depth_mm.pixels()[i]);
+    }
+    const double limit = DepthPercentiles<1>(z, {0.002})[0] + options.depth_only_max_behind_mm;
+    for (size_t i = 0; i < valid.size(); ++i) valid[i] = valid[i] && depth_mm.pixels()[i] <= limit;
+  }
 
   // Components' pixel lists and moments.
   std::vector<RegionPixels> regions = LabelComponents(valid, &f);

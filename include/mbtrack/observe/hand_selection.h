@@ -47,6 +47,8 @@ struct HandSelectionOptions {
   /// Depth only (no skin mask): a component larger than a hand is reduced to its pixels within
   /// this of its nearest depth (the hand held in front), then split again.
   double near_band_mm = 220.0;
+  /// Depth only: surfaces further than this behind the frame's nearest one are not searched.
+  double depth_only_max_behind_mm = 1000.0;
   /// Regions longer than this (mm) are arms: cut at the wrist.
   double max_hand_length_mm = 235.0;
   /// The palm centre lies this far behind the palm's visible surface (half the palm's thickness).

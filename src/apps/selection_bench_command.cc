@@ -164,7 +164,7 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
   char line[1024];
 
   // Synthetic person scenes.
-  int centroid_within = 0;
+  int centroid_within = 0, non_hand_accepted = 0;
   int correct = 0, face = 0, none = 0, beside = 0, beside_correct = 0;
   double ms_total = 0, ms_max = 0;
   std::vector<double> errors;
@@ -196,6 +196,15 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
     }
     Outcome r = Judge(candidates, f.hand_mask, palms, o);
     if (!candidates.empty()) r.chosen = MajorityEntity(candidates[0], f.scene_labels);
+    bool other_accepted = false;  // a face, neck or arm among the accepted candidates
+    for (size_t c = 1; c < candidates.size(); ++c) {
+      const std::string e = MajorityEntity(candidates[c], f.scene_labels);
+      if (e != "hand" && e != "second_hand") {
+        other_accepted = true;
+        if (o.verbose) report << "  also accepted: " << e << ": " << candidates[c].Describe() << "\n";
+      }
+    }
+    non_hand_accepted += other_accepted;
     correct += r.correct;
     centroid_within += r.precision >= o.min_precision && r.centroid_error_mm >= 0 && r.centroid_error_mm <= o.max_error_mm;
     face += r.chosen == "face" || r.chosen == "neck";
@@ -205,7 +214,7 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
     ms_total += ms;
     ms_max = std::max(ms_max, ms);
     if (r.error_mm >= 0) errors.push_back(r.error_mm);
-    if (!r.correct && !o.dump_dir.empty()) {
+    if ((!r.correct || other_accepted) && !o.dump_dir.empty()) {
       fs::create_directories(o.dump_dir);
       DumpScene((fs::path(o.dump_dir) / ("scene_" + std::to_string(seed) + ".png")).string(), f.rgb, candidates,
                 f.hand_mask);
@@ -269,12 +278,13 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
                   "scenes: %d (seeds %llu-%llu, %d hand(s), sensor %s, %s)\n"
                   "hand_beside_face_scenes: %d (%d correct)\n"
                   "face_or_neck_chosen: %d\nno_candidate: %d\n"
+                  "scenes_with_a_non_hand_candidate_accepted: %d\n"
                   "palm_error_mm_median: %.1f\npalm_error_mm_p90: %.1f\n"
                   "centroid_correct_pct: %.1f (the centroid instead of the palm estimate)\n"
                   "selection_ms_mean: %.2f\nselection_ms_max: %.2f\n",
                   o.scenes, static_cast<unsigned long long>(o.seed),
                   static_cast<unsigned long long>(o.seed + o.scenes - 1), o.hands, o.sensor.c_str(),
-                  o.depth_only ? "depth only" : "skin + depth", beside, beside_correct, face, none, pct(0.5),
+                  o.depth_only ? "depth only" : "skin + depth", beside, beside_correct, face, none, non_hand_accepted, pct(0.5),
                   pct(0.9), 100.0 * centroid_within / o.scenes, ms_total / o.scenes, ms_max);
     report << line;
   }

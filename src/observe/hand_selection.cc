@@ -419,6 +419,10 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component, dou
   const double z_near = zq[0], z_far = zq[2];
   c.length_mm = std::max(1.0, known_length > 0 ? known_length : LengthAlong(f, r, MajorAxis(r.m)));
   c.width_mm = c.area_mm2 / c.length_mm;
+  {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(r.m.Covariance());
+    c.thickness_mm = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+  }
   const double mm_per_px = c.median_depth_mm / std::sqrt(k.fx * k.fy);
 
   // The part's mask in a padded box: closed (dropouts and small holes are unknown, not
@@ -511,8 +515,10 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component, dou
 
   // The score: a product of soft memberships (docs/hand_selection.md).
   const double size = Soft(c.length_mm, 70, 230, 40) * Soft(c.area_mm2, 3500, 19000, 5000) *
-                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 12, 55, 8);
-  const double front = (0.3 + 0.7 * c.behind_fraction) * (1.0 - 0.8 * c.occluder_fraction);
+                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 12, 45, 8);
+  // A hand held up has the body or the room behind it and nothing in front of it; a face or a
+  // neck has the hand, the chin or hair in front of parts of it.
+  const double front = Soft(c.behind_fraction, 0.55, 1.0, 0.25) * Soft(c.occluder_fraction, 0.0, 0.1, 0.25);
   const double fingers = 0.75 + 0.125 * std::min(c.fingers, 2);
   const double inside = 1.0 - 0.5 * std::min(1.0, 20 * c.border_fraction);
   c.score = size * front * fingers * inside;
@@ -541,10 +547,10 @@ std::string HandSelectionOptions::Validate() const {
 std::string HandCandidate::Describe() const {
   char buf[400];
   std::snprintf(buf, sizeof buf,
-                "score %.3f cut %d pixels %d z %.0f len %.0f width %.0f area %.0f palm_r %.0f solid %.2f "
+                "score %.3f cut %d pixels %d z %.0f len %.0f width %.0f area %.0f palm_r %.0f thick %.1f solid %.2f "
                 "fingers %d behind %.2f occluded %.2f border %.3f region_len %.0f",
                 score, forearm_cut ? 1 : 0, pixels, median_depth_mm, length_mm, width_mm, area_mm2,
-                palm_radius_mm, solidity, fingers, behind_fraction, occluder_fraction, border_fraction,
+                palm_radius_mm, thickness_mm, solidity, fingers, behind_fraction, occluder_fraction, border_fraction,
                 region_length_mm);
   return buf;
 }

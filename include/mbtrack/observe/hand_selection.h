@@ -90,6 +90,7 @@ struct HandCandidate {
   double width_mm = 0;           // mean width: area / length
   double area_mm2 = 0;           // visible surface area projected on the image plane
   double palm_radius_mm = 0;     // largest inscribed circle
+  double thickness_mm = 0;       // spread off the best-fitting plane (a face's relief is larger)
   double solidity = 0;           // area / convex hull area (image)
   int fingers = 0;               // convexity defects deeper than a finger gap
   double behind_fraction = 0;    // of the surrounding pixels with depth, the share >= 50 mm behind

@@ -167,6 +167,8 @@ void RegisterDataCommands(CLI::App* app) {
                 "wall_desk, none (only the hand) or person (face, torso, arms; the hand in front or beside)");
   s->add_option("--dropout-pct", synth->synth.dropout_pct, "Random depth dropouts (percent of pixels)");
   s->add_flag("--clean", synth->clean, "No quantisation, shadows, silhouette band or dropouts");
+  s->add_flag("!--no-hands", synth->synth.show_hands,
+              "Draw no hand (a person's arms hang down): ground truth says no_hand, e.g. for a face-only check");
   s->add_option("--sensor", synth->sensor,
                 "default, kinect1 (Kinect v1: noise, silhouette/grazing/hole losses) or clean (= --clean); "
                 "--depth-noise-mm and --dropout-pct override the preset's");

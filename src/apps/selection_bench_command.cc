@@ -164,7 +164,7 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
   char line[1024];
 
   // Synthetic person scenes.
-  int centroid_within = 0, non_hand_accepted = 0;
+  int centroid_within = 0, non_hand_accepted = 0, false_accepts = 0;
   int correct = 0, face = 0, none = 0, beside = 0, beside_correct = 0;
   double ms_total = 0, ms_max = 0;
   std::vector<double> errors;
@@ -182,6 +182,7 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
     s.skin_tone = static_cast<SkinTone>(rng.UniformInt(5));
     s.ApplySensorPreset(sensor);
     const int frame = static_cast<int>(rng.UniformInt(s.frames));
+    s.show_hands = !o.no_hands;
     const SequenceSynthesizer synth(s);
     const SynthFrame f = synth.Render(frame);
     const Image<std::uint8_t> skin = DetectSkin(skin_model, f.rgb, skin_options);
@@ -189,6 +190,16 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
     const std::vector<HandCandidate> candidates =
         SelectHandCandidates(f.depth_mm, o.depth_only ? nullptr : &skin, synth.camera(), o.selection);
     const double ms = Milliseconds(start);
+    if (o.no_hands) {
+      false_accepts += !candidates.empty();
+      ms_total += ms;
+      ms_max = std::max(ms_max, ms);
+      if (!candidates.empty()) {
+        report << "FALSE seed " << seed << ": accepted " << MajorityEntity(candidates[0], f.scene_labels) << ": "
+               << candidates[0].Describe() << "\n";
+      }
+      continue;
+    }
     std::vector<Eigen::Vector3d> palms;
     for (int h = 0; h < o.hands; ++h) {
       const auto p = synth.params(frame).subspan(h * kHandParams, 3);
@@ -269,7 +280,7 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
     report << line;
   }
 
-  if (o.scenes > 0) {
+  if (o.scenes > 0 && !o.no_hands) {
     std::sort(errors.begin(), errors.end());
     const auto pct = [&](double q) {
       return errors.empty() ? 0.0 : errors[std::min(errors.size() - 1, static_cast<size_t>(q * errors.size()))];
@@ -293,7 +304,11 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
                   100.0 * real_ok / real_total);
     report << line;
   }
-  if (o.scenes > 0) {
+  if (o.scenes > 0 && o.no_hands) {
+    std::snprintf(line, sizeof line, "no_hand_scenes: %d\nselection_ms_mean: %.2f\nno_hand_false_accept_pct: %.1f",
+                  o.scenes, ms_total / o.scenes, 100.0 * false_accepts / o.scenes);
+    report << line;
+  } else if (o.scenes > 0) {
     std::snprintf(line, sizeof line, "selection_correct_pct: %.1f", 100.0 * correct / o.scenes);
     report << line;
   }
@@ -312,6 +327,7 @@ void RegisterSelectionBenchCommand(CLI::App* bench) {
   c->add_option("--hands", o->hands, "1, or 2 (both hands must be among the two best candidates)");
   c->add_option("--sensor", o->sensor, "default, kinect1 or clean");
   c->add_flag("--depth-only", o->depth_only, "No skin mask: regions from depth alone");
+  c->add_flag("--no-hands", o->no_hands, "Scenes without a hand: count false accepts");
   c->add_option("--real", o->real_dirs, "Sequence folder whose first frame is scored too (repeat)");
   c->add_flag("--verbose", o->verbose, "A line per scene");
   c->add_option("--dump", o->dump_dir, "Write an image of each missed scene into this folder");

@@ -693,14 +693,22 @@ PersonLayout DrawPerson(const SynthOptions& o, std::span<const HandModel> models
   statics->push_back(MakeEllipticCone(torso_top, torso_top + Eigen::Vector3d(0, 1000, 0), torso_half_width,
                                       torso_half_depth / torso_half_width, 1.0, Eigen::Vector3d::UnitX(),
                                       kTorsoLabel, true));
-  if (hands == 1) {  // the other arm hangs at the body's side: sleeve, then a skin forearm
-    const Eigen::Vector3d shoulder(head.x() + side[0] * (torso_half_width - 45), shoulder_y + 35, torso_z);
-    const Eigen::Vector3d elbow = shoulder + Eigen::Vector3d(side[0] * 25, 300, 10);
+  // Arms hanging at the body's sides: sleeve, then a skin forearm. With one hand shown, the
+  // other arm; with no hand shown, both.
+  std::vector<double> hanging;  // +1: on the body's +x side
+  if (!o.show_hands) {
+    hanging = {1.0, -1.0};
+  } else if (hands == 1) {
+    hanging = {side[0]};
+  }
+  for (double hs : hanging) {
+    const Eigen::Vector3d shoulder(head.x() + hs * (torso_half_width - 45), shoulder_y + 35, torso_z);
+    const Eigen::Vector3d elbow = shoulder + Eigen::Vector3d(hs * 25, 300, 10);
     const double r = person.elbow_half_width_mm;
     statics->push_back(MakeEllipticCone(shoulder, elbow, 50, 1.0, (r + 3) / 50, Eigen::Vector3d::UnitX(),
                                         kSleeveLabel, false));
     statics->push_back(MakeEllipsoid(elbow, Eigen::Vector3d::Constant(r + 3), kSleeveLabel));
-    statics->push_back(MakeEllipticCone(elbow, elbow + Eigen::Vector3d(side[0] * 10, person.forearm_length_mm, -20),
+    statics->push_back(MakeEllipticCone(elbow, elbow + Eigen::Vector3d(hs * 10, person.forearm_length_mm, -20),
                                         r, kForearmThickness, person.wrist_half_width_mm / r,
                                         Eigen::Vector3d::UnitX(), kForearmLabel + 2, true));
   }
@@ -1120,13 +1128,14 @@ void SequenceSynthesizer::Render(int i, SynthFrame* frame, SynthScratch* scratch
   // Both hands in one primitive list, so the renderer resolves their mutual occlusions.
   std::array<Primitive, 2 * (kHandPrimitives + kArmPrimitives)> prims;
   const std::span<const double> params = params_.at(i);
-  for (int hand = 0; hand < num_hands(); ++hand) {
+  const int shown = o.show_hands ? num_hands() : 0;
+  for (int hand = 0; hand < shown; ++hand) {
     decoders_[hand].Decode(params.subspan(hand * kHandParams, kHandParams),
                            std::span(prims).subspan(hand * kHandPrimitives, kHandPrimitives));
   }
-  int num_prims = num_hands() * kHandPrimitives;
+  int num_prims = shown * kHandPrimitives;
   const bool person = o.scene == SynthScene::kPerson;
-  if (person) num_prims += MakeArms(person_, models_, params, std::span(prims).subspan(num_prims));
+  if (person && o.show_hands) num_prims += MakeArms(person_, models_, params, std::span(prims).subspan(num_prims));
   std::vector<std::uint32_t>& keys = scratch->keys;
   keys.resize(static_cast<size_t>(w) * h);
   RenderTile(std::span<const Primitive>(prims.data(), num_prims), camera_, keys);
@@ -1354,6 +1363,13 @@ SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& o) {
   });
   PoseRecordWriter gt((fs::path(dir) / "groundtruth.jsonl").string());
   for (int i = 0; i < o.frames; ++i) {
+    if (!o.show_hands) {
+      PoseRecord none;
+      none.frame = i;
+      none.status = "no_hand";
+      gt.Write(none);
+      continue;
+    }
     gt.Write(o.hands == 2 ? MakePoseRecord(i, synth.models(), synth.params(i))
                           : MakePoseRecord(i, synth.model(), synth.params(i)));
   }

@@ -131,6 +131,10 @@ struct SynthOptions {
   /// Depth PNG units in mm (camera.json's depth_scale_mm).
   double depth_scale_mm = 1.0;
 
+  /// false: the hands (and, in a person scene, their forearms) are not drawn; a person's arms
+  /// hang at the sides. Ground truth then says {"frame": i, "status": "no_hand"}: the input for
+  /// "no hand in view" and "a face only" checks.
+  bool show_hands = true;
   bool write_masks = true;  // mask/000000.png: the true hand silhouette
   int threads = 0;          // 0 = all cores
 

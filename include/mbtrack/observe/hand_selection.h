@@ -56,7 +56,7 @@ struct HandSelectionOptions {
   /// After a forearm cut the palm centre is placed this far from the wrist towards the hand.
   double wrist_to_palm_mm = 46.0;
   /// Candidates scoring below this are not returned (unless keep_rejected).
-  double min_score = 0.25;
+  double min_score = 0.35;
   bool keep_rejected = false;
   /// At most this many candidates are analysed and returned (the largest-area components first).
   int max_candidates = 6;

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 
 namespace mbtrack {
@@ -361,12 +360,6 @@ bool CutAtWrist(const Frame& f, int component, RegionPixels* r, double* region_l
     if (cut == b_hi && first >= 0) cut = first;
   }
   const double s_cut = (cut + 0.5) * kBinMm;
-  if (std::getenv("MBTRACK_SELECTION_DEBUG")) {
-    std::fprintf(stderr, "cut: length %.0f end %d (cost %.0f %.0f) cut at %.0f; widths:", length, hand_end, cost[0],
-                 cost[1], s_cut);
-    for (int b = 0; b < bins; b += 2) std::fprintf(stderr, " %.0f", width[b]);
-    std::fprintf(stderr, "\n");
-  }
   std::vector<int> kept;
   std::vector<Eigen::Vector3f> kept_points;
   kept.reserve(r->index.size());

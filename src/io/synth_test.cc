@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -64,6 +65,56 @@ TEST(Synth, SameSeedSameFilesWhateverTheThreads) {
   o.frames = 2;
   WriteSynthSequence(a.string(), o);
   EXPECT_EQ(SequenceReader::Open(a.string(), SequenceFormat::kMbtrack).num_frames(), 2);
+}
+
+// FNV-1a over a frame's sensor depth (float bits), colour and mask.
+std::uint64_t FrameHash(const SynthFrame& f) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto eat = [&](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001b3ULL;
+  };
+  eat(f.depth_mm.pixels().data(), f.depth_mm.pixels().size() * sizeof(float));
+  eat(f.rgb.pixels().data(), f.rgb.pixels().size() * sizeof(Rgb8));
+  eat(f.hand_mask.pixels().data(), f.hand_mask.pixels().size());
+  return h;
+}
+
+// The default sensor and scenes are what the project's recorded results were made with: new
+// sensor presets and scenes must leave them bit for bit as they were. The hashes were taken
+// before the presets existed (x86-64, this project's toolchain; another libm or compiler may
+// legitimately differ: then regenerate them from a commit before the change).
+TEST(Synth, DefaultOutputIsUnchanged) {
+  struct Case {
+    const char* name;
+    SynthOptions options;
+    std::uint64_t hash;
+  };
+  std::vector<Case> cases;
+  SynthOptions one = Small(3);
+  one.depth_noise_mm = 3;
+  one.skin_flip_pct = 2;
+  cases.push_back({"one hand, noise and flips", one, 0xefbd9364ea7c3028ULL});
+  SynthOptions plain = Small(3);
+  plain.distance_mm = 1200;
+  plain.view_azimuth_deg = 30;
+  cases.push_back({"one hand, 1.2 m, view 30", plain, 0x76498a35595607c2ULL});
+  SynthOptions two = Small(3);
+  two.hands = 2;
+  two.motion = HandMotion::kInteraction;
+  two.distance_mm = 600;
+  cases.push_back({"two hands", two, 0x0ab829d667c631dcULL});
+  SynthOptions clean = Small(3);
+  clean.DisableSensorEffects();
+  clean.scene = SynthScene::kNone;
+  clean.side = Side::kLeft;
+  cases.push_back({"clean, no scene, left", clean, 0xebadc276139511daULL});
+  for (const Case& c : cases) {
+    const SequenceSynthesizer synth(c.options);
+    std::uint64_t h = 0;
+    for (int i = 0; i < 3; ++i) h = h * 31 + FrameHash(synth.Render(i));
+    EXPECT_EQ(h, c.hash) << c.name << ": got 0x" << std::hex << h;
+  }
 }
 
 TEST(Synth, GroundTruthKeypointsProjectOntoTheRenderedHand) {
@@ -238,6 +289,203 @@ TEST(Synth, SensorLossesAreWhereAKinectLosesDepth) {
     dropped += drop.depth_mm.pixels()[i] == 0;
   }
   EXPECT_NEAR(100.0 * dropped / valid, 5.0, 0.3);
+}
+
+TEST(Synth, SensorPresetsSetTheSensorAlone) {
+  SynthOptions o = Small(1);
+  o.distance_mm = 800;
+  o.ApplySensorPreset(SensorPreset::kKinect1);
+  EXPECT_EQ(o.depth_noise_mm, 1.5);
+  EXPECT_EQ(o.silhouette_band_px, 2);
+  EXPECT_EQ(o.silhouette_drop_probability, 0.6);
+  EXPECT_GT(o.grazing_angle_deg, 0);
+  EXPECT_GT(o.holes_per_frame, 0);
+  EXPECT_EQ(o.distance_mm, 800);  // not a sensor field
+  EXPECT_TRUE(o.Validate().empty());
+  // The default preset is the default sensor: the same frame, bit for bit.
+  o.ApplySensorPreset(SensorPreset::kDefault);
+  SynthOptions d = Small(1);
+  d.distance_mm = 800;
+  EXPECT_EQ(FrameHash(SequenceSynthesizer(o).Render(0)), FrameHash(SequenceSynthesizer(d).Render(0)));
+  // Clean is the paper's clean setting: sensor depth = rendered depth.
+  o.ApplySensorPreset(SensorPreset::kClean);
+  const SynthFrame clean = SequenceSynthesizer(o).Render(0);
+  for (size_t i = 0; i < clean.depth_mm.pixels().size(); ++i) {
+    ASSERT_EQ(clean.depth_mm.pixels()[i], clean.clean_depth_mm.pixels()[i]);
+  }
+  EXPECT_EQ(ParseSensorPreset("kinect1"), SensorPreset::kKinect1);
+  EXPECT_THROW(ParseSensorPreset("kinect2"), std::invalid_argument);
+}
+
+// Kinect v1 losses: a probabilistic silhouette band, grazing angles, holes.
+TEST(Synth, Kinect1LosesDepthAlongSilhouettesAtGrazingAnglesAndInHoles) {
+  SynthOptions o = Small(1);
+  o.DisableSensorEffects();
+  o.silhouette_band_px = 2;
+  o.silhouette_drop_probability = 0.6;
+  const SynthFrame f = SequenceSynthesizer(o).Render(0);
+  const int w = f.depth_mm.width(), h = f.depth_mm.height();
+  const auto is_edge = [&](int x, int y) {
+    const float z = f.clean_depth_mm(x, y);
+    if (z <= 0) return false;
+    for (auto [dx, dy] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+      const float zn = f.clean_depth_mm(x + dx, y + dy);
+      if (zn <= 0 || std::abs(zn - z) > 30) return true;
+    }
+    return false;
+  };
+  int band = 0, band_lost = 0, far_lost = 0;
+  for (int y = 3; y + 3 < h; ++y) {
+    for (int x = 3; x + 3 < w; ++x) {
+      if (f.clean_depth_mm(x, y) <= 0) continue;
+      int near_edge = 0;  // Chebyshev distance to the nearest edge pixel: 0, 1 or more
+      bool on_edge = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) near_edge += is_edge(x + dx, y + dy);
+      on_edge = near_edge > 0;
+      bool within3 = false;
+      for (int dy = -3; dy <= 3 && !within3; ++dy)
+        for (int dx = -3; dx <= 3 && !within3; ++dx) within3 = is_edge(x + dx, y + dy);
+      const bool lost = f.depth_mm(x, y) == 0;
+      if (on_edge) {
+        ++band;
+        band_lost += lost;
+      } else if (!within3) {
+        far_lost += lost;
+      }
+    }
+  }
+  ASSERT_GT(band, 2000);
+  EXPECT_NEAR(static_cast<double>(band_lost) / band, 0.6, 0.03);
+  EXPECT_EQ(far_lost, 0);
+
+  // Grazing angles: the desk, seen ever more obliquely with distance, loses depth far away;
+  // the wall, facing the camera, keeps it.
+  o.silhouette_band_px = 0;
+  o.grazing_angle_deg = 72;
+  const SynthFrame g = SequenceSynthesizer(o).Render(0);
+  int wall = 0, wall_lost = 0, graze_lost = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (g.clean_depth_mm(x, y) <= 0 || g.hand_mask(x, y)) continue;
+      const bool lost = g.depth_mm(x, y) == 0;
+      if (std::abs(g.clean_depth_mm(x, y) - 1200.0f) < 1 && std::abs(x - w / 2) < 100) {
+        ++wall;
+        wall_lost += lost;
+      }
+      graze_lost += lost;
+    }
+  }
+  EXPECT_GT(wall, 1000);
+  EXPECT_EQ(wall_lost, 0);
+  EXPECT_GT(graze_lost, 500);
+
+  // Holes: discs of missing depth, about holes_per_frame of them.
+  o.grazing_angle_deg = 0;
+  o.holes_per_frame = 20;
+  o.scene = SynthScene::kWallAndDesk;
+  int lost = 0;
+  const SynthFrame hf = SequenceSynthesizer(o).Render(0);
+  for (size_t p = 0; p < hf.depth_mm.pixels().size(); ++p) {
+    lost += hf.clean_depth_mm.pixels()[p] > 0 && hf.depth_mm.pixels()[p] == 0;
+  }
+  // 20 discs of radius 1-4 px: 5 to 49 px each, mostly on the wall and desk.
+  EXPECT_GT(lost, 100);
+  EXPECT_LT(lost, 2000);
+}
+
+// A person facing the camera: face, neck, torso and forearm in view; the hand mask is the hand
+// alone; the forearm meets the hand at the wrist; the face is 150-400 mm behind the hand or
+// beside it at a similar depth; skin where there is skin, clothes are not.
+TEST(SynthPerson, FaceTorsoAndForearmAroundTheHand) {
+  const SkinModel model = DefaultSkinModel();
+  int beside = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    SynthOptions o = Small(1);
+    o.seed = seed;
+    o.scene = SynthScene::kPerson;
+    o.distance_mm = 500 + 40.0 * seed;
+    const SequenceSynthesizer synth(o);
+    const SynthFrame f = synth.Render(0);
+    const PersonLayout& person = synth.person();
+    ASSERT_EQ(person.forearm_dir.size(), 1u);
+    beside += person.beside_face;
+    const int w = f.rgb.width(), h = f.rgb.height();
+    ASSERT_EQ(f.scene_labels.width(), w);
+    std::array<int, 17> count{};
+    int forearm_touching_hand = 0, skin_right = 0, skin_total = 0, cloth_skin = 0, cloth_total = 0;
+    for (int y = 1; y + 1 < h; ++y) {
+      for (int x = 1; x + 1 < w; ++x) {
+        const auto e = static_cast<SceneEntity>(f.scene_labels(x, y));
+        ++count[static_cast<int>(e)];
+        ASSERT_EQ(f.hand_mask(x, y) != 0, e == SceneEntity::kHand) << x << "," << y;
+        if (e == SceneEntity::kForearm && (f.hand_mask(x - 1, y) || f.hand_mask(x + 1, y) ||
+                                           f.hand_mask(x, y - 1) || f.hand_mask(x, y + 1))) {
+          ++forearm_touching_hand;
+        }
+        const bool skin = model.Probability(f.rgb(x, y)) > 0.5;
+        if (e == SceneEntity::kHead || e == SceneEntity::kForearm || e == SceneEntity::kHand) {
+          ++skin_total;
+          skin_right += skin;
+        } else if (e == SceneEntity::kTorso || e == SceneEntity::kSleeve) {  // dark brown hair is skin-like
+          ++cloth_total;
+          cloth_skin += skin;
+        }
+      }
+    }
+    EXPECT_GT(count[static_cast<int>(SceneEntity::kHead)], 400) << "seed " << seed;  // the hand may hide it
+    EXPECT_GT(count[static_cast<int>(SceneEntity::kTorso)], 5000) << "seed " << seed;
+    EXPECT_GT(count[static_cast<int>(SceneEntity::kForearm)], 2000) << "seed " << seed;
+    EXPECT_GT(count[static_cast<int>(SceneEntity::kHand)], 3000) << "seed " << seed;
+    EXPECT_GT(forearm_touching_hand, 10) << "seed " << seed;
+    EXPECT_GT(skin_right, 0.97 * skin_total) << "seed " << seed;
+    EXPECT_LT(cloth_skin, 0.01 * cloth_total) << "seed " << seed;
+    // Where the face is relative to the hand.
+    const std::span<const double> p = synth.params(0);
+    const double face_front = person.head_mm.z() - person.head_radii_mm.z();
+    if (person.beside_face) {
+      EXPECT_NEAR(face_front - p[2], 20, 61) << "seed " << seed;
+    } else {
+      EXPECT_GE(face_front - p[2], 149) << "seed " << seed;
+      EXPECT_LE(face_front - p[2], 401) << "seed " << seed;
+    }
+    // The forearm goes back towards the body.
+    EXPECT_GT(person.forearm_dir[0].z(), 0.1) << "seed " << seed;
+  }
+  EXPECT_GT(beside, 0);
+  EXPECT_LT(beside, 12);
+}
+
+TEST(SynthPerson, TwoHandsEachWithAForearmAndLabelsWritten) {
+  SynthOptions o = Small(2);
+  o.hands = 2;
+  o.motion = HandMotion::kInteraction;
+  o.scene = SynthScene::kPerson;
+  o.distance_mm = 650;
+  const SequenceSynthesizer synth(o);
+  ASSERT_EQ(synth.person().forearm_dir.size(), 2u);
+  const SynthFrame f = synth.Render(1);
+  std::array<int, 17> count{};
+  for (size_t i = 0; i < f.scene_labels.pixels().size(); ++i) {
+    const auto e = static_cast<SceneEntity>(f.scene_labels.pixels()[i]);
+    ++count[static_cast<int>(e)];
+    ASSERT_EQ(f.hand_mask.pixels()[i], e == SceneEntity::kHand ? 1 : e == SceneEntity::kSecondHand ? 2 : 0);
+  }
+  EXPECT_GT(count[static_cast<int>(SceneEntity::kHand)], 2000);
+  EXPECT_GT(count[static_cast<int>(SceneEntity::kSecondHand)], 2000);
+  EXPECT_GT(count[static_cast<int>(SceneEntity::kForearm)], 4000);
+  EXPECT_GT(count[static_cast<int>(SceneEntity::kHead)], 2000);
+  // Written: label/ beside depth/, color/ and mask/; other scenes write no label/.
+  const fs::path dir = fs::temp_directory_path() / ("mbtrack_synth_person_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  WriteSynthSequence(dir.string(), o);
+  EXPECT_TRUE(fs::exists(dir / "label" / "000001.png"));
+  o.scene = SynthScene::kWallAndDesk;
+  WriteSynthSequence(dir.string(), o);
+  EXPECT_FALSE(fs::exists(dir / "label" / "000001.png"));
+  fs::remove_all(dir);
+  EXPECT_EQ(ParseSynthScene("person"), SynthScene::kPerson);
+  EXPECT_THROW(ParseSynthScene("beach"), std::invalid_argument);
 }
 
 // The default skin model finds the synthetic hand: the colour images are realistic enough.

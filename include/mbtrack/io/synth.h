@@ -59,8 +59,25 @@ bool IsTwoHandMotion(HandMotion motion);
 HandMotion DefaultMotion(int hands);
 
 /// What surrounds the hand: a wall 700 mm behind the hand's mean position and a desk 300 mm
-/// below it (both seen in depth and colour), or nothing (depth 0, a dark grey colour).
-enum class SynthScene { kWallAndDesk, kNone };
+/// below it (both seen in depth and colour), or nothing (depth 0, a dark grey colour), or a
+/// person facing the camera (kPerson: head with hair, neck, clothed torso and upper arms, a
+/// skin-coloured forearm joined at each hand's wrist, a wall behind; the hand in front of the
+/// body or beside the face, drawn per seed; docs/data.md).
+enum class SynthScene { kWallAndDesk, kNone, kPerson };
+/// "wall_desk", "none", "person" and back (throws std::invalid_argument naming the choices).
+const char* SynthSceneName(SynthScene scene);
+SynthScene ParseSynthScene(const std::string& name);
+
+/// Named settings of the sensor model (docs/data.md, "Sensor presets"). kDefault: what the
+/// project's recorded synthetic results use (1 px silhouette band, 0.2 % dropouts, shadows,
+/// 1/8 px disparity steps, no noise); kKinect1: a Kinect v1 as in ../shared/realdata/hand/*-kinect
+/// (sigma 1.5 mm noise, depth dropped with p = 0.6 within 2 px of silhouettes, at grazing angles
+/// and in small holes, 0.5 % dropouts, shadows, 1/8 px disparity steps); kClean: the paper's
+/// clean setting (no sensor effect at all).
+enum class SensorPreset { kDefault, kKinect1, kClean };
+/// "default", "kinect1", "clean" and back (throws std::invalid_argument naming the choices).
+const char* SensorPresetName(SensorPreset preset);
+SensorPreset ParseSensorPreset(const std::string& name);
 
 /// Skin tones of the rendered hand, light to dark.
 enum class SkinTone { kLight, kMedium, kTan, kBrown, kDark };
@@ -99,6 +116,14 @@ struct SynthOptions {
   double baseline_mm = 75.0;        // camera to IR projector, along +x
   bool projector_shadows = true;
   int silhouette_band_px = 1;       // missing depth within this of a > 30 mm depth edge
+  /// Each pixel of the silhouette band loses its depth with this probability (1: all of them).
+  double silhouette_drop_probability = 1.0;
+  /// 0 = off. Else depth is lost where the angle between the surface normal and the viewing
+  /// ray exceeds this, with a probability rising from 0 there to 1 at 90 degrees (linearly in
+  /// the angle's cosine).
+  double grazing_angle_deg = 0.0;
+  /// Mean number of holes per frame (Poisson): discs of radius 1 to 4 px without depth.
+  double holes_per_frame = 0.0;
   double dropout_pct = 0.2;         // random single-pixel dropouts
   double min_range_mm = 300.0;      // nearer or farther than these: no depth
   double max_range_mm = 8000.0;
@@ -106,13 +131,53 @@ struct SynthOptions {
   /// Depth PNG units in mm (camera.json's depth_scale_mm).
   double depth_scale_mm = 1.0;
 
+  /// false: the hands (and, in a person scene, their forearms) are not drawn; a person's arms
+  /// hang at the sides. Ground truth then says {"frame": i, "status": "no_hand"}: the input for
+  /// "no hand in view" and "a face only" checks.
+  bool show_hands = true;
   bool write_masks = true;  // mask/000000.png: the true hand silhouette
   int threads = 0;          // 0 = all cores
 
   /// The clean setting of the paper: no quantisation, shadows, silhouette band or dropouts.
   void DisableSensorEffects();
+  /// Sets every sensor field (noise, quantisation, shadows, band, dropouts, grazing angles,
+  /// holes) to the preset's values; the scene, motion, camera and colour stay as they are.
+  void ApplySensorPreset(SensorPreset preset);
   /// Empty when valid, else a message naming the option.
   std::string Validate() const;
+};
+
+/// What a pixel of a person scene shows (SynthFrame::scene_labels, the label/ PNGs).
+enum class SceneEntity : std::uint8_t {
+  kNothing = 0,
+  kHand = 1,        // the one hand; with two hands the left one
+  kSecondHand = 2,  // the right hand of two
+  kForearm = 10,    // skin, from a wrist towards its elbow (also the other, hanging arm's)
+  kSleeve = 11,     // elbow and upper arm, clothing
+  kHead = 12,       // face and head, skin
+  kHair = 13,
+  kNeck = 14,       // skin
+  kTorso = 15,      // clothing
+  kWall = 16,       // behind the person (and the wall/desk of the other scenes)
+};
+
+/// The person of a kPerson scene, drawn per seed (camera frame, mm). Plain data for tests and
+/// experiments: where the face is, and how the hands relate to it.
+struct PersonLayout {
+  /// The hand is beside the face at a similar depth (else in front of the body, the face
+  /// 150-400 mm behind it). Two hands are always in front of the body.
+  bool beside_face = false;
+  Eigen::Vector3d head_mm = Eigen::Vector3d::Zero();     // centre of the head ellipsoid
+  Eigen::Vector3d head_radii_mm = Eigen::Vector3d::Zero();
+  /// Per hand: unit direction from the wrist to its elbow, and the forearm's length (mm) and
+  /// half-widths at the wrist and the elbow (its cross-section is 0.72 as thick as wide).
+  std::vector<Eigen::Vector3d> forearm_dir;
+  std::vector<Eigen::Vector3d> shoulder_mm;  // per hand: where its upper arm ends
+  double forearm_length_mm = 250;
+  double wrist_half_width_mm = 30;
+  double elbow_half_width_mm = 42;
+  Rgb8 clothing{}, hair{};
+  double wall_depth_mm = 0;  // of the wall behind the person, on the optical axis (view 0,0)
 };
 
 /// One synthesized frame.
@@ -123,13 +188,15 @@ struct SynthFrame {
   /// the left, 2 for the right. The mask PNGs are binary (WriteMaskPng: 0/255).
   Image<std::uint8_t> hand_mask;
   Image<float> clean_depth_mm;      // rendered scene depth, no sensor effects
+  /// Person scenes: the SceneEntity of every pixel (before any sensor effect); empty otherwise.
+  Image<std::uint8_t> scene_labels;
 };
 
 /// Reusable buffers of SequenceSynthesizer::Render, one per thread: rendering into the same
 /// frame and scratch again allocates nothing (fresh pages cost more than the rendering).
 struct SynthScratch {
   std::vector<std::uint32_t> keys;
-  Image<std::uint8_t> labels, lost, edge;
+  Image<std::uint8_t> labels, lost, edge, band;
 };
 
 /// Maximum interpenetration of the two hands' collision spheres (HandInterpenetrationMm, a sum
@@ -158,6 +225,8 @@ class SequenceSynthesizer {
   int num_frames() const { return static_cast<int>(params_.size()); }
   /// Ground-truth parameters of frame i (camera frame): kHandParams x num_hands() values.
   std::span<const double> params(int i) const { return params_.at(i); }
+  /// The person of a kPerson scene (empty forearm_dir for other scenes).
+  const PersonLayout& person() const { return person_; }
   SynthFrame Render(int i) const;
   /// Renders frame i into *frame, reusing its buffers and those of *scratch.
   void Render(int i, SynthFrame* frame, SynthScratch* scratch) const;
@@ -171,6 +240,11 @@ class SequenceSynthesizer {
   std::vector<std::uint64_t> frame_seeds_;
   Image<float> background_depth_mm_;  // the static scene, 0 where nothing
   Image<Rgb8> background_rgb_;
+  /// Renders the person's static primitives over the wall into the background images.
+  void RenderPersonBackground(std::span<const Primitive> statics);
+
+  PersonLayout person_;
+  Image<std::uint8_t> background_entities_;  // person scenes: SceneEntity of the static scene
 };
 
 /// What WriteSynthSequence did.
@@ -186,7 +260,8 @@ struct SynthSummary {
 };
 
 /// Synthesizes options.frames frames into `dir` (created): camera.json, depth/, color/,
-/// mask/ (when write_masks) and groundtruth.jsonl. Throws std::invalid_argument for invalid
+/// mask/ (when write_masks), label/ (person scenes: SceneEntity values, 8-bit) and
+/// groundtruth.jsonl. Throws std::invalid_argument for invalid
 /// options, std::runtime_error naming the file when writing fails.
 SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& options);
 

@@ -341,6 +341,7 @@ TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format
     throw std::invalid_argument("--priors must be none or table-tennis, got '" + priors + "'");
   }
   if (real) ApplyTableTennisPresets(fo);
+  fo->time_limit_s = o.time_limit_s >= 0 ? o.time_limit_s : real ? 2.0 : 10.0;
   if (o.max_spin_rad_s > 0) fo->max_spin_rad_s = o.max_spin_rad_s;
   if (o.magnus_range == "physical") {
     fo->magnus_per_mass_range.reset();
@@ -439,7 +440,12 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
     }
     table = ConfigureFit3d(o, format, obs, o.observations, &fo);
     last_time = obs.times_s.back();
-    fit = FitBall3d(obs, fo);
+    if (auto msg = fo.Validate(); !msg.empty()) throw std::invalid_argument("ball fit options: " + msg);
+    try {
+      fit = FitBall3d(obs, fo);
+    } catch (const std::invalid_argument& e) {  // Bad data: name the file.
+      throw std::invalid_argument(o.observations + ": " + e.what());
+    }
   } else {
     if (o.cameras.empty()) throw std::invalid_argument("--observations2d needs --cameras");
     if (o.format != "auto" && o.format != "csv") {
@@ -460,8 +466,18 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
       fo.world.table_z_m = ParseNumbers(o.table_z_m, 1, "--table-z-m")[0];
     }
     if (o.max_spin_rad_s > 0) fo.max_spin_rad_s = o.max_spin_rad_s;
+    fo.time_limit_s = o.time_limit_s >= 0 ? o.time_limit_s : 10.0;
     last_time = obs[0].times_s.back();
-    fit = FitBall2d(obs, cameras, fo);
+    if (auto msg = fo.Validate(); !msg.empty()) throw std::invalid_argument("ball fit options: " + msg);
+    try {
+      fit = FitBall2d(obs, cameras, fo);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(o.observations2d + ": " + e.what());
+    }
+  }
+  if (fit.timed_out) {
+    std::cerr << "mbtrack: warning: " << input << ": the fit stopped at its time limit ("
+              << fo.time_limit_s << " s, --time-limit-s); the best throw found so far is kept\n";
   }
   const BallState& start = fit.params.initial;
   const Vector3d observable = ObservableSpin(start);
@@ -477,6 +493,7 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
                        {"mean_observation_error", fit.mean_observation_error},
                        {"unit", fit.error_unit},
                        {"objective", fit.objective},
+                       {"timed_out", fit.timed_out},
                        {"fit_seconds", fit.fit_seconds},
                        {"evaluations", fit.summary.evaluations},
                        {"generations", fit.summary.generations},
@@ -972,6 +989,8 @@ void RegisterBallCommands(CLI::App* app) {
                 "Air density for the Magnus range (kg/m^3)");
   f->add_option("--max-spin-rad-s", fit->max_spin_rad_s,
                 "Spin bound per axis (default: csv 300, real 600)");
+  f->add_option("--time-limit-s", fit->time_limit_s,
+                "Stop a fit after this many seconds (0: never; default: real 2, csv 10)");
   f->add_option("--priors", fit->priors,
                 "Scene priors: none or table-tennis (default: csv none, real table-tennis)");
   f->callback([fit] { RunBallFit(*fit, std::cout); });

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -173,6 +174,8 @@ std::string BallFitOptions::Validate() const {
     return "Magnus prior needs air_density_kg_m3 >= 0 and 0 <= min_lift_slope <= max_lift_slope";
   }
   if (!(std::isfinite(prior_noise) && prior_noise > 0)) return "prior_noise must be positive";
+  if (!(std::isfinite(time_limit_s) && time_limit_s >= 0)) return "time_limit_s must be >= 0";
+  if (!(max_span_s > 0)) return "max_span_s must be positive";
   if (!(std::isfinite(along_flight_spin_sigma_rad_s) && along_flight_spin_sigma_rad_s >= 0)) {
     return "along_flight_spin_sigma_rad_s must be >= 0";
   }
@@ -347,6 +350,14 @@ void BallFitObjective::Setup(const BallFitOptions& options, const Vector3d& posi
                              const Vector3d& position_hi) {
   world_ = options.world;
   mass_kg_ = options.mass_kg;
+  const double span = times_.back() - times_.front();
+  if (!(span <= options.max_span_s)) {
+    char msg[160];
+    std::snprintf(msg, sizeof msg,
+                  "the observations span %.4g s, more than max_span_s = %.4g s: not one throw",
+                  span, options.max_span_s);
+    throw std::invalid_argument(msg);
+  }
   prior_noise_ = options.prior_noise;
   if (!options.known_scene) priors_ = options.priors;
   along_flight_spin_sigma_ = options.along_flight_spin_sigma_rad_s;
@@ -523,10 +534,19 @@ int BallFitObjective::num_residuals() const {
   return active_targets_ * (two_d_ ? 2 : 3) + num_priors();
 }
 
+bool BallFitObjective::Expired() {
+  if (!expired_ && deadline_ && std::chrono::steady_clock::now() >= *deadline_) expired_ = true;
+  return expired_;
+}
+
 void BallFitObjective::Residuals(std::span<const double> params, std::span<double> residuals) {
   const size_t d = free_.size();
   const size_t m = static_cast<size_t>(num_residuals());
   const int n = static_cast<int>(params.size() / d);
+  if (Expired()) {
+    std::fill(residuals.begin(), residuals.begin() + n * m, 1e10);
+    return;
+  }
   team_->ParallelFor(n, 1, [&](int begin, int end, int slot) {
     std::vector<Vector3d>& positions = scratch_[slot];
     for (int i = begin; i < end; ++i) {
@@ -562,6 +582,10 @@ std::vector<double> BallFitObjective::Encode(const BallParams& params) const {
 void BallFitObjective::Evaluate(std::span<const double> params, std::span<double> scores) {
   const int n = static_cast<int>(scores.size());
   const size_t d = free_.size();
+  if (Expired()) {
+    std::fill(scores.begin(), scores.end(), std::numeric_limits<double>::max());
+    return;
+  }
   team_->ParallelFor(n, 1, [&](int begin, int end, int slot) {
     std::vector<Vector3d>& positions = scratch_[slot];
     for (int i = begin; i < end; ++i) {
@@ -791,21 +815,32 @@ BallFitResult RunFit(const BallFitOptions& options, MakeObjective make_objective
   const std::int64_t budget =
       static_cast<std::int64_t>(options.de.population) * options.de.generations / restarts;
   ThreadTeam team(options.threads);
+  std::atomic<bool> timed_out{false};
+  auto make = [&](ThreadTeam* t) {
+    std::unique_ptr<BallFitObjective> objective = make_objective(t);
+    if (options.time_limit_s > 0) {
+      objective->SetDeadline(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                         std::chrono::duration<double>(options.time_limit_s)));
+    }
+    return objective;
+  };
   // One-thread teams run inline, so the restarts' objectives can share this one.
   ThreadTeam one(1);
   std::vector<OptimizeSummary> runs(restarts);
   std::unique_ptr<BallFitObjective> first;
   if (restarts == 1) {
-    first = make_objective(&team);
+    first = make(&team);
     runs[0] = RunRestart(*first, options, options.de.seed, budget);
+    if (first->expired()) timed_out = true;
   } else {
-    first = make_objective(&one);
+    first = make_objective(&one);  // No deadline: it only scores the result.
     const int outer = options.de.on_generation ? 1 : team.num_threads();
     ThreadTeam restart_team(std::min(outer, restarts));
     restart_team.ParallelFor(restarts, 1, [&](int begin, int end, int) {
       for (int r = begin; r < end; ++r) {
-        std::unique_ptr<BallFitObjective> objective = make_objective(&one);
+        std::unique_ptr<BallFitObjective> objective = make(&one);
         runs[r] = RunRestart(*objective, options, options.de.seed + kRestartSeedStride * r, budget);
+        if (objective->expired()) timed_out = true;
       }
     });
   }
@@ -829,6 +864,7 @@ BallFitResult RunFit(const BallFitOptions& options, MakeObjective make_objective
   result.objective = objective.Objective(result.params);
   result.error_unit = objective.error_unit();
   result.restart = chosen;
+  result.timed_out = timed_out;
   const std::vector<double>& times = objective.times();
   std::vector<Vector3d> positions(times.size());
   result.bounces = SimulateBallPositions(options.world, result.params, times, positions);

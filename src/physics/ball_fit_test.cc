@@ -387,5 +387,28 @@ TEST(BallFit, RealShortSpinDoeThrowsStayInTheBudget) {
   }
 }
 
+TEST(BallFit, ATimeLimitEndsAFitWithItsBestSoFarAndLongSpansAreRefused) {
+  const BallSynthScene scene = ShortScene(2, 1.0);
+  BallFitOptions o = SmallBudget(24, 120);
+  o.time_limit_s = 1e-9;  // Passed before the first generation.
+  const BallFitResult fit = FitBall3d(scene.observations3d, o);
+  EXPECT_TRUE(fit.timed_out);
+  EXPECT_TRUE(fit.params.Validate().empty()) << fit.params.Validate();
+  EXPECT_TRUE(std::isfinite(fit.mean_observation_error));
+  o.time_limit_s = 0.0;
+  EXPECT_FALSE(FitBall3d(scene.observations3d, o).timed_out);
+  BallObservations3d minutes;
+  for (int i = 0; i < 10; ++i) {
+    minutes.times_s.push_back(20.0 * i);
+    minutes.positions_m.emplace_back(0, 0, 0.3);
+  }
+  try {
+    FitBall3d(minutes, o);
+    ADD_FAILURE() << "a 180 s span accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_span_s"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace mbtrack

@@ -138,3 +138,14 @@ if [ $? -ne 0 ] || [ ! -s "$ball/realout/real.md" ] || [ ! -s "$ball/realout/rea
 else
   echo "ok   ball_experiments_real"
 fi
+# Far from one throw: a span of minutes is refused, a long one stops at the time limit.
+awk 'BEGIN { for (i = 0; i < 50; i++) printf "%.3f;%g;%g;%g\n", i * 20, sin(i), cos(i), 0.3 + i % 3 * 0.1 }' >"$ball/minutes.csv"
+expect_fail ball_fit_span "minutes.csv: the observations span 980 s" "$MBTRACK" ball fit \
+  --observations "$ball/minutes.csv" --out "$ball/x.json"
+awk 'BEGIN { for (i = 0; i < 400; i++) printf "%.3f;%g;%g;%g\n", i * 0.1, sin(i), cos(i), 0.3 + i % 3 * 0.1 }' >"$ball/long.csv"
+out="$("$MBTRACK" ball fit --observations "$ball/long.csv" --out "$ball/x.json" --threads 1 --time-limit-s 0.5 2>&1)"
+if [ $? -ne 0 ] || ! grep -q 'stopped at its time limit' <<<"$out" || ! grep -q '"timed_out": true' "$ball/x.json"; then
+  echo "FAIL ball_fit_time_limit: $out"; fail=1
+else
+  echo "ok   ball_fit_time_limit"
+fi

@@ -70,6 +70,9 @@ struct BallFitCommandOptions {
   /// Scene priors: "none", "table-tennis" (BallTableTennisPriors), or empty = the format's
   /// default (csv none, real table-tennis).
   std::string priors;
+  /// Wall-clock safety net (s, BallFitOptions::time_limit_s); < 0: the format's default
+  /// (real 2, csv 10), 0: none.
+  double time_limit_s = -1.0;
 };
 void RunBallFit(const BallFitCommandOptions& options, std::ostream& out);
 

@@ -16,6 +16,7 @@
 // stays tight in the image without knowing the depth.
 #pragma once
 
+#include <chrono>
 #include <optional>
 #include <span>
 #include <string>
@@ -115,6 +116,14 @@ struct BallFitOptions {
   int depth_hops = 2;
   double depth_hop = 0.1;
   int threads = 0;           // <= 0: all hardware threads.
+  /// > 0: a fit stops simulating after this many seconds and returns the best throw found so
+  /// far (BallFitResult::timed_out). A safety net for inputs far from a throw of seconds; the
+  /// budget (simulations) is what normally ends a fit, so results stay deterministic unless
+  /// the limit is hit. 0 (default): none.
+  double time_limit_s = 0.0;
+  /// Observations spanning longer than this (s) are rejected: not one throw (and each
+  /// simulation would integrate all of it).
+  double max_span_s = 60.0;
   double mass_kg = 0.0027;   // Fixed: not observable.
   /// Known scene properties (the paper's "given physical world", Sec. 4.3-4.4): only the
   /// initial state is searched.
@@ -234,6 +243,11 @@ class BallFitObjective final : public BatchObjective {
   const std::vector<double>& times() const { return times_; }
   /// Scores only the observations up to `end_s` from now on (+infinity: all of them).
   void SetHorizon(double end_s);
+  /// From `deadline` on, Evaluate and Residuals stop simulating: every hypothesis scores
+  /// worse than any real one (BallFitOptions::time_limit_s).
+  void SetDeadline(std::chrono::steady_clock::time_point deadline) { deadline_ = deadline; }
+  /// True once a call found the deadline passed.
+  bool expired() const { return expired_; }
 
   /// The search vector of a throw (inverse of Decode on the free dimensions; values outside
   /// the bounds are kept, not clamped).
@@ -266,6 +280,10 @@ class BallFitObjective final : public BatchObjective {
   // Sum of z² over the priors, and their residuals prior_noise z (one each).
   double PriorSquares(const BallParams& params) const;
   void PriorResiduals(const BallParams& params, double* residuals) const;
+  // True (and remembered) when the deadline has passed.
+  bool Expired();
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
+  bool expired_ = false;
   std::vector<BallFitPrior> priors_;
   double along_flight_spin_sigma_ = 0.0;
   double prior_noise_ = 0.0;
@@ -304,6 +322,7 @@ struct BallFitResult {
   int bounces = 0;                       // Of the fitted throw, up to the last observation.
   int restart = 0;                       // Which restart won.
   double objective = 0.0;                // MeanError plus the priors' penalty.
+  bool timed_out = false;                // Stopped at BallFitOptions::time_limit_s.
 
   /// E.g. "ball fit: 0.0123 m mean error, 3 bounces, 21600 simulations in 0.91 s".
   std::string OneLine() const;

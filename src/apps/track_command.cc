@@ -203,8 +203,10 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   const bool use_color = reader.has_color() && !o.depth_only;
   const SkinModel skin_model =
       o.skin_model_path.empty() ? DefaultSkinModel() : ReadSkinModel(o.skin_model_path);
+  // The raw mask (every blob, undilated): the segmentation chooses the hands and dilates.
   SkinDetectorOptions skin = o.skin;
-  skin.blobs = std::max(skin.blobs, o.hands);
+  skin.keep_largest_blob = false;
+  skin.dilation_radius_px = 0;
 
   TrackSummary summary;
   const int n = o.max_frames > 0 ? std::min(o.max_frames, reader.num_frames()) : reader.num_frames();

@@ -37,8 +37,9 @@ Sequence Synthesize(const SynthOptions& synth_options, bool depth_only) {
   const SequenceSynthesizer synth(synth_options);
   Sequence s{synth.camera(), {synth.models().begin(), synth.models().end()}, {}, {}};
   const SkinModel skin = DefaultSkinModel();
-  SkinDetectorOptions detector;
-  detector.blobs = synth.num_hands();
+  SkinDetectorOptions detector;  // the raw mask: the segmentation chooses the hands and dilates
+  detector.keep_largest_blob = false;
+  detector.dilation_radius_px = 0;
   for (int i = 0; i < synth.num_frames(); ++i) {
     SynthFrame f = synth.Render(i);
     HandFrame h{std::move(f.depth_mm), {}};

@@ -22,17 +22,23 @@ double Median(std::vector<float> v) {
 }  // namespace
 
 std::string HandSegmentationOptions::Validate() const {
-  if (!(depth_window_mm > 0) || !(radius_mm > 0) || !(near_band_mm > 0)) {
+  if (!(depth_window_mm > 0) || !(radius_mm > 0)) {
     return "segmentation windows must be positive";
   }
   if (min_pixels < 1) return "min_pixels must be >= 1";
   if (max_regions < 1 || max_regions > 16) return "max_regions must be in [1, 16]";
+  if (dilation_radius_px < 0 || dilation_radius_px > 50) return "dilation_radius_px must be in [0, 50]";
+  if (!(forearm_margin_mm >= 0)) return "forearm_margin_mm must be >= 0";
+  if (auto msg = selection.Validate(); !msg.empty()) return msg;
   return {};
 }
 
 HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin,
                              const Camera& camera, std::span<const Eigen::Vector3d> previous_palms_mm,
-                             const HandSegmentationOptions& options) {
+                             const HandSegmentationOptions& options, std::span<const WristPlane> previous_wrists) {
+  if (!previous_wrists.empty() && previous_wrists.size() != previous_palms_mm.size()) {
+    throw std::invalid_argument("SegmentHand: one wrist plane per previous palm");
+  }
   const int w = depth_mm.width(), h = depth_mm.height();
   if (w != camera.intrinsics.width || h != camera.intrinsics.height) {
     throw std::invalid_argument("depth image is " + std::to_string(w) + "x" + std::to_string(h) +
@@ -49,61 +55,51 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   for (float z : depth_mm.pixels()) seg.valid_depth_pixels += valid(z);
   if (seg.valid_depth_pixels == 0) return seg;
 
-  // Candidate pixels and the reference depth of the gate. (Depth lists are built only where a
-  // median or percentile needs them: appending every pixel's depth costs more than the rest.)
+  // Candidate pixels and the reference depth of the gate.
   std::vector<double> references;  // depths the gate is centred on
   for (const Eigen::Vector3d& p : previous_palms_mm) references.push_back(p.z());
-  const bool previous = !previous_palms_mm.empty();
-  const auto keep_largest = [&] {
-    seg.mask = KeepLargestBlobs(seg.mask, options.max_regions, 0.05);
-  };
-  if (skin) {
-    std::vector<float> skin_depths;
-    for (int i = 0; i < w * h; ++i) {
-      seg.mask.pixels()[i] = skin->pixels()[i] != 0;
-      if (!previous && seg.mask.pixels()[i] && valid(depth_mm.pixels()[i])) {
-        skin_depths.push_back(depth_mm.pixels()[i]);
-      }
-    }
-    if (!previous) references.push_back(Median(skin_depths));
-  } else if (previous) {
+  if (!previous_palms_mm.empty()) {
+    // Near the previous palms: a hand moves a few centimetres per frame, a face or a torso
+    // behind it, or an arm beyond the wrist, mostly stays outside the radius.
     const double r2 = options.radius_mm * options.radius_mm;
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const float z = depth_mm(x, y);
-        if (!valid(z)) continue;
+        if ((skin && !(*skin)(x, y)) || !valid(z)) {
+          // A skin pixel without depth stays a candidate: missing depth is unknown.
+          if (skin && (*skin)(x, y)) seg.mask(x, y) = 1;
+          continue;
+        }
         const Eigen::Vector3d point = camera.Unproject(x, y, z);
-        for (const Eigen::Vector3d& p : previous_palms_mm) {
-          if ((point - p).squaredNorm() <= r2) {
-            seg.mask(x, y) = 1;
-            break;
+        for (size_t k = 0; k < previous_palms_mm.size(); ++k) {
+          if ((point - previous_palms_mm[k]).squaredNorm() > r2) continue;
+          if (!previous_wrists.empty()) {
+            const WristPlane& wp = previous_wrists[k];
+            if ((point - wp.wrist_mm).dot(wp.into_hand) < -options.forearm_margin_mm) continue;  // forearm
           }
+          seg.mask(x, y) = 1;
+          break;
         }
       }
     }
-    keep_largest();
+    seg.mask = KeepLargestBlobs(seg.mask, options.max_regions, 0.05);
   } else {
-    // First frame without colour: the hand is the largest region near the nearest surface
-    // (the 1st percentile of depth, robust to a few flying pixels).
-    std::vector<float> all_depths;
-    all_depths.reserve(seg.valid_depth_pixels);
-    for (float z : depth_mm.pixels()) {
-      if (valid(z)) all_depths.push_back(z);
-    }
-    auto p1 = all_depths.begin() + all_depths.size() / 100;
-    std::nth_element(all_depths.begin(), p1, all_depths.end());
-    const double nearest = *p1;
-    for (int i = 0; i < w * h; ++i) {
-      const float z = depth_mm.pixels()[i];
-      seg.mask.pixels()[i] = valid(z) && z <= nearest + options.near_band_mm;
-    }
-    keep_largest();
+    // No previous position: choose the hand(s) by what a hand is, not by area.
+    const std::vector<HandCandidate> candidates = SelectHandCandidates(depth_mm, skin, camera, options.selection);
     std::vector<float> d;
-    for (int i = 0; i < w * h; ++i) {
-      if (seg.mask.pixels()[i]) d.push_back(depth_mm.pixels()[i]);
+    for (size_t c = 0; c < candidates.size() && static_cast<int>(c) < options.max_regions; ++c) {
+      const auto m = candidates[c].mask.pixels();
+      for (size_t i = 0; i < m.size(); ++i) {
+        if (!m[i]) continue;
+        seg.mask.pixels()[i] = 1;
+        if (valid(depth_mm.pixels()[i])) d.push_back(depth_mm.pixels()[i]);
+      }
     }
+    if (d.empty()) return seg;  // nothing hand-like in view
     references.push_back(Median(d));
   }
+  // The skin mask's conservative extent (the paper's dilation); a depth region has exact edges.
+  if (skin && options.dilation_radius_px > 0) seg.mask = DilateDisc(seg.mask, options.dilation_radius_px);
   const auto near_a_reference = [&](float z) {
     for (double r : references) {
       if (std::abs(z - r) <= options.depth_window_mm) return true;

@@ -147,6 +147,15 @@ HandStart RefineHandStarts(std::vector<HandStart> starts,
   return best;
 }
 
+WristPlane WristPlaneOf(const HandModel& model, std::span<const double> params) {
+  const auto kp = model.Keypoints(params);
+  WristPlane w;
+  w.wrist_mm = kp[0];
+  const Eigen::Vector3d axis = kp[9] - kp[0];
+  if (axis.norm() > 1e-9) w.into_hand = axis.normalized();
+  return w;
+}
+
 void FreezeHand(Bounds* bounds, int hand, std::span<const double> params) {
   for (int i = 0; i < kHandParams; ++i) {
     bounds->lower[hand * kHandParams + i] = bounds->upper[hand * kHandParams + i] = params[i];

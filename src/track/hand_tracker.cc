@@ -12,6 +12,12 @@
 #include "mbtrack/track/hand_search.h"
 
 namespace mbtrack {
+namespace {
+
+// The verdict ignores observed pixels more than this beyond the fitted wrist (the forearm).
+constexpr double kVerdictForearmMarginMm = 5.0;
+
+}  // namespace
 
 const char* TrackStatusName(TrackStatus status) {
   switch (status) {
@@ -113,7 +119,18 @@ FitQuality HandTracker::Measure(const SideModel& m, std::span<const double> para
   m.decoder->Decode(params, prims);
   std::array<std::uint8_t, 256> label_part{};
   for (const Primitive& p : prims) label_part[p.label] = 1;
-  return MeasureFit(RenderImages(prims, tile_camera_), tile_depth_mm_, tile_skin_, label_part, 1,
+  // What lies beyond the fitted wrist is forearm, not hand: not the model's to explain.
+  const WristPlane wrist = WristPlaneOf(m.decoder->model(), params);
+  Image<std::uint8_t> hand = tile_skin_;
+  for (int y = 0; y < hand.height(); ++y) {
+    for (int x = 0; x < hand.width(); ++x) {
+      const float z = tile_depth_mm_(x, y);
+      if (!hand(x, y) || !(z > 0)) continue;
+      const Eigen::Vector3d p = tile_camera_.Unproject(x, y, z);
+      if ((p - wrist.wrist_mm).dot(wrist.into_hand) < -kVerdictForearmMarginMm) hand(x, y) = 0;
+    }
+  }
+  return MeasureFit(RenderImages(prims, tile_camera_), tile_depth_mm_, hand, label_part, 1,
                     options_.objective.depth.clamp_mm);
 }
 
@@ -158,11 +175,15 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
   HandTrackResult result;
   const std::int64_t evaluations_before = Evaluations();
   std::vector<Eigen::Vector3d> previous;
-  if (pose_) previous.emplace_back((*pose_)[0], (*pose_)[1], (*pose_)[2]);
+  std::vector<WristPlane> wrists;
+  if (pose_) {
+    previous.emplace_back((*pose_)[0], (*pose_)[1], (*pose_)[2]);
+    wrists.push_back(WristPlaneOf(model(), *pose_));
+  }
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const HandSegmentation seg = SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin,
-                                           camera_, previous, options_.segmentation);
+  const Image<std::uint8_t>* skin = frame.skin.empty() ? nullptr : &frame.skin;
+  const HandSegmentation seg = SegmentHand(frame.depth_mm, skin, camera_, previous, options_.segmentation, wrists);
   const auto t1 = Clock::now();
   result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   result.side = model().side();
@@ -190,11 +211,14 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     const bool doubtful = JudgeFit(result.quality, options_.verdict) != FitVerdict::kGood;
     // A fit that stays doubtful while the hand is in view: start again around where it is, and
     // keep whichever explains the frame better.
-    if (doubtful && reinit_.Due()) {
-      SetObservation(seg, seg.box);
+    // A fresh start chooses the hand anew (the tracked pose's own segmentation may be wrong).
+    const HandSegmentation fresh_seg =
+        doubtful && reinit_.Due() ? SegmentHand(frame.depth_mm, skin, camera_, {}, options_.segmentation) : seg;
+    if (doubtful && reinit_.Due() && fresh_seg.found(options_.segmentation)) {
+      SetObservation(fresh_seg, fresh_seg.box);
       HandTrackResult fresh;
       int index = active_;
-      Initialize(seg, &fresh, &index);
+      Initialize(fresh_seg, &fresh, &index);
       // Both scored on the same (whole-region) tile.
       std::vector<double> tracked(result.params.begin(), result.params.end());
       double tracked_score = 0;

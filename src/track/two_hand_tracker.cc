@@ -312,12 +312,15 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
   for (int h = 0; h < 2; ++h) result.hands[h].side = models_[h].side();
   const std::int64_t evaluations_before = objective_->evaluations();
   std::vector<Eigen::Vector3d> previous;
-  for (const auto& pose : poses_) {
-    if (pose) previous.emplace_back((*pose)[0], (*pose)[1], (*pose)[2]);
+  std::vector<WristPlane> wrists;
+  for (int h = 0; h < 2; ++h) {
+    if (!poses_[h]) continue;
+    previous.emplace_back((*poses_[h])[0], (*poses_[h])[1], (*poses_[h])[2]);
+    wrists.push_back(WristPlaneOf(models_[h], *poses_[h]));
   }
   const auto t0 = Clock::now();
   const HandSegmentation seg = SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin, camera_,
-                                           previous, options_.search.segmentation);
+                                           previous, options_.search.segmentation, wrists);
   const auto t1 = Clock::now();
   result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   ++frame_;

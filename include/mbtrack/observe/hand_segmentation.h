@@ -1,8 +1,12 @@
 // Isolating the hand(s) in a depth frame (attachment B §2.1, C §2.1): a skin mask (when colour
 // is available) or depth alone selects the hands' pixels; depth is kept only within a window
-// around the hands (±25 cm of a previous position, or of the region's median on the first
-// frame). Output: the observation maps o_d (gated depth) and o_s (hand mask), one pair for all
-// hands (two hands are explained jointly).
+// around the hands (±25 cm of a previous position, or of the chosen region's median on the
+// first frame). Without a previous position the hand is chosen among the frame's regions by
+// what a hand is (observe/hand_selection.h: metric size, shape, in front of the body; a face or
+// a torso is not a hand, a forearm is cut at the wrist), not by area. With one, the skin within
+// `radius_mm` of a previous palm is kept. The mask is then dilated (r = 5 px, the paper's
+// conservative extent). Output: the observation maps o_d (gated depth) and o_s (hand mask), one
+// pair for all hands (two hands are explained jointly).
 #pragma once
 
 #include <cmath>
@@ -15,15 +19,19 @@
 
 #include "mbtrack/core/camera.h"
 #include "mbtrack/core/image.h"
+#include "mbtrack/observe/hand_selection.h"
 
 namespace mbtrack {
 
 struct HandSegmentationOptions {
   double depth_window_mm = 250.0;  // keep depth within this of the reference depth
-  double radius_mm = 250.0;        // depth-only with a previous position: 3D radius around it
-  double near_band_mm = 200.0;     // depth-only, no previous position: band behind the nearest surface
+  double radius_mm = 250.0;        // with a previous position: 3D radius around it
   int min_pixels = 30;             // fewer hand pixels than this = no hand in view
-  int max_regions = 1;             // depth only: connected regions kept (2 for two hands)
+  int max_regions = 1;             // regions (hands) kept: 2 for two hands
+  int dilation_radius_px = 5;      // of the skin mask (0 = none)
+  double forearm_margin_mm = 25.0;  // with wrist planes: kept up to this beyond the wrist
+  /// How the hand is chosen on a frame without a previous position (with or without skin).
+  HandSelectionOptions selection;
 
   std::string Validate() const;
 };
@@ -40,14 +48,26 @@ struct HandSegmentation {
   bool found(const HandSegmentationOptions& o) const { return pixels >= o.min_pixels; }
 };
 
-/// Segments the hand(s). `skin`, when given (same size as depth; nonzero = skin, typically the
-/// skin detector's largest dilated blobs), selects candidate pixels; otherwise depth does: near
-/// the previous palm positions (camera frame) when known, else the max_regions largest regions
-/// within near_band_mm of the nearest surface. Depth is gated around the nearest previous palm
-/// (or the median). Throws std::invalid_argument on mismatched sizes.
+/// Where a tracked hand's forearm begins: the wrist and the direction from it into the hand
+/// (towards the middle finger's knuckle). Pixels more than `margin_mm` on the forearm's side of
+/// the plane through the wrist are not the hand.
+struct WristPlane {
+  Eigen::Vector3d wrist_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d into_hand = Eigen::Vector3d::UnitY();
+};
+
+/// Segments the hand(s). `skin`, when given (same size as depth; nonzero = skin: the skin
+/// detector's raw mask, every blob, undilated), holds the candidate pixels; otherwise depth
+/// does. With previous palm positions (camera frame): the pixels within radius_mm of one, the
+/// max_regions largest regions of them; else the max_regions best hand candidates
+/// (SelectHandCandidates; none when nothing in view is hand-like). Depth is gated around the
+/// nearest previous palm (or the chosen regions' depth). `previous_wrists`, when given (one per
+/// previous palm), cuts each tracked hand's forearm at its wrist plane. Throws
+/// std::invalid_argument on mismatched sizes.
 HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin,
                              const Camera& camera, std::span<const Eigen::Vector3d> previous_palms_mm,
-                             const HandSegmentationOptions& options);
+                             const HandSegmentationOptions& options,
+                             std::span<const WristPlane> previous_wrists = {});
 
 /// A connected region of a segmentation's mask.
 struct MaskRegion {

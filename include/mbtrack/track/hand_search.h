@@ -13,6 +13,7 @@
 
 #include "mbtrack/core/bounds.h"
 #include "mbtrack/model/hand_model.h"
+#include "mbtrack/observe/hand_segmentation.h"
 #include "mbtrack/optimize/batch_objective.h"
 #include "mbtrack/optimize/particle_swarm.h"
 
@@ -105,6 +106,10 @@ class ReinitSchedule {
   int after_;
   int doubtful_ = 0, interval_ = 0, next_ = 0;
 };
+
+/// The wrist plane of a hand at `params` (keypoint 0, towards the middle finger's MCP), where
+/// the segmentation cuts its forearm.
+WristPlane WristPlaneOf(const HandModel& model, std::span<const double> params);
 
 /// `bounds` with hand h's 27 parameters fixed at `params` (lower = upper), so a search moves
 /// only the other hand while still rendering this one.

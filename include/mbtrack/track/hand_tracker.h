@@ -79,7 +79,8 @@ struct HandTrackerOptions {
 };
 
 /// What the tracker saw in a frame: depth in mm (0 = none) and, when colour is available, the
-/// skin mask (nonzero = skin; the skin detector's largest dilated blob). Empty skin = depth only.
+/// skin mask (nonzero = skin; the skin detector's raw mask, every blob, undilated: the
+/// segmentation chooses the hand and dilates). Empty skin = depth only.
 struct HandFrame {
   Image<float> depth_mm;
   Image<std::uint8_t> skin;

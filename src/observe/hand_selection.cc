@@ -161,10 +161,10 @@ std::vector<RegionPixels> LabelComponents(const std::vector<std::uint8_t>& valid
     for (int u = f->box[0]; u <= f->box[2]; ++u) {
       const int i = v * w + u;
       if (!valid[i]) continue;
-      parent[i] = i;
       const float z = row[u];
       const double jump = f->Jump(z);
-      if (u > f->box[0] && valid[i - 1] && std::abs(row[u - 1] - z) <= jump) Unite(parent, i, i - 1);
+      // A fresh pixel joining its left neighbour takes that set's root (smaller than i).
+      parent[i] = u > f->box[0] && valid[i - 1] && std::abs(row[u - 1] - z) <= jump ? Find(parent, i - 1) : i;
       if (up && valid[i - w] && std::abs(up[u] - z) <= jump) Unite(parent, i, i - w);
     }
   }

@@ -164,7 +164,7 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
   char line[1024];
 
   // Synthetic person scenes.
-  int centroid_within = 0, non_hand_accepted = 0, false_accepts = 0;
+  int centroid_within = 0, non_hand_accepted = 0, false_accepts = 0, largest_is_hand = 0;
   int correct = 0, face = 0, none = 0, beside = 0, beside_correct = 0;
   double ms_total = 0, ms_max = 0;
   std::vector<double> errors;
@@ -199,6 +199,13 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
                << candidates[0].Describe() << "\n";
       }
       continue;
+    }
+    {
+      // The old rule for comparison: the largest skin blob (what DetectSkin keeps by default).
+      HandCandidate largest;
+      largest.mask = KeepLargestBlob(skin);
+      const std::string e = MajorityEntity(largest, f.scene_labels);
+      largest_is_hand += e == "hand" || e == "second_hand";
     }
     std::vector<Eigen::Vector3d> palms;
     for (int h = 0; h < o.hands; ++h) {
@@ -292,11 +299,12 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
                   "scenes_with_a_non_hand_candidate_accepted: %d\n"
                   "palm_error_mm_median: %.1f\npalm_error_mm_p90: %.1f\n"
                   "centroid_correct_pct: %.1f (the centroid instead of the palm estimate)\n"
+                  "largest_skin_blob_is_a_hand_pct: %.1f (the old rule, for comparison)\n"
                   "selection_ms_mean: %.2f\nselection_ms_max: %.2f\n",
                   o.scenes, static_cast<unsigned long long>(o.seed),
                   static_cast<unsigned long long>(o.seed + o.scenes - 1), o.hands, o.sensor.c_str(),
                   o.depth_only ? "depth only" : "skin + depth", beside, beside_correct, face, none, non_hand_accepted, pct(0.5),
-                  pct(0.9), 100.0 * centroid_within / o.scenes, ms_total / o.scenes, ms_max);
+                  pct(0.9), 100.0 * centroid_within / o.scenes, 100.0 * largest_is_hand / o.scenes, ms_total / o.scenes, ms_max);
     report << line;
   }
   if (real_total > 0) {

@@ -508,7 +508,7 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component, dou
 
   // The score: a product of soft memberships (docs/hand_selection.md).
   const double size = Soft(c.length_mm, 70, 230, 40) * Soft(c.area_mm2, 3500, 19000, 5000) *
-                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 12, 45, 8);
+                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 12, 48, 8);
   // A hand held up has the body or the room behind it and nothing in front of it; a face or a
   // neck has the hand, the chin or hair in front of parts of it.
   const double front = Soft(c.behind_fraction, 0.55, 1.0, 0.25) * Soft(c.occluder_fraction, 0.0, 0.1, 0.25);

@@ -110,7 +110,6 @@ struct Frame {
   std::vector<int> labels;  // component per pixel, -1 = none
   std::vector<int> sizes;   // pixels per component
 
-  Eigen::Vector3d Point(int u, int v) const { return camera.Unproject(u, v, depth(u, v)); }
   double PixelArea(float z) const {
     return static_cast<double>(z) * z / (camera.intrinsics.fx * camera.intrinsics.fy);
   }

@@ -13,7 +13,7 @@
 // docs/hand_selection.md has the method, the thresholds and how they were chosen, and the
 // measured accuracy on synthetic person scenes (`mbtrack synth --scene person`) and real frames.
 //
-// Thread safety: SelectHandCandidates is a pure function (no shared state).
+// Thread safety: SelectHandCandidates is a pure function (no shared state; thread-local scratch).
 #pragma once
 
 #include <array>

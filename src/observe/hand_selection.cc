@@ -110,7 +110,6 @@ struct Frame {
   std::vector<int> labels;  // component per pixel, -1 = none
   std::vector<int> sizes;   // pixels per component
 
-  Eigen::Vector3d Point(int u, int v) const { return camera.Unproject(u, v, depth(u, v)); }
   double PixelArea(float z) const {
     return static_cast<double>(z) * z / (camera.intrinsics.fx * camera.intrinsics.fy);
   }
@@ -161,10 +160,10 @@ std::vector<RegionPixels> LabelComponents(const std::vector<std::uint8_t>& valid
     for (int u = f->box[0]; u <= f->box[2]; ++u) {
       const int i = v * w + u;
       if (!valid[i]) continue;
-      parent[i] = i;
       const float z = row[u];
       const double jump = f->Jump(z);
-      if (u > f->box[0] && valid[i - 1] && std::abs(row[u - 1] - z) <= jump) Unite(parent, i, i - 1);
+      // A fresh pixel joining its left neighbour takes that set's root (smaller than i).
+      parent[i] = u > f->box[0] && valid[i - 1] && std::abs(row[u - 1] - z) <= jump ? Find(parent, i - 1) : i;
       if (up && valid[i - w] && std::abs(up[u] - z) <= jump) Unite(parent, i, i - w);
     }
   }
@@ -508,7 +507,7 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component, dou
 
   // The score: a product of soft memberships (docs/hand_selection.md).
   const double size = Soft(c.length_mm, 70, 230, 40) * Soft(c.area_mm2, 3500, 19000, 5000) *
-                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 12, 45, 8);
+                      Soft(c.width_mm, 30, 105, 20) * Soft(c.palm_radius_mm, 12, 48, 8);
   // A hand held up has the body or the room behind it and nothing in front of it; a face or a
   // neck has the hand, the chin or hair in front of parts of it.
   const double front = Soft(c.behind_fraction, 0.55, 1.0, 0.25) * Soft(c.occluder_fraction, 0.0, 0.1, 0.25);

@@ -335,8 +335,8 @@ TEST(Synth, Kinect1LosesDepthAlongSilhouettesAtGrazingAnglesAndInHoles) {
     return false;
   };
   int band = 0, band_lost = 0, far_lost = 0;
-  for (int y = 3; y + 3 < h; ++y) {
-    for (int x = 3; x + 3 < w; ++x) {
+  for (int y = 4; y + 4 < h; ++y) {  // is_edge reads a pixel's 4-neighbours, 3 px away at most
+    for (int x = 4; x + 4 < w; ++x) {
       if (f.clean_depth_mm(x, y) <= 0) continue;
       int near_edge = 0;  // Chebyshev distance to the nearest edge pixel: 0, 1 or more
       bool on_edge = false;

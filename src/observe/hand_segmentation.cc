@@ -58,16 +58,47 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   // Candidate pixels and the reference depth of the gate.
   std::vector<double> references;  // depths the gate is centred on
   for (const Eigen::Vector3d& p : previous_palms_mm) references.push_back(p.z());
+  const int dilation = skin ? options.dilation_radius_px : 0;
   if (!previous_palms_mm.empty()) {
     // Near the previous palms: a hand moves a few centimetres per frame, a face or a torso
-    // behind it, or an arm beyond the wrist, mostly stays outside the radius.
+    // behind it, or an arm beyond the wrist, mostly stays outside the radius. Only the window
+    // where the spheres around the palms project (grown by the dilation) can hold such pixels.
+    int x0 = w, y0 = h, x1 = 0, y1 = 0;
+    for (const Eigen::Vector3d& p : previous_palms_mm) {
+      if (p.z() <= options.radius_mm) {
+        x0 = y0 = 0;
+        x1 = w;
+        y1 = h;
+        break;
+      }
+      const Eigen::Vector2d uv = camera.ProjectCam(p);
+      const double r = std::max(camera.intrinsics.fx, camera.intrinsics.fy) * options.radius_mm / (p.z() - options.radius_mm);
+      x0 = std::min(x0, static_cast<int>(std::floor(uv.x() - r)) - dilation);
+      y0 = std::min(y0, static_cast<int>(std::floor(uv.y() - r)) - dilation);
+      x1 = std::max(x1, static_cast<int>(std::ceil(uv.x() + r)) + dilation + 1);
+      y1 = std::max(y1, static_cast<int>(std::ceil(uv.y() + r)) + dilation + 1);
+    }
+    x0 = std::clamp(x0, 0, w);
+    y0 = std::clamp(y0, 0, h);
+    x1 = std::clamp(x1, x0, w);
+    y1 = std::clamp(y1, y0, h);
+    // Mark the kept pixels in seg.mask and their box; the blobs and the dilation then run on
+    // that box only (grown by the dilation), not the whole frame.
+    int bx0 = w, by0 = h, bx1 = -1, by1 = -1;
+    const auto keep = [&](int x, int y) {
+      seg.mask(x, y) = 1;
+      bx0 = std::min(bx0, x);
+      by0 = std::min(by0, y);
+      bx1 = std::max(bx1, x);
+      by1 = std::max(by1, y);
+    };
     const double r2 = options.radius_mm * options.radius_mm;
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
         const float z = depth_mm(x, y);
         if ((skin && !(*skin)(x, y)) || !valid(z)) {
           // A skin pixel without depth stays a candidate: missing depth is unknown.
-          if (skin && (*skin)(x, y)) seg.mask(x, y) = 1;
+          if (skin && (*skin)(x, y)) keep(x, y);
           continue;
         }
         const Eigen::Vector3d point = camera.Unproject(x, y, z);
@@ -77,12 +108,22 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
             const WristPlane& wp = previous_wrists[k];
             if ((point - wp.wrist_mm).dot(wp.into_hand) < -options.forearm_margin_mm) continue;  // forearm
           }
-          seg.mask(x, y) = 1;
+          keep(x, y);
           break;
         }
       }
     }
-    seg.mask = KeepLargestBlobs(seg.mask, options.max_regions, 0.05);
+    if (bx1 >= 0) {
+      bx0 = std::max(bx0 - dilation, 0);
+      by0 = std::max(by0 - dilation, 0);
+      bx1 = std::min(bx1 + dilation + 1, w);
+      by1 = std::min(by1 + dilation + 1, h);
+      Image<std::uint8_t> box(bx1 - bx0, by1 - by0);
+      for (int y = by0; y < by1; ++y) std::copy_n(seg.mask.row(y) + bx0, bx1 - bx0, box.row(y - by0));
+      box = KeepLargestBlobs(box, options.max_regions, 0.05);
+      if (dilation > 0) box = DilateDisc(box, dilation);
+      for (int y = by0; y < by1; ++y) std::copy_n(box.row(y - by0), bx1 - bx0, seg.mask.row(y) + bx0);
+    }
   } else {
     // No previous position: choose the hand(s) by what a hand is, not by area.
     const std::vector<HandCandidate> candidates = SelectHandCandidates(depth_mm, skin, camera, options.selection);
@@ -97,9 +138,9 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
     }
     if (d.empty()) return seg;  // nothing hand-like in view
     references.push_back(Median(d));
+    // The skin mask's conservative extent (the paper's dilation); a depth region has exact edges.
+    if (dilation > 0) seg.mask = DilateDisc(seg.mask, dilation);
   }
-  // The skin mask's conservative extent (the paper's dilation); a depth region has exact edges.
-  if (skin && options.dilation_radius_px > 0) seg.mask = DilateDisc(seg.mask, options.dilation_radius_px);
   const auto near_a_reference = [&](float z) {
     for (double r : references) {
       if (std::abs(z - r) <= options.depth_window_mm) return true;

@@ -212,13 +212,13 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     // A fit that stays doubtful while the hand is in view: start again around where it is, and
     // keep whichever explains the frame better.
     // A fresh start chooses the hand anew (the tracked pose's own segmentation may be wrong).
-    const HandSegmentation fresh_seg =
-        doubtful && reinit_.Due() ? SegmentHand(frame.depth_mm, skin, camera_, {}, options_.segmentation) : seg;
-    if (doubtful && reinit_.Due() && fresh_seg.found(options_.segmentation)) {
-      SetObservation(fresh_seg, fresh_seg.box);
+    std::optional<HandSegmentation> fresh_seg;
+    if (doubtful && reinit_.Due()) fresh_seg = SegmentHand(frame.depth_mm, skin, camera_, {}, options_.segmentation);
+    if (fresh_seg && fresh_seg->found(options_.segmentation)) {
+      SetObservation(*fresh_seg, fresh_seg->box);
       HandTrackResult fresh;
       int index = active_;
-      Initialize(fresh_seg, &fresh, &index);
+      Initialize(*fresh_seg, &fresh, &index);
       // Both scored on the same (whole-region) tile.
       std::vector<double> tracked(result.params.begin(), result.params.end());
       double tracked_score = 0;

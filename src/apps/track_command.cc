@@ -254,6 +254,13 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--threads", o->threads, "Threads (0 = all cores)");
   track->add_option("--seed", o->tracker.seed, "Random seed");
   track->add_option("--init", *init, "auto | groundtruth");
+  auto init_box = std::make_shared<std::vector<double>>();
+  track->add_option("--init-box", *init_box,
+                    "Automatic start: look for the hand only inside this pixel box x,y,w,h (hard scenes)")
+      ->delimiter(',')
+      ->expected(4);
+  auto nearest = std::make_shared<bool>(false);
+  track->add_flag("--init-nearest", *nearest, "Automatic start: the nearest hand-like region, not the most hand-like");
   track->add_option("--tile", o->tracker.tile, "Observation tile side, pixels");
   track->add_option("--side", o->side, "right | left | auto (one hand; auto: the start tries both)");
   track->add_option("--hands", o->hands, "1, or 2 (a left and a right hand, tracked jointly)");
@@ -292,13 +299,18 @@ void RegisterTrackCommands(CLI::App* app) {
                     "Verdict: most share of the observed hand pixels left unexplained as a core (a missed finger)");
   track->add_option("--min-confirmed", o->tracker.verdict.min_precision,
                     "Verdict: least share of each hand's rendered pixels the observation must confirm");
-  track->callback([o, init, track] {
+  track->callback([o, init, track, init_box, nearest] {
     if (o->hands == 2 && track->count("--generations") == 0) {
       o->tracker.generations = TwoHandTrackerOptions{}.search.generations;  // attachment C: 45
     }
     if (o->hands == 2 && track->count("--min-confirmed") == 0) {
       o->tracker.verdict.min_precision = TwoHandTrackerOptions{}.search.verdict.min_precision;
     }
+    if (!init_box->empty()) {
+      const std::vector<double>& b = *init_box;
+      o->tracker.segmentation.selection.init_box = std::array<double, 4>{b[0], b[1], b[2], b[3]};
+    }
+    if (*nearest) o->tracker.segmentation.selection.mode = HandSelectionMode::kNearest;
     if (*init == "auto") {
       o->init = TrackInit::kAuto;
     } else if (*init == "groundtruth") {

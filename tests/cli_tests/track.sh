@@ -38,3 +38,8 @@ if grep -q '"side":"left"' "$left/poses.jsonl"; then
   echo "ok   track_side_auto_left"; else echo "FAIL track_side_auto_left: $(head -c 300 "$left/poses.jsonl")"; fail=1; fi
 expect_fail track_bad_view "view" "$MBTRACK" track --hands 2 --input "$two" --out "$tmp/p.jsonl" --view sideways
 expect_fail track_bad_side "side" "$MBTRACK" track --input "$one" --out "$tmp/p.jsonl" --side middle
+# A hint box with nothing hand-like inside: no hand, no pose invented elsewhere.
+expect_ok track_init_box "$MBTRACK" track --input "$one" --out "$tmp/box.jsonl" --init-box 0,0,40,40 --threads 2
+if [ "$(grep -c '"status":"no_hand"' "$tmp/box.jsonl")" -eq 3 ]; then
+  echo "ok   track_init_box_no_hand"; else echo "FAIL track_init_box_no_hand: $(cat "$tmp/box.jsonl")"; fail=1; fi
+expect_fail track_bad_init_box "positive width and height" "$MBTRACK" track --input "$one" --out "$tmp/p.jsonl" --init-box 0,0,10,0

@@ -96,13 +96,12 @@ void ScreenHandStarts(BatchObjective& objective, const Bounds& bounds, const Han
                       std::uint64_t seed, int search, int model, std::vector<HandStart>* starts) {
   const int hands = static_cast<int>(params.size()) / kHandParams;
   std::vector<double> spread = HandSpreads(options, hands, 3.0);
-  std::vector<bool> free(hands, false);
-  free[hand] = true;
+  // One flag per hand (std::vector<bool> has no contiguous storage for a span).
+  const std::unique_ptr<bool[]> free_flags(new bool[hands]());
+  free_flags[hand] = true;
   for (int h = 0; h < hands; ++h) {
     if (h != hand) std::fill_n(spread.begin() + h * kHandParams, kHandParams, 0.0);
   }
-  const std::unique_ptr<bool[]> free_flags(new bool[hands]);
-  std::copy(free.begin(), free.end(), free_flags.get());
   for (int k = 0; k < options.init_orientations; ++k) {
     std::vector<double> start(params.begin(), params.end());
     auto open = HandModel::OpenPalmPose(palm_centre_mm, side);

@@ -203,7 +203,7 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
   // image almost as well as the right one, so the view's convention wins unless the other
   // assignment explains the frame clearly better.
   const int prior = options_.view == CameraView::kFacing ? 0 : 1;
-  double best_score = std::numeric_limits<double>::infinity();
+  double best_score = std::numeric_limits<double>::infinity(), best_ranked = best_score;
   Params best{};
   for (int k = 0; k < 2; ++k) {
     const int assignment = k == 0 ? prior : 1 - prior;
@@ -222,8 +222,10 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
     p = InitializeHand(1 - first, p, PalmBehind(centre[1 - first], models_[1 - first]), base + 100, &s);
     const bool both[2] = {true, true};
     p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.init_generations, base + 200, both, &s);
-    if (k == 1) s *= 1 + options_.side_prior_margin;  // against the convention
-    if (s < best_score) {
+    // Against the convention, an assignment must win by the margin; E itself is reported.
+    const double ranked = k == 1 ? s * (1 + options_.side_prior_margin) : s;
+    if (ranked < best_ranked) {
+      best_ranked = ranked;
       best_score = s;
       best = p;
     }

@@ -54,6 +54,8 @@ class FrameTracker {
   virtual ~FrameTracker() = default;
   virtual FrameOutcome Track(int frame_index, const HandFrame& frame) = 0;
   virtual std::vector<LabelInfo> Labels() const = 0;
+  /// The hand's size when the tracker estimated it.
+  virtual std::optional<HandSize> HandSizeEstimate() const { return std::nullopt; }
 };
 
 class OneHand final : public FrameTracker {
@@ -62,6 +64,10 @@ class OneHand final : public FrameTracker {
       : tracker_(camera, model, o.tracker, o.threads) {}
   void SetPose(std::span<const double> p) { tracker_.SetPose(p); }
   std::vector<LabelInfo> Labels() const override { return HandDecoder(tracker_.model()).Labels(); }
+  std::optional<HandSize> HandSizeEstimate() const override {
+    if (!tracker_.size_estimate()) return std::nullopt;
+    return tracker_.size_estimate()->size;
+  }
   FrameOutcome Track(int frame_index, const HandFrame& frame) override {
     const HandTrackResult r = tracker_.Track(frame);
     FrameOutcome out = Outcome(r);
@@ -236,6 +242,7 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
     }
     if (progress) progress(i + 1, n);
   }
+  summary.hand_size = tracker->HandSizeEstimate();
   summary.total_seconds = Seconds(start, Clock::now());
   return summary;
 }
@@ -243,6 +250,9 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
 void RegisterTrackCommands(CLI::App* app) {
   auto o = std::make_shared<TrackOptions>();
   auto init = std::make_shared<std::string>("auto");
+  auto calibrate = std::make_shared<std::string>(HandTrackerOptions{}.calibrate_size ? "on" : "off");
+  auto skin_without_depth = std::make_shared<std::string>(
+      TileComparisonOptions{}.skin_without_depth_unknown ? "unknown" : "background");
   CLI::App* track =
       app->add_subcommand("track", "Track one hand, or two interacting hands, through a depth (+ colour) sequence");
   track->add_option("--input", o->input_dir, "Sequence folder")->required();
@@ -270,6 +280,11 @@ void RegisterTrackCommands(CLI::App* app) {
                     "Two hands: facing (the camera faces the person: right hand on the image's left) | egocentric")
       ->check(CLI::IsMember({"facing", "egocentric"}));
   track->add_option("--hand-spec", o->hand_spec_path, "Hand dimensions JSON");
+  track->add_option("--calibrate-size", *calibrate,
+                    "on | off: estimate the hand's size (scale, palm width, finger length) from the first "
+                    "verified frames (one hand)");
+  track->add_option("--skin-without-depth", *skin_without_depth,
+                    "unknown | background: how the depth term counts skin the sensor gave no depth for");
   track->add_option("--max-frames", o->max_frames, "Track only the first N frames");
   track->add_option("--skin-model", o->skin_model_path, "Skin colour model JSON (default: built-in)");
   track->add_flag("--depth-only", o->depth_only, "Ignore colour: segment the hand by depth");
@@ -299,7 +314,22 @@ void RegisterTrackCommands(CLI::App* app) {
                     "Verdict: most share of the observed hand pixels left unexplained as a core (a missed finger)");
   track->add_option("--min-confirmed", o->tracker.verdict.min_precision,
                     "Verdict: least share of each hand's rendered pixels the observation must confirm");
-  track->callback([o, init, track, init_box, nearest] {
+  track->callback([o, init, track, init_box, nearest, calibrate, skin_without_depth] {
+    if (*calibrate != "on" && *calibrate != "off") {
+      throw std::invalid_argument("--calibrate-size must be on or off, got \"" + *calibrate + "\"");
+    }
+    o->tracker.calibrate_size = *calibrate == "on";
+    if (o->hands == 2 && o->tracker.calibrate_size) {
+      if (track->count("--calibrate-size") > 0) {
+        throw std::invalid_argument("--calibrate-size on: only one hand's size is estimated (--hands 1)");
+      }
+      o->tracker.calibrate_size = false;
+    }
+    if (*skin_without_depth != "unknown" && *skin_without_depth != "background") {
+      throw std::invalid_argument("--skin-without-depth must be unknown or background, got \"" +
+                                  *skin_without_depth + "\"");
+    }
+    o->tracker.objective.depth.skin_without_depth_unknown = *skin_without_depth == "unknown";
     if (o->hands == 2 && track->count("--generations") == 0) {
       o->tracker.generations = TwoHandTrackerOptions{}.search.generations;  // attachment C: 45
     }
@@ -329,6 +359,10 @@ void RegisterTrackCommands(CLI::App* app) {
     std::printf("frames: %d\nframes_with_pose: %d\nlost: %d\ninitializations: %d\nposes: %s\n",
                 s.frames, s.with_pose, s.lost, s.initializations, o->poses_path.c_str());
     if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
+    if (s.hand_size) {
+      std::printf("hand_size_scale: %.3f\nhand_size_palm_width: %.3f\nhand_size_finger_length: %.3f\n",
+                  s.hand_size->scale, s.hand_size->palm_width, s.hand_size->finger_length);
+    }
     const double per_frame = 1000.0 / std::max(s.frames, 1);
     std::printf("ms_per_frame_skin: %.1f\nms_per_frame_segmentation: %.1f\nms_per_frame_search: %.1f\n",
                 s.skin_seconds * per_frame, s.segmentation_seconds * per_frame,

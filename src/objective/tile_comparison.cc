@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "mbtrack/core/simd.h"
+#include "mbtrack/observe/hand_segmentation.h"
 
 namespace mbtrack {
 namespace {
@@ -15,8 +16,8 @@ struct RowSums {
 // One row, all-integer so that it vectorises and sums exactly.
 MBTRACK_SIMD_CLONES
 RowSums CompareRow(const std::uint32_t* __restrict keys, const std::int32_t* __restrict od,
-                   const std::int32_t* __restrict os, int n, std::int32_t match,
-                   std::int32_t clamp) {
+                   const std::int32_t* __restrict os, const std::int32_t* __restrict unknown_depth, int n,
+                   std::int32_t match, std::int32_t clamp, std::int32_t skin_without_depth_unknown) {
   std::int32_t diff_sum = 0, or_sum = 0, and_sum = 0, rendered_sum = 0, observed_sum = 0;
   for (int i = 0; i < n; ++i) {
     const std::uint32_t key = keys[i];
@@ -25,7 +26,8 @@ RowSums CompareRow(const std::uint32_t* __restrict keys, const std::int32_t* __r
     const std::int32_t hand = present & ((key & 0x80u) == 0);
     const std::int32_t diff = std::abs(od[i] - rd);
     const std::int32_t matched = hand & ((od[i] == 0) | (diff < match));
-    diff_sum += std::min(diff, clamp);
+    const std::int32_t unknown = skin_without_depth_unknown & unknown_depth[i];
+    diff_sum += std::min(diff, clamp) * (1 - unknown);
     or_sum += os[i] | matched;
     and_sum += os[i] & matched;
     rendered_sum += hand;
@@ -48,12 +50,14 @@ ObservationTile ObservationTile::FromImages(const Image<float>& depth_mm,
   const auto s = skin.pixels();
   t.depth.resize(d.size());
   t.skin.resize(s.size());
+  t.depth_unknown.resize(s.size());
   for (size_t i = 0; i < d.size(); ++i) {
     const float z = d[i];
     t.depth[i] = std::isfinite(z) && z > 0 ? static_cast<std::int32_t>(
                                                  std::lround(std::min(z, kMaxKeyDepthMm) * kKeyStepsPerMm))
                                            : 0;
     t.skin[i] = s[i] != 0;
+    t.depth_unknown[i] = t.depth[i] == 0 && s[i] >= kHandMaskSeen;
   }
   return t;
 }
@@ -86,7 +90,9 @@ TileSums CompareTile(const TileView& rendered, const ObservationTile& observed,
   for (int y = 0; y < rendered.height; ++y) {
     const size_t offset = static_cast<size_t>(y) * rendered.width;
     const RowSums r = CompareRow(rendered.keys.data() + offset, observed.depth.data() + offset,
-                                 observed.skin.data() + offset, rendered.width, match, clamp);
+                                 observed.skin.data() + offset, observed.depth_unknown.data() + offset,
+                                 rendered.width, match, clamp,
+                                 options.skin_without_depth_unknown ? 1 : 0);
     diff += r.diff;
     sums.skin_or_matched += r.or_;
     sums.skin_and_matched += r.and_;

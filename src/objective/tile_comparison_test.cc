@@ -6,6 +6,7 @@
 
 #include "mbtrack/core/random.h"
 #include "mbtrack/model/primitive.h"
+#include "mbtrack/observe/hand_segmentation.h"
 
 namespace mbtrack {
 namespace {
@@ -59,9 +60,10 @@ TEST(CompareTile, MatchesAScalarReferenceOnRandomTiles) {
       keys[i] = rng.Uniform() < 0.3 ? kBackgroundKey
                                     : PackDepthLabel(float(z), rng.Uniform() < 0.9 ? 7 : 0x85);
       depth[i] = rng.Uniform() < 0.2 ? 0.0f : float(z + rng.Normal(0, 20));
-      skin[i] = rng.Uniform() < 0.5;
+      skin[i] = static_cast<int>(rng.UniformInt(3));  // 0 none, 1 the dilation's rim, 2 seen
     }
-    const TileComparisonOptions opt{10, 40};
+    TileComparisonOptions opt{10, 40};
+    opt.skin_without_depth_unknown = trial % 2 == 0;
     const ObservationTile obs = MakeObservation(w, h, depth, skin);
     const TileSums s = CompareTile({w, h, keys}, obs, opt);
     double diff = 0;
@@ -71,14 +73,34 @@ TEST(CompareTile, MatchesAScalarReferenceOnRandomTiles) {
       const double od = obs.depth[i] / double(kKeyStepsPerMm);
       const bool hand = keys[i] != kBackgroundKey && !(KeyLabel(keys[i]) & kNonSkinLabelBit);
       const bool matched = hand && (od == 0 || std::abs(od - rd) < opt.match_mm);
-      diff += std::min(std::abs(od - rd), opt.clamp_mm);
-      or_sum += skin[i] || matched;
-      and_sum += skin[i] && matched;
+      const bool unknown = opt.skin_without_depth_unknown && od == 0 && skin[i] == kHandMaskSeen;
+      if (!unknown) diff += std::min(std::abs(od - rd), opt.clamp_mm);
+      or_sum += skin[i] != 0 || matched;
+      and_sum += skin[i] != 0 && matched;
     }
     EXPECT_NEAR(s.depth_diff_mm, diff, 1e-3 * w * h / 1000 + 1e-2);
     EXPECT_EQ(s.skin_or_matched, or_sum);
     EXPECT_EQ(s.skin_and_matched, and_sum);
   }
+}
+
+// A seen hand pixel without depth is unknown: no depth difference under a rendered pixel (the
+// paper's formula, kept as an option, counts it as background: d_M). Missing depth on the mask's
+// dilated rim, or without skin, stays background.
+TEST(CompareTile, SkinWithoutDepthIsUnknownNotBackground) {
+  const std::vector<std::uint32_t> keys = {PackDepthLabel(500, 3), PackDepthLabel(500, 3), PackDepthLabel(500, 3)};
+  const ObservationTile obs = MakeObservation(3, 1, {0, 0, 0}, {kHandMaskSeen, kHandMaskRim, 0});
+  TileComparisonOptions seen_unknown;
+  seen_unknown.skin_without_depth_unknown = true;
+  const TileSums unknown = CompareTile({3, 1, keys}, obs, seen_unknown);
+  EXPECT_NEAR(unknown.depth_diff_mm, 80.0, 1e-3);  // the rim and the pixel without skin
+  TileComparisonOptions paper;
+  paper.skin_without_depth_unknown = false;
+  const TileSums background = CompareTile({3, 1, keys}, obs, paper);
+  EXPECT_NEAR(background.depth_diff_mm, 120.0, 1e-3);
+  // The matched-pixel counts do not change: a rendered pixel over missing depth is matched.
+  EXPECT_EQ(unknown.skin_and_matched, background.skin_and_matched);
+  EXPECT_EQ(unknown.skin_or_matched, background.skin_or_matched);
 }
 
 TEST(CompareTile, RejectsMismatchedSizesAndBadOptions) {

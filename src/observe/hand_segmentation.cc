@@ -19,6 +19,15 @@ double Median(std::vector<float> v) {
   return *mid;
 }
 
+// The mask dilated by `radius_px`, its own pixels marked seen and the added ones rim.
+Image<std::uint8_t> DilateMarkingRim(const Image<std::uint8_t>& mask, int radius_px) {
+  Image<std::uint8_t> out = radius_px > 0 ? DilateDisc(mask, radius_px) : mask;
+  const auto m = mask.pixels();
+  const auto o = out.pixels();
+  for (size_t i = 0; i < o.size(); ++i) o[i] = m[i] ? kHandMaskSeen : o[i] ? kHandMaskRim : 0;
+  return out;
+}
+
 }  // namespace
 
 std::string HandSegmentationOptions::Validate() const {
@@ -121,7 +130,7 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
       Image<std::uint8_t> box(bx1 - bx0, by1 - by0);
       for (int y = by0; y < by1; ++y) std::copy_n(seg.mask.row(y) + bx0, bx1 - bx0, box.row(y - by0));
       box = KeepLargestBlobs(box, options.max_regions, 0.05);
-      if (dilation > 0) box = DilateDisc(box, dilation);
+      box = DilateMarkingRim(box, dilation);
       for (int y = by0; y < by1; ++y) std::copy_n(box.row(y - by0), bx1 - bx0, seg.mask.row(y) + bx0);
     }
   } else {
@@ -139,7 +148,7 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
     if (d.empty()) return seg;  // nothing hand-like in view
     references.push_back(Median(d));
     // The skin mask's conservative extent (the paper's dilation); a depth region has exact edges.
-    if (dilation > 0) seg.mask = DilateDisc(seg.mask, dilation);
+    seg.mask = DilateMarkingRim(seg.mask, dilation);
   }
   const auto near_a_reference = [&](float z) {
     for (double r : references) {

@@ -50,6 +50,7 @@ std::string HandTrackerOptions::Validate() const {
     return "initialization budget must be >= 1";
   }
   if (reinit_after < 0) return "reinit_after must be >= 0";
+  if (auto msg = size_calibration.Validate(); !msg.empty()) return msg;
   if (auto msg = verdict.Validate(); !msg.empty()) return msg;
   if (auto msg = objective.Validate(); !msg.empty()) return msg;
   return segmentation.Validate();
@@ -64,6 +65,7 @@ HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTracke
   camera_.cam_from_world = Eigen::Isometry3d::Identity();  // poses live in the camera frame
   const Side other = model.side() == Side::kRight ? Side::kLeft : Side::kRight;
   const HandSpec spec = model.scaled_spec();
+  base_spec_ = spec;
   models_.push_back(MakeSideModel(std::move(model)));
   if (options_.side_auto) models_.push_back(MakeSideModel(HandModel(spec, other)));
 }
@@ -171,6 +173,29 @@ void HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* resul
   *model_index = best.model;
 }
 
+void HandTracker::CalibrateSize(HandTrackResult* result) {
+  const HandSizeCalibrationOptions& o = options_.size_calibration;
+  if (calibration_seen_++ % o.spacing != 0) return;
+  calibration_frames_.push_back(
+      {tile_camera_, ObservationTile::FromImages(tile_depth_mm_, tile_skin_), result->params});
+  if (static_cast<int>(calibration_frames_.size()) < o.frames) return;
+  const HandSizeEstimate estimate = EstimateHandSize(base_spec_, model().side(), calibration_frames_, options_, o,
+                                                     &team_, SearchSeed(options_.seed, frame_, 2000));
+  const HandSpec spec = ResizeHandSpec(base_spec_, estimate.size);
+  for (SideModel& m : models_) m = MakeSideModel(HandModel(spec, m.decoder->model().side()));
+  // This frame's refit at the new size (the kept frames' last) is its pose.
+  const ObservationTile tile = ObservationTile::FromImages(tile_depth_mm_, tile_skin_);
+  for (SideModel& m : models_) m.objective->SetObservations({tile_camera_}, {tile});
+  result->params = estimate.params.back();
+  std::vector<double> p(result->params.begin(), result->params.end());
+  active().objective->Evaluate(p, std::span<double>(&result->objective, 1));
+  result->quality = Measure(active(), result->params);
+  result->evaluations += estimate.evaluations;
+  result->size_calibrated = true;
+  calibration_frames_.clear();
+  size_estimate_ = estimate;
+}
+
 HandTrackResult HandTracker::Track(const HandFrame& frame) {
   HandTrackResult result;
   const std::int64_t evaluations_before = Evaluations();
@@ -250,12 +275,18 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
   }
   result.verified = verdict == FitVerdict::kGood || (verdict == FitVerdict::kSuspect && suspect_checked_);
   if (verdict == FitVerdict::kGood && options_.side_auto) side_decided_ = true;
+  result.evaluations = Evaluations() - evaluations_before;
+  // The size is estimated on verified fits of the decided side only (a model of the wrong size
+  // may leave a suspect fit that a fresh start cannot beat).
+  if (options_.calibrate_size && !size_estimate_ && result.verified &&
+      (side_decided_ || !options_.side_auto)) {
+    CalibrateSize(&result);
+  }
   result.side = model().side();
   result.has_pose = true;
   result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   const auto kp = model().Keypoints(result.params);
   std::copy(kp.begin(), kp.end(), result.keypoints_mm.begin());
-  result.evaluations = Evaluations() - evaluations_before;
   if (result.objective > options_.lost_objective) {
     result.status = TrackStatus::kLost;
     Reset();  // nothing to track from: the next frame starts afresh

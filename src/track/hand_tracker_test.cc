@@ -135,6 +135,48 @@ TEST(HandTracker, UnknownSideIsDecidedByTheStart) {
 namespace mbtrack {
 namespace {
 
+// A hand 6% larger than the model with a 20% wider palm: calibrate_size finds its size from the
+// first verified frames, and the keypoints after it are closer to the truth than without it.
+TEST(HandTracker, CalibratesTheHandsSize) {
+  const HandSize truth_size{1.04, 1.2, 1.0};
+  const HandModel truth_model(ResizeHandSpec(HandSpec::Default(), truth_size));
+  Camera camera;
+  double errors[2] = {0, 0};
+  for (int calibrate = 0; calibrate < 2; ++calibrate) {
+    HandTrackerOptions options;
+    options.calibrate_size = calibrate == 1;
+    options.size_calibration.frames = 4;
+    options.size_calibration.spacing = 2;
+    HandTracker tracker(camera, HandModel(), options, 2);
+    tracker.SetPose(MotionPose(0));
+    int calibrated_at = -1;
+    for (int f = 1; f <= 20; ++f) {
+      const auto truth = MotionPose(f);
+      const HandTrackResult r = tracker.Track(RenderFrame(truth_model, camera, truth));
+      ASSERT_TRUE(r.has_pose);
+      if (r.size_calibrated) calibrated_at = f;
+      if (f > 12) errors[calibrate] += MeanKeypointError(r, truth_model, truth) / 8;
+    }
+    if (!options.calibrate_size) {
+      EXPECT_FALSE(tracker.size_estimate());
+      continue;
+    }
+    ASSERT_TRUE(tracker.size_estimate());
+    const HandSizeEstimate& e = *tracker.size_estimate();
+    std::printf("estimated size %.2f %.2f %.2f at frame %d (E %.2f -> %.2f)\n", e.size.scale, e.size.palm_width,
+                e.size.finger_length, calibrated_at, e.start_objective, e.objective);
+    EXPECT_LE(calibrated_at, 12);  // verified frames, every other one
+    EXPECT_NEAR(e.size.scale, truth_size.scale, 0.041);
+    EXPECT_NEAR(e.size.palm_width, truth_size.palm_width, 0.11);
+    EXPECT_NEAR(e.size.finger_length, truth_size.finger_length, 0.041);
+    EXPECT_LT(e.objective, e.start_objective);
+    EXPECT_NEAR(tracker.model().scaled_spec().palm.half_width_mm,
+                HandSpec::Default().palm.half_width_mm * e.size.scale * e.size.palm_width, 1e-9);
+  }
+  std::printf("keypoint error, frames 13-20: %.2f mm without calibration, %.2f mm with\n", errors[0], errors[1]);
+  EXPECT_LT(errors[1], errors[0]);
+}
+
 TEST(HandTracker, InitializesAutomaticallyThenTracks) {
   const HandModel model;
   Camera camera;

@@ -5,7 +5,9 @@
 //   D = sum min(|o_d - r_d|, d_M) / (sum(o_s OR r_m) + eps)
 //       + lambda * (1 - 2 sum(o_s AND r_m) / (sum(o_s AND r_m) + sum(o_s OR r_m)))
 // with r_m = rendered hand pixel whose depth matches the observation within d_m, or whose
-// observation is missing. Depths are compared in the renderer's fixed point (2^-10 mm), so the
+// observation is missing. A pixel where the hand was seen (skin, not only the mask's dilation)
+// but the sensor gave no depth is unknown, not background: it adds nothing to the depth sum
+// (Kinect-style sensors lose depth along silhouettes, at grazing angles and in holes on the hand). Depths are compared in the renderer's fixed point (2^-10 mm), so the
 // sums are exact integers: identical for any vectorisation, thread count or order.
 #pragma once
 
@@ -24,8 +26,10 @@ struct ObservationTile {
   int height = 0;
   std::vector<std::int32_t> depth;  // o_d in key fixed point (mm * kKeyStepsPerMm), 0 = none
   std::vector<std::int32_t> skin;   // o_s: 1 = skin, 0 = not
+  std::vector<std::int32_t> depth_unknown;  // 1 = the hand was seen here but has no depth
 
-  /// From depth in mm (0 = missing) and a skin mask (nonzero = skin) of the same size.
+  /// From depth in mm (0 = missing) and a hand mask of the same size: nonzero = o_s;
+  /// kHandMaskSeen (observe/hand_segmentation.h) or above = the hand itself was seen there.
   static ObservationTile FromImages(const Image<float>& depth_mm, const Image<std::uint8_t>& skin);
 };
 
@@ -33,6 +37,9 @@ struct ObservationTile {
 struct TileComparisonOptions {
   double match_mm = 10.0;  // d_m
   double clamp_mm = 40.0;  // d_M
+  /// A seen hand pixel without depth costs no depth difference (unknown); false = the paper's
+  /// formula, where it counts as background (d_M under every rendered pixel).
+  bool skin_without_depth_unknown = false;
 
   /// Empty when valid, else a message.
   std::string Validate() const;

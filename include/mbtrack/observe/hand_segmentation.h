@@ -23,6 +23,11 @@
 
 namespace mbtrack {
 
+/// Values of HandSegmentation::mask: where the hand itself was seen (skin, or a depth region),
+/// and the dilation's rim around it (the paper's conservative extent, not seen as hand).
+inline constexpr std::uint8_t kHandMaskRim = 1;
+inline constexpr std::uint8_t kHandMaskSeen = 2;
+
 struct HandSegmentationOptions {
   double depth_window_mm = 250.0;  // keep depth within this of the reference depth
   double radius_mm = 250.0;        // with a previous position: 3D radius around it
@@ -38,7 +43,7 @@ struct HandSegmentationOptions {
 
 struct HandSegmentation {
   Image<float> depth_mm;          // o_d: depth on hand pixels, 0 elsewhere
-  Image<std::uint8_t> mask;       // o_s: 1 on hand pixels
+  Image<std::uint8_t> mask;       // o_s: kHandMaskSeen / kHandMaskRim on hand pixels, 0 elsewhere
   int pixels = 0;                 // number of hand pixels
   int valid_depth_pixels = 0;     // pixels with any depth in the frame
   double median_depth_mm = 0;     // of the hand pixels

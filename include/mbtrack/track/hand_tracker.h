@@ -14,6 +14,10 @@
 // `reinit_after` frames while the hand is in view is compared with a fresh start around its
 // current position, and the better explanation kept; a doubtful fit that beats the fresh start
 // is trusted, and checked again less and less often while it stays doubtful.
+//
+// With `calibrate_size`, the first verified frames (spaced apart) estimate the hand's size
+// (track/hand_size_calibration.h); the frame that completes them is reported refitted at that
+// size, and tracking goes on with the resized model.
 #pragma once
 
 #include <array>
@@ -30,6 +34,7 @@
 #include "mbtrack/objective/fit_quality.h"
 #include "mbtrack/observe/hand_segmentation.h"
 #include "mbtrack/track/hand_search.h"
+#include "mbtrack/track/hand_size_calibration.h"
 
 namespace mbtrack {
 
@@ -70,6 +75,9 @@ struct HandTrackerOptions {
   /// Consecutive unverified frames with the hand in view before a re-initialization (and
   /// between further ones while the fit stays bad); 0 = never re-initialize a tracked hand.
   int reinit_after = 3;
+  /// Estimate the hand's size from the first verified frames (see above).
+  bool calibrate_size = false;
+  HandSizeCalibrationOptions size_calibration;
   FitVerdictOptions verdict;
   DepthSkinObjectiveOptions objective;
   HandSegmentationOptions segmentation;
@@ -96,6 +104,7 @@ struct HandTrackResult {
   /// The verdict on it: good, or suspect but better than a fresh start (objective/fit_quality.h).
   bool verified = false;
   Side side = Side::kRight;  // of the model the pose belongs to (side_auto may change it)
+  bool size_calibrated = false;  // this frame estimated the hand's size (calibrate_size)
   std::int64_t evaluations = 0;
   double segmentation_ms = 0;  // time spent isolating the hand
   double search_ms = 0;        // time spent in the PSO searches (rendering + comparison)
@@ -119,6 +128,8 @@ class HandTracker {
 
   /// The model the current pose belongs to.
   const HandModel& model() const { return active().decoder->model(); }
+  /// The hand's estimated size, once calibrate_size has estimated it.
+  const std::optional<HandSizeEstimate>& size_estimate() const { return size_estimate_; }
 
  private:
   using Params = std::array<double, kHandParams>;
@@ -136,10 +147,14 @@ class HandTracker {
   // The lowest-E start over orientations (and sides): its pose, E and model index.
   void Initialize(const HandSegmentation& seg, HandTrackResult* result, int* model_index);
   FitQuality Measure(const SideModel& m, std::span<const double> params) const;
+  // calibrate_size: keeps a verified frame; with enough kept, resizes the models and refits
+  // the result at the estimated size.
+  void CalibrateSize(HandTrackResult* result);
   std::int64_t Evaluations() const;
 
   Camera camera_;
   HandTrackerOptions options_;
+  HandSpec base_spec_;  // the given model's, before any size calibration
   ThreadTeam team_;
   std::vector<SideModel> models_;  // the given side first, then the other with side_auto
   int active_ = 0;
@@ -152,6 +167,9 @@ class HandTracker {
   ReinitSchedule reinit_;
   bool suspect_checked_ = false;  // since the fit became suspect, a fresh start did not beat it
   std::int64_t frame_ = 0;
+  std::vector<CalibrationFrame> calibration_frames_;
+  int calibration_seen_ = 0;  // verified frames offered to the calibration
+  std::optional<HandSizeEstimate> size_estimate_;
 };
 
 }  // namespace mbtrack

@@ -43,3 +43,15 @@ expect_ok track_init_box "$MBTRACK" track --input "$one" --out "$tmp/box.jsonl" 
 if [ "$(grep -c '"status":"no_hand"' "$tmp/box.jsonl")" -eq 3 ]; then
   echo "ok   track_init_box_no_hand"; else echo "FAIL track_init_box_no_hand: $(cat "$tmp/box.jsonl")"; fail=1; fi
 expect_fail track_bad_init_box "positive width and height" "$MBTRACK" track --input "$one" --out "$tmp/p.jsonl" --init-box 0,0,10,0
+# --calibrate-size: the size estimated from the first verified frames, printed; the poses stay
+# accurate (a synthetic hand of the model's own size: the estimate stays near 1).
+cal="$tmp/track_cal"
+expect_ok track_synth_cal "$MBTRACK" synth --out "$cal" --frames 18 --seed 5 --threads 2
+out="$("$MBTRACK" track --input "$cal" --out "$cal/poses.jsonl" --init groundtruth --calibrate-size on --threads 2 2>&1)"
+scale="$(grep -E '^hand_size_scale: ' <<<"$out" | awk '{print $2}')"
+error="$("$MBTRACK" eval --poses "$cal/poses.jsonl" --groundtruth "$cal/groundtruth.jsonl" | awk '/^mean_keypoint_error_mm:/ {print $2}')"
+if grep -qE '^hand_size_finger_length: [0-9.]+$' <<<"$out" && awk -v s="$scale" -v e="$error" 'BEGIN{exit !(s >= 0.9 && s <= 1.1 && e != "" && e < 10)}'; then
+  echo "ok   track_calibrate_size (scale $scale, $error mm)"; else echo "FAIL track_calibrate_size: $out / $error"; fail=1; fi
+expect_fail track_bad_calibrate "calibrate-size must be on or off" "$MBTRACK" track --input "$one" --out "$tmp/p.jsonl" --calibrate-size maybe
+expect_fail track_calibrate_two_hands "only one hand" "$MBTRACK" track --hands 2 --input "$two" --out "$tmp/p.jsonl" --calibrate-size on
+expect_fail track_bad_skin_without_depth "skin-without-depth must be unknown or background" "$MBTRACK" track --input "$one" --out "$tmp/p.jsonl" --skin-without-depth maybe

@@ -312,6 +312,9 @@ void RegisterTrackCommands(CLI::App* app) {
                     "Verdict: least share of the observed hand pixels the fit must explain");
   track->add_option("--max-unexplained-core", o->tracker.verdict.max_unexplained_core,
                     "Verdict: most share of the observed hand pixels left unexplained as a core (a missed finger)");
+  track->add_option("--max-objective-jump", o->tracker.verdict.max_objective_jump,
+                    "Verdict: a fit whose E exceeds this many times the recent good frames' median is "
+                    "doubtful (0 = off; two hands: on by default)");
   track->add_option("--min-confirmed", o->tracker.verdict.min_precision,
                     "Verdict: least share of each hand's rendered pixels the observation must confirm");
   track->callback([o, init, track, init_box, nearest, calibrate, skin_without_depth] {
@@ -335,6 +338,9 @@ void RegisterTrackCommands(CLI::App* app) {
     }
     if (o->hands == 2 && track->count("--min-confirmed") == 0) {
       o->tracker.verdict.min_precision = TwoHandTrackerOptions{}.search.verdict.min_precision;
+    }
+    if (o->hands == 2 && track->count("--max-objective-jump") == 0) {
+      o->tracker.verdict.max_objective_jump = TwoHandTrackerOptions{}.search.verdict.max_objective_jump;
     }
     if (!init_box->empty()) {
       const std::vector<double>& b = *init_box;

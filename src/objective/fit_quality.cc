@@ -7,6 +7,7 @@
 namespace mbtrack {
 
 std::string FitVerdictOptions::Validate() const {
+  if (!(max_objective_jump == 0 || max_objective_jump > 1)) return "max_objective_jump must be 0 (off) or > 1";
   if (!(min_explained >= 0 && min_explained <= 1)) return "min_explained must be in [0, 1]";
   if (!(max_unexplained_core >= 0 && max_unexplained_core <= 1)) return "max_unexplained_core must be in [0, 1]";
   if (!(min_precision >= 0 && min_precision <= 1)) return "min_precision must be in [0, 1]";

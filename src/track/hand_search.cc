@@ -146,6 +146,19 @@ HandStart RefineHandStarts(std::vector<HandStart> starts,
   return best;
 }
 
+void ObjectiveTrend::RecordGood(double objective) {
+  if (static_cast<int>(recent_.size()) == kWindow) recent_.erase(recent_.begin());
+  recent_.push_back(objective);
+}
+
+bool ObjectiveTrend::Jumped(double objective) const {
+  if (max_jump_ <= 0 || static_cast<int>(recent_.size()) < kMinFrames) return false;
+  std::vector<double> v = recent_;
+  const auto mid = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), mid, v.end());
+  return objective > max_jump_ * *mid;
+}
+
 WristPlane WristPlaneOf(const HandModel& model, std::span<const double> params) {
   const auto kp = model.Keypoints(params);
   WristPlane w;

@@ -69,6 +69,7 @@ TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel r
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   reinit_ = ReinitSchedule(options_.search.reinit_after);
+  trend_ = ObjectiveTrend(options_.search.verdict.max_objective_jump);
   if (left.side() != Side::kLeft || right.side() != Side::kRight) {
     throw std::invalid_argument("TwoHandTracker needs a left and a right hand model, in that order");
   }
@@ -122,6 +123,7 @@ void TwoHandTracker::SetPose(std::span<const double> params) {
 void TwoHandTracker::Reset() {
   poses_ = {};
   reinit_.Reset();
+  trend_.Reset();
 }
 
 void TwoHandTracker::ResetHand(int hand) { poses_.at(hand).reset(); }
@@ -177,7 +179,8 @@ TwoHandTracker::Params TwoHandTracker::InitializeHand(int hand, const Params& ot
   return p;
 }
 
-void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result) {
+void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result, const Params* tracked,
+                                    bool swap) {
   SetObservation(seg, seg.box);
   // Two regions: one hand each; one merged region: its halves left and right of its centroid.
   const std::vector<MaskRegion> regions = LargestRegions(seg, camera_, 2);
@@ -202,10 +205,15 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
   // so the farther one is searched with its occluder in place. A mirrored hand explains a depth
   // image almost as well as the right one, so the view's convention wins unless the other
   // assignment explains the frame clearly better.
-  const int prior = options_.view == CameraView::kFacing ? 0 : 1;
+  // While tracking, the assignment the hands already have is the prior (continuity).
+  int prior = options_.view == CameraView::kFacing ? 0 : 1;
+  if (tracked) {
+    const double left_u = (*tracked)[0] / (*tracked)[2], right_u = (*tracked)[kHandParams] / (*tracked)[kHandParams + 2];
+    prior = right_u < left_u ? 0 : 1;
+  }
   double best_score = std::numeric_limits<double>::infinity(), best_ranked = best_score;
   Params best{};
-  for (int k = 0; k < 2; ++k) {
+  for (int k = 0; k < (swap ? 2 : 1); ++k) {
     const int assignment = k == 0 ? prior : 1 - prior;
     Eigen::Vector3d centre[2];  // per hand (left, right)
     centre[1] = centres[assignment == 0 ? 0 : 1];
@@ -353,14 +361,18 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
   Params best;
   for (int h = 0; h < 2; ++h) std::copy(result.hands[h].params.begin(), result.hands[h].params.end(), best.begin() + h * kHandParams);
   Verify(best, &result);
-  // Both hands tracked but the frame stays doubtful (a finger, or the sides, wrong): compare
-  // with a fresh start of both, sides included, and keep the better explanation.
+  // Both hands tracked but the frame stays doubtful (a finger or a hand wrong): compare
+  // with a fresh start of both, and keep the better explanation.
   const bool tracked_both = result.hands[0].status == TrackStatus::kTracked &&
                             result.hands[1].status == TrackStatus::kTracked;
-  const bool doubtful = JudgeFit(result.quality, options_.search.verdict) != FitVerdict::kGood;
+  const bool doubtful =
+      JudgeFit(result.quality, options_.search.verdict) != FitVerdict::kGood || trend_.Jumped(result.objective);
   if (tracked_both && doubtful && reinit_.Due()) {
+    // The fresh start keeps the tracked sides: a mirrored pair can explain a frame better than a
+    // fresh start of the right sides (synthetic seed 4, frame 78: E 10.6 against 18.0, the pair
+    // 130 mm off). The sides are decided again when both hands are lost.
     TwoHandTrackResult fresh;
-    InitializeBoth(seg, &fresh);  // on the whole region's tile
+    InitializeBoth(seg, &fresh, &best, false);  // on the whole region's tile
     std::vector<double> tracked(best.begin(), best.end());
     double tracked_score = 0;
     objective_->Evaluate(tracked, std::span<double>(&tracked_score, 1));
@@ -378,7 +390,10 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
     }
     Verify(best, &result);
   }
-  reinit_.Record(JudgeFit(result.quality, options_.search.verdict) == FitVerdict::kGood);
+  const bool good =
+      JudgeFit(result.quality, options_.search.verdict) == FitVerdict::kGood && !trend_.Jumped(result.objective);
+  reinit_.Record(good);
+  if (good && tracked_both) trend_.RecordGood(result.objective);
   result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   result.evaluations = objective_->evaluations() - evaluations_before;
   const bool fit_failed = result.objective > options_.search.lost_objective;

@@ -65,6 +65,10 @@ struct FitVerdictOptions {
   /// Fewer visible pixels than this: the part is hidden and judged by the unexplained skin.
   int min_visible_pixels = 12;
   double max_unexplained_skin = 0.3;
+  /// A tracked fit whose E exceeds this many times the median E of the recent good frames is
+  /// doubtful too (0 = off): a hand slipping into a wrong basin while the other hand and its own
+  /// visible pixels keep the pixel counts good (ObjectiveTrend, track/hand_search.h).
+  double max_objective_jump = 0;
 
   /// Empty when valid, else a message naming the option.
   std::string Validate() const;

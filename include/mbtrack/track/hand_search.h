@@ -107,6 +107,26 @@ class ReinitSchedule {
   int doubtful_ = 0, interval_ = 0, next_ = 0;
 };
 
+/// The E of the recent good frames, to notice a fit that got much worse than it was (see
+/// FitVerdictOptions::max_objective_jump).
+class ObjectiveTrend {
+ public:
+  explicit ObjectiveTrend(double max_jump = 0) : max_jump_(max_jump) {}
+  void Reset() { recent_.clear(); }
+  /// A good frame's E (the last kWindow are kept).
+  void RecordGood(double objective);
+  /// Whether `objective` exceeds max_jump x the recent good frames' median; never when off or
+  /// with fewer than kMinFrames recorded.
+  bool Jumped(double objective) const;
+
+  static constexpr int kWindow = 15;
+  static constexpr int kMinFrames = 5;
+
+ private:
+  double max_jump_;
+  std::vector<double> recent_;  // oldest first
+};
+
 /// The wrist plane of a hand at `params` (keypoint 0, towards the middle finger's MCP), where
 /// the segmentation cuts its forearm.
 WristPlane WristPlaneOf(const HandModel& model, std::span<const double> params);

@@ -15,7 +15,8 @@
 // tried, then a joint refinement. A single hand lost (its rendered pixels do not match the
 // observation, or it is hidden while skin is left unexplained) is re-initialized on the next
 // frame while the other keeps being tracked: the lost hand searched with the other fixed, then a
-// joint search.
+// joint search. A frame that stays doubtful (the verdict, or E doubling over the recent good
+// frames) is compared with a fresh start of both hands that keeps their sides.
 #pragma once
 
 #include <array>
@@ -45,12 +46,15 @@ struct TwoHandTrackerOptions {
   /// The search and observation settings, attachment C's defaults: 64 particles x 45
   /// generations, randomization of the finger angles, the same objective constants.
   /// The verdict's threshold on each hand's confirmed pixels is 0.5 here: where the hands
-  /// overlap, the dilated skin map confirms less of either.
+  /// overlap, the dilated skin map confirms less of either. A frame whose E doubles over the
+  /// recent good frames' median is doubtful: one hand in a wrong basin leaves the pixel counts
+  /// good when the other hand explains most of them (docs/robustness.md, synthetic seeds 3, 10).
   HandTrackerOptions search = [] {
     HandTrackerOptions o;
     o.generations = 45;
     o.segmentation.max_regions = 2;
     o.verdict.min_precision = 0.5;
+    o.verdict.max_objective_jump = 2.0;
     return o;
   }();
   /// Weight of the two hands' collision-sphere interpenetration (mm) in the prior P, next to
@@ -119,7 +123,11 @@ class TwoHandTracker {
   void SetObservation(const HandSegmentation& seg, const double box[4]);
   /// Pixel box of hands first_hand .. first_hand + hands - 1 of `p`; false if none is in front.
   bool HandsBox(const Params& p, int first_hand, int hands, double box[4]) const;
-  void InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result);
+  // `tracked`: both hands' current poses, when a fresh start is compared with them: their side
+  // assignment replaces the view's convention as the prior, and is the only one tried unless
+  // `swap`.
+  void InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result, const Params* tracked = nullptr,
+                      bool swap = true);
   void RecoverHand(int hand, const HandSegmentation& seg, TwoHandTrackResult* result);
   Params InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre, int search_base,
                         double* score);
@@ -139,6 +147,7 @@ class TwoHandTracker {
   Image<std::uint8_t> tile_skin_;
   std::array<std::optional<std::array<double, kHandParams>>, 2> poses_;
   ReinitSchedule reinit_;  // fresh starts of both hands compared with a doubtful frame
+  ObjectiveTrend trend_;   // E of the recent good frames
   std::int64_t frame_ = 0;
 };
 

@@ -55,3 +55,4 @@ if grep -qE '^hand_size_finger_length: [0-9.]+$' <<<"$out" && awk -v s="$scale" 
 expect_fail track_bad_calibrate "calibrate-size must be on or off" "$MBTRACK" track --input "$one" --out "$tmp/p.jsonl" --calibrate-size maybe
 expect_fail track_calibrate_two_hands "only one hand" "$MBTRACK" track --hands 2 --input "$two" --out "$tmp/p.jsonl" --calibrate-size on
 expect_fail track_bad_skin_without_depth "skin-without-depth must be unknown or background" "$MBTRACK" track --input "$one" --out "$tmp/p.jsonl" --skin-without-depth maybe
+expect_fail track_bad_objective_jump "max_objective_jump must be 0 \(off\) or > 1" "$MBTRACK" track --hands 2 --input "$two" --out "$tmp/p.jsonl" --max-objective-jump 0.5

@@ -30,12 +30,7 @@ std::string SkinDetectorOptions::Validate() const {
 
 Image<float> SkinProbability(const SkinModel& model, const Image<Rgb8>& rgb, int min_luma) {
   Image<float> p(rgb.width(), rgb.height(), 0.0f);
-  const auto src = rgb.pixels();
-  const auto dst = p.pixels();
-  const auto luma = static_cast<float>(min_luma);
-  for (size_t i = 0; i < src.size(); ++i) {
-    dst[i] = Luma(src[i]) >= luma ? model.Probability(src[i]) : 0.0f;
-  }
+  model.Probabilities(rgb.pixels(), min_luma, p.pixels());
   return p;
 }
 

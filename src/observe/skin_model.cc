@@ -74,6 +74,14 @@ int SkinHistograms::BinOf(const Rgb8& c) const {
   return i * bins + j;
 }
 
+void SkinModel::Probabilities(std::span<const Rgb8> in, int min_luma, std::span<float> out) const {
+  if (in.size() != out.size()) throw std::invalid_argument("SkinModel::Probabilities: sizes differ");
+  const auto luma = static_cast<float>(min_luma);
+  for (size_t i = 0; i < in.size(); ++i) {
+    out[i] = Luma(in[i]) >= luma ? posterior_[histograms_.BinOf(in[i])] : 0.0f;
+  }
+}
+
 void SkinHistograms::Add(const Image<Rgb8>& image, const Image<std::uint8_t>& mask) {
   if (image.width() != mask.width() || image.height() != mask.height()) {
     throw std::invalid_argument("image is " + std::to_string(image.width()) + "x" +

@@ -123,3 +123,31 @@ TEST(SkinModel, BlurKeepsMassAwayFromTheBorder) {
 
 }  // namespace
 }  // namespace mbtrack
+
+namespace mbtrack {
+namespace {
+
+// The batched loop gives exactly the per-pixel Probability (or 0 below the luma threshold).
+TEST(SkinModel, BatchedProbabilitiesEqualThePerPixelOnes) {
+  const SkinModel model = DefaultSkinModel();
+  std::vector<Rgb8> pixels;
+  std::uint32_t state = 12345;
+  for (int i = 0; i < 100000; ++i) {
+    state = state * 1664525u + 1013904223u;
+    pixels.push_back({static_cast<std::uint8_t>(state >> 24), static_cast<std::uint8_t>(state >> 16),
+                      static_cast<std::uint8_t>(state >> 8)});
+  }
+  std::vector<float> out(pixels.size());
+  model.Probabilities(pixels, 40, out);
+  int differ = 0;
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    const float expected = Luma(pixels[i]) >= 40.0f ? model.Probability(pixels[i]) : 0.0f;
+    differ += out[i] != expected;
+  }
+  EXPECT_EQ(differ, 0);
+  std::vector<float> wrong(3);
+  EXPECT_THROW(model.Probabilities(pixels, 40, wrong), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mbtrack

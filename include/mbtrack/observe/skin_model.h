@@ -65,6 +65,10 @@ class SkinModel {
   /// P(skin | chrominance of c) = P(c|s) P(s) / (P(c|s) P(s) + P(c|n) P(n)); 0 for a bin seen
   /// in neither histogram.
   float Probability(const Rgb8& c) const { return posterior_[histograms_.BinOf(c)]; }
+  /// Probability() of every pixel, 0 where the luma is below `min_luma`: one loop in the
+  /// model's translation unit, so the colour conversion is inlined (a frame costs a few
+  /// milliseconds instead of ~10 with a call per pixel). out.size() must be in.size().
+  void Probabilities(std::span<const Rgb8> in, int min_luma, std::span<float> out) const;
   /// The table entry of bin (cb_bin, cr_bin).
   float ProbabilityOfBin(int cb_bin, int cr_bin) const {
     return posterior_[cb_bin * histograms_.bins + cr_bin];

@@ -264,9 +264,11 @@ void RunBallSynth(const BallSynthCommandOptions& o, std::ostream& out) {
         char name[32];
         std::snprintf(name, sizeof name, "%06d.png", f);
         const std::string path = (cam_dir / name).string();
-        if (!cv::imwrite(path, RenderBallFrame(cam, positions, render))) {
-          throw std::runtime_error(path + ": cannot write image");
+        std::vector<std::uint8_t> png;
+        if (!cv::imencode(".png", RenderBallFrame(cam, positions, render), png)) {
+          throw std::runtime_error(path + ": cannot encode image");
         }
+        WritePngBytes(path, png);
         ++frames;
       }
     }

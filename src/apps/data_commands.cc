@@ -11,6 +11,7 @@
 
 #include "mbtrack/apps/cli.h"
 #include "mbtrack/io/evaluation.h"
+#include "mbtrack/io/file_output.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
 #include "mbtrack/io/skin_model_io.h"
@@ -72,12 +73,12 @@ std::string RunEval(const EvalCommandOptions& o) {
     throw std::runtime_error(o.groundtruth_path + ": " + e.what());
   }
   if (!o.per_frame_csv.empty()) {
-    std::ofstream csv(o.per_frame_csv);
+    std::ostringstream csv;
     csv << "frame,failed,mean_mm,max_mm\n";
     for (const FrameError& f : s.frames) {
       csv << f.frame << "," << (f.failed ? 1 : 0) << "," << f.mean_mm << "," << f.max_mm << "\n";
     }
-    if (!csv) throw std::runtime_error(o.per_frame_csv + ": cannot write");
+    WriteTextFile(o.per_frame_csv, csv.str());
   }
   return s.Report();
 }

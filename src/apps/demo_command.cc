@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 
@@ -12,6 +11,7 @@
 #include "mbtrack/apps/data_commands.h"
 #include "mbtrack/apps/render_commands.h"
 #include "mbtrack/apps/track_command.h"
+#include "mbtrack/io/file_output.h"
 
 namespace mbtrack {
 
@@ -65,9 +65,7 @@ DemoOutputs RunDemo(const DemoOptions& o) {
   eval.poses_path = out.poses;
   eval.groundtruth_path = (fs::path(out.sequence_dir) / "groundtruth.jsonl").string();
   out.accuracy = RunEval(eval);
-  std::ofstream report(out.report);
-  report << out.tracking << "\n" << out.accuracy << "\n";
-  if (!report) throw std::runtime_error(out.report + ": cannot write the report");
+  WriteTextFile(out.report, out.tracking + "\n" + out.accuracy + "\n");
 
   out.gallery = RunModelGallery((root / "model").string());
   return out;

@@ -211,7 +211,21 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   TrackSummary summary;
   const int n = o.max_frames > 0 ? std::min(o.max_frames, reader.num_frames()) : reader.num_frames();
   for (int i = 0; i < n; ++i) {
-    const SequenceFrame frame = reader.Read(i);
+    SequenceFrame frame;
+    try {
+      frame = reader.Read(i);
+    } catch (const std::runtime_error& e) {
+      // One bad file in a long recording should not end the run: the frame is reported and
+      // skipped, and the tracker goes on from its last pose.
+      PoseRecord skipped;
+      skipped.frame = reader.first_index() + i;
+      skipped.status = "unreadable";
+      writer.Write(skipped);
+      summary.unreadable_frames.push_back("frame " + std::to_string(skipped.frame) + ": " + e.what());
+      ++summary.frames;
+      if (progress) progress(i + 1, n);
+      continue;
+    }
     const auto t0 = Clock::now();
     HandFrame input{frame.depth_mm, {}};
     if (use_color) input.skin = DetectSkin(skin_model, frame.rgb, skin);
@@ -236,6 +250,8 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
     }
     if (progress) progress(i + 1, n);
   }
+  writer.Commit();
+  if (overlay) overlay->Finish();
   summary.total_seconds = Seconds(start, Clock::now());
   return summary;
 }
@@ -326,8 +342,12 @@ void RegisterTrackCommands(CLI::App* app) {
                    width - filled, "", done, total);
       if (done == total) std::fprintf(stderr, "\n");
     });
+    for (const std::string& w : s.unreadable_frames) {
+      std::fprintf(stderr, "mbtrack: warning: %s (skipped)\n", w.c_str());
+    }
     std::printf("frames: %d\nframes_with_pose: %d\nlost: %d\ninitializations: %d\nposes: %s\n",
                 s.frames, s.with_pose, s.lost, s.initializations, o->poses_path.c_str());
+    if (!s.unreadable_frames.empty()) std::printf("unreadable_frames: %zu\n", s.unreadable_frames.size());
     if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
     const double per_frame = 1000.0 / std::max(s.frames, 1);
     std::printf("ms_per_frame_skin: %.1f\nms_per_frame_segmentation: %.1f\nms_per_frame_search: %.1f\n",

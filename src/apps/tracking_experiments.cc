@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "mbtrack/apps/cli.h"
+#include "mbtrack/io/file_output.h"
 #include "mbtrack/io/plot.h"
 #include "mbtrack/io/synth.h"
 #include "mbtrack/observe/skin_detector.h"
@@ -464,7 +465,7 @@ std::string RunTrackingExperiments(const TrackingExperimentOptions& o) {
   std::snprintf(line, sizeof line, "run time: %.0f s",
                 std::chrono::duration<double>(Clock::now() - start).count());
   rep.Line(line);
-  std::ofstream(rep.Path("results.md")) << rep.str();
+  WriteTextFile(rep.Path("results.md"), rep.str());
   return rep.str();
 }
 

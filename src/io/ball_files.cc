@@ -119,14 +119,12 @@ std::vector<Row> ReadRows(const std::string& path, const std::string& header, ch
   return rows;
 }
 
-FILE* OpenForWriting(const std::string& path) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) throw std::runtime_error(path + ": cannot write file");
-  return f;
-}
-
-void CloseWritten(FILE* f, const std::string& path) {
-  if (std::fclose(f) != 0) throw std::runtime_error(path + ": error while writing");
+// One CSV row of numbers as "%.9g" with commas.
+template <typename... T>
+void AppendRow(std::string* out, const char* format, T... values) {
+  char row[160];
+  const int n = std::snprintf(row, sizeof row, format, values...);
+  out->append(row, static_cast<size_t>(std::clamp(n, 0, static_cast<int>(sizeof row) - 1)));
 }
 
 double Number(const json& j, const std::string& key, const std::string& source) {
@@ -228,13 +226,12 @@ BallObservations3d ReadBallObservations3d(const std::string& path, BallFileForma
 }
 
 void WriteBallObservations3d(const std::string& path, const BallObservations3d& obs) {
-  FILE* f = OpenForWriting(path);
-  std::fprintf(f, "t,x,y,z\n");
+  std::string text = "t,x,y,z\n";
   for (size_t i = 0; i < obs.times_s.size(); ++i) {
     const Eigen::Vector3d& p = obs.positions_m[i];
-    std::fprintf(f, "%.9g,%.9g,%.9g,%.9g\n", obs.times_s[i], p.x(), p.y(), p.z());
+    AppendRow(&text, "%.9g,%.9g,%.9g,%.9g\n", obs.times_s[i], p.x(), p.y(), p.z());
   }
-  CloseWritten(f, path);
+  WriteTextFile(path, text);
 }
 
 BallObservations2d ReadBallObservations2d(const std::string& path, int camera,
@@ -249,12 +246,11 @@ BallObservations2d ReadBallObservations2d(const std::string& path, int camera,
 }
 
 void WriteBallObservations2d(const std::string& path, const BallObservations2d& obs) {
-  FILE* f = OpenForWriting(path);
-  std::fprintf(f, "t,u,v\n");
+  std::string text = "t,u,v\n";
   for (size_t i = 0; i < obs.times_s.size(); ++i) {
-    std::fprintf(f, "%.9g,%.9g,%.9g\n", obs.times_s[i], obs.pixels[i].x(), obs.pixels[i].y());
+    AppendRow(&text, "%.9g,%.9g,%.9g\n", obs.times_s[i], obs.pixels[i].x(), obs.pixels[i].y());
   }
-  CloseWritten(f, path);
+  WriteTextFile(path, text);
 }
 
 json ReadBallJson(const std::string& path) {
@@ -265,12 +261,6 @@ json ReadBallJson(const std::string& path) {
   } catch (const json::parse_error& e) {
     throw std::invalid_argument(path + ": invalid JSON: " + e.what());
   }
-}
-
-void WriteTextFile(const std::string& path, const std::string& text) {
-  FILE* f = OpenForWriting(path);
-  std::fputs(text.c_str(), f);
-  CloseWritten(f, path);
 }
 
 std::vector<BallCamera> ReadBallCameras(const std::string& path) {

@@ -8,18 +8,23 @@
 #include <map>
 #include <stdexcept>
 
+#include "mbtrack/io/file_output.h"
+
 namespace mbtrack {
 namespace {
 
-// cv::imwrite reports some failures by returning false and others by throwing.
+// Encodes in memory and writes atomically (io/file_output.h): cv::imwrite leaves a partial
+// file behind on a full disk. cv::imencode reports some failures by returning false and others
+// by throwing.
 void WritePngOrThrow(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
+  std::vector<std::uint8_t> png;
   try {
-    ok = cv::imwrite(path, image);
+    if (!cv::imencode(".png", image, png)) png.clear();
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+    throw std::runtime_error(path + ": cannot encode PNG: " + e.what());
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  if (png.empty()) throw std::runtime_error(path + ": cannot encode PNG");
+  WritePngBytes(path, png);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "mbtrack/io/file_output.h"
 #include "mbtrack/render/tile.h"
 #include "mbtrack/render/tile_renderer.h"
 
@@ -61,6 +62,8 @@ struct OverlayWriter::Impl {
   double fps = 30;
   bool video = false;
   cv::VideoWriter writer;
+  std::string temporary_path;  // the video until Finish()
+  bool finished = false;
   int index = 0;
   std::vector<std::uint32_t> keys;
 };
@@ -80,7 +83,9 @@ OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera,
     const int fourcc = std::filesystem::path(path).extension() == ".avi"
                            ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
                            : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-    impl_->writer.open(path, fourcc, fps, cv::Size(k.width, k.height));
+    // The encoder writes to a temporary name; Finish() renames it (io/file_output.h).
+    impl_->temporary_path = TemporaryPathFor(path);
+    impl_->writer.open(impl_->temporary_path, fourcc, fps, cv::Size(k.width, k.height));
     if (!impl_->writer.isOpened()) {
       throw std::runtime_error(path + ": cannot open the video for writing (no encoder?); "
                                "give a folder instead to write PNG frames");
@@ -94,7 +99,21 @@ OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera,
   }
 }
 
-OverlayWriter::~OverlayWriter() = default;
+OverlayWriter::~OverlayWriter() {
+  if (!impl_->video || impl_->finished) return;
+  impl_->writer.release();
+  std::error_code ec;
+  std::filesystem::remove(impl_->temporary_path, ec);  // an unfinished video is not kept
+}
+
+void OverlayWriter::Finish() {
+  if (!impl_->video || impl_->finished) return;
+  impl_->writer.release();
+  std::error_code ec;
+  std::filesystem::rename(impl_->temporary_path, path_, ec);
+  if (ec) throw std::runtime_error(path_ + ": cannot write the video: " + ec.message());
+  impl_->finished = true;
+}
 
 void OverlayWriter::Write(const OverlayFrame& f) {
   const Intrinsics& k = impl_->camera.intrinsics;
@@ -138,7 +157,9 @@ void OverlayWriter::Write(const OverlayFrame& f) {
     char name[32];
     std::snprintf(name, sizeof name, "overlay_%06d.png", impl_->index);
     const std::string file = (std::filesystem::path(path_) / name).string();
-    if (!cv::imwrite(file, img)) throw std::runtime_error(file + ": cannot write PNG");
+    std::vector<std::uint8_t> png;
+    if (!cv::imencode(".png", img, png)) throw std::runtime_error(file + ": cannot encode PNG");
+    WritePngBytes(file, png);
   }
   ++impl_->index;
 }

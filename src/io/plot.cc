@@ -7,6 +7,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <vector>
+
+#include "mbtrack/io/file_output.h"
 
 namespace mbtrack {
 namespace {
@@ -171,13 +174,14 @@ void WritePlotPng(const std::string& path, const PlotFigure& figure) {
                         figure.panel_height);
     DrawPanel(img, area, figure.panels[i]);
   }
-  bool ok = false;
+  std::vector<std::uint8_t> png;
   try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception&) {
-    ok = false;
+    if (!cv::imencode(".png", img, png)) png.clear();
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": cannot encode PNG: " + e.what());
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  if (png.empty()) throw std::runtime_error(path + ": cannot encode PNG");
+  WritePngBytes(path, png);
 }
 
 }  // namespace mbtrack

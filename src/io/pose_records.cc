@@ -185,22 +185,16 @@ std::vector<PoseRecord> ReadPoseRecords(const std::string& path) {
   return records;
 }
 
-PoseRecordWriter::PoseRecordWriter(const std::string& path)
-    : path_(path), file_(std::fopen(path.c_str(), "w")) {
-  if (!file_) throw std::runtime_error(path + ": cannot open for writing");
-}
+PoseRecordWriter::PoseRecordWriter(const std::string& path) : file_(path) {}
 
-void PoseRecordWriter::Write(const PoseRecord& record) {
-  const std::string line = PoseRecordToJson(record).dump() + "\n";
-  if (std::fwrite(line.data(), 1, line.size(), file_.get()) != line.size() ||
-      std::fflush(file_.get()) != 0) {
-    throw std::runtime_error(path_ + ": write failed");
-  }
-}
+void PoseRecordWriter::Write(const PoseRecord& record) { file_.Append(PoseRecordToJson(record).dump() + "\n"); }
+
+void PoseRecordWriter::Commit() { file_.Commit(); }
 
 void WritePoseRecords(const std::string& path, const std::vector<PoseRecord>& records) {
   PoseRecordWriter writer(path);
   for (const PoseRecord& r : records) writer.Write(r);
+  writer.Commit();
 }
 
 PoseRecord MakePoseRecord(int frame, const HandModel& model, std::span<const double> params) {

@@ -175,12 +175,30 @@ TEST(PoseRecords, TwoHandsOfOneSideAreRejected) {
   EXPECT_THROW(ParsePoseRecord(PoseRecordToJson(r), "x"), std::invalid_argument);
 }
 
-TEST(PoseRecords, WriterFlushesEveryLine) {
+TEST(PoseRecords, WriterFlushesEveryLineAndAppearsOnCommit) {
   const std::string path = TempPath("flush.jsonl");
+  std::filesystem::remove(path);
   PoseRecordWriter writer(path);
   writer.Write(MakePoseRecord(0, HandModel(), HandModel::OpenPalmPose({0, 0, 500})));
-  // Readable while the writer is still open: nothing waits in a buffer.
+  // The final name appears only on Commit; the finished lines wait in the temporary file, not
+  // in a buffer.
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_EQ(ReadPoseRecords(writer.temporary_path()).size(), 1u);
+  writer.Commit();
   EXPECT_EQ(ReadPoseRecords(path).size(), 1u);
+}
+
+TEST(PoseRecords, WriterWithoutCommitLeavesNothing) {
+  const std::string path = TempPath("abandoned.jsonl");
+  std::filesystem::remove(path);
+  std::string temporary;
+  {
+    PoseRecordWriter writer(path);
+    writer.Write(MakePoseRecord(0, HandModel(), HandModel::OpenPalmPose({0, 0, 500})));
+    temporary = writer.temporary_path();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(temporary));
 }
 
 }  // namespace

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <vector>
 
+#include "mbtrack/io/file_output.h"
 #include "mbtrack/io/json_io.h"
 
 namespace mbtrack {
@@ -35,14 +35,17 @@ cv::Mat ReadPng(const std::string& path) {
   return m;
 }
 
+// Encoded in memory and written atomically (io/file_output.h). One encoding buffer per thread,
+// as for the conversion buffers below.
 void WritePng(const std::string& path, const cv::Mat& m) {
-  bool ok = false;
+  thread_local std::vector<std::uint8_t> png;
   try {
-    ok = cv::imwrite(path, m, kPngParams);
+    if (!cv::imencode(".png", m, png, kPngParams)) png.clear();
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+    throw std::runtime_error(path + ": cannot encode PNG: " + e.what());
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  if (png.empty()) throw std::runtime_error(path + ": cannot encode PNG");
+  WritePngBytes(path, png);
 }
 
 void CheckSize(const cv::Mat& m, const Intrinsics& k, const std::string& path) {
@@ -250,9 +253,7 @@ void WriteSequenceCamera(const std::string& dir, const Intrinsics& k, double dep
                             {"fy", k.fy},       {"cx", k.cx},         {"cy", k.cy},
                             {"depth_scale_mm", depth_scale_mm}};
   const std::string path = (fs::path(dir) / "camera.json").string();
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  WriteTextFile(path, j.dump(2) + "\n");
 }
 
 void WriteSequenceFrame(const std::string& dir, const SequenceFrame& frame, double depth_scale_mm) {

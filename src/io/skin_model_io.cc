@@ -1,9 +1,9 @@
 #include "mbtrack/io/skin_model_io.h"
 
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
 
+#include "mbtrack/io/file_output.h"
 #include "mbtrack/io/json_io.h"
 
 namespace mbtrack {
@@ -44,9 +44,7 @@ void WriteSkinModel(const std::string& path, const SkinModel& model) {
                             {"chrominance", kChrominance}, {"bins", h.bins},
                             {"skin_prior", model.skin_prior()}, {"skin", std::move(skin)},
                             {"nonskin", std::move(nonskin)}};
-  std::ofstream out(path);
-  out << j.dump() << "\n";
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  WriteTextFile(path, j.dump() + "\n");
 }
 
 SkinModel ReadSkinModel(const std::string& path) {

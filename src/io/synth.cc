@@ -10,6 +10,7 @@
 
 #include "mbtrack/core/parallel.h"
 #include "mbtrack/core/random.h"
+#include "mbtrack/io/file_output.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
 #include "mbtrack/objective/hand_priors.h"
@@ -780,13 +781,14 @@ void MarkGrazingLosses(const Image<float>& clean, const Camera& camera, double a
 // An 8-bit single-channel PNG of the values themselves (the label/ images).
 void WriteLabelValuesPng(const std::string& path, const Image<std::uint8_t>& values) {
   const cv::Mat m(values.height(), values.width(), CV_8UC1, const_cast<std::uint8_t*>(values.row(0)));
-  bool ok = false;
+  std::vector<std::uint8_t> png;
   try {
-    ok = cv::imwrite(path, m, {cv::IMWRITE_PNG_COMPRESSION, 1});
+    if (!cv::imencode(".png", m, png, {cv::IMWRITE_PNG_COMPRESSION, 1})) png.clear();
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+    throw std::runtime_error(path + ": cannot encode PNG: " + e.what());
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  if (png.empty()) throw std::runtime_error(path + ": cannot encode PNG");
+  WritePngBytes(path, png);
 }
 
 }  // namespace
@@ -1373,6 +1375,7 @@ SynthSummary WriteSynthSequence(const std::string& dir, const SynthOptions& o) {
     gt.Write(o.hands == 2 ? MakePoseRecord(i, synth.models(), synth.params(i))
                           : MakePoseRecord(i, synth.model(), synth.params(i)));
   }
+  gt.Commit();
 
   SynthSummary s;
   s.dir = dir;

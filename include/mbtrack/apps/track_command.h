@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/track/hand_tracker.h"
@@ -41,6 +42,9 @@ struct TrackSummary {
   int with_pose = 0;
   int lost = 0;             // frames where a hand was lost
   int initializations = 0;  // frames where a hand was (re-)initialized
+  /// Frames whose files could not be read (corrupt, truncated, wrong size): each is written as
+  /// a record with status "unreadable" and skipped; one message per frame, naming the file.
+  std::vector<std::string> unreadable_frames;
   double estimation_seconds = 0;  // inside the tracker only
   double total_seconds = 0;       // reading, tracking, writing
   double skin_seconds = 0;          // skin detection (part of estimation)
@@ -51,6 +55,8 @@ struct TrackSummary {
 };
 
 /// Tracks the sequence and writes one record per frame (frames without a pose carry a status).
+/// The poses file (and a video overlay) appear complete when the run ends, or not at all when
+/// it stops with an error (io/file_output.h).
 /// `progress(done, total)` is called after every frame when set.
 TrackSummary RunTrack(const TrackOptions& options,
                       const std::function<void(int, int)>& progress = nullptr);

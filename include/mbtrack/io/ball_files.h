@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "mbtrack/io/file_output.h"  // WriteTextFile
 #include "mbtrack/physics/ball_model.h"
 #include "mbtrack/physics/ball_observations.h"
 #include "mbtrack/physics/ball_simulator.h"
@@ -80,7 +81,5 @@ void WriteBallThrow(const std::string& path, const BallThrowFile& file);
 
 /// Parses a JSON file; throws std::runtime_error naming the file if missing or not JSON.
 nlohmann::json ReadBallJson(const std::string& path);
-/// Writes `text` to `path`; throws std::runtime_error naming the file on failure.
-void WriteTextFile(const std::string& path, const std::string& text);
 
 }  // namespace mbtrack

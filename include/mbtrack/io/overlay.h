@@ -36,6 +36,10 @@ class OverlayWriter {
   OverlayWriter& operator=(const OverlayWriter&) = delete;
 
   void Write(const OverlayFrame& frame);
+  /// A video is encoded under a temporary name and appears under `path` only here; destroyed
+  /// unfinished (an error stopped the run), the writer removes it. PNG frames are each written
+  /// atomically, so a folder needs no Finish(). Throws std::runtime_error naming the path.
+  void Finish();
   const std::string& path() const { return path_; }
 
  private:

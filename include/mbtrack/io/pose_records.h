@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "mbtrack/io/file_output.h"
 #include "mbtrack/model/hand_model.h"
 
 namespace mbtrack {
@@ -80,23 +81,24 @@ nlohmann::json PoseRecordToJson(const PoseRecord& record);
 /// (NaN and Infinity are not JSON), a bad record, a repeated frame or a file without records.
 std::vector<PoseRecord> ReadPoseRecords(const std::string& path);
 
-/// Writes records one line at a time, flushing each, so a crash or a kill never loses a
-/// finished frame. Not thread-safe.
+/// Writes records one line at a time to a temporary file beside `path` (io/file_output.h),
+/// flushing each, and renames it to `path` on Commit(): `path` is complete or absent, never
+/// half-written. A killed run leaves its finished frames in the temporary file; an object
+/// destroyed without Commit() (an error stopped the run) removes it. Not thread-safe.
 class PoseRecordWriter {
  public:
-  /// Creates (truncates) `path`; throws std::runtime_error naming it if it cannot be opened.
+  /// Opens the temporary file; throws std::runtime_error naming `path` if it cannot.
   explicit PoseRecordWriter(const std::string& path);
-
   /// Appends one line and flushes; throws std::runtime_error if the write fails.
   void Write(const PoseRecord& record);
-  const std::string& path() const { return path_; }
+  /// Closes and renames to `path`; throws std::runtime_error naming it on failure.
+  void Commit();
+  const std::string& path() const { return file_.path(); }
+  /// Where the lines go until Commit().
+  const std::string& temporary_path() const { return file_.temporary_path(); }
 
  private:
-  struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-  std::string path_;
-  std::unique_ptr<std::FILE, FileCloser> file_;
+  AtomicFileWriter file_;
 };
 
 /// Writes all records (a convenience over PoseRecordWriter).

@@ -43,7 +43,12 @@ void WriteDepthPng(const std::string& path, const Image<float>& depth_mm) {
 
 Image<float> ReadDepthPng(const std::string& path, double scale_mm) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
-  cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED);
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {  // e.g. an image larger than OpenCV's pixel limit
+    throw std::runtime_error(path + ": cannot decode: " + e.what());
+  }
   if (m.empty()) throw std::runtime_error(path + ": not a readable image (corrupt or unknown format)");
   if (m.channels() != 1) {
     throw std::runtime_error(path + ": depth must be a single-channel image, got " +

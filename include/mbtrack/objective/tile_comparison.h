@@ -55,7 +55,10 @@ TileSums CompareTile(const TileView& rendered, const ObservationTile& observed,
 
 /// The first term of Eq. 2: clamped depth differences normalised by the union area, mm.
 double DepthTerm(const TileSums& s, double epsilon = 1e-6);
-/// The second term of Eq. 2 without lambda: 1 - Dice overlap of o_s and r_m, in [0, 1].
+/// The second term of Eq. 2 without lambda: 1 - Dice overlap of o_s and r_m, in [0, 1]. The
+/// denominator sum(o_s AND r_m) + sum(o_s OR r_m) is the paper's and equals Dice's
+/// |o_s| + |r_m| (inclusion-exclusion), so the term is 0 exactly when the maps coincide and 1
+/// when they are disjoint; the OR sum is also the depth term's normaliser, so one pass counts both.
 double SkinTerm(const TileSums& s, double epsilon = 1e-6);
 
 }  // namespace mbtrack

@@ -35,8 +35,14 @@ void CheckNotFolder(const std::string& path) {
 std::string TemporaryPathFor(const std::string& path) {
   static std::atomic<unsigned> counter{0};
   const fs::path p(path);
-  const std::string name = "." + p.stem().string() + ".tmp-" + std::to_string(getpid()) + "-" +
-                           std::to_string(counter.fetch_add(1)) + p.extension().string();
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "." + std::string.
+  std::string name(1, '.');
+  name += p.stem().string();
+  name += ".tmp-";
+  name += std::to_string(getpid());
+  name += '-';
+  name += std::to_string(counter.fetch_add(1));
+  name += p.extension().string();
   return (p.parent_path() / name).string();
 }
 

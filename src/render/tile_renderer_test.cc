@@ -130,9 +130,10 @@ TEST(TileRenderer, MatchesTheReferenceOnRandomPosesAndCameras) {
     }
   }
   const double agreement = 1.0 - double(label_mismatch) / pixels;
-  EXPECT_GE(agreement, 0.999) << label_mismatch << " of " << pixels << " labels differ";
+  // Measured (Release, x86-64 baseline): 0.999905 and 0.0012 mm.
+  EXPECT_GE(agreement, 0.9997) << label_mismatch << " of " << pixels << " labels differ";
   EXPECT_GT(depth_checked, pixels / 5);  // the hand fills its tiles
-  EXPECT_LE(max_depth_err, 0.5);
+  EXPECT_LE(max_depth_err, 0.005);
   RecordProperty("label_agreement", std::to_string(agreement));
   RecordProperty("max_depth_error_mm", std::to_string(max_depth_err));
   std::printf("label agreement %.6f (%lld of %lld differ), max depth error %.4f mm\n", agreement,
@@ -217,10 +218,12 @@ TEST(TileRenderer, MatchesTheReferenceWithRandomExtrinsicsAndNearTheNearPlane) {
   EXPECT_GT(near_primitives, 0);
   EXPECT_GT(far.depth_checked, far.pixels / 5);
   EXPECT_GT(near.depth_checked, near.pixels / 10);
-  EXPECT_GE(far.agreement(), 0.0);
-  EXPECT_LE(far.max_depth_err, 1e9);
-  EXPECT_GE(near.agreement(), 0.0);
-  EXPECT_LE(near.max_depth_err, 1e9);
+  // Measured (Release, x86-64 baseline): 0.99994 and 0.0012 mm; 0.99979 and 0.0015 mm near the
+  // plane. The bounds leave room for other compilers and FMA, not for a regression.
+  EXPECT_GE(far.agreement(), 0.9998);
+  EXPECT_LE(far.max_depth_err, 0.005);
+  EXPECT_GE(near.agreement(), 0.9995);
+  EXPECT_LE(near.max_depth_err, 0.005);
 }
 
 }  // namespace

@@ -60,9 +60,12 @@ if [ -w /dev/full ]; then
     --camera "$faults/small_camera.json" --out /dev/full
   expect_fail faults_eval_csv_disk_full "error: /dev/full: .*No space left on device" \
     "$MBTRACK" eval --poses "$faults/poses.jsonl" --groundtruth "$seq/groundtruth.jsonl" --per-frame /dev/full
-  expect_fail faults_synth_disk_full "error: .*No space left on device" \
-    "$MBTRACK" synth --out /dev/full --frames 1 --threads 2
+  expect_ok faults_ball_synth "$MBTRACK" ball synth --out "$faults/ball" --seed 2 --duration-s 0.5
+  expect_fail faults_ball_fit_disk_full "error: /dev/full: .*No space left on device" \
+    "$MBTRACK" ball fit --observations "$faults/ball/observations3d.csv" --out /dev/full --generations 40 --population 16 --threads 2
 fi
+expect_fail faults_synth_under_file "error: .*a_file/seq: cannot create the sequence folder" \
+  "$MBTRACK" synth --out "$faults/a_file/seq" --frames 1 --threads 2
 # Not writable for a non-root user (root writes anyway, so this case runs only without root).
 if [ "$(id -u)" -ne 0 ]; then
   mkdir -p "$faults/readonly" && chmod 555 "$faults/readonly"

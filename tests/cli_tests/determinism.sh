@@ -1,10 +1,10 @@
 # Sourced by tests/cli_test.sh: determinism across thread counts (issue 14). A multi-frame run
 # with the automatic start, a loss (the hand leaves the view) and a recovery writes the same
 # poses file with 1 and 2 threads, byte for byte except the timing field "ms"; a ball fit writes
-# the same fit.json except "fit_seconds".
+# the same fit.json except "fit_seconds" and the "threads" it records.
 det="$tmp/determinism"
-expect_ok det_synth_hand "$MBTRACK" synth --out "$det/seq" --frames 7 --seed 11 --threads 2
-expect_ok det_synth_empty "$MBTRACK" synth --out "$det/empty" --frames 7 --seed 11 --no-hands --threads 2
+expect_ok det_synth_hand "$MBTRACK" synth --out "$det/seq" --frames 7 --seed 13 --threads 2
+expect_ok det_synth_empty "$MBTRACK" synth --out "$det/empty" --frames 7 --seed 13 --no-hands --threads 2
 # Frames 2 and 3: the empty scene (the hand has left the view); it comes back in frame 4.
 for i in 000002 000003; do
   cp "$det/empty/depth/$i.png" "$det/seq/depth/$i.png"
@@ -27,7 +27,7 @@ expect_ok det_ball_synth "$MBTRACK" ball synth --out "$det/ball" --seed 4 --nois
 for t in 1 2; do
   expect_ok "det_ball_fit_threads_$t" "$MBTRACK" ball fit --observations "$det/ball/observations3d.csv" \
     --out "$det/fit_$t.json" --threads "$t" --seed 3 --generations 40 --population 24
-  grep -v '"fit_seconds"' "$det/fit_$t.json" >"$det/fit_$t.stripped"
+  grep -vE '"(fit_seconds|threads)"' "$det/fit_$t.json" >"$det/fit_$t.stripped"
 done
 if cmp -s "$det/fit_1.stripped" "$det/fit_2.stripped" && [ -s "$det/fit_1.stripped" ]; then
   echo "ok   det_ball_fit_1_vs_2_threads"

@@ -2,8 +2,9 @@
 # Builds the libFuzzer targets of fuzz/ with clang into ./build-fuzz (override with
 # MBTRACK_FUZZ_BUILD_DIR) and runs each for SECONDS (default 60), one after the other, from the
 # seed corpus fuzz/corpus/<target> (copied to build-fuzz/corpus/<target>, which grows between
-# runs). A crash leaves its input as build-fuzz/artifacts/<target>/crash-*. Ends with the lines
-# `fuzz_targets: N` and `crashes: N`; exits 1 if anything crashed.
+# runs) and the inputs of past findings (fuzz/regressions/<target>). A crash leaves its input as
+# build-fuzz/artifacts/<target>/crash-*. Ends with the lines `fuzz_targets: N` and
+# `crashes: N`; exits 1 if anything crashed.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-60}"
@@ -26,11 +27,15 @@ for exe in "$build"/fuzz/*_fuzzer; do
   artifacts="$build/artifacts/$name"
   mkdir -p "$corpus" "$artifacts"
   [ -d "$root/fuzz/corpus/$name" ] && cp -n "$root/fuzz/corpus/$name"/* "$corpus"/ 2>/dev/null
+  # Inputs of past findings (fuzz/regressions/<target>) are read as extra seeds: a regression
+  # crashes at once.
+  extra=()
+  [ -d "$root/fuzz/regressions/$name" ] && extra=("$root/fuzz/regressions/$name")
   dict=()
   [ -f "$root/fuzz/dict/$name.dict" ] && dict=(-dict="$root/fuzz/dict/$name.dict")
   before="$(find "$artifacts" -type f | wc -l)"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$exe" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
+    "$exe" "$corpus" "${extra[@]}" "${dict[@]}" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
     -rss_limit_mb=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 \
     >"$build/$name.log" 2>&1
   rc=$?

@@ -258,7 +258,7 @@ json ReadBallJson(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open file");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax errors, and numbers out of double's range
     throw std::invalid_argument(path + ": invalid JSON: " + e.what());
   }
 }

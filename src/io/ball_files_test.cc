@@ -102,6 +102,15 @@ TEST_F(BallFilesTest, CamerasRoundTripAndBadOnesAreNamed) {
   EXPECT_NE(ErrorOf([&] { ReadBallCameras(empty); }).find("non-empty"), std::string::npos);
 }
 
+// Fuzzing finding (docs/reliability.md): a number beyond double's range escaped as nlohmann's
+// out_of_range without the file's name.
+TEST_F(BallFilesTest, NumbersOutOfRangeAreInvalidJsonNamingTheFile) {
+  const std::string path = Write("overflow.json", R"({"position_m": [-12.1e3087193225, 0, 0]})");
+  const std::string what = ErrorOf([&] { ReadBallThrow(path); });
+  EXPECT_NE(what.find("overflow.json: invalid JSON"), std::string::npos) << what;
+  EXPECT_NE(ErrorOf([&] { ReadBallCameras(path); }).find("overflow.json"), std::string::npos);
+}
+
 TEST_F(BallFilesTest, ThrowRoundTripKeepsParametersAndTrajectory) {
   const BallSynthScene scene = SynthesizeBallScene({});
   BallThrowFile file{scene.world, scene.truth, scene.truth_trajectory, {{"seed", 1}}};

@@ -274,8 +274,14 @@ std::vector<BallCamera> ReadBallCameras(const std::string& path) {
     const json& c = j[k];
     BallCamera cam;
     Intrinsics& in = cam.camera.intrinsics;
-    in.width = static_cast<int>(Number(c, "width", source));
-    in.height = static_cast<int>(Number(c, "height", source));
+    // Checked before the conversion to int, which is undefined out of int's range.
+    const double width = Number(c, "width", source), height = Number(c, "height", source);
+    if (width != std::floor(width) || height != std::floor(height) || width < 1 || height < 1 ||
+        width > 16384 || height > 16384) {
+      throw std::invalid_argument(source + ": width and height must be integers in [1, 16384]");
+    }
+    in.width = static_cast<int>(width);
+    in.height = static_cast<int>(height);
     in.fx = Number(c, "fx", source);
     in.fy = Number(c, "fy", source);
     in.cx = Number(c, "cx", source);

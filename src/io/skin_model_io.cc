@@ -49,10 +49,15 @@ void WriteSkinModel(const std::string& path, const SkinModel& model) {
 
 SkinModel ReadSkinModel(const std::string& path) {
   const nlohmann::json j = ReadJsonFile(path);
-  if (!j.is_object() || j.value("format", std::string()) != kFormat) {
+  // A string field, or "" when absent or not a string (nlohmann's value() throws a type_error
+  // without the file's name for a field of another type).
+  const auto text = [&j](const char* key) {
+    return j.is_object() && j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>() : std::string();
+  };
+  if (text("format") != kFormat) {
     throw std::runtime_error(path + ": not a skin model (\"format\" must be \"" + kFormat + "\")");
   }
-  if (j.value("chrominance", std::string()) != kChrominance) {
+  if (text("chrominance") != kChrominance) {
     throw std::runtime_error(path + ": unknown \"chrominance\" (expected \"" + kChrominance + "\")");
   }
   try {

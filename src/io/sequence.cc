@@ -7,12 +7,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <vector>
 
 #include "mbtrack/io/file_output.h"
+#include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
 
 namespace mbtrack {
@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 const std::vector<int> kPngParams = {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE};
 
 cv::Mat ReadPng(const std::string& path) {
-  if (!fs::exists(path)) throw std::runtime_error(path + ": no such file");
+  CheckPngHeader(path);  // only PNGs reach OpenCV (io/image_io.h)
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -50,24 +50,12 @@ void WritePng(const std::string& path, const cv::Mat& m) {
   WritePngBytes(path, png);
 }
 
-// Frames of a sequence are PNGs of the camera's size: the signature and the IHDR's size are
-// checked before decoding, so a mislabelled file never reaches OpenCV's other decoders and a
-// header claiming a huge image costs nothing.
-void CheckPngHeader(const std::string& path, const Intrinsics& k) {
-  std::ifstream in(path, std::ios::binary);
-  unsigned char h[24] = {};
-  in.read(reinterpret_cast<char*>(h), sizeof h);
-  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!in || !std::equal(kSignature, kSignature + 8, h) || !std::equal(h + 12, h + 16, "IHDR")) {
-    if (!fs::exists(path)) throw std::runtime_error(path + ": no such file");
-    throw std::runtime_error(path + ": not a PNG file (or truncated before its header)");
-  }
-  const auto be32 = [](const unsigned char* b) {
-    return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) | b[3];
-  };
-  const std::uint32_t w = be32(h + 16), hh = be32(h + 20);
-  if (w != static_cast<std::uint32_t>(k.width) || hh != static_cast<std::uint32_t>(k.height)) {
-    throw std::runtime_error(path + ": image is " + std::to_string(w) + "x" + std::to_string(hh) +
+// Frames of a sequence are PNGs of the camera's size: the size in the header is checked before
+// decoding, so a header claiming a huge image costs nothing.
+void CheckPngSize(const std::string& path, const Intrinsics& k) {
+  const auto [w, h] = CheckPngHeader(path);
+  if (w != static_cast<std::uint32_t>(k.width) || h != static_cast<std::uint32_t>(k.height)) {
+    throw std::runtime_error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
                              ", the camera is " + std::to_string(k.width) + "x" + std::to_string(k.height));
   }
 }
@@ -228,7 +216,7 @@ SequenceFrame SequenceReader::Read(int i) const {
   f.index = first_index_ + i;
   const Intrinsics& k = camera_.intrinsics;
   const std::string depth_path = DepthPath(i);
-  CheckPngHeader(depth_path, k);
+  CheckPngSize(depth_path, k);
   const cv::Mat d = ReadPng(depth_path);
   CheckSize(d, k, depth_path);
   f.depth_mm = Image<float>(k.width, k.height);
@@ -256,7 +244,7 @@ SequenceFrame SequenceReader::Read(int i) const {
   }
   if (has_color_) {
     const std::string color_path = ColorPath(i);
-    CheckPngHeader(color_path, k);
+    CheckPngSize(color_path, k);
     const cv::Mat c = ReadPng(color_path);
     CheckSize(c, k, color_path);
     f.rgb = ToRgb(c, color_path);

@@ -146,7 +146,7 @@ TEST(Sequence, FrameErrorsNameTheFile) {
   cv::imwrite(SequenceFramePath(dir, "color", 3), cv::Mat(6, 9, CV_8UC3, cv::Scalar(1, 2, 3)));
   cv::imwrite(SequenceFramePath(dir, "color", 4), cv::Mat(6, 8, CV_8UC1, cv::Scalar(1)));
   const SequenceReader r = SequenceReader::Open(dir, SequenceFormat::kMbtrack);
-  ExpectErrorMentions([&] { r.Read(0); }, "depth/000000.png: not a PNG file");
+  ExpectErrorMentions([&] { r.Read(0); }, "depth/000000.png: not a readable image (not a PNG file");
   ExpectErrorMentions([&] { r.Read(1); }, "depth/000001.png: image is 8x5, the camera is 8x6");
   ExpectErrorMentions([&] { r.Read(2); }, "depth/000002.png: depth must be a 16-bit");
   ExpectErrorMentions([&] { r.Read(3); }, "color/000003.png: image is 9x6");

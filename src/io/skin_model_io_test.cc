@@ -41,6 +41,10 @@ TEST(SkinModelIo, BadFilesGiveClearErrors) {
       {R"({"format": "mbtrack_skin_model", "chrominance": "bt601_cbcr_intensity_normalised", "bins": 2, "skin_prior": 1.5, "skin": [1, 0, 0, 0], "nonskin": [1, 0, 0, 0]})", "prior"},
       {R"({"format": "mbtrack_skin_model", "chrominance": "bt601_cbcr_intensity_normalised", "bins": 2, "skin_prior": 0.5, "skin": [1, 0, 0, "x"], "nonskin": [1, 0, 0, 0]})", "numbers only"},
       {R"({"format": "mbtrack_skin_model", "chrominance": "bt601_cbcr_intensity_normalised", "bins": 2.5})", "bins"},
+      // Fuzzing findings (docs/reliability.md): fields of the wrong type.
+      {R"({"format": 1})", "not a skin model"},
+      {R"({"format": "mbtrack_skin_model", "chrominance": []})", "chrominance"},
+      {R"([1, 2])", "not a skin model"},
   };
   for (const auto& [text, message] : cases) {
     std::ofstream(path) << text;

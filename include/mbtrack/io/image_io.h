@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mbtrack/core/image.h"
@@ -13,6 +14,12 @@ namespace mbtrack {
 /// Writes depth in mm as a 16-bit PNG (rounded; 0 = no depth; > 65535 mm clamped). Throws
 /// std::runtime_error naming the file if it cannot be written.
 void WriteDepthPng(const std::string& path, const Image<float>& depth_mm);
+
+/// Throws std::runtime_error naming the file unless it exists and starts with the PNG signature
+/// and an IHDR chunk; returns the width and height the header declares. Every PNG reader calls
+/// it before decoding, so a file of another format never reaches OpenCV's other decoders (a
+/// 144-byte OpenEXR header made one allocate gigabytes: docs/reliability.md).
+std::pair<std::uint32_t, std::uint32_t> CheckPngHeader(const std::string& path);
 
 /// Reads a 16-bit (or 8-bit) single-channel depth PNG, scaled by `scale_mm` per unit.
 /// Throws std::runtime_error naming the file if it is missing, corrupt or not single-channel.

@@ -11,13 +11,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   std::vector<std::string> warnings;
   fz::ExpectCleanFailure(path, [&] {
     switch (data[0] % 5) {
-      case 0: mbtrack::ReadBallObservations3d(path, mbtrack::BallFileFormat::kCsv, &warnings); break;
-      case 1: mbtrack::ReadBallObservations3d(path, mbtrack::BallFileFormat::kTt3d, &warnings); break;
-      case 2: mbtrack::ReadBallObservations3d(path, mbtrack::BallFileFormat::kSpindoe, &warnings); break;
+      case 0:
+        mbtrack::ReadBallObservations3d(path, mbtrack::BallFileFormat::kCsv, &warnings);
+        break;
+      case 1:
+        mbtrack::ReadBallObservations3d(path, mbtrack::BallFileFormat::kTt3d, &warnings);
+        break;
+      case 2:
+        mbtrack::ReadBallObservations3d(path, mbtrack::BallFileFormat::kSpindoe, &warnings);
+        break;
       case 3:
         mbtrack::ReadBallObservations3d(path, mbtrack::DetectBallFileFormat(path), &warnings);
         break;
-      default: mbtrack::ReadBallObservations2d(path, 0, &warnings); break;
+      default:
+        mbtrack::ReadBallObservations2d(path, 0, &warnings);
+        break;
     }
   });
   return 0;

@@ -9,7 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
     const std::filesystem::path d = fz::ScratchDir() / "seq_color";
     std::filesystem::create_directories(d / "depth");
     std::filesystem::create_directories(d / "color");
-    std::ofstream(d / "camera.json") << R"({"width": 4, "height": 3, "fx": 4, "fy": 4, "cx": 2, "cy": 1.5})";
+    std::ofstream(d / "camera.json")
+        << R"({"width": 4, "height": 3, "fx": 4, "fy": 4, "cx": 2, "cy": 1.5})";
     mbtrack::SequenceFrame f;
     f.depth_mm = mbtrack::Image<float>(4, 3, 500.0f);
     mbtrack::WriteSequenceFrame(d.string(), f);

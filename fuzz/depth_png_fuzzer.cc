@@ -9,7 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   static const std::filesystem::path dir = [] {
     const std::filesystem::path d = fz::ScratchDir() / "seq_depth";
     std::filesystem::create_directories(d / "depth");
-    std::ofstream(d / "camera.json") << R"({"width": 4, "height": 3, "fx": 4, "fy": 4, "cx": 2, "cy": 1.5})";
+    std::ofstream(d / "camera.json")
+        << R"({"width": 4, "height": 3, "fx": 4, "fy": 4, "cx": 2, "cy": 1.5})";
     return d;
   }();
   const std::string path = (dir / "depth" / "000000.png").string();

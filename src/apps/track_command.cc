@@ -221,7 +221,8 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
       skipped.frame = reader.first_index() + i;
       skipped.status = "unreadable";
       writer.Write(skipped);
-      summary.unreadable_frames.push_back("frame " + std::to_string(skipped.frame) + ": " + e.what());
+      summary.unreadable_frames.push_back("frame " + std::to_string(skipped.frame) + ": " +
+                                          e.what());
       ++summary.frames;
       if (progress) progress(i + 1, n);
       continue;
@@ -347,7 +348,9 @@ void RegisterTrackCommands(CLI::App* app) {
     }
     std::printf("frames: %d\nframes_with_pose: %d\nlost: %d\ninitializations: %d\nposes: %s\n",
                 s.frames, s.with_pose, s.lost, s.initializations, o->poses_path.c_str());
-    if (!s.unreadable_frames.empty()) std::printf("unreadable_frames: %zu\n", s.unreadable_frames.size());
+    if (!s.unreadable_frames.empty()) {
+      std::printf("unreadable_frames: %zu\n", s.unreadable_frames.size());
+    }
     if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
     const double per_frame = 1000.0 / std::max(s.frames, 1);
     std::printf("ms_per_frame_skin: %.1f\nms_per_frame_segmentation: %.1f\nms_per_frame_search: %.1f\n",

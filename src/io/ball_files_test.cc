@@ -113,9 +113,12 @@ TEST_F(BallFilesTest, NumbersOutOfRangeAreInvalidJsonNamingTheFile) {
 
 // Fuzzing finding: a camera size beyond int's range was converted to int (undefined behaviour).
 TEST_F(BallFilesTest, CameraSizesAreCheckedBeforeTheyBecomeIntegers) {
-  const std::string path = Write("huge.json", R"([{"width": 1e300, "height": 480, "fx": 500, "fy": 500, "cx": 320, "cy": 240, "fps": 30, "cam_from_world": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])");
+  const std::string path = Write(
+      "huge.json",
+      R"([{"width": 1e300, "height": 480, "fx": 500, "fy": 500, "cx": 320, "cy": 240, "fps": 30, "cam_from_world": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])");
   const std::string what = ErrorOf([&] { ReadBallCameras(path); });
-  EXPECT_NE(what.find("huge.json: camera 0: width and height must be integers"), std::string::npos) << what;
+  EXPECT_NE(what.find("huge.json: camera 0: width and height must be integers"), std::string::npos)
+      << what;
 }
 
 TEST_F(BallFilesTest, ThrowRoundTripKeepsParametersAndTrajectory) {

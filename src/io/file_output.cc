@@ -14,7 +14,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Reason(int error) { return error != 0 ? std::string(": ") + std::strerror(error) : std::string(); }
+std::string Reason(int error) {
+  return error != 0 ? std::string(": ") + std::strerror(error) : std::string();
+}
 
 // A path that exists and is neither a regular file nor a folder: written in place.
 bool IsSpecial(const std::string& path) {
@@ -84,7 +86,8 @@ void AtomicFileWriter::Commit() {
   const bool flushed = std::fflush(file_.get()) == 0;
   const int flush_error = errno;
   const bool closed = std::fclose(file_.release()) == 0;
-  if (!flushed || !closed) throw std::runtime_error(path_ + ": write failed" + Reason(flush_error ? flush_error : errno));
+  if (!flushed || !closed)
+    throw std::runtime_error(path_ + ": write failed" + Reason(flush_error ? flush_error : errno));
   if (temporary_path_ != path_) {
     std::error_code ec;
     fs::rename(temporary_path_, path_, ec);
@@ -99,6 +102,8 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes) {
   writer.Commit();
 }
 
-void WriteTextFile(const std::string& path, const std::string& text) { WriteFileAtomically(path, text); }
+void WriteTextFile(const std::string& path, const std::string& text) {
+  WriteFileAtomically(path, text);
+}
 
 }  // namespace mbtrack

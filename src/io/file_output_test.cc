@@ -53,7 +53,7 @@ TEST(FileOutput, FailuresNameTheFileAndLeaveNothing) {
   const fs::path d = TempDir("fail");
   WriteTextFile((d / "a_file").string(), "x");
   for (const std::string& path : {(d / "a_file" / "out.json").string(),  // parent is a file
-                                 (d / "missing" / "out.json").string(), d.string()}) {
+                                  (d / "missing" / "out.json").string(), d.string()}) {
     try {
       WriteTextFile(path, "text");
       ADD_FAILURE() << "wrote " << path;

@@ -45,17 +45,20 @@ void WriteDepthPng(const std::string& path, const Image<float>& depth_mm) {
 std::pair<std::uint32_t, std::uint32_t> CheckPngHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::runtime_error(path + (std::filesystem::exists(path) ? ": cannot open file" : ": no such file"));
+    throw std::runtime_error(
+        path + (std::filesystem::exists(path) ? ": cannot open file" : ": no such file"));
   }
   unsigned char h[24] = {};
   in.read(reinterpret_cast<char*>(h), sizeof h);
   static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   static constexpr unsigned char kIhdr[4] = {'I', 'H', 'D', 'R'};
   if (!in || !std::equal(kSignature, kSignature + 8, h) || !std::equal(kIhdr, kIhdr + 4, h + 12)) {
-    throw std::runtime_error(path + ": not a readable image (not a PNG file, or truncated before its header)");
+    throw std::runtime_error(
+        path + ": not a readable image (not a PNG file, or truncated before its header)");
   }
   const auto be32 = [](const unsigned char* b) {
-    return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) | b[3];
+    return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) |
+           b[3];
   };
   return {be32(h + 16), be32(h + 20)};
 }

@@ -187,7 +187,9 @@ std::vector<PoseRecord> ReadPoseRecords(const std::string& path) {
 
 PoseRecordWriter::PoseRecordWriter(const std::string& path) : file_(path) {}
 
-void PoseRecordWriter::Write(const PoseRecord& record) { file_.Append(PoseRecordToJson(record).dump() + "\n"); }
+void PoseRecordWriter::Write(const PoseRecord& record) {
+  file_.Append(PoseRecordToJson(record).dump() + "\n");
+}
 
 void PoseRecordWriter::Commit() { file_.Commit(); }
 

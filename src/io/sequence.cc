@@ -56,7 +56,8 @@ void CheckPngSize(const std::string& path, const Intrinsics& k) {
   const auto [w, h] = CheckPngHeader(path);
   if (w != static_cast<std::uint32_t>(k.width) || h != static_cast<std::uint32_t>(k.height)) {
     throw std::runtime_error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
-                             ", the camera is " + std::to_string(k.width) + "x" + std::to_string(k.height));
+                             ", the camera is " + std::to_string(k.width) + "x" +
+                             std::to_string(k.height));
   }
 }
 

@@ -52,7 +52,8 @@ SkinModel ReadSkinModel(const std::string& path) {
   // A string field, or "" when absent or not a string (nlohmann's value() throws a type_error
   // without the file's name for a field of another type).
   const auto text = [&j](const char* key) {
-    return j.is_object() && j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>() : std::string();
+    return j.is_object() && j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>()
+                                                                     : std::string();
   };
   if (text("format") != kFormat) {
     throw std::runtime_error(path + ": not a skin model (\"format\" must be \"" + kFormat + "\")");

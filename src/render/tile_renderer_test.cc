@@ -163,13 +163,20 @@ struct ReferenceComparison {
       }
     }
   }
-  double agreement() const { return 1.0 - double(label_mismatch) / std::max<std::int64_t>(pixels, 1); }
+  double agreement() const {
+    return 1.0 - double(label_mismatch) / std::max<std::int64_t>(pixels, 1);
+  }
 };
 
 // A camera with a random orientation and position that sees `p_in_world` at `p_in_cam`.
-Camera RandomExtrinsics(Rng& rng, const Eigen::Vector3d& p_in_world, const Eigen::Vector3d& p_in_cam) {
+Camera RandomExtrinsics(Rng& rng, const Eigen::Vector3d& p_in_world,
+                        const Eigen::Vector3d& p_in_cam) {
   Camera camera;
-  camera.intrinsics = {640, 480, rng.Uniform(450, 1100), rng.Uniform(450, 1100), rng.Uniform(300, 340),
+  camera.intrinsics = {640,
+                       480,
+                       rng.Uniform(450, 1100),
+                       rng.Uniform(450, 1100),
+                       rng.Uniform(300, 340),
                        rng.Uniform(220, 260)};
   const Eigen::Quaterniond q = RandomRotation(rng);
   camera.cam_from_world = Eigen::Translation3d(p_in_cam) * q * Eigen::Translation3d(-p_in_world);
@@ -186,7 +193,8 @@ TEST(TileRenderer, MatchesTheReferenceWithRandomExtrinsicsAndNearTheNearPlane) {
   for (int trial = 0; trial < 48; ++trial) {
     const bool close = trial % 2 == 1;
     HandDecoder decoder{HandModel(HandSpec::Default(), trial % 4 < 2 ? Side::kRight : Side::kLeft)};
-    const Eigen::Vector3d palm_in_world(rng.Uniform(-800, 800), rng.Uniform(-800, 800), rng.Uniform(-800, 800));
+    const Eigen::Vector3d palm_in_world(rng.Uniform(-800, 800), rng.Uniform(-800, 800),
+                                        rng.Uniform(-800, 800));
     const auto params = RandomHandPose(rng, palm_in_world);
     std::vector<Primitive> prims(kHandPrimitives);
     decoder.Decode(params, prims);
@@ -196,7 +204,8 @@ TEST(TileRenderer, MatchesTheReferenceWithRandomExtrinsicsAndNearTheNearPlane) {
     // Both renderers draw only primitives entirely in front of the near plane (the tile
     // renderer skips the others by design); count those within 5 mm of it.
     Camera shifted = camera;
-    shifted.cam_from_world = Eigen::Translation3d(0, 0, -(5 - kNearPlaneMm)) * camera.cam_from_world;
+    shifted.cam_from_world =
+        Eigen::Translation3d(0, 0, -(5 - kNearPlaneMm)) * camera.cam_from_world;
     std::vector<Primitive> kept;
     for (const Primitive& p : prims) {
       if (!EntirelyInFront(p, camera)) continue;
@@ -206,15 +215,18 @@ TEST(TileRenderer, MatchesTheReferenceWithRandomExtrinsicsAndNearTheNearPlane) {
     double box[4];
     if (kept.empty() || !ProjectedBox(kept, camera, box)) continue;
     const int tile = std::vector<int>{32, 48, 64, 96}[trial / 2 % 4];
-    const Camera tile_camera = ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    const Camera tile_camera =
+        ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
     (close ? near : far).Add(kept, tile_camera);
   }
   std::printf("random extrinsics: label agreement %.6f (%lld of %lld), max depth error %.5f mm\n",
-              far.agreement(), static_cast<long long>(far.label_mismatch), static_cast<long long>(far.pixels),
-              far.max_depth_err);
-  std::printf("near plane (%d primitives within 5 mm): label agreement %.6f (%lld of %lld), max depth error %.5f mm\n",
-              near_primitives, near.agreement(), static_cast<long long>(near.label_mismatch),
-              static_cast<long long>(near.pixels), near.max_depth_err);
+              far.agreement(), static_cast<long long>(far.label_mismatch),
+              static_cast<long long>(far.pixels), far.max_depth_err);
+  std::printf(
+      "near plane (%d primitives within 5 mm): label agreement %.6f (%lld of %lld), max depth "
+      "error %.5f mm\n",
+      near_primitives, near.agreement(), static_cast<long long>(near.label_mismatch),
+      static_cast<long long>(near.pixels), near.max_depth_err);
   EXPECT_GT(near_primitives, 0);
   EXPECT_GT(far.depth_checked, far.pixels / 5);
   EXPECT_GT(near.depth_checked, near.pixels / 10);

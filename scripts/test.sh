@@ -3,7 +3,7 @@
 # build (unit, reference and command-line tests), then the unit tests again under AddressSanitizer
 # and UndefinedBehaviorSanitizer (skip those with MBTRACK_SKIP_SANITIZERS=1), then, when clang is
 # installed, every parser's fuzzer for 20 s (scripts/fuzz.sh; 10 targets: about 3.5 min plus the
-# first clang build; skip with MBTRACK_SKIP_FUZZ=1).
+# first clang build into build-fuzz/; skip with MBTRACK_SKIP_FUZZ=1).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install_deps.sh"

@@ -5,21 +5,27 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <stdexcept>
+
+#include "mbtrack/io/file_output.h"
 
 namespace mbtrack {
 namespace {
 
-// cv::imwrite reports some failures by returning false and others by throwing.
+// Encodes in memory and writes atomically (io/file_output.h): cv::imwrite leaves a partial
+// file behind on a full disk. cv::imencode reports some failures by returning false and others
+// by throwing.
 void WritePngOrThrow(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
+  std::vector<std::uint8_t> png;
   try {
-    ok = cv::imwrite(path, image);
+    if (!cv::imencode(".png", image, png)) png.clear();
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+    throw std::runtime_error(path + ": cannot encode PNG: " + e.what());
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  if (png.empty()) throw std::runtime_error(path + ": cannot encode PNG");
+  WritePngBytes(path, png);
 }
 
 }  // namespace
@@ -36,9 +42,35 @@ void WriteDepthPng(const std::string& path, const Image<float>& depth_mm) {
   WritePngOrThrow(path, m);
 }
 
+std::pair<std::uint32_t, std::uint32_t> CheckPngHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::runtime_error(
+        path + (std::filesystem::exists(path) ? ": cannot open file" : ": no such file"));
+  }
+  unsigned char h[24] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static constexpr unsigned char kIhdr[4] = {'I', 'H', 'D', 'R'};
+  if (!in || !std::equal(kSignature, kSignature + 8, h) || !std::equal(kIhdr, kIhdr + 4, h + 12)) {
+    throw std::runtime_error(
+        path + ": not a readable image (not a PNG file, or truncated before its header)");
+  }
+  const auto be32 = [](const unsigned char* b) {
+    return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) |
+           b[3];
+  };
+  return {be32(h + 16), be32(h + 20)};
+}
+
 Image<float> ReadDepthPng(const std::string& path, double scale_mm) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
-  cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED);
+  CheckPngHeader(path);
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {  // e.g. an image larger than OpenCV's pixel limit
+    throw std::runtime_error(path + ": cannot decode: " + e.what());
+  }
   if (m.empty()) throw std::runtime_error(path + ": not a readable image (corrupt or unknown format)");
   if (m.channels() != 1) {
     throw std::runtime_error(path + ": depth must be a single-channel image, got " +

@@ -4,13 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <vector>
 
+#include "mbtrack/io/file_output.h"
+#include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
 
 namespace mbtrack {
@@ -24,7 +26,7 @@ namespace fs = std::filesystem;
 const std::vector<int> kPngParams = {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE};
 
 cv::Mat ReadPng(const std::string& path) {
-  if (!fs::exists(path)) throw std::runtime_error(path + ": no such file");
+  CheckPngHeader(path);  // only PNGs reach OpenCV (io/image_io.h)
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -35,14 +37,28 @@ cv::Mat ReadPng(const std::string& path) {
   return m;
 }
 
+// Encoded in memory and written atomically (io/file_output.h). One encoding buffer per thread,
+// as for the conversion buffers below.
 void WritePng(const std::string& path, const cv::Mat& m) {
-  bool ok = false;
+  thread_local std::vector<std::uint8_t> png;
   try {
-    ok = cv::imwrite(path, m, kPngParams);
+    if (!cv::imencode(".png", m, png, kPngParams)) png.clear();
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+    throw std::runtime_error(path + ": cannot encode PNG: " + e.what());
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  if (png.empty()) throw std::runtime_error(path + ": cannot encode PNG");
+  WritePngBytes(path, png);
+}
+
+// Frames of a sequence are PNGs of the camera's size: the size in the header is checked before
+// decoding, so a header claiming a huge image costs nothing.
+void CheckPngSize(const std::string& path, const Intrinsics& k) {
+  const auto [w, h] = CheckPngHeader(path);
+  if (w != static_cast<std::uint32_t>(k.width) || h != static_cast<std::uint32_t>(k.height)) {
+    throw std::runtime_error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
+                             ", the camera is " + std::to_string(k.width) + "x" +
+                             std::to_string(k.height));
+  }
 }
 
 void CheckSize(const cv::Mat& m, const Intrinsics& k, const std::string& path) {
@@ -201,6 +217,7 @@ SequenceFrame SequenceReader::Read(int i) const {
   f.index = first_index_ + i;
   const Intrinsics& k = camera_.intrinsics;
   const std::string depth_path = DepthPath(i);
+  CheckPngSize(depth_path, k);
   const cv::Mat d = ReadPng(depth_path);
   CheckSize(d, k, depth_path);
   f.depth_mm = Image<float>(k.width, k.height);
@@ -228,6 +245,7 @@ SequenceFrame SequenceReader::Read(int i) const {
   }
   if (has_color_) {
     const std::string color_path = ColorPath(i);
+    CheckPngSize(color_path, k);
     const cv::Mat c = ReadPng(color_path);
     CheckSize(c, k, color_path);
     f.rgb = ToRgb(c, color_path);
@@ -250,9 +268,7 @@ void WriteSequenceCamera(const std::string& dir, const Intrinsics& k, double dep
                             {"fy", k.fy},       {"cx", k.cx},         {"cy", k.cy},
                             {"depth_scale_mm", depth_scale_mm}};
   const std::string path = (fs::path(dir) / "camera.json").string();
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  WriteTextFile(path, j.dump(2) + "\n");
 }
 
 void WriteSequenceFrame(const std::string& dir, const SequenceFrame& frame, double depth_scale_mm) {

@@ -10,10 +10,14 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The layer libraries go into the Python module (a shared object) and into other projects' shared
+# libraries (the CMake package), so their code must be position independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(MBTRACK_NATIVE "Tune for this machine's CPU (-march=native); binaries are then not portable" OFF)
 option(MBTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MBTRACK_BUILD_TESTS "Build the unit tests" ON)
+option(MBTRACK_PYTHON "Build the Python module (when Python 3 and pybind11 are found)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -91,6 +95,36 @@ mbtrack_add_layer(apps DEPS mbtrack_io CLI11::CLI11)
 add_executable(mbtrack ${PROJECT_SOURCE_DIR}/tools/mbtrack.cc)
 target_compile_options(mbtrack PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
 target_link_libraries(mbtrack PRIVATE mbtrack_apps)
+
+# The Python module (src/python): the package build/python/mbtrack, optional so the C++ build
+# never depends on Python. pybind11 uses the Python found here.
+if(MBTRACK_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+endif()
+if(MBTRACK_PYTHON AND Python3_FOUND AND pybind11_FOUND)
+  set(MBTRACK_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+  file(GLOB python_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/python/*.cc)
+  pybind11_add_module(mbtrack_python ${python_sources})
+  set_target_properties(mbtrack_python PROPERTIES OUTPUT_NAME _mbtrack
+                        LIBRARY_OUTPUT_DIRECTORY ${MBTRACK_PYTHON_DIR}/mbtrack)
+  target_compile_options(mbtrack_python PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
+  target_link_libraries(mbtrack_python PRIVATE mbtrack_io)
+  # The package's pure-Python files and type stubs, copied beside the compiled module.
+  file(GLOB python_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/python/mbtrack/*)
+  foreach(f ${python_files})
+    get_filename_component(name ${f} NAME)
+    configure_file(${f} ${MBTRACK_PYTHON_DIR}/mbtrack/${name} COPYONLY)
+  endforeach()
+  file(WRITE ${PROJECT_BINARY_DIR}/python_interpreter.txt "${Python3_EXECUTABLE}\n")
+  message(STATUS "mbtrack: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}) in ${MBTRACK_PYTHON_DIR}")
+elseif(MBTRACK_PYTHON)
+  file(REMOVE ${PROJECT_BINARY_DIR}/python_interpreter.txt)
+  message(STATUS "mbtrack: Python module not built: needs Python 3 with its development files and "
+                 "pybind11 (Debian: python3-dev pybind11-dev)")
+endif()
 
 # Micro-benchmarks of the hot paths (Google Benchmark; no OpenCV, so valgrind can run them).
 find_package(benchmark QUIET)

@@ -9,13 +9,13 @@
 #include <stdexcept>
 
 #include "mbtrack/apps/cli.h"
+#include "mbtrack/io/frame_tracker.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
 #include "mbtrack/io/overlay.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
 #include "mbtrack/io/skin_model_io.h"
-#include "mbtrack/observe/skin_detector.h"
 
 namespace mbtrack {
 namespace {
@@ -27,137 +27,23 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 }
 
 
-// One tracker behind the command: one hand or two, the same per-frame outcome.
-struct FrameOutcome {
-  PoseRecord record;  // the hands with a trustworthy pose (lost ones left out), or a status
-  TrackStatus status = TrackStatus::kNoHand;
-  double objective = 0;
-  double segmentation_ms = 0, search_ms = 0;
-  std::vector<Primitive> primitives;        // for the overlay: every hand with a pose
-  std::vector<Eigen::Vector3d> keypoints;   // 21 per hand with a pose
-  bool has_pose = false;
-};
-
-// The fields every tracker's result has.
-template <typename Result>
-FrameOutcome Outcome(const Result& r) {
-  FrameOutcome out;
-  out.status = r.status;
-  out.objective = r.objective;
-  out.segmentation_ms = r.segmentation_ms;
-  out.search_ms = r.search_ms;
-  return out;
-}
-
-class FrameTracker {
- public:
-  virtual ~FrameTracker() = default;
-  virtual FrameOutcome Track(int frame_index, const HandFrame& frame) = 0;
-  virtual std::vector<LabelInfo> Labels() const = 0;
-};
-
-class OneHand final : public FrameTracker {
- public:
-  OneHand(const Camera& camera, const HandModel& model, const TrackOptions& o)
-      : tracker_(camera, model, o.tracker, o.threads) {}
-  void SetPose(std::span<const double> p) { tracker_.SetPose(p); }
-  std::vector<LabelInfo> Labels() const override { return HandDecoder(tracker_.model()).Labels(); }
-  FrameOutcome Track(int frame_index, const HandFrame& frame) override {
-    const HandTrackResult r = tracker_.Track(frame);
-    FrameOutcome out = Outcome(r);
-    out.has_pose = r.has_pose;
-    if (r.has_pose) {  // the model's side may have been chosen by the start (--side auto)
-      out.record = MakePoseRecord(frame_index, tracker_.model(), r.params);
-      out.record.objective = r.objective;
-      HandPoseRecord& hand = out.record.hands[0];
-      hand.fit_explained = r.quality.explained();
-      hand.fit_confirmed = r.quality.parts[0].precision();
-      hand.fit_unexplained_core = r.quality.unexplained_core_fraction();
-      out.primitives.resize(kHandPrimitives);
-      HandDecoder(tracker_.model()).Decode(r.params, out.primitives);
-      out.keypoints.assign(r.keypoints_mm.begin(), r.keypoints_mm.end());
-    } else {
-      out.record.frame = frame_index;
-    }
-    out.record.status = TrackStatusName(r.status);
-    return out;
-  }
-
- private:
-  HandTracker tracker_;
-};
-
-class TwoHands final : public FrameTracker {
- public:
-  TwoHands(const Camera& camera, const HandSpec& spec, const TrackOptions& o)
-      : tracker_(camera, HandModel(spec, Side::kLeft), HandModel(spec, Side::kRight), Options(o), o.threads) {}
-  static TwoHandTrackerOptions Options(const TrackOptions& o) {
-    TwoHandTrackerOptions t;
-    t.search = o.tracker;
-    t.search.segmentation.max_regions = 2;
-    t.collision_weight = o.collision_weight;
-    t.view = o.view == "egocentric" ? CameraView::kEgocentric : CameraView::kFacing;
-    return t;
-  }
-  void SetPose(std::span<const double> p) { tracker_.SetPose(p); }
-  std::vector<LabelInfo> Labels() const override { return tracker_.decoder().Labels(); }
-  FrameOutcome Track(int frame_index, const HandFrame& frame) override {
-    const TwoHandTrackResult r = tracker_.Track(frame);
-    FrameOutcome out = Outcome(r);
-    std::vector<HandModel> kept;
-    std::vector<double> params, both;
-    for (int h = 0; h < 2; ++h) {
-      const TrackedHand& hand = r.hands[h];
-      if (!hand.has_pose) {  // out of view: drawn nowhere
-        const auto parked = ParkedHandPose(tracker_.model(h).side());
-        both.insert(both.end(), parked.begin(), parked.end());
-        continue;
-      }
-      out.has_pose = true;
-      both.insert(both.end(), hand.params.begin(), hand.params.end());
-      out.keypoints.insert(out.keypoints.end(), hand.keypoints_mm.begin(), hand.keypoints_mm.end());
-      kept.push_back(tracker_.model(h));
-      params.insert(params.end(), hand.params.begin(), hand.params.end());
-    }
-    if (out.has_pose) {  // the overlay colours each hand with the joint model's labels
-      out.primitives.resize(2 * kHandPrimitives);
-      tracker_.decoder().Decode(both, out.primitives);
-      out.record = MakePoseRecord(frame_index, kept, params);
-      out.record.objective = r.objective;
-      // Every hand with a pose is written with its own status (a lost one for inspection: the
-      // evaluation does not count it).
-      for (HandPoseRecord& rec : out.record.hands) {
-        const int h = rec.side == Side::kLeft ? 0 : 1;
-        rec.status = TrackStatusName(r.hands[h].status);
-        rec.fit_explained = r.quality.explained();
-        rec.fit_confirmed = r.quality.parts[h].precision();
-        rec.fit_unexplained_core = r.quality.unexplained_core_fraction();
-      }
-    }
-    out.record.frame = frame_index;
-    out.record.status = TrackStatusName(r.status);
-    return out;
-  }
-
- private:
-  TwoHandTracker tracker_;
-};
-
 }  // namespace
 
 TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>& progress) {
-  if (o.hands != 1 && o.hands != 2) throw std::invalid_argument("--hands must be 1 or 2");
-  if (auto msg = o.tracker.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  if (!(o.collision_weight >= 0)) throw std::invalid_argument("--collision-weight must be >= 0");
+  FrameTrackerOptions fo;
+  fo.hands = o.hands;
+  fo.side = o.side;
+  fo.view = o.view;
+  fo.collision_weight = o.collision_weight;
+  fo.tracker = o.tracker;
+  fo.skin = o.skin;
+  fo.depth_only = o.depth_only;
+  fo.threads = o.threads;
+  if (auto msg = fo.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (o.poses_path.empty()) throw std::invalid_argument("--out is required");
-  if (o.side != "right" && o.side != "left" && o.side != "auto") {
-    throw std::invalid_argument("--side must be right, left or auto, got \"" + o.side + "\"");
-  }
   const auto start = Clock::now();
   const SequenceReader reader = SequenceReader::Open(o.input_dir, ParseSequenceFormat(o.format));
-  const HandSpec spec = o.hand_spec_path.empty()
-                            ? HandSpec::Default()
-                            : ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
+  if (!o.hand_spec_path.empty()) fo.spec = ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
   std::vector<double> start_pose;
   if (o.init == TrackInit::kGroundTruth) {
     const std::string gt = reader.groundtruth_path();
@@ -179,45 +65,23 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
       if (o.hands == 1) break;
     }
   }
-  std::unique_ptr<FrameTracker> tracker;
-  if (o.hands == 1) {
-    // --side auto: start from a right hand, and let the start decide.
-    TrackOptions one_hand = o;
-    one_hand.tracker.side_auto = o.side == "auto";
-    const Side side = one_hand.tracker.side_auto ? Side::kRight : ParseSideName(o.side, "--side");
-    auto one = std::make_unique<OneHand>(reader.camera(), HandModel(spec, side), one_hand);
-    if (!start_pose.empty()) one->SetPose(start_pose);
-    tracker = std::move(one);
-  } else {
-    auto two = std::make_unique<TwoHands>(reader.camera(), spec, o);
-    if (!start_pose.empty()) two->SetPose(start_pose);
-    tracker = std::move(two);
-  }
+  if (!o.skin_model_path.empty()) fo.skin_model = ReadSkinModel(o.skin_model_path);
+  FrameTracker tracker(reader.camera(), fo);
+  if (!start_pose.empty()) tracker.SetPose(start_pose);
   PoseRecordWriter writer(o.poses_path);
   std::unique_ptr<OverlayWriter> overlay;
   if (!o.overlay_path.empty()) {
-    overlay = std::make_unique<OverlayWriter>(o.overlay_path, reader.camera(), LabelPalette(tracker->Labels()));
+    overlay = std::make_unique<OverlayWriter>(o.overlay_path, reader.camera(), LabelPalette(tracker.Labels()));
   }
-  // Colour frames give the skin map o_s; without colour (or with --depth-only) depth alone
-  // segments the hands.
-  const bool use_color = reader.has_color() && !o.depth_only;
-  const SkinModel skin_model =
-      o.skin_model_path.empty() ? DefaultSkinModel() : ReadSkinModel(o.skin_model_path);
-  // The raw mask (every blob, undilated): the segmentation chooses the hands and dilates.
-  SkinDetectorOptions skin = o.skin;
-  skin.keep_largest_blob = false;
-  skin.dilation_radius_px = 0;
 
   TrackSummary summary;
   const int n = o.max_frames > 0 ? std::min(o.max_frames, reader.num_frames()) : reader.num_frames();
   for (int i = 0; i < n; ++i) {
     const SequenceFrame frame = reader.Read(i);
     const auto t0 = Clock::now();
-    HandFrame input{frame.depth_mm, {}};
-    if (use_color) input.skin = DetectSkin(skin_model, frame.rgb, skin);
-    summary.skin_seconds += Seconds(t0, Clock::now());
-    FrameOutcome r = tracker->Track(frame.index, input);
+    FrameOutcome r = tracker.Track(frame.index, frame.depth_mm, frame.rgb);
     const double ms = 1000 * Seconds(t0, Clock::now());
+    summary.skin_seconds += r.skin_ms / 1000;
     summary.estimation_seconds += ms / 1000;
     summary.segmentation_seconds += r.segmentation_ms / 1000;
     summary.search_seconds += r.search_ms / 1000;
@@ -301,10 +165,10 @@ void RegisterTrackCommands(CLI::App* app) {
                     "Verdict: least share of each hand's rendered pixels the observation must confirm");
   track->callback([o, init, track, init_box, nearest] {
     if (o->hands == 2 && track->count("--generations") == 0) {
-      o->tracker.generations = TwoHandTrackerOptions{}.search.generations;  // attachment C: 45
+      o->tracker.generations = DefaultTrackerOptions(2).generations;  // attachment C: 45
     }
     if (o->hands == 2 && track->count("--min-confirmed") == 0) {
-      o->tracker.verdict.min_precision = TwoHandTrackerOptions{}.search.verdict.min_precision;
+      o->tracker.verdict.min_precision = DefaultTrackerOptions(2).verdict.min_precision;
     }
     if (!init_box->empty()) {
       const std::vector<double>& b = *init_box;

@@ -1,0 +1,85 @@
+// The per-frame driver behind `mbtrack track` and the Python module: one hand or two tracked
+// with the command line's defaults (automatic start), skin detected in the colour frame, and
+// each frame's outcome as a pose record (io/pose_records.h), so every caller gets the same
+// poses for the same frames and seed.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mbtrack/core/camera.h"
+#include "mbtrack/core/image.h"
+#include "mbtrack/io/pose_records.h"
+#include "mbtrack/model/hand_spec.h"
+#include "mbtrack/model/primitive.h"
+#include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/observe/skin_model.h"
+#include "mbtrack/track/hand_tracker.h"
+#include "mbtrack/track/two_hand_tracker.h"
+
+namespace mbtrack {
+
+/// The search settings `mbtrack track` uses by default: attachment B's for one hand,
+/// attachment C's (45 generations, a looser confirmed-pixels verdict) for two.
+HandTrackerOptions DefaultTrackerOptions(int hands);
+
+struct FrameTrackerOptions {
+  int hands = 1;                // 1, or 2 (a left and a right hand, tracked jointly)
+  std::string side = "right";   // one hand: right, left, or auto (the start decides)
+  std::string view = "facing";  // two hands: facing or egocentric (the sides' convention)
+  double collision_weight = TwoHandTrackerOptions{}.collision_weight;  // two hands
+  HandTrackerOptions tracker = DefaultTrackerOptions(1);
+  HandSpec spec = HandSpec::Default();
+  SkinModel skin_model = DefaultSkinModel();
+  /// Applied to the raw mask: every blob, undilated (the segmentation chooses the hands and
+  /// dilates), whatever keep_largest_blob and dilation_radius_px say.
+  SkinDetectorOptions skin;
+  bool depth_only = false;  // ignore colour even when a frame has it
+  int threads = 0;          // 0 = all cores
+
+  /// Empty when valid, else a message naming the command line's option.
+  std::string Validate() const;
+};
+
+/// One frame's outcome.
+struct FrameOutcome {
+  /// The frame's record: every hand with a pose (a lost one too, for inspection, with its
+  /// status), or none and the status saying why. `ms` is left for the caller to set.
+  PoseRecord record;
+  TrackStatus status = TrackStatus::kNoHand;
+  bool has_pose = false;
+  double objective = 0;
+  double skin_ms = 0, segmentation_ms = 0, search_ms = 0;
+  std::vector<Primitive> primitives;       // for an overlay: every hand with a pose
+  std::vector<Eigen::Vector3d> keypoints;  // (21 per hand with a pose), as in `record`
+};
+
+/// Tracks one hand or two through consecutive frames. Not thread-safe; uses options.threads
+/// workers internally. Results depend on the seed only, not on the thread count.
+class FrameTracker {
+ public:
+  /// Throws std::invalid_argument for invalid options or camera.
+  FrameTracker(const Camera& camera, const FrameTrackerOptions& options);
+  ~FrameTracker();
+  FrameTracker(FrameTracker&&) noexcept;
+  FrameTracker& operator=(FrameTracker&&) noexcept;
+
+  /// Sets the pose to track from: 27 parameters, or 54 for two hands (left then right).
+  void SetPose(std::span<const double> params);
+  /// Tracks one frame: depth in mm (0 = none; taken by value so a caller can move it in) and,
+  /// unless empty, the registered colour image. Throws std::invalid_argument if a size does not
+  /// match the camera.
+  FrameOutcome Track(int frame_index, Image<float> depth_mm, const Image<Rgb8>& rgb);
+  /// The labels of the rendered model (for an overlay's palette).
+  std::vector<LabelInfo> Labels() const;
+
+  class Hands;  // one hand or two behind one interface
+
+ private:
+  FrameTrackerOptions options_;
+  std::unique_ptr<Hands> hands_;
+};
+
+}  // namespace mbtrack

@@ -21,6 +21,7 @@ option(MBTRACK_PYTHON "Build the Python module (when Python 3 and pybind11 are f
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -51,14 +52,17 @@ function(mbtrack_add_layer layer)
   endif()
   if(sources)
     add_library(mbtrack_${layer} STATIC ${sources})
-    target_include_directories(mbtrack_${layer} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(mbtrack_${layer} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_compile_options(mbtrack_${layer} PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
     target_link_libraries(mbtrack_${layer} PUBLIC ${ARG_DEPS})
   else()  # a header-only layer
     add_library(mbtrack_${layer} INTERFACE)
-    target_include_directories(mbtrack_${layer} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(mbtrack_${layer} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(mbtrack_${layer} INTERFACE ${ARG_DEPS})
   endif()
+  set_target_properties(mbtrack_${layer} PROPERTIES EXPORT_NAME ${layer})  # mbtrack::<layer>
   if(MBTRACK_BUILD_TESTS AND tests)
     add_executable(mbtrack_${layer}_tests ${tests})
     target_compile_options(mbtrack_${layer}_tests PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
@@ -95,6 +99,34 @@ mbtrack_add_layer(apps DEPS mbtrack_io CLI11::CLI11)
 add_executable(mbtrack ${PROJECT_SOURCE_DIR}/tools/mbtrack.cc)
 target_compile_options(mbtrack PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
 target_link_libraries(mbtrack PRIVATE mbtrack_apps)
+
+# The CMake package (find_package(mbtrack) -> mbtrack::mbtrack, every library below the CLI) and
+# a pkg-config file; tests/consumer builds a project against the installed tree.
+set(MBTRACK_LIBRARY_LAYERS io track physics objective optimize observe render model core)  # top first
+add_library(mbtrack_umbrella INTERFACE)
+target_link_libraries(mbtrack_umbrella INTERFACE mbtrack_io)
+set_target_properties(mbtrack_umbrella PROPERTIES EXPORT_NAME mbtrack)
+add_library(mbtrack::mbtrack ALIAS mbtrack_umbrella)
+list(TRANSFORM MBTRACK_LIBRARY_LAYERS PREPEND mbtrack_ OUTPUT_VARIABLE mbtrack_library_targets)
+install(TARGETS ${mbtrack_library_targets} mbtrack_umbrella EXPORT mbtrackTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS mbtrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/mbtrack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(mbtrack_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/mbtrack)
+install(EXPORT mbtrackTargets NAMESPACE mbtrack:: DESTINATION ${mbtrack_cmake_dir})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mbtrackConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/mbtrackConfig.cmake INSTALL_DESTINATION ${mbtrack_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/mbtrackConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/mbtrackConfig.cmake ${PROJECT_BINARY_DIR}/mbtrackConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindOpenCVModules.cmake DESTINATION ${mbtrack_cmake_dir})
+list(TRANSFORM MBTRACK_LIBRARY_LAYERS PREPEND -lmbtrack_ OUTPUT_VARIABLE MBTRACK_PC_LIBS)
+list(JOIN MBTRACK_PC_LIBS " " MBTRACK_PC_LIBS)
+# Relocatable: the prefix is found from the .pc file's own folder (cmake --install --prefix P).
+file(RELATIVE_PATH MBTRACK_PC_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/mbtrack.pc.in ${PROJECT_BINARY_DIR}/mbtrack.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/mbtrack.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # The Python module (src/python): the package build/python/mbtrack, optional so the C++ build
 # never depends on Python. pybind11 uses the Python found here.
@@ -141,4 +173,8 @@ if(MBTRACK_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env MBTRACK=$<TARGET_FILE:mbtrack>
                    bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh)
   set_tests_properties(cli_end_to_end PROPERTIES LABELS cli TIMEOUT 300)
+  # The installed package: install into a temporary prefix, build tests/consumer against it.
+  add_test(NAME package_consumer
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 300)
 endif()

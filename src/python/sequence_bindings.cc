@@ -48,7 +48,8 @@ void BindSequence(py::module_& m) {
           "groundtruth_path",
           [](const SequenceReader& r) -> py::object {
             const std::string p = r.groundtruth_path();
-            return p.empty() ? py::none() : py::str(p);
+            if (p.empty()) return py::none();
+            return py::str(p);
           },
           "The folder's groundtruth.jsonl, or None.")
       .def("__len__", &SequenceReader::num_frames)

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the build in $1 into a temporary prefix, then configures, builds and runs
+# tests/consumer against it with find_package(mbtrack), and checks the pkg-config file.
+set -euo pipefail
+build="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log"
+cmake -S "$here" -B "$tmp/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$tmp/prefix"
+cmake --build "$tmp/consumer"
+"$tmp/consumer/consumer"
+pc="$(find "$tmp/prefix" -name mbtrack.pc)"
+PKG_CONFIG_PATH="$(dirname "$pc")" pkg-config --cflags --libs mbtrack | grep -q -- "-lmbtrack_core"
+echo "package_consumer: ok"

@@ -50,9 +50,9 @@ def tracker_and_frame(synth_sequence):
     (lambda d: np.ascontiguousarray(d[:, ::2]), ValueError, "size|camera|match"),
 ])
 def test_bad_depth(tracker_and_frame, bad, error, match):
-    tracker, depth, color = tracker_and_frame
+    tracker, depth, _ = tracker_and_frame
     with pytest.raises(error, match=match):
-        tracker.track(bad(depth), color)
+        tracker.track(bad(depth))
 
 
 @pytest.mark.parametrize("bad, error, match", [

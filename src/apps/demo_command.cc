@@ -41,7 +41,8 @@ DemoOutputs RunDemo(const DemoOptions& o) {
   track.init = TrackInit::kAuto;
   track.hands = o.hands;
   if (o.hands == 2) track.tracker = TwoHandTrackerOptions{}.search;
-  // An MP4 when this OpenCV has an encoder, else a folder of PNG frames.
+  // An MP4 (H.264, else MPEG-4 Part 2) when this OpenCV has an encoder, else a folder of PNG
+  // frames.
   out.overlay = (root / "overlay.mp4").string();
   track.overlay_path = out.overlay;
   TrackSummary summary;
@@ -53,6 +54,7 @@ DemoOutputs RunDemo(const DemoOptions& o) {
     track.overlay_path = out.overlay;
     summary = RunTrack(track);
   }
+  out.overlay_codec = summary.overlay_codec;
   char line[256];
   std::snprintf(line, sizeof line,
                 "frames: %d, with a pose: %d, initializations: %d; %.1f frames/s pose estimation, "
@@ -83,9 +85,9 @@ void RegisterDemoCommand(CLI::App* app) {
   demo->add_option("--hands", o->hands, "1, or 2 (two interacting hands)");
   demo->callback([o] {
     const DemoOutputs d = RunDemo(*o);
-    std::printf("%s\n\n%s\n\nsequence: %s\nposes:    %s\noverlay:  %s\nreport:   %s\nmodel renders: %s\n",
+    std::printf("%s\n\n%s\n\nsequence: %s\nposes:    %s\noverlay:  %s (%s)\nreport:   %s\nmodel renders: %s\n",
                 d.tracking.c_str(), d.accuracy.c_str(), d.sequence_dir.c_str(), d.poses.c_str(),
-                d.overlay.c_str(), d.report.c_str(),
+                d.overlay.c_str(), d.overlay_codec.c_str(), d.report.c_str(),
                 std::filesystem::path(d.gallery.front()).parent_path().c_str());
   });
 }

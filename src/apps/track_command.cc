@@ -75,6 +75,7 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   }
 
   TrackSummary summary;
+  if (overlay) summary.overlay_codec = overlay->codec();
   const int n = o.max_frames > 0 ? std::min(o.max_frames, reader.num_frames()) : reader.num_frames();
   for (int i = 0; i < n; ++i) {
     const SequenceFrame frame = reader.Read(i);
@@ -192,7 +193,9 @@ void RegisterTrackCommands(CLI::App* app) {
     });
     std::printf("frames: %d\nframes_with_pose: %d\nlost: %d\ninitializations: %d\nposes: %s\n",
                 s.frames, s.with_pose, s.lost, s.initializations, o->poses_path.c_str());
-    if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
+    if (!o->overlay_path.empty()) {
+      std::printf("overlay: %s\noverlay_codec: %s\n", o->overlay_path.c_str(), s.overlay_codec.c_str());
+    }
     const double per_frame = 1000.0 / std::max(s.frames, 1);
     std::printf("ms_per_frame_skin: %.1f\nms_per_frame_segmentation: %.1f\nms_per_frame_search: %.1f\n",
                 s.skin_seconds * per_frame, s.segmentation_seconds * per_frame,

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <span>
 #include <stdexcept>
+#include <utility>
 
 #include "mbtrack/render/tile.h"
 #include "mbtrack/render/tile_renderer.h"
@@ -60,6 +62,7 @@ struct OverlayWriter::Impl {
   std::vector<Rgb> palette;
   double fps = 30;
   bool video = false;
+  const char* codec = "png";
   cv::VideoWriter writer;
   int index = 0;
   std::vector<std::uint32_t> keys;
@@ -77,10 +80,19 @@ OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera,
   if (impl_->video) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
-    const int fourcc = std::filesystem::path(path).extension() == ".avi"
-                           ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                           : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-    impl_->writer.open(path, fourcc, fps, cv::Size(k.width, k.height));
+    // H.264 first: MPEG-4 Part 2 is what many players and every browser refuse; it stays the
+    // fallback for an FFmpeg without an H.264 encoder (or a size x264 rejects).
+    const bool avi = std::filesystem::path(path).extension() == ".avi";
+    const std::pair<int, const char*> codecs[] = {
+        {cv::VideoWriter::fourcc('a', 'v', 'c', '1'), "h264"},
+        {cv::VideoWriter::fourcc('m', 'p', '4', 'v'), "mpeg4"}};
+    const std::pair<int, const char*> mjpeg{cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), "mjpeg"};
+    for (const auto& [fourcc, name] : avi ? std::span(&mjpeg, 1) : std::span(codecs)) {
+      if (impl_->writer.open(path, fourcc, fps, cv::Size(k.width, k.height))) {
+        impl_->codec = name;
+        break;
+      }
+    }
     if (!impl_->writer.isOpened()) {
       throw std::runtime_error(path + ": cannot open the video for writing (no encoder?); "
                                "give a folder instead to write PNG frames");
@@ -95,6 +107,8 @@ OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera,
 }
 
 OverlayWriter::~OverlayWriter() = default;
+
+const char* OverlayWriter::codec() const { return impl_->codec; }
 
 void OverlayWriter::Write(const OverlayFrame& f) {
   const Intrinsics& k = impl_->camera.intrinsics;

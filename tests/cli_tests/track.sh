@@ -7,6 +7,11 @@ expect_ok track_synth_two "$MBTRACK" synth --hands 2 --out "$two" --frames 3 --s
 
 expect_ok track_one "$MBTRACK" track --input "$one" --out "$one/poses.jsonl" --init groundtruth --threads 2
 [ "$(wc -l <"$one/poses.jsonl")" -eq 3 ] || { echo "FAIL track_one: pose lines"; fail=1; }
+# An .mp4 overlay says its codec: H.264 where FFmpeg has an encoder for it (its stream is "avc1").
+out="$("$MBTRACK" track --input "$one" --out "$one/p.jsonl" --init groundtruth --overlay "$one/o.mp4" --threads 2 2>&1)"
+codec="$(grep -E '^overlay_codec: ' <<<"$out" | awk '{print $2}')"
+if [ -s "$one/o.mp4" ] && { [ "$codec" = mpeg4 ] || { [ "$codec" = h264 ] && grep -qa avc1 "$one/o.mp4"; }; }; then
+  echo "ok   track_overlay_mp4 ($codec)"; else echo "FAIL track_overlay_mp4: $out"; fail=1; fi
 out="$("$MBTRACK" track --hands 2 --input "$two" --out "$two/poses.jsonl" --init groundtruth --overlay "$two/overlay" --threads 2 2>&1)"
 if grep -qE '^frames_per_second: [0-9.]+$' <<<"$out" && [ -s "$two/overlay/overlay_000002.png" ]; then
   echo "ok   track_two"; else echo "FAIL track_two: $out"; fail=1; fi

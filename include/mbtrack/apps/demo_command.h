@@ -17,6 +17,7 @@ struct DemoOptions {
 
 struct DemoOutputs {
   std::string sequence_dir, poses, overlay, report;
+  std::string overlay_codec;  // h264, mpeg4 or png (io/overlay.h)
   std::vector<std::string> gallery;
   std::string accuracy;   // the evaluation report
   std::string tracking;   // frames and rates of the tracking run

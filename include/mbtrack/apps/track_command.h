@@ -46,6 +46,7 @@ struct TrackSummary {
   double skin_seconds = 0;          // skin detection (part of estimation)
   double segmentation_seconds = 0;  // hand segmentation (part of estimation)
   double search_seconds = 0;        // PSO searches (part of estimation)
+  std::string overlay_codec;        // with an overlay: OverlayWriter::codec()
   double frames_per_second() const { return frames / std::max(estimation_seconds, 1e-9); }
   double end_to_end_frames_per_second() const { return frames / std::max(total_seconds, 1e-9); }
 };

@@ -1,5 +1,7 @@
 // Overlay output: the fitted model drawn over the colour (or depth) image, so a user sees the
 // fit, written as a video (.mp4 / .avi through OpenCV's FFmpeg backend) or a folder of PNGs.
+// An .mp4 is H.264 (FFmpeg's libx264, which browsers and players open) when this OpenCV's FFmpeg
+// has the encoder, else MPEG-4 Part 2; an .avi is Motion JPEG.
 #pragma once
 
 #include <array>
@@ -28,7 +30,7 @@ struct OverlayFrame {
 class OverlayWriter {
  public:
   /// `path` ending in .mp4 or .avi: a video at `fps`; anything else: a folder of
-  /// overlay_000000.png files (created).
+  /// overlay_000000.png files (created). Throws when no encoder opens the video.
   OverlayWriter(const std::string& path, const Camera& camera, std::vector<Rgb> palette,
                 double fps = 30.0);
   ~OverlayWriter();
@@ -37,6 +39,8 @@ class OverlayWriter {
 
   void Write(const OverlayFrame& frame);
   const std::string& path() const { return path_; }
+  /// What is written: "h264", "mpeg4" (MPEG-4 Part 2), "mjpeg" or "png" (frames).
+  const char* codec() const;
 
  private:
   struct Impl;

@@ -11,6 +11,16 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
+# Debian's numpy and pytest serve /usr/bin/python3; a python3 earlier on PATH (pyenv, venv) that
+# lacks them can still import mbtrack, but its arrays need numpy there too.
+python_note() {
+  if command -v python3 >/dev/null && ! python3 -c "import numpy" 2>/dev/null; then
+    echo "install_deps: note: $(command -v python3) has no numpy: use /usr/bin/python3 for mbtrack's" \
+         "Python module, or install numpy into that interpreter"
+  fi
+}
+trap python_note EXIT
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -124,7 +124,8 @@ void BindTracker(py::module_& m) {
   py::class_<PyHandTracker>(m, "HandTracker",
                             "Tracks one hand (or two interacting hands) through consecutive frames with "
                             "the defaults of `mbtrack track --init auto`: an automatic start, "
-                            "re-initialization of a doubtful fit, the verdict every frame.")
+                            "re-initialization of a doubtful fit, the verdict every frame. Not "
+                            "thread-safe: use one tracker per thread.")
       .def(py::init(&MakeTracker), "camera"_a, "hands"_a = 1, "side"_a = "right", "seed"_a = 1, "threads"_a = 0,
            py::kw_only(), "view"_a = "facing", "hand_spec"_a = py::none(), "depth_only"_a = false,
            "camera: a dict like camera.json (e.g. Sequence.camera) or its path; hands: 1 or 2; side: "

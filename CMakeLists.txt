@@ -125,6 +125,7 @@ list(TRANSFORM MBTRACK_LIBRARY_LAYERS PREPEND -lmbtrack_ OUTPUT_VARIABLE MBTRACK
 list(JOIN MBTRACK_PC_LIBS " " MBTRACK_PC_LIBS)
 # Relocatable: the prefix is found from the .pc file's own folder (cmake --install --prefix P).
 file(RELATIVE_PATH MBTRACK_PC_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
+string(REGEX REPLACE "/$" "" MBTRACK_PC_PREFIX "${MBTRACK_PC_PREFIX}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/mbtrack.pc.in ${PROJECT_BINARY_DIR}/mbtrack.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/mbtrack.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

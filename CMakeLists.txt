@@ -151,6 +151,11 @@ if(MBTRACK_PYTHON AND Python3_FOUND AND pybind11_FOUND)
     get_filename_component(name ${f} NAME)
     configure_file(${f} ${MBTRACK_PYTHON_DIR}/mbtrack/${name} COPYONLY)
   endforeach()
+  # cmake --install: PREFIX/lib/pythonX.Y/site-packages/mbtrack (PYTHONPATH to it).
+  set(MBTRACK_PYTHON_INSTALL_DIR
+      ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages/mbtrack)
+  install(TARGETS mbtrack_python LIBRARY DESTINATION ${MBTRACK_PYTHON_INSTALL_DIR})
+  install(FILES ${python_files} DESTINATION ${MBTRACK_PYTHON_INSTALL_DIR})
   file(WRITE ${PROJECT_BINARY_DIR}/python_interpreter.txt "${Python3_EXECUTABLE}\n")
   message(STATUS "mbtrack: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}) in ${MBTRACK_PYTHON_DIR}")
 elseif(MBTRACK_PYTHON)

@@ -30,7 +30,9 @@ find_package(TBB REQUIRED)
 # Warnings are errors in project code only (not in third-party headers, which are SYSTEM).
 set(MBTRACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
 # No errno from sqrt and no FP traps: lets the pixel loops vectorise; IEEE results are unchanged.
-set(MBTRACK_OPT_FLAGS -fno-math-errno -fno-trapping-math)
+# Position-independent code keeps inlining across a file's own functions: nothing of mbtrack is
+# meant to be interposed.
+set(MBTRACK_OPT_FLAGS -fno-math-errno -fno-trapping-math -fno-semantic-interposition)
 if(MBTRACK_NATIVE)
   list(APPEND MBTRACK_OPT_FLAGS -march=native)
   add_compile_definitions(MBTRACK_NATIVE)

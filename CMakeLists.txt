@@ -10,14 +10,19 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The layer libraries go into the Python module (a shared object) and into other projects' shared
+# libraries (the CMake package), so their code must be position independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(MBTRACK_NATIVE "Tune for this machine's CPU (-march=native); binaries are then not portable" OFF)
 option(MBTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MBTRACK_BUILD_TESTS "Build the unit tests" ON)
 option(MBTRACK_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
+option(MBTRACK_PYTHON "Build the Python module (when Python 3 and pybind11 are found)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -26,7 +31,9 @@ find_package(TBB REQUIRED)
 # Warnings are errors in project code only (not in third-party headers, which are SYSTEM).
 set(MBTRACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
 # No errno from sqrt and no FP traps: lets the pixel loops vectorise; IEEE results are unchanged.
-set(MBTRACK_OPT_FLAGS -fno-math-errno -fno-trapping-math)
+# Position-independent code keeps inlining across a file's own functions: nothing of mbtrack is
+# meant to be interposed.
+set(MBTRACK_OPT_FLAGS -fno-math-errno -fno-trapping-math -fno-semantic-interposition)
 if(MBTRACK_NATIVE)
   list(APPEND MBTRACK_OPT_FLAGS -march=native)
   add_compile_definitions(MBTRACK_NATIVE)
@@ -56,14 +63,17 @@ function(mbtrack_add_layer layer)
   endif()
   if(sources)
     add_library(mbtrack_${layer} STATIC ${sources})
-    target_include_directories(mbtrack_${layer} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(mbtrack_${layer} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_compile_options(mbtrack_${layer} PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
     target_link_libraries(mbtrack_${layer} PUBLIC ${ARG_DEPS})
   else()  # a header-only layer
     add_library(mbtrack_${layer} INTERFACE)
-    target_include_directories(mbtrack_${layer} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(mbtrack_${layer} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(mbtrack_${layer} INTERFACE ${ARG_DEPS})
   endif()
+  set_target_properties(mbtrack_${layer} PROPERTIES EXPORT_NAME ${layer})  # mbtrack::<layer>
   if(MBTRACK_BUILD_TESTS AND tests)
     add_executable(mbtrack_${layer}_tests ${tests})
     target_compile_options(mbtrack_${layer}_tests PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
@@ -101,6 +111,70 @@ add_executable(mbtrack ${PROJECT_SOURCE_DIR}/tools/mbtrack.cc)
 target_compile_options(mbtrack PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
 target_link_libraries(mbtrack PRIVATE mbtrack_apps)
 
+# The CMake package (find_package(mbtrack) -> mbtrack::mbtrack, every library below the CLI) and
+# a pkg-config file; tests/consumer builds a project against the installed tree.
+set(MBTRACK_LIBRARY_LAYERS io track physics objective optimize observe render model core)  # top first
+add_library(mbtrack_umbrella INTERFACE)
+target_link_libraries(mbtrack_umbrella INTERFACE mbtrack_io)
+set_target_properties(mbtrack_umbrella PROPERTIES EXPORT_NAME mbtrack)
+add_library(mbtrack::mbtrack ALIAS mbtrack_umbrella)
+list(TRANSFORM MBTRACK_LIBRARY_LAYERS PREPEND mbtrack_ OUTPUT_VARIABLE mbtrack_library_targets)
+install(TARGETS ${mbtrack_library_targets} mbtrack_umbrella EXPORT mbtrackTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS mbtrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/mbtrack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(mbtrack_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/mbtrack)
+install(EXPORT mbtrackTargets NAMESPACE mbtrack:: DESTINATION ${mbtrack_cmake_dir})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mbtrackConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/mbtrackConfig.cmake INSTALL_DESTINATION ${mbtrack_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/mbtrackConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/mbtrackConfig.cmake ${PROJECT_BINARY_DIR}/mbtrackConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindOpenCVModules.cmake DESTINATION ${mbtrack_cmake_dir})
+list(TRANSFORM MBTRACK_LIBRARY_LAYERS PREPEND -lmbtrack_ OUTPUT_VARIABLE MBTRACK_PC_LIBS)
+list(JOIN MBTRACK_PC_LIBS " " MBTRACK_PC_LIBS)
+# Relocatable: the prefix is found from the .pc file's own folder (cmake --install --prefix P).
+file(RELATIVE_PATH MBTRACK_PC_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
+string(REGEX REPLACE "/$" "" MBTRACK_PC_PREFIX "${MBTRACK_PC_PREFIX}")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/mbtrack.pc.in ${PROJECT_BINARY_DIR}/mbtrack.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/mbtrack.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The Python module (src/python): the package build/python/mbtrack, optional so the C++ build
+# never depends on Python. pybind11 uses the Python found here.
+if(MBTRACK_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+endif()
+if(MBTRACK_PYTHON AND Python3_FOUND AND pybind11_FOUND)
+  set(MBTRACK_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+  file(GLOB python_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/python/*.cc)
+  pybind11_add_module(mbtrack_python ${python_sources})
+  set_target_properties(mbtrack_python PROPERTIES OUTPUT_NAME _mbtrack
+                        LIBRARY_OUTPUT_DIRECTORY ${MBTRACK_PYTHON_DIR}/mbtrack)
+  target_compile_options(mbtrack_python PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
+  target_link_libraries(mbtrack_python PRIVATE mbtrack_io)
+  # The package's pure-Python files and type stubs, copied beside the compiled module.
+  file(GLOB python_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/python/mbtrack/*)
+  foreach(f ${python_files})
+    get_filename_component(name ${f} NAME)
+    configure_file(${f} ${MBTRACK_PYTHON_DIR}/mbtrack/${name} COPYONLY)
+  endforeach()
+  # cmake --install: PREFIX/lib/pythonX.Y/site-packages/mbtrack (PYTHONPATH to it).
+  set(MBTRACK_PYTHON_INSTALL_DIR
+      ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages/mbtrack)
+  install(TARGETS mbtrack_python LIBRARY DESTINATION ${MBTRACK_PYTHON_INSTALL_DIR})
+  install(FILES ${python_files} DESTINATION ${MBTRACK_PYTHON_INSTALL_DIR})
+  file(WRITE ${PROJECT_BINARY_DIR}/python_interpreter.txt "${Python3_EXECUTABLE}\n")
+  message(STATUS "mbtrack: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}) in ${MBTRACK_PYTHON_DIR}")
+elseif(MBTRACK_PYTHON)
+  file(REMOVE ${PROJECT_BINARY_DIR}/python_interpreter.txt)
+  message(STATUS "mbtrack: Python module not built: needs Python 3 with its development files and "
+                 "pybind11 (Debian: python3-dev pybind11-dev)")
+endif()
+
 # Micro-benchmarks of the hot paths (Google Benchmark; no OpenCV, so valgrind can run them).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
@@ -120,4 +194,8 @@ if(MBTRACK_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env MBTRACK=$<TARGET_FILE:mbtrack>
                    bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh)
   set_tests_properties(cli_end_to_end PROPERTIES LABELS cli TIMEOUT 300)
+  # The installed package: install into a temporary prefix, build tests/consumer against it.
+  add_test(NAME package_consumer
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 300)
 endif()

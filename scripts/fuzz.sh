@@ -13,7 +13,7 @@ cxx="${MBTRACK_FUZZ_CXX:-$(command -v clang++ || command -v clang++-14 || true)}
 if [ -z "$cxx" ]; then echo "fuzz.sh: clang++ not found" >&2; exit 2; fi
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_COMPILER="$cxx" -DMBTRACK_FUZZ=ON -DMBTRACK_BUILD_TESTS=OFF || exit 2
+    -DCMAKE_CXX_COMPILER="$cxx" -DMBTRACK_FUZZ=ON -DMBTRACK_BUILD_TESTS=OFF -DMBTRACK_PYTHON=OFF || exit 2
 fi
 cmake --build "$build" --target mbtrack_fuzzers || exit 2
 

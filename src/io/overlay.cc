@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <span>
 #include <stdexcept>
+#include <utility>
 
 #include "mbtrack/io/file_output.h"
 #include "mbtrack/render/tile.h"
@@ -61,6 +63,7 @@ struct OverlayWriter::Impl {
   std::vector<Rgb> palette;
   double fps = 30;
   bool video = false;
+  const char* codec = "png";
   cv::VideoWriter writer;
   std::string temporary_path;  // the video until Finish()
   bool finished = false;
@@ -80,12 +83,21 @@ OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera,
   if (impl_->video) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
-    const int fourcc = std::filesystem::path(path).extension() == ".avi"
-                           ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                           : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-    // The encoder writes to a temporary name; Finish() renames it (io/file_output.h).
+    // H.264 first: MPEG-4 Part 2 is what many players and every browser refuse; it stays the
+    // fallback for an FFmpeg without an H.264 encoder (or a size x264 rejects). The encoder
+    // writes to a temporary name; Finish() renames it (io/file_output.h).
     impl_->temporary_path = TemporaryPathFor(path);
-    impl_->writer.open(impl_->temporary_path, fourcc, fps, cv::Size(k.width, k.height));
+    const bool avi = std::filesystem::path(path).extension() == ".avi";
+    const std::pair<int, const char*> codecs[] = {
+        {cv::VideoWriter::fourcc('a', 'v', 'c', '1'), "h264"},
+        {cv::VideoWriter::fourcc('m', 'p', '4', 'v'), "mpeg4"}};
+    const std::pair<int, const char*> mjpeg{cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), "mjpeg"};
+    for (const auto& [fourcc, name] : avi ? std::span(&mjpeg, 1) : std::span(codecs)) {
+      if (impl_->writer.open(impl_->temporary_path, fourcc, fps, cv::Size(k.width, k.height))) {
+        impl_->codec = name;
+        break;
+      }
+    }
     if (!impl_->writer.isOpened()) {
       throw std::runtime_error(path + ": cannot open the video for writing (no encoder?); "
                                "give a folder instead to write PNG frames");
@@ -114,6 +126,8 @@ void OverlayWriter::Finish() {
   if (ec) throw std::runtime_error(path_ + ": cannot write the video: " + ec.message());
   impl_->finished = true;
 }
+
+const char* OverlayWriter::codec() const { return impl_->codec; }
 
 void OverlayWriter::Write(const OverlayFrame& f) {
   const Intrinsics& k = impl_->camera.intrinsics;

@@ -491,27 +491,18 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
       start.velocity_m_s.norm() > 0
           ? start.angular_velocity_rad_s.dot(start.velocity_m_s.normalized())
           : 0.0;
-  file.extra["fit"] = {{"method", fit.summary.method},
-                       {"mean_observation_error", fit.mean_observation_error},
-                       {"unit", fit.error_unit},
-                       {"objective", fit.objective},
-                       {"timed_out", fit.timed_out},
-                       {"fit_seconds", fit.fit_seconds},
-                       {"evaluations", fit.summary.evaluations},
-                       {"generations", fit.summary.generations},
-                       {"population", o.population},
-                       {"horizon_stages", o.stages},
-                       {"threads", o.threads},
-                       {"seed", o.seed},
-                       {"bounces", fit.bounces},
-                       {"input", input},
-                       {"format", BallFileFormatName(format)},
-                       {"observations", observations},
-                       {"input_warnings", warnings},
-                       {"magnus_per_mass_range",
-                        {BallMagnusPerMassRange(fo).first, BallMagnusPerMassRange(fo).second}},
-                       {"priors", fo.priors.size()},
-                       {"top_spin_rad_s", TopSpin(fit.params.initial)}};
+  nlohmann::json& stats = file.extra["fit"] = BallFitStatisticsJson(fit);
+  stats.update({{"population", o.population},
+                {"horizon_stages", o.stages},
+                {"threads", o.threads},
+                {"seed", o.seed},
+                {"input", input},
+                {"format", BallFileFormatName(format)},
+                {"observations", observations},
+                {"input_warnings", warnings},
+                {"magnus_per_mass_range", {BallMagnusPerMassRange(fo).first, BallMagnusPerMassRange(fo).second}},
+                {"priors", fo.priors.size()},
+                {"top_spin_rad_s", TopSpin(fit.params.initial)}});
   if (three_d) {
     file.extra["fit"]["table"] = {{"z_m", fo.world.table_z_m},
                                   {"source", table.source},

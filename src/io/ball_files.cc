@@ -331,6 +331,19 @@ void WriteBallCameras(const std::string& path, const std::vector<BallCamera>& ca
   WriteTextFile(path, j.dump(2) + "\n");
 }
 
+json BallFitStatisticsJson(const BallFitResult& fit) {
+  return {{"method", fit.summary.method},
+          {"mean_observation_error", fit.mean_observation_error},
+          {"unit", fit.error_unit},
+          {"objective", fit.objective},
+          {"timed_out", fit.timed_out},
+          {"fit_seconds", fit.fit_seconds},
+          {"evaluations", fit.summary.evaluations},
+          {"generations", fit.summary.generations},
+          {"bounces", fit.bounces},
+          {"restart", fit.restart}};
+}
+
 json BallThrowToJson(const BallThrowFile& file) {
   const BallParams& p = file.params;
   const BallScene& s = p.scene;

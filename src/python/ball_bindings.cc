@@ -49,16 +49,8 @@ py::dict Fit(const py::array_t<double, py::array::c_style | py::array::forcecast
     fit = FitBall3d(obs, fo);
   }
   BallThrowFile file{fo.world, fit.params, {}, nlohmann::json::object()};
-  file.extra["fit"] = {{"method", fit.summary.method},
-                       {"mean_observation_error", fit.mean_observation_error},
-                       {"unit", fit.error_unit},
-                       {"objective", fit.objective},
-                       {"timed_out", fit.timed_out},
-                       {"fit_seconds", fit.fit_seconds},
-                       {"evaluations", fit.summary.evaluations},
-                       {"bounces", fit.bounces},
-                       {"restart", fit.restart},
-                       {"seed", seed}};
+  file.extra["fit"] = BallFitStatisticsJson(fit);
+  file.extra["fit"]["seed"] = seed;
   return FromJson(BallThrowToJson(file));
 }
 

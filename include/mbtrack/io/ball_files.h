@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "mbtrack/io/file_output.h"  // WriteTextFile
+#include "mbtrack/physics/ball_fit.h"
 #include "mbtrack/physics/ball_model.h"
 #include "mbtrack/physics/ball_observations.h"
 #include "mbtrack/physics/ball_simulator.h"
@@ -72,6 +73,9 @@ struct BallThrowFile {
 
 /// The JSON object of a throw (parameters with named keys, world, trajectory, bounces).
 nlohmann::json BallThrowToJson(const BallThrowFile& file);
+/// The "fit" statistics every fit file has (method, errors, objective, time, evaluations,
+/// bounces, ...); callers add their settings.
+nlohmann::json BallFitStatisticsJson(const BallFitResult& fit);
 /// Parses a throw; `source` names the file in messages.
 BallThrowFile BallThrowFromJson(const nlohmann::json& j, const std::string& source);
 /// Reads a throw file.

@@ -183,9 +183,9 @@ void HandTracker::CalibrateSize(HandTrackResult* result) {
                                                      &team_, SearchSeed(options_.seed, frame_, 2000));
   const HandSpec spec = ResizeHandSpec(base_spec_, estimate.size);
   for (SideModel& m : models_) m = MakeSideModel(HandModel(spec, m.decoder->model().side()));
-  // This frame's refit at the new size (the kept frames' last) is its pose.
-  const ObservationTile tile = ObservationTile::FromImages(tile_depth_mm_, tile_skin_);
-  for (SideModel& m : models_) m.objective->SetObservations({tile_camera_}, {tile});
+  // This frame's refit at the new size (the kept frames' last) is its pose, on its tile.
+  const CalibrationFrame& last = calibration_frames_.back();
+  for (SideModel& m : models_) m.objective->SetObservations({last.tile_camera}, {last.observation});
   result->params = estimate.params.back();
   std::vector<double> p(result->params.begin(), result->params.end());
   active().objective->Evaluate(p, std::span<double>(&result->objective, 1));

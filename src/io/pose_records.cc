@@ -66,6 +66,61 @@ HandPoseRecord ParseHand(const json& j, const std::string& source) {
   return hand;
 }
 
+ObjectPoseRecord ParseObject(const json& j, const std::string& source) {
+  if (!j.is_object()) throw std::invalid_argument(source + ": an object must be a JSON object");
+  ObjectPoseRecord o;
+  if (!j.contains("type") || !j.at("type").is_string()) {
+    throw std::invalid_argument(source + ": an object needs a \"type\" string");
+  }
+  o.type = j.at("type").get<std::string>();
+  if (j.contains("name")) {
+    if (!j.at("name").is_string()) throw std::invalid_argument(source + ": \"name\" must be a string");
+    o.name = j.at("name").get<std::string>();
+  }
+  if (!j.contains("world_from_object")) throw std::invalid_argument(source + ": missing \"world_from_object\"");
+  const json& m = j.at("world_from_object");
+  if (!m.is_array() || m.size() != 4) {
+    throw std::invalid_argument(source + ": \"world_from_object\" must be a 4 x 4 matrix");
+  }
+  Eigen::Matrix4d t;
+  for (int r = 0; r < 4; ++r) {
+    if (!m[r].is_array() || m[r].size() != 4) {
+      throw std::invalid_argument(source + ": \"world_from_object\" must be a 4 x 4 matrix");
+    }
+    for (int c = 0; c < 4; ++c) t(r, c) = FiniteNumber(m[r][c], "\"world_from_object\"", source);
+  }
+  const Eigen::Matrix3d rot = t.topLeftCorner<3, 3>();
+  if ((rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
+      rot.determinant() < 0 || (t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
+    throw std::invalid_argument(source + ": \"world_from_object\" is not a rigid transform (rotation and translation)");
+  }
+  o.world_from_object.matrix() = t;
+  if (!j.contains("size_mm") || !j.at("size_mm").is_array() || j.at("size_mm").empty()) {
+    throw std::invalid_argument(source + ": an object needs \"size_mm\", a list of sizes");
+  }
+  for (const json& v : j.at("size_mm")) {
+    const double s = FiniteNumber(v, "\"size_mm\"", source);
+    if (s <= 0) throw std::invalid_argument(source + ": \"size_mm\" values must be positive");
+    o.size_mm.push_back(s);
+  }
+  return o;
+}
+
+json ObjectToJson(const ObjectPoseRecord& o) {
+  json j = json::object();
+  j["type"] = o.type;
+  if (!o.name.empty()) j["name"] = o.name;
+  json m = json::array();
+  for (int r = 0; r < 4; ++r) {
+    json row = json::array();
+    for (int c = 0; c < 4; ++c) row.push_back(o.world_from_object.matrix()(r, c));
+    m.push_back(std::move(row));
+  }
+  j["world_from_object"] = std::move(m);
+  j["size_mm"] = o.size_mm;
+  return j;
+}
+
 std::string ParseStatus(const json& j, const std::string& source) {
   if (!j.contains("status")) return {};
   if (!j.at("status").is_string()) throw std::invalid_argument(source + ": \"status\" must be a string");
@@ -125,6 +180,13 @@ PoseRecord ParsePoseRecord(const json& j, const std::string& source) {
   } else if (j.contains("keypoints_mm")) {
     r.hands.push_back(ParseHand(j, source));
   }
+  if (j.contains("objects")) {
+    const json& objects = j.at("objects");
+    if (!objects.is_array()) throw std::invalid_argument(source + ": \"objects\" must be a list");
+    for (size_t i = 0; i < objects.size(); ++i) {
+      r.objects.push_back(ParseObject(objects[i], source + " objects[" + std::to_string(i) + "]"));
+    }
+  }
   if (r.hands.empty() && r.status.empty()) {
     throw std::invalid_argument(source + ": a record without \"keypoints_mm\" or \"hands\" needs a \"status\"");
   }
@@ -134,10 +196,10 @@ PoseRecord ParsePoseRecord(const json& j, const std::string& source) {
 json PoseRecordToJson(const PoseRecord& r) {
   json j = json::object();
   j["frame"] = r.frame;
-  if (r.hands.size() == 1) {
+  if (r.hands.size() == 1 && r.objects.empty()) {
     j.update(HandToJson(r.hands[0]));
     if (r.hands[0].side == Side::kLeft) j["side"] = "left";
-  } else if (r.hands.size() > 1) {
+  } else if (!r.hands.empty()) {
     json hands = json::array();
     for (const HandPoseRecord& h : r.hands) {
       json hj = HandToJson(h);
@@ -146,6 +208,11 @@ json PoseRecordToJson(const PoseRecord& r) {
       hands.push_back(std::move(hj));
     }
     j["hands"] = std::move(hands);
+  }
+  if (!r.objects.empty()) {
+    json objects = json::array();
+    for (const ObjectPoseRecord& o : r.objects) objects.push_back(ObjectToJson(o));
+    j["objects"] = std::move(objects);
   }
   if (r.objective) j["objective"] = *r.objective;
   if (r.ms) j["ms"] = *r.ms;

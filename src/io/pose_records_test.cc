@@ -169,6 +169,55 @@ TEST(PoseRecords, BadLinesGiveClearErrors) {
   EXPECT_THROW(PoseRecordWriter("/nonexistent/dir/p.jsonl"), std::runtime_error);
 }
 
+TEST(PoseRecords, HandObjectRecordsRoundTripInTheHandsForm) {
+  PoseRecord r;
+  r.frame = 7;
+  r.hands = {MakeHand(Side::kRight, 1, true)};
+  r.hands[0].status = "tracking";
+  ObjectPoseRecord box;
+  box.type = "cuboid";
+  box.name = "Box";
+  box.world_from_object = Eigen::Translation3d(1.5, -2, 600) * Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
+  box.size_mm = {53, 54.5, 60};
+  r.objects = {box};
+  const std::string path = TempPath("objects.jsonl");
+  WritePoseRecords(path, {r});
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_NE(line.find("\"hands\""), std::string::npos) << line;  // one hand, still the list form
+  const PoseRecord back = ReadPoseRecords(path).at(0);
+  ExpectSame(r, back);
+  ASSERT_EQ(back.objects.size(), 1u);
+  EXPECT_EQ(back.objects[0].type, "cuboid");
+  EXPECT_EQ(back.objects[0].name, "Box");
+  EXPECT_EQ(back.objects[0].size_mm, box.size_mm);
+  EXPECT_TRUE(back.objects[0].world_from_object.matrix().isApprox(box.world_from_object.matrix(), 1e-15));
+
+  const std::string good = PoseRecordToJson(r).dump();
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    s.replace(at, from.size(), to);
+    return s;
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {replace("\"size_mm\":[53.0", "\"size_mm\":[-53.0"), "must be positive"},
+      {replace("\"type\":\"cuboid\",", ""), "needs a \"type\""},
+      {replace("[0.0,0.0,0.0,1.0]", "[0.0,0.0,0.0,2.0]"), "not a rigid transform"},
+      {replace("\"world_from_object\":[[", "\"world_from_object\":[[2.0,"), "4 x 4"},
+  };
+  for (const auto& [text, message] : cases) {
+    try {
+      ParsePoseRecord(nlohmann::json::parse(text), "x:1");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what() << "\nwanted: " << message;
+    }
+  }
+}
+
 TEST(PoseRecords, TwoHandsOfOneSideAreRejected) {
   PoseRecord r;
   r.hands = {MakeHand(Side::kRight, 0, false), MakeHand(Side::kRight, 1, false)};

@@ -14,6 +14,14 @@
 // "lost" (a pose was estimated but does not fit: written for inspection, not trustworthy),
 // "no_hand", "no_depth"; "ok", "tracked" and "initialized" (older files) mean a pose too.
 // Keypoints are in the camera frame (mm), in the common 21-point order (model/hand_model.h).
+//
+// Hand-object records (multi-view folders, world frame) add manipulated objects and always use
+// the "hands" form:
+//   {"frame": 12, "hands": [{"side": "right", "keypoints_mm": [...], "params": [...],
+//    "status": "tracking"}], "objects": [{"type": "cuboid", "world_from_object": [[4 x 4]],
+//    "size_mm": [a, b, c], "name": "Box"}]}
+// `size_mm`: an ellipsoid's three radii, a cuboid's three edge lengths, a cylinder's radius and
+// height (axis = object z); `world_from_object` maps the object frame (centred) to the world.
 #pragma once
 
 #include <Eigen/Core>
@@ -52,12 +60,22 @@ struct HandPoseRecord {
 /// "reinitialized" or "initialized".
 bool IsPoseStatus(const std::string& status);
 
+/// One manipulated object in one frame.
+struct ObjectPoseRecord {
+  std::string type;  // "ellipsoid", "cuboid", "cylinder" (others are kept but not evaluated)
+  std::string name;  // optional
+  Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
+  std::vector<double> size_mm;  // 3 (ellipsoid, cuboid) or 2 (cylinder) values
+};
+
 /// One frame: zero, one or two hands plus the tracker's bookkeeping.
 struct PoseRecord {
   int frame = 0;
   /// Empty only when `status` says why (e.g. "no_hand"); two hands are written in the "hands"
   /// form, one hand in the one-hand form.
   std::vector<HandPoseRecord> hands;
+  /// Manipulated objects (hand-object records); non-empty = the "hands" form is written.
+  std::vector<ObjectPoseRecord> objects;
   std::optional<double> objective;  // final objective value of the search
   std::optional<double> ms;         // pose estimation time of this frame
   /// A pose status (IsPoseStatus) when tracked; otherwise why the pose is not trustworthy
@@ -70,7 +88,8 @@ struct PoseRecord {
 
 /// Parses one record. `source` (e.g. "poses.jsonl:12") prefixes error messages. Throws
 /// std::invalid_argument for a missing or malformed field, a non-finite number, a hand count
-/// other than 0 (with a status), 1 or 2, or two hands of the same side.
+/// other than 0 (with a status), 1 or 2, two hands of the same side, or an object whose
+/// `world_from_object` is not a rigid 4 x 4 transform or whose size is not positive.
 PoseRecord ParsePoseRecord(const nlohmann::json& j, const std::string& source);
 
 /// The JSON object of a record (the inverse of ParsePoseRecord).

@@ -1,0 +1,128 @@
+// Hand-object tracking from several calibrated colour cameras: attachment A ("HOPE") end to end.
+//
+// The model is a hand (27 parameters) composed with a parametric object (7 pose parameters and
+// its 2-3 sizes, model/object_model.h), or the hand alone (the paper's hand-only baseline,
+// "PEHI", with the same cues). Per multiframe:
+//   1. per view, a window around the previous solution's projection (all model primitives,
+//      enlarged by roi_margin): the skin map (observe/skin_detector.h, skin blobs undilated) and
+//      the distance transform of its Canny edges (observe/edge_cues.h);
+//   2. each window resampled into a tile x tile observation tile and a zoomed tile camera;
+//   3. PSO (64 x 40, the velocity component that would leave the box zeroed, as the paper)
+//      over the joint parameters, particle 0 the previous solution and the rest perturbations of
+//      it; every generation renders all particles in all views in one batch and scores Eq. 1-2
+//      (objective/edge_skin_objective.h) with W = max(self-penetration, hand-object
+//      penetration) of model/penetration.h;
+//   4. both quaternions normalised; the best particle is the frame's solution.
+// All geometry is in the cameras' common world frame (mm).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mbtrack/core/camera.h"
+#include "mbtrack/core/image.h"
+#include "mbtrack/core/parallel.h"
+#include "mbtrack/model/composite_decoder.h"
+#include "mbtrack/model/hand_model.h"
+#include "mbtrack/model/object_model.h"
+#include "mbtrack/model/penetration.h"
+#include "mbtrack/objective/edge_skin_objective.h"
+#include "mbtrack/observe/edge_cues.h"
+#include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/observe/skin_model.h"
+
+namespace mbtrack {
+
+struct HandObjectTrackerOptions {
+  int particles = 64;
+  int generations = 40;
+  double c1 = 2.8;
+  double c2 = 1.3;
+  int tile = 64;             // observation tile side per view, pixels
+  double roi_margin = 0.25;  // window = model's projected box enlarged by this fraction per side
+  std::uint64_t seed = 1;
+  /// Standard deviations of the per-frame perturbations.
+  double spread_position_mm = 10.0;
+  double spread_quaternion = 0.05;
+  double spread_angle_rad = 0.12;
+  double spread_object_position_mm = 8.0;
+  double spread_object_quaternion = 0.05;
+  double spread_object_size_mm = 2.0;
+  /// Object sizes are searched in [min_object_size_mm, max_object_size_mm].
+  double min_object_size_mm = 5.0;
+  double max_object_size_mm = 300.0;
+  EdgeSkinObjectiveOptions objective;
+  EdgeCueOptions edges;
+  SkinDetectorOptions skin;  // defaults: up to 4 blobs, no dilation (see DefaultSkin below)
+
+  HandObjectTrackerOptions();
+  /// Empty when valid, else a message naming the option.
+  std::string Validate() const;
+};
+
+/// One view's cues over its window: skin (1 = skin) and edge distances (image pixels), both
+/// window-sized, the window's top-left pixel at (x0, y0) of the view's image.
+struct ViewCues {
+  int x0 = 0, y0 = 0;
+  Image<std::uint8_t> skin;
+  Image<float> edge_distance_px;
+};
+
+struct HandObjectTrackResult {
+  std::vector<double> params;  // hand (27) then object (7 + sizes), world frame
+  std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // world frame
+  std::optional<ObjectGeometry> object;
+  EdgeSkinTerms terms;  // of the solution
+  std::int64_t evaluations = 0;
+  double cues_ms = 0;    // skin + edges + distance transforms, all views
+  double search_ms = 0;  // PSO: rendering, comparison, penalties
+};
+
+/// Tracks a hand (and an object) through multiframes. Not thread-safe; uses `num_threads`
+/// workers internally.
+class HandObjectTracker {
+ public:
+  /// `object` empty = hand only. Throws std::invalid_argument for invalid options or cameras.
+  HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
+                    const HandObjectTrackerOptions& options, SkinModel skin_model = DefaultSkinModel(),
+                    int num_threads = 0);
+
+  int num_params() const { return decoder_->num_params(); }
+  const CompositeDecoder& decoder() const { return *decoder_; }
+  const HandModel& hand_model() const { return hand_; }
+  const std::optional<ObjectShape>& object_shape() const { return object_; }
+
+  /// The pose to track from: num_params() values (hand, then object when there is one).
+  void SetPose(std::span<const double> params);
+  const std::vector<double>& pose() const { return pose_; }
+  /// Processes one multiframe (one colour image per camera, each of its camera's size). Throws
+  /// std::invalid_argument on a wrong count or size, std::logic_error before SetPose.
+  HandObjectTrackResult Track(const std::vector<Image<Rgb8>>& colour);
+
+  /// The cues of view v over the window around `params` (exposed for tests and overlays).
+  ViewCues ComputeCues(int v, const Image<Rgb8>& colour, std::span<const double> params, Roi* roi) const;
+
+ private:
+  std::vector<double> Spreads() const;
+
+  std::vector<Camera> cameras_;
+  HandModel hand_;
+  std::optional<ObjectShape> object_;
+  HandObjectTrackerOptions options_;
+  SkinModel skin_model_;
+  ThreadTeam team_;
+  std::shared_ptr<const CompositeDecoder> decoder_;
+  HandPenetration penetration_;
+  std::unique_ptr<EdgeSkinObjective> objective_;
+  Bounds bounds_;
+  std::vector<double> pose_;
+  std::int64_t frame_ = 0;
+};
+
+/// ObjectDecoder parameters (centre, quaternion w x y z, sizes) of a rigid pose and sizes.
+std::vector<double> ObjectParams(const Eigen::Isometry3d& world_from_object, std::span<const double> size_mm);
+
+}  // namespace mbtrack

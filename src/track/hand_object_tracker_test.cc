@@ -1,0 +1,148 @@
+#include "mbtrack/track/hand_object_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mbtrack/render/tile_renderer.h"
+
+namespace mbtrack {
+namespace {
+
+// A camera on a ring around `target` (azimuth about the world's -y "up" axis, elevation above).
+Camera RingCamera(const Eigen::Vector3d& target, double azimuth_deg, double elevation_deg, double radius_mm) {
+  const double az = azimuth_deg * M_PI / 180, el = elevation_deg * M_PI / 180;
+  const Eigen::Vector3d eye = target + radius_mm * Eigen::Vector3d(std::sin(az) * std::cos(el), -std::sin(el),
+                                                                   -std::cos(az) * std::cos(el));
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = Eigen::Vector3d(0, 1, 0).cross(z).normalized() * -1.0;
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d r;
+  r.row(0) = x;
+  r.row(1) = y;
+  r.row(2) = z;
+  Camera c;
+  c.intrinsics = {320, 240, 262.5, 262.5, 159.5, 119.5};
+  c.cam_from_world.linear() = r;
+  c.cam_from_world.translation() = -r * eye;
+  return c;
+}
+
+// Colour images of the model: skin-coloured hand, blue object, dark background.
+Image<Rgb8> Paint(const CompositeDecoder& decoder, std::span<const double> params, const Camera& camera) {
+  std::vector<Primitive> prims(decoder.num_primitives());
+  decoder.Decode(params, prims);
+  const RenderedImages r = RenderImages(prims, camera);
+  Image<Rgb8> rgb(camera.intrinsics.width, camera.intrinsics.height, Rgb8{25, 25, 28});
+  for (int y = 0; y < rgb.height(); ++y) {
+    for (int x = 0; x < rgb.width(); ++x) {
+      const std::uint8_t l = r.labels(x, y);
+      if (l == 0) continue;
+      rgb(x, y) = (l & kNonSkinLabelBit) ? Rgb8{70, 95, 190} : Rgb8{212, 158, 128};
+    }
+  }
+  return rgb;
+}
+
+struct Scene {
+  std::vector<Camera> cameras;
+  std::vector<double> truth;  // hand + cuboid
+};
+
+Scene MakeScene(int views) {
+  Scene s;
+  auto hand = HandModel::OpenPalmPose({0, 0, 500});
+  for (int d = 1; d < kNumDigits; ++d) {
+    hand[DigitParam(d) + 1] = 0.5;  // a loose grasp
+    hand[DigitParam(d) + 2] = 0.6;
+  }
+  s.truth.assign(hand.begin(), hand.end());
+  // A box in front of the palm (the palm faces -z).
+  const Eigen::Isometry3d pose = Eigen::Translation3d(0, -15, 455) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+  const double size[3] = {50, 70, 40};
+  const auto object = ObjectParams(pose, size);
+  s.truth.insert(s.truth.end(), object.begin(), object.end());
+  const double azimuths[4] = {0, 180, 90, 270};
+  for (int v = 0; v < views; ++v) s.cameras.push_back(RingCamera({0, 0, 480}, azimuths[v], 30, 600));
+  return s;
+}
+
+double MeanKeypointError(const HandModel& model, std::span<const double> a, std::span<const double> b) {
+  const auto ka = model.Keypoints(a.first(kHandParams)), kb = model.Keypoints(b.first(kHandParams));
+  double sum = 0;
+  for (int i = 0; i < kHandKeypoints; ++i) sum += (ka[i] - kb[i]).norm();
+  return sum / kHandKeypoints;
+}
+
+HandObjectTrackerOptions FastOptions() {
+  HandObjectTrackerOptions o;
+  o.particles = 32;
+  o.generations = 20;
+  o.tile = 48;
+  return o;
+}
+
+TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
+  const Scene s = MakeScene(4);
+  HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), 2);
+  std::vector<Image<Rgb8>> images;
+  for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
+
+  std::vector<double> start = s.truth;
+  start[0] += 12;  // hand 12 mm off, object 10 mm off and 6 mm too large
+  start[2] -= 8;
+  start[kHandParams + 1] += 10;
+  start[kHandParams + 8] += 6;
+  for (int d = 1; d < kNumDigits; ++d) start[DigitParam(d) + 1] -= 0.2;
+  tracker.SetPose(start);
+  const double start_error = MeanKeypointError(tracker.hand_model(), start, s.truth);
+  HandObjectTrackResult r;
+  for (int f = 0; f < 6; ++f) r = tracker.Track(images);
+  const double error = MeanKeypointError(tracker.hand_model(), r.params, s.truth);
+  EXPECT_LT(error, 0.5 * start_error) << "start " << start_error;
+  ASSERT_TRUE(r.object.has_value());
+  EXPECT_LT((r.object->world_from_object.translation() - Eigen::Vector3d(s.truth[kHandParams], s.truth[kHandParams + 1],
+                                                                         s.truth[kHandParams + 2]))
+                .norm(),
+            6.0);
+  EXPECT_EQ(r.evaluations, 32 * 20);
+  EXPECT_LT(r.terms.skin, 4 * 0.3);
+  EXPECT_NEAR(std::hypot(std::hypot(r.params[3], r.params[4]), std::hypot(r.params[5], r.params[6])), 1.0, 1e-12);
+}
+
+TEST(HandObjectTracker, ResultsAreIdenticalForOneAndTwoThreads) {
+  const Scene s = MakeScene(2);
+  std::vector<double> start = s.truth;
+  start[1] += 9;
+  std::vector<std::vector<double>> results;
+  for (int threads : {1, 2}) {
+    HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), threads);
+    std::vector<Image<Rgb8>> images;
+    for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
+    tracker.SetPose(start);
+    tracker.Track(images);
+    results.push_back(tracker.Track(images).params);
+  }
+  EXPECT_EQ(results[0], results[1]);
+}
+
+TEST(HandObjectTracker, BadInputIsRejectedWithClearErrors) {
+  const Scene s = MakeScene(2);
+  HandObjectTracker tracker(s.cameras, HandModel(), std::nullopt, FastOptions(), DefaultSkinModel(), 1);
+  EXPECT_EQ(tracker.num_params(), kHandParams);
+  EXPECT_THROW(tracker.Track({}), std::logic_error);
+  EXPECT_THROW(tracker.SetPose(s.truth), std::invalid_argument);  // 37 values for a hand-only model
+  tracker.SetPose(std::span<const double>(s.truth).first(kHandParams));
+  try {
+    tracker.Track({Image<Rgb8>(320, 240), Image<Rgb8>(64, 48)});
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("view 1"), std::string::npos) << e.what();
+  }
+  HandObjectTrackerOptions bad = FastOptions();
+  bad.tile = 2;
+  EXPECT_THROW(HandObjectTracker(s.cameras, HandModel(), std::nullopt, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mbtrack

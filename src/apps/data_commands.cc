@@ -12,6 +12,7 @@
 #include "mbtrack/apps/cli.h"
 #include "mbtrack/io/evaluation.h"
 #include "mbtrack/io/file_output.h"
+#include "mbtrack/io/hand_object_synth.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
 #include "mbtrack/io/skin_model_io.h"
@@ -37,8 +38,51 @@ void ParseView(const std::string& text, SynthOptions* options) {
   options->view_elevation_deg = el;
 }
 
+std::vector<double> ParseSizeList(const std::string& text) {
+  std::vector<double> sizes;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    double v = 0;
+    size_t used = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !std::isfinite(v) || v <= 0) {
+      throw std::invalid_argument("--object-size must be positive numbers in mm like 60,80,100, got \"" + text + "\"");
+    }
+    sizes.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return sizes;
+}
+
+namespace {
+
+std::string RunHandObjectSynth(const SynthCommandOptions& c) {
+  HandObjectSynthOptions o;
+  o.shape = ParseObjectShape(c.object);
+  if (!c.object_size.empty()) o.size_mm = ParseSizeList(c.object_size);
+  o.views = c.views;
+  o.frames = c.synth.frames;
+  o.seed = c.synth.seed;
+  o.side = ParseSideName(c.side, "--side");
+  if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  return WriteHandObjectSequence(c.out_dir, o).Report();
+}
+
+}  // namespace
+
 std::string RunSynth(const SynthCommandOptions& c) {
   if (c.out_dir.empty()) throw std::invalid_argument("--out is required");
+  if (!c.object.empty()) return RunHandObjectSynth(c);
+  if (!c.object_size.empty() || c.views_given) {
+    throw std::invalid_argument("--object-size and --views need --object (a multi-view hand-object sequence)");
+  }
   SynthOptions o = c.synth;
   o.motion = c.motion.empty() ? DefaultMotion(o.hands) : ParseHandMotion(c.motion);
   if (!c.view.empty()) ParseView(c.view, &o);
@@ -174,7 +218,14 @@ void RegisterDataCommands(CLI::App* app) {
                 "default, kinect1 (Kinect v1: noise, silhouette/grazing/hole losses) or clean (= --clean); "
                 "--depth-noise-mm and --dropout-pct override the preset's");
   s->add_option("--threads", synth->synth.threads, "Threads (0 = all cores)");
+  s->add_option("--object", synth->object,
+                "cuboid, ellipsoid or cylinder: a multi-view sequence of the hand holding and moving it "
+                "(with --frames, --seed, --side, --views, --object-size)");
+  s->add_option("--object-size", synth->object_size,
+                "Object sizes in mm: cuboid edges a,b,c; ellipsoid radii a,b,c; cylinder radius,height");
+  s->add_option("--views", synth->views, "Cameras on the ring around the object (with --object; default 8)");
   s->callback([synth, s] {
+    synth->views_given = s->count("--views") > 0;
     synth->depth_noise_given = s->count("--depth-noise-mm") > 0;
     synth->dropout_given = s->count("--dropout-pct") > 0;
     std::printf("%s\n", RunSynth(*synth).c_str());

@@ -28,10 +28,20 @@ struct SynthCommandOptions {
   /// Set when --depth-noise-mm / --dropout-pct were given: they then override the preset's.
   bool depth_noise_given = false;
   bool dropout_given = false;
+  /// Non-empty ("cuboid", "ellipsoid", "cylinder"): a multi-view hand-object sequence
+  /// (io/hand_object_synth.h) with synth.frames, synth.seed and synth.side; the single-view
+  /// options do not apply.
+  std::string object;
+  std::string object_size;  // "a,b,c" (cylinder: "radius,height") in mm; empty = default
+  int views = 8;            // cameras of the hand-object ring
+  bool views_given = false;
 };
 /// Writes a synthetic sequence; returns SynthSummary::Report(). Throws std::invalid_argument for
 /// bad options (naming the option), std::runtime_error for files that cannot be written.
 std::string RunSynth(const SynthCommandOptions& options);
+
+/// Parses "a,b,c" (positive finite numbers, mm) for --object-size; throws std::invalid_argument.
+std::vector<double> ParseSizeList(const std::string& text);
 
 /// Parses "AZ,EL" (degrees) into options->view_azimuth_deg / view_elevation_deg.
 void ParseView(const std::string& text, SynthOptions* options);

@@ -9,9 +9,11 @@
 #include <stdexcept>
 
 #include "mbtrack/apps/cli.h"
+#include "mbtrack/apps/hand_object_command.h"
 #include "mbtrack/io/frame_tracker.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
+#include "mbtrack/io/multiview.h"
 #include "mbtrack/io/overlay.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
@@ -193,7 +195,54 @@ void RegisterTrackCommands(CLI::App* app) {
                     "doubtful (0 = off; two hands: on by default)");
   track->add_option("--min-confirmed", o->tracker.verdict.min_precision,
                     "Verdict: least share of each hand's rendered pixels the observation must confirm");
-  track->callback([o, init, track, init_box, nearest, calibrate, skin_without_depth] {
+  auto views = std::make_shared<std::string>();
+  auto object = std::make_shared<std::string>();
+  auto hand_object = std::make_shared<HandObjectTrackerOptions>();
+  track->add_option("--views", *views, "Multi-view folders: the cameras to use, e.g. 0,3,5 (default: all)");
+  track->add_option("--object", *object,
+                    "Multi-view folders: ellipsoid | cuboid | cylinder | auto (all three, the best kept) | none "
+                    "(the hand alone); default: the ground truth's type");
+  track->add_option("--edge-weight", hand_object->objective.lambda,
+                    "Multi-view folders: weight of the edge term (attachment A: 0.02)");
+  track->add_option("--penetration-weight", hand_object->objective.lambda_k,
+                    "Multi-view folders: weight of the interpenetration W, per mm (attachment A: 0.1)");
+  track->callback([o, init, track, init_box, nearest, calibrate, skin_without_depth, views, object, hand_object] {
+    if (IsMultiViewFolder(o->input_dir)) {
+      HandObjectTrackOptions h;
+      h.input_dir = o->input_dir;
+      h.poses_path = o->poses_path;
+      h.overlay_dir = o->overlay_path;
+      h.views = *views;
+      h.object = *object;
+      h.hand_spec_path = o->hand_spec_path;
+      h.skin_model_path = o->skin_model_path;
+      h.threads = o->threads;
+      h.max_frames = o->max_frames;
+      h.tracker = *hand_object;
+      if (track->count("--particles")) h.tracker.particles = o->tracker.particles;
+      if (track->count("--generations")) h.tracker.generations = o->tracker.generations;
+      if (track->count("--tile")) h.tracker.tile = o->tracker.tile;
+      if (track->count("--seed")) h.tracker.seed = o->tracker.seed;
+      if (track->count("--init") && *init != "groundtruth") {
+        throw std::invalid_argument("--init " + *init + ": multi-view folders start from the ground truth only (--init groundtruth)");
+      }
+      const HandObjectTrackSummary s = RunHandObjectTrack(h);
+      std::printf("frames: %d\nviews: %d\nobject_type: %s\nposes: %s\n", s.frames, s.views, s.object_type.c_str(),
+                  o->poses_path.c_str());
+      if (!s.keypoint_fit.empty()) std::printf("start_keypoint_fit: %s\n", s.keypoint_fit.c_str());
+      for (const auto& [type, e] : s.mean_objective) {
+        std::printf("mean_objective_%s: %.4f\nframes_best_explained_pct_%s: %.1f\n", type.c_str(), e, type.c_str(),
+                    s.frames_best_pct.at(type));
+      }
+      const double per_frame = 1000.0 / std::max(s.frames, 1);
+      std::printf("ms_per_frame_cues: %.1f\nms_per_frame_search: %.1f\nseconds_per_frame: %.3f\n",
+                  s.cues_seconds * per_frame, s.search_seconds * per_frame, s.seconds_per_frame);
+      if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
+      return;
+    }
+    if (track->count("--views") || track->count("--object")) {
+      throw std::invalid_argument("--views and --object need a multi-view folder (one with cameras.json)");
+    }
     if (*calibrate != "on" && *calibrate != "off") {
       throw std::invalid_argument("--calibrate-size must be on or off, got \"" + *calibrate + "\"");
     }

@@ -1,5 +1,7 @@
 #include "mbtrack/io/hand_object_synth.h"
 
+#include "mbtrack/model/penetration.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,27 +37,13 @@ const Rgb8 kSkin{212, 158, 128};
 const Rgb8 kObjectColor{70, 95, 190};
 const Rgb8 kBackground{25, 25, 28};
 
-// Signed distance (mm, negative inside) of p (object frame) to the object's surface; exact for
-// cuboid and cylinder, the first-order estimate |p/a| (|p/a| - 1) / |p/a^2| for the ellipsoid.
+// Signed distance (mm, negative inside) of p (object frame) to the object's surface
+// (model/penetration.h: exact outside, a lower bound of the depth inside an ellipsoid).
 double SignedDistance(ObjectShape shape, std::span<const double> size, const Eigen::Vector3d& p) {
-  switch (shape) {
-    case ObjectShape::kCuboid: {
-      const Eigen::Vector3d q = p.cwiseAbs() - 0.5 * Eigen::Vector3d(size[0], size[1], size[2]);
-      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
-    }
-    case ObjectShape::kCylinder: {
-      const Eigen::Vector2d d(p.head<2>().norm() - size[0], std::abs(p.z()) - 0.5 * size[1]);
-      return std::min(d.maxCoeff(), 0.0) + d.cwiseMax(0.0).norm();
-    }
-    case ObjectShape::kEllipsoid: {
-      const Eigen::Vector3d a(size[0], size[1], size[2]);
-      const double k0 = p.cwiseQuotient(a).norm();
-      const double k1 = p.cwiseQuotient(a.cwiseProduct(a)).norm();
-      if (k1 < 1e-12) return -a.minCoeff();
-      return k0 * (k0 - 1.0) / k1;
-    }
-  }
-  return 0;
+  ObjectGeometry object;
+  object.shape = shape;
+  object.size << size[0], size[1], shape == ObjectShape::kCylinder ? 0.0 : size[2];
+  return ObjectSignedDistanceMm(object, p);
 }
 
 Eigen::Isometry3d ObjectPose(std::span<const double> object_params) {
@@ -287,13 +275,6 @@ std::string HandObjectSynthOptions::Validate() const {
   if (width < 16 || height < 16 || width > 4096 || height > 4096) return "width and height must be in [16, 4096]";
   if (!(std::isfinite(focal_px) && focal_px > 0)) return "focal_px must be positive";
   return {};
-}
-
-ObjectShape ParseObjectShape(const std::string& name) {
-  for (ObjectShape s : {ObjectShape::kCuboid, ObjectShape::kEllipsoid, ObjectShape::kCylinder}) {
-    if (name == ObjectShapeName(s)) return s;
-  }
-  throw std::invalid_argument("unknown object \"" + name + "\" (cuboid, ellipsoid or cylinder)");
 }
 
 double HandObjectPenetrationMm(const HandModel& model, std::span<const double> hand_params, ObjectShape shape,

@@ -16,6 +16,13 @@ const char* ObjectShapeName(ObjectShape shape) {
   return "?";
 }
 
+ObjectShape ParseObjectShape(const std::string& name) {
+  for (ObjectShape s : {ObjectShape::kCuboid, ObjectShape::kEllipsoid, ObjectShape::kCylinder}) {
+    if (name == ObjectShapeName(s)) return s;
+  }
+  throw std::invalid_argument("unknown object \"" + name + "\" (cuboid, ellipsoid or cylinder)");
+}
+
 ObjectDecoder::ObjectDecoder(ObjectShape shape, double min_size_mm, double max_size_mm,
                              std::uint8_t label)
     : shape_(shape), min_size_mm_(min_size_mm), max_size_mm_(max_size_mm), label_(label) {

@@ -66,8 +66,6 @@ struct HandObjectSynthOptions {
   std::string Validate() const;
 };
 
-/// Parses "cuboid" / "ellipsoid" / "cylinder"; throws std::invalid_argument naming the choices.
-ObjectShape ParseObjectShape(const std::string& name);
 
 /// The synthesized motion and cameras, before any rendering.
 struct HandObjectScene {

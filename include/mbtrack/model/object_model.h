@@ -13,6 +13,8 @@ enum class ObjectShape { kEllipsoid, kCylinder, kCuboid };
 
 /// "ellipsoid", "cylinder", "cuboid".
 const char* ObjectShapeName(ObjectShape shape);
+/// The shape named `name`; throws std::invalid_argument listing the names otherwise.
+ObjectShape ParseObjectShape(const std::string& name);
 
 class ObjectDecoder final : public Decoder {
  public:

@@ -12,8 +12,8 @@
 // The hand's size is not fitted: a differently sized real hand leaves a residual.
 //
 // Keypoints 0 (wrist) and 1 (thumb CMC) are placed differently by different hand models, so
-// they get a small weight; the reported errors are over keypoints 2-20. Deterministic; a few
-// milliseconds per fit; thread-safe (no shared state).
+// they get a small weight; the reported errors are over keypoints 2-20. Deterministic; about
+// 10 ms per fit (two starts; measured on the real hand sequences); thread-safe.
 #pragma once
 
 #include <Eigen/Core>

@@ -21,7 +21,7 @@ namespace {
 
 ObjectShape ParseObjectShape(const std::string& name, const std::string& what) {
   try {
-    return ParseObjectShape(name);
+    return mbtrack::ParseObjectShape(name);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(what + ": " + e.what());
   }
@@ -45,7 +45,7 @@ std::vector<double> ObjectStartParams(const ObjectPoseRecord& truth, ObjectShape
     throw std::invalid_argument("ground truth " + truth.type + " has " + std::to_string(s.size()) + " sizes");
   }
   // Half-extents along the object's x, y, z.
-  Eigen::Vector3d half;
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
   switch (from) {
     case ObjectShape::kEllipsoid: half = {s[0], s[1], s[2]}; break;
     case ObjectShape::kCuboid: half = {s[0] / 2, s[1] / 2, s[2] / 2}; break;

@@ -12,6 +12,7 @@
 #include "mbtrack/apps/cli.h"
 #include "mbtrack/io/evaluation.h"
 #include "mbtrack/io/file_output.h"
+#include "mbtrack/io/object_evaluation.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
 #include "mbtrack/io/skin_model_io.h"
@@ -66,8 +67,16 @@ std::string RunSynth(const SynthCommandOptions& c) {
 std::string RunEval(const EvalCommandOptions& o) {
   const std::vector<PoseRecord> estimates = ReadPoseRecords(o.poses_path);
   const std::vector<PoseRecord> truth = ReadPoseRecords(o.groundtruth_path);
+  bool has_hands = false, has_objects = false;
+  for (const PoseRecord& r : truth) {
+    has_hands = has_hands || !r.hands.empty();
+    has_objects = has_objects || !r.objects.empty();
+  }
   EvaluationSummary s;
+  std::string object_report;
   try {
+    if (has_objects) object_report = EvaluateObjects(estimates, truth).Report();
+    if (has_objects && !has_hands) return object_report;  // objects alone
     s = Evaluate(estimates, truth);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(o.groundtruth_path + ": " + e.what());
@@ -80,7 +89,7 @@ std::string RunEval(const EvalCommandOptions& o) {
     }
     WriteTextFile(o.per_frame_csv, csv.str());
   }
-  return s.Report();
+  return object_report.empty() ? s.Report() : s.Report() + "\n" + object_report;
 }
 
 std::string RunSkinTrain(const SkinTrainCommandOptions& o) {

@@ -41,7 +41,9 @@ struct EvalCommandOptions {
   std::string groundtruth_path;
   std::string per_frame_csv;  // optional: frame,failed,mean_mm,max_mm per line
 };
-/// Evaluates estimates against ground truth; returns EvaluationSummary::Report().
+/// Evaluates estimates against ground truth; returns EvaluationSummary::Report(), followed by
+/// ObjectEvaluationSummary::Report() when the ground truth has objects (only the latter when it
+/// has objects but no hand).
 std::string RunEval(const EvalCommandOptions& options);
 
 struct SkinTrainCommandOptions {

@@ -159,18 +159,22 @@ void Kabsch(const std::array<Eigen::Vector3d, kPalmKeypoints.size()>& source,
 }  // namespace
 
 std::string KeypointFitOptions::Validate() const {
-  if (!(wrist_cmc_weight >= 0 && wrist_cmc_weight <= 1)) return "wrist_cmc_weight must be in [0, 1]";
+  if (!(wrist_cmc_weight >= 0 && wrist_cmc_weight <= 1))
+    return "wrist_cmc_weight must be in [0, 1]";
   if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (!(relative_tolerance > 0 && relative_tolerance < 1)) return "relative_tolerance must be in (0, 1)";
+  if (!(relative_tolerance > 0 && relative_tolerance < 1))
+    return "relative_tolerance must be in (0, 1)";
   return "";
 }
 
 KeypointFit FitHandToKeypoints(const HandModel& model, const Keypoints& keypoints_mm,
                                const KeypointFitOptions& options) {
-  if (auto msg = options.Validate(); !msg.empty()) throw std::invalid_argument("KeypointFitOptions: " + msg);
+  if (auto msg = options.Validate(); !msg.empty())
+    throw std::invalid_argument("KeypointFitOptions: " + msg);
   for (int i = 0; i < kHandKeypoints; ++i) {
     if (!keypoints_mm[i].allFinite()) {
-      throw std::invalid_argument("FitHandToKeypoints: keypoint " + std::to_string(i) + " is not finite");
+      throw std::invalid_argument("FitHandToKeypoints: keypoint " + std::to_string(i) +
+                                  " is not finite");
     }
   }
   Problem problem{model, keypoints_mm, {}, HandModel::ParamBounds()};

@@ -17,7 +17,8 @@ namespace {
 
 // A random pose with every angle in the middle 60% of its range (moderate flexions).
 std::array<double, kHandParams> ModeratePose(Rng& rng) {
-  std::array<double, kHandParams> p = RandomHandPose(rng, Eigen::Vector3d(rng.Uniform(-100, 100), rng.Uniform(-100, 100), rng.Uniform(400, 800)));
+  std::array<double, kHandParams> p = RandomHandPose(
+      rng, Eigen::Vector3d(rng.Uniform(-100, 100), rng.Uniform(-100, 100), rng.Uniform(400, 800)));
   const Bounds b = HandModel::ParamBounds();
   for (int i = 7; i < kHandParams; ++i) {
     const double span = b.upper[i] - b.lower[i];
@@ -76,7 +77,9 @@ bool FirstKeypoints(const std::string& path, std::array<Eigen::Vector3d, kHandKe
   const char* c = line.c_str() + pos + 14;
   for (int i = 0; i < kHandKeypoints; ++i) {
     for (int k = 0; k < 3; ++k) {
-      while (*c != '\0' && !(std::isdigit(static_cast<unsigned char>(*c)) || *c == '-' || *c == '.')) ++c;
+      while (*c != '\0' &&
+             !(std::isdigit(static_cast<unsigned char>(*c)) || *c == '-' || *c == '.'))
+        ++c;
       char* end = nullptr;
       (*out)[i][k] = std::strtod(c, &end);
       if (end == c) return false;
@@ -96,9 +99,10 @@ TEST(FitHandToKeypoints, CapturedHandsOfTheRealData) {
     ASSERT_TRUE(FirstKeypoints(path, &keypoints)) << path;
     ++found;
     const KeypointFit fit = FitHandToKeypoints(HandModel(), keypoints);
-    std::printf("[ keypoint fit ] hand-object/%s frame 0: keypoints 2-20 mean %.2f mm, max %.2f mm; "
-                "all 21 mean %.2f mm; %d iterations\n",
-                seq, fit.mean_error_mm, fit.max_error_mm, fit.mean_error_all_mm, fit.iterations);
+    std::printf(
+        "[ keypoint fit ] hand-object/%s frame 0: keypoints 2-20 mean %.2f mm, max %.2f mm; "
+        "all 21 mean %.2f mm; %d iterations\n",
+        seq, fit.mean_error_mm, fit.max_error_mm, fit.mean_error_all_mm, fit.iterations);
     EXPECT_LT(fit.mean_error_mm, 6.0) << seq;  // measured 3.8 (19) and 3.4 mm (21)
   }
   if (found == 0) GTEST_SKIP() << "no real data under " << root;

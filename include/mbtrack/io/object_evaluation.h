@@ -58,8 +58,8 @@ struct ObjectSlotEvaluation {
   int type_matches = 0;    // of the compared, how many had the truth's type
   double position_mean_mm = 0, orientation_mean_deg = 0, size_mean_mm = 0;  // over type_matches
   double worst_position_mm = 0;
-  std::vector<double> mean_estimated_size_mm;  // over type_matches, in the truth's axis order
-  std::vector<double> mean_true_size_mm;       // over the same frames
+  std::vector<double> mean_estimated_size_mm;        // over type_matches, in the truth's axis order
+  std::vector<double> mean_true_size_mm;             // over the same frames
   std::map<std::string, int> estimated_type_counts;  // over the compared frames
 };
 

@@ -41,10 +41,10 @@ struct KeypointFitOptions {
 /// The fitted parameters and their residuals.
 struct KeypointFit {
   std::array<double, kHandParams> params{};
-  double mean_error_mm = 0;  // mean distance over keypoints 2-20
-  double max_error_mm = 0;   // worst distance over keypoints 2-20
+  double mean_error_mm = 0;      // mean distance over keypoints 2-20
+  double max_error_mm = 0;       // worst distance over keypoints 2-20
   double mean_error_all_mm = 0;  // mean distance over all 21 keypoints
-  int iterations = 0;        // Levenberg-Marquardt iterations of the kept start
+  int iterations = 0;            // Levenberg-Marquardt iterations of the kept start
 };
 
 /// Fits `model` (its side and size as they are) to keypoints in the world frame (mm).

@@ -13,7 +13,7 @@
 // (plus 1 mm). Each digit then closes like GraspIt's autograsp: its three flexions grow together
 // in 1-degree steps; when a link would come within 0.5 mm of the object, the joints proximal to
 // that link stop. "Inside" is tested by a signed distance (exact for cuboid and cylinder, a
-// first-order estimate for the ellipsoid) at spheres sampled along the digit's segments (the
+// lower bound of the depth inside an ellipsoid, model/penetration.h) at spheres sampled along the digit's segments (the
 // radii of the model's joint spheres, interpolated). One finger (index or little, by seed) stays
 // off the object and moves a little; in a middle phase the object turns by up to 12 degrees in
 // the hand about the palm normal (the digits close again every frame). Hand and object move

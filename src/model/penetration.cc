@@ -72,6 +72,16 @@ double SphereObjectPenetrationMm(const Sphere& sphere, const ObjectGeometry& obj
   return std::max(0.0, sphere.radius - ObjectSignedDistanceMm(object, sphere.centre));
 }
 
+namespace {
+
+// Which part of the hand collision sphere i belongs to: 0 palm, then one per digit (the
+// collision model's order: palm 0-4, index..little 5-20, thumb 21-24), and whether it is the
+// digit's first (the one next to the palm).
+int SpherePart(int i) { return i < 5 ? 0 : i < 21 ? 1 + (i - 5) / 4 : 5; }
+bool FirstOfDigit(int i) { return i == 21 || (i >= 5 && i < 21 && (i - 5) % 4 == 0); }
+
+}  // namespace
+
 HandPenetration::HandPenetration(const HandModel& model) {
   std::array<double, kHandParams> neutral = HandModel::OpenPalmPose({0, 0, 500}, model.side());
   for (int i = 7; i < kHandParams; ++i) neutral[i] = 0;
@@ -81,7 +91,10 @@ HandPenetration::HandPenetration(const HandModel& model) {
     for (int j = i + 1; j < kHandCollisionSpheres; ++j) {
       const Sphere& a = k.collision_spheres[i];
       const Sphere& b = k.collision_spheres[j];
-      // A margin of 1 mm keeps pairs that merely touch at rest out too.
+      // Links of one chain touch whenever their joint bends, and a digit's first link rests
+      // against the palm; a margin of 1 mm keeps pairs that merely touch at rest out too.
+      if (SpherePart(i) == SpherePart(j)) continue;
+      if (SpherePart(i) == 0 && FirstOfDigit(j)) continue;
       if ((a.centre - b.centre).norm() < a.radius + b.radius + 1.0) continue;
       pairs_.emplace_back(i, j);
     }

@@ -107,6 +107,16 @@ TEST(Penetration, NeutralHandHasNoSelfPenetrationAndACurledFingerIntoThePalmHas)
   crossed[DigitParam(2)] = 0.26;
   model.Compute(crossed, &k);
   EXPECT_GT(pen.SelfMm(k), 2.0);
+  // A single finger bent to 3/4 of its limits is free of self-penetration; fully bent (a fist)
+  // its tip touches the palm by at most a millimetre.
+  for (int d = 0; d < kNumDigits; ++d) {
+    for (double f : {0.75, 1.0}) {
+      auto bent = neutral;
+      for (int j = 1; j < 4; ++j) bent[DigitParam(d) + j] = f * kHandAngleBoundsDeg[d][j][1] * M_PI / 180;
+      model.Compute(bent, &k);
+      EXPECT_LE(pen.SelfMm(k), f < 1 ? 0.0 : 1.0) << DigitName(d) << " " << f;
+    }
+  }
   // An object through the palm: penetration about the palm sphere's radius + the object's.
   const double box[10] = {neutral[0], neutral[1], neutral[2], 1, 0, 0, 0, 40, 40, 40};
   model.Compute(neutral, &k);

@@ -7,9 +7,10 @@
 // closest-point equation, found by bisection) outside the ellipsoid and a guaranteed lower
 // bound of the depth inside it (tests compare all of them with dense surface sampling).
 //
-// Self-penetration: sphere pairs that overlap in the model's neutral pose (all angles 0) are
-// structural (neighbours along a finger, knuckles in the palm) and never count, so W is 0 for
-// the neutral hand and measures only what articulation adds.
+// Self-penetration: pairs within one digit (links of a chain touch when a joint bends), a
+// digit's first sphere with the palm's, and pairs that overlap in the model's neutral pose (all
+// angles 0) are structural and never count, so W is 0 for the neutral hand and for any flexion
+// of a single finger, and measures fingers entering each other or the palm.
 #pragma once
 
 #include <span>

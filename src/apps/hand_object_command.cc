@@ -112,6 +112,10 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   if (types.front() && first.objects.empty()) {
     throw std::runtime_error(gt_path + ": the first record has no object to start from (use --object none)");
   }
+  if (o.tracker.cues != HandObjectCues::kColor && !reader.has_depth()) {
+    throw std::invalid_argument(o.input_dir + ": --cues " + HandObjectCuesName(o.tracker.cues) +
+                                " needs depth/ folders in the views");
+  }
   const SkinModel skin = o.skin_model_path.empty() ? DefaultSkinModel() : ReadSkinModel(o.skin_model_path);
   const int n = o.max_frames > 0 ? std::min(o.max_frames, reader.num_frames()) : reader.num_frames();
   const std::vector<Camera>& cameras = reader.rig().cameras;
@@ -130,7 +134,7 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
     tracker.SetPose(start);
     for (int i = 0; i < n; ++i) {
       const MultiViewFrame frame = reader.Read(i);
-      const HandObjectTrackResult r = tracker.Track(frame.color);
+      const HandObjectTrackResult r = tracker.Track(frame.color, frame.depth_mm);
       run.cues_seconds += r.cues_ms / 1000;
       run.search_seconds += r.search_ms / 1000;
       PoseRecord rec;

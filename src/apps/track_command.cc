@@ -198,15 +198,20 @@ void RegisterTrackCommands(CLI::App* app) {
   auto views = std::make_shared<std::string>();
   auto object = std::make_shared<std::string>();
   auto hand_object = std::make_shared<HandObjectTrackerOptions>();
+  auto cues = std::make_shared<std::string>("color");
   track->add_option("--views", *views, "Multi-view folders: the cameras to use, e.g. 0,3,5 (default: all)");
   track->add_option("--object", *object,
                     "Multi-view folders: ellipsoid | cuboid | cylinder | auto (all three, the best kept) | none "
                     "(the hand alone); default: the ground truth's type");
+  track->add_option("--cues", *cues,
+                    "Multi-view folders: color (skin + edges, attachment A) | depth (skin + depth) | both");
+  track->add_option("--depth-weight", hand_object->objective.depth_weight,
+                    "Multi-view folders, depth cues: weight of the depth term, per mm");
   track->add_option("--edge-weight", hand_object->objective.lambda,
                     "Multi-view folders: weight of the edge term (attachment A: 0.02)");
   track->add_option("--penetration-weight", hand_object->objective.lambda_k,
                     "Multi-view folders: weight of the interpenetration W, per mm (attachment A: 0.1)");
-  track->callback([o, init, track, init_box, nearest, calibrate, skin_without_depth, views, object, hand_object] {
+  track->callback([o, init, track, init_box, nearest, calibrate, skin_without_depth, views, object, hand_object, cues] {
     if (IsMultiViewFolder(o->input_dir)) {
       HandObjectTrackOptions h;
       h.input_dir = o->input_dir;
@@ -219,6 +224,7 @@ void RegisterTrackCommands(CLI::App* app) {
       h.threads = o->threads;
       h.max_frames = o->max_frames;
       h.tracker = *hand_object;
+      h.tracker.cues = ParseHandObjectCues(*cues);
       if (track->count("--particles")) h.tracker.particles = o->tracker.particles;
       if (track->count("--generations")) h.tracker.generations = o->tracker.generations;
       if (track->count("--tile")) h.tracker.tile = o->tracker.tile;
@@ -227,8 +233,8 @@ void RegisterTrackCommands(CLI::App* app) {
         throw std::invalid_argument("--init " + *init + ": multi-view folders start from the ground truth only (--init groundtruth)");
       }
       const HandObjectTrackSummary s = RunHandObjectTrack(h);
-      std::printf("frames: %d\nviews: %d\nobject_type: %s\nposes: %s\n", s.frames, s.views, s.object_type.c_str(),
-                  o->poses_path.c_str());
+      std::printf("frames: %d\nviews: %d\ncues: %s\nobject_type: %s\nposes: %s\n", s.frames, s.views, cues->c_str(),
+                  s.object_type.c_str(), o->poses_path.c_str());
       if (!s.keypoint_fit.empty()) std::printf("start_keypoint_fit: %s\n", s.keypoint_fit.c_str());
       for (const auto& [type, e] : s.mean_objective) {
         std::printf("mean_objective_%s: %.4f\nframes_best_explained_pct_%s: %.1f\n", type.c_str(), e, type.c_str(),
@@ -240,8 +246,8 @@ void RegisterTrackCommands(CLI::App* app) {
       if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
       return;
     }
-    if (track->count("--views") || track->count("--object")) {
-      throw std::invalid_argument("--views and --object need a multi-view folder (one with cameras.json)");
+    if (track->count("--views") || track->count("--object") || track->count("--cues")) {
+      throw std::invalid_argument("--views, --object and --cues need a multi-view folder (one with cameras.json)");
     }
     if (*calibrate != "on" && *calibrate != "off") {
       throw std::invalid_argument("--calibrate-size must be on or off, got \"" + *calibrate + "\"");

@@ -52,6 +52,21 @@ EdgeSkinObservationTile EdgeSkinObservationTile::Sample(const Image<std::uint8_t
   return t;
 }
 
+void EdgeSkinObservationTile::SampleDepth(const Image<float>& depth_mm, const Roi& roi) {
+  Image<float> tile_depth(width, height, 0.0f);
+  Image<std::uint8_t> tile_skin(width, height, 0);
+  const double sx = roi.width / width, sy = roi.height / height;
+  for (int ty = 0; ty < height; ++ty) {
+    const int y = static_cast<int>(std::floor(roi.y0 + (ty + 0.5) * sy + 0.5));
+    for (int tx = 0; tx < width; ++tx) {
+      const int x = static_cast<int>(std::floor(roi.x0 + (tx + 0.5) * sx + 0.5));
+      if (x >= 0 && y >= 0 && x < depth_mm.width() && y < depth_mm.height()) tile_depth(tx, ty) = depth_mm(x, y);
+      tile_skin(tx, ty) = skin[static_cast<size_t>(ty) * width + tx];
+    }
+  }
+  depth = ObservationTile::FromImages(tile_depth, tile_skin);
+}
+
 EdgeSkinSums CompareEdgeSkinTile(const TileView& rendered, const EdgeSkinObservationTile& observed,
                                  float depth_edge_mm) {
   // Branch-free over rows of int32 so the compiler vectorises it: per pixel its class
@@ -121,6 +136,8 @@ std::string EdgeSkinObjectiveOptions::Validate() const {
   if (!(lambda >= 0 && std::isfinite(lambda))) return "lambda must be finite and >= 0";
   if (!(lambda_k >= 0 && std::isfinite(lambda_k))) return "lambda_k must be finite and >= 0";
   if (!(depth_edge_mm > 0 && depth_edge_mm < 10000)) return "depth_edge_mm must be in (0, 10000)";
+  if (!(depth_weight >= 0 && std::isfinite(depth_weight))) return "depth weight must be finite and >= 0";
+  if (auto m = depth.Validate(); !m.empty()) return m;
   if (!(epsilon > 0 && std::isfinite(epsilon))) return "epsilon must be > 0";
   return {};
 }
@@ -140,7 +157,8 @@ void EdgeSkinObjective::SetObservations(std::vector<Camera> tile_cameras,
     const Intrinsics& k = tile_cameras[j].intrinsics;
     const EdgeSkinObservationTile& o = observations[j];
     const size_t n = static_cast<size_t>(o.width) * o.height;
-    if (k.width != o.width || k.height != o.height || o.skin.size() != n || o.edge_distance.size() != n) {
+    const bool depth_ok = o.depth.width == 0 || (o.depth.width == o.width && o.depth.height == o.height);
+    if (k.width != o.width || k.height != o.height || o.skin.size() != n || o.edge_distance.size() != n || !depth_ok) {
       throw std::invalid_argument("view " + std::to_string(j) + ": observation tile " + std::to_string(o.width) +
                                   "x" + std::to_string(o.height) + " does not match the tile camera " +
                                   std::to_string(k.width) + "x" + std::to_string(k.height));
@@ -160,9 +178,12 @@ void EdgeSkinObjective::EvaluateTerms(std::span<const double> params, std::span<
   }
   if (views == 0) throw std::logic_error("EdgeSkinObjective: no observations set");
   sums_.resize(n * views);
+  depth_sums_.resize(n * views);
   const float depth_edge = static_cast<float>(options_.depth_edge_mm);
   renderer_.Render(params, views_, [&](int i, int j, const TileView& tile, int) {
-    sums_[static_cast<size_t>(i) * views + j] = CompareEdgeSkinTile(tile, observations_[j], depth_edge);
+    const size_t k = static_cast<size_t>(i) * views + j;
+    sums_[k] = CompareEdgeSkinTile(tile, observations_[j], depth_edge);
+    if (observations_[j].depth.width > 0) depth_sums_[k] = CompareTile(tile, observations_[j].depth, options_.depth);
   });
   const double eps = options_.epsilon;
   const auto combine = [&](int begin, int end, int /*slot*/) {
@@ -173,9 +194,10 @@ void EdgeSkinObjective::EvaluateTerms(std::span<const double> params, std::span<
         const EdgeSkinSums& s = sums_[static_cast<size_t>(i) * views + v];
         t.skin += 1.0 - 2.0 * s.skin_and / (s.skin_and + s.skin_or + eps);
         t.edge += static_cast<double>(s.edge_distance) / kEdgeDistanceSteps / (s.rendered_edges + eps);
+        if (observations_[v].depth.width > 0) t.depth += DepthTerm(depth_sums_[static_cast<size_t>(i) * views + v], eps);
       }
       if (penalty_) t.penalty = penalty_(params.subspan(static_cast<size_t>(i) * dim, dim));
-      t.total = t.skin + options_.lambda * t.edge + options_.lambda_k * t.penalty;
+      t.total = t.skin + options_.lambda * t.edge + options_.depth_weight * t.depth + options_.lambda_k * t.penalty;
     }
   };
   if (penalty_) {

@@ -36,6 +36,22 @@ std::shared_ptr<const CompositeDecoder> MakeDecoder(const HandModel& hand, const
 
 }  // namespace
 
+const char* HandObjectCuesName(HandObjectCues cues) {
+  switch (cues) {
+    case HandObjectCues::kColor: return "color";
+    case HandObjectCues::kDepth: return "depth";
+    case HandObjectCues::kBoth: return "both";
+  }
+  return "?";
+}
+
+HandObjectCues ParseHandObjectCues(const std::string& name) {
+  for (HandObjectCues c : {HandObjectCues::kColor, HandObjectCues::kDepth, HandObjectCues::kBoth}) {
+    if (name == HandObjectCuesName(c)) return c;
+  }
+  throw std::invalid_argument("unknown cues \"" + name + "\" (color, depth or both)");
+}
+
 HandObjectTrackerOptions::HandObjectTrackerOptions() {
   // The paper's skin map as it is: occlusion by the object splits the hand into several blobs.
   skin.blobs = 4;
@@ -98,7 +114,9 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
     }
     return w;
   };
-  objective_ = std::make_unique<EdgeSkinObjective>(decoder_, &team_, options_.objective, std::move(penalty));
+  EdgeSkinObjectiveOptions objective = options_.objective;
+  if (options_.cues == HandObjectCues::kDepth) objective.lambda = 0;
+  objective_ = std::make_unique<EdgeSkinObjective>(decoder_, &team_, objective, std::move(penalty));
 }
 
 void HandObjectTracker::SetPose(std::span<const double> params) {
@@ -127,8 +145,8 @@ std::vector<double> HandObjectTracker::Spreads() const {
   return s;
 }
 
-ViewCues HandObjectTracker::ComputeCues(int v, const Image<Rgb8>& colour, std::span<const double> params,
-                                        Roi* roi) const {
+ViewCues HandObjectTracker::ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm,
+                                        std::span<const double> params, Roi* roi) const {
   const Camera& camera = cameras_[v];
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
   std::vector<Primitive> prims(decoder_->num_primitives());
@@ -147,18 +165,37 @@ ViewCues HandObjectTracker::ComputeCues(int v, const Image<Rgb8>& colour, std::s
   const int y1 = std::clamp(static_cast<int>(std::ceil(roi->y0 + roi->height + 0.5)), cues.y0 + 1, h);
   const Image<Rgb8> window = Crop(colour, cues.x0, cues.y0, x1 - cues.x0, y1 - cues.y0);
   cues.skin = DetectSkin(skin_model_, window, options_.skin);
-  cues.edge_distance_px = EdgeDistance(DetectEdges(window, options_.edges));
+  if (options_.cues == HandObjectCues::kDepth) {
+    cues.edge_distance_px = Image<float>(window.width(), window.height(), 0.0f);  // edges unused
+  } else {
+    cues.edge_distance_px = EdgeDistance(DetectEdges(window, options_.edges));
+  }
+  if (depth_mm) {
+    cues.depth_mm = Image<float>(window.width(), window.height());
+    for (int y = 0; y < window.height(); ++y) {
+      std::copy_n(depth_mm->row(cues.y0 + y) + cues.x0, window.width(), cues.depth_mm.row(y));
+    }
+  }
   return cues;
 }
 
-HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& colour) {
+HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& colour,
+                                               const std::vector<Image<float>>& depth_mm) {
   if (pose_.empty()) throw std::logic_error("HandObjectTracker: SetPose before Track");
   if (colour.size() != cameras_.size()) {
     throw std::invalid_argument("Track: " + std::to_string(colour.size()) + " images for " +
                                 std::to_string(cameras_.size()) + " cameras");
   }
+  const bool use_depth = options_.cues != HandObjectCues::kColor;
+  if (use_depth && depth_mm.size() != cameras_.size()) {
+    throw std::invalid_argument("Track: " + std::string(HandObjectCuesName(options_.cues)) + " cues need one depth image per camera, got " +
+                                std::to_string(depth_mm.size()));
+  }
   for (size_t v = 0; v < colour.size(); ++v) {
     const Intrinsics& k = cameras_[v].intrinsics;
+    if (use_depth && (depth_mm[v].width() != k.width || depth_mm[v].height() != k.height)) {
+      throw std::invalid_argument("Track: view " + std::to_string(v) + " depth image does not match its camera");
+    }
     if (colour[v].width() != k.width || colour[v].height() != k.height) {
       throw std::invalid_argument("Track: view " + std::to_string(v) + " image is " + std::to_string(colour[v].width()) +
                                   "x" + std::to_string(colour[v].height()) + ", its camera " +
@@ -173,11 +210,12 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
   team_.ParallelFor(views, 1, [&](int begin, int end, int) {
     for (int v = begin; v < end; ++v) {
       Roi roi;
-      const ViewCues cues = ComputeCues(v, colour[v], pose_, &roi);
+      const ViewCues cues = ComputeCues(v, colour[v], use_depth ? &depth_mm[v] : nullptr, pose_, &roi);
       Roi local = roi;
       local.x0 -= cues.x0;
       local.y0 -= cues.y0;
       tiles[v] = EdgeSkinObservationTile::Sample(cues.skin, cues.edge_distance_px, local, options_.tile, options_.tile);
+      if (use_depth) tiles[v].SampleDepth(cues.depth_mm, local);
       tile_cameras[v] = ZoomToRoi(cameras_[v], roi, options_.tile, options_.tile);
     }
   });

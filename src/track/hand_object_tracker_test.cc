@@ -110,6 +110,32 @@ TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
   EXPECT_NEAR(std::hypot(std::hypot(r.params[3], r.params[4]), std::hypot(r.params[5], r.params[6])), 1.0, 1e-12);
 }
 
+TEST(HandObjectTracker, DepthCuesNeedDepthAndTrack) {
+  const Scene s = MakeScene(2);
+  HandObjectTrackerOptions o = FastOptions();
+  o.cues = HandObjectCues::kBoth;
+  HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
+  std::vector<Image<Rgb8>> images;
+  std::vector<Image<float>> depth;
+  for (const Camera& c : s.cameras) {
+    images.push_back(Paint(tracker.decoder(), s.truth, c));
+    std::vector<Primitive> prims(tracker.decoder().num_primitives());
+    tracker.decoder().Decode(s.truth, prims);
+    depth.push_back(RenderImages(prims, c).depth_mm);
+  }
+  std::vector<double> start = s.truth;
+  start[0] += 10;
+  tracker.SetPose(start);
+  EXPECT_THROW(tracker.Track(images), std::invalid_argument);  // no depth images
+  HandObjectTrackResult r;
+  for (int f = 0; f < 4; ++f) r = tracker.Track(images, depth);
+  EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 5.0);
+  EXPECT_GT(r.terms.depth, 0.0);
+  EXPECT_LT(r.terms.depth, 2 * 10.0);  // two views; resampled silhouettes cost d_M each
+  EXPECT_EQ(ParseHandObjectCues("depth"), HandObjectCues::kDepth);
+  EXPECT_THROW(ParseHandObjectCues("rgb"), std::invalid_argument);
+}
+
 TEST(HandObjectTracker, ResultsAreIdenticalForOneAndTwoThreads) {
   const Scene s = MakeScene(2);
   std::vector<double> start = s.truth;

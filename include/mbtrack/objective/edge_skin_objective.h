@@ -10,6 +10,11 @@
 // non-skin) or lies more than `depth_edge_mm` away in depth. W is the caller's penalty (the
 // interpenetration of model/penetration.h); lambda = 0.02, lambda_k = 0.1 as in the paper.
 //
+// With depth (an option beyond the paper, for views that have it), each view adds
+// depth_weight x the depth term of attachment B's Eq. 2 (objective/tile_comparison.h: clamped
+// depth differences over the union of observed skin and depth-matched rendered hand pixels);
+// depth_weight = 0.05 per mm keeps B's balance of depth against skin (1 : 20).
+//
 // Distances o_d are measured in pixels of a 256-pixel reference window over the view's region
 // of interest (the paper's 256 x 256 windows), so the edge term does not depend on the tile size
 // or on how large the hand appears.
@@ -24,6 +29,7 @@
 
 #include "mbtrack/core/camera.h"
 #include "mbtrack/core/image.h"
+#include "mbtrack/objective/tile_comparison.h"
 #include "mbtrack/optimize/batch_objective.h"
 #include "mbtrack/render/batch_renderer.h"
 
@@ -40,6 +46,8 @@ struct EdgeSkinObservationTile {
   int height = 0;
   std::vector<std::uint8_t> skin;    // o_s: 1 = skin
   std::vector<std::int32_t> edge_distance;  // o_d, 1/kEdgeDistanceSteps reference-window pixels
+  /// Depth and skin for the depth term; empty (width 0) when the view's depth is not used.
+  ObservationTile depth;
 
   /// Samples full-image maps (skin: nonzero = skin; edge distances in image pixels) over `roi`
   /// into a tile_width x tile_height tile: skin by majority over each tile pixel's footprint,
@@ -47,6 +55,9 @@ struct EdgeSkinObservationTile {
   /// the image border is.
   static EdgeSkinObservationTile Sample(const Image<std::uint8_t>& skin, const Image<float>& edge_distance_px,
                                         const Roi& roi, int tile_width, int tile_height);
+  /// Adds the depth observation: `depth_mm` (0 = none, the maps' size) sampled at each tile
+  /// pixel's centre, with this tile's skin.
+  void SampleDepth(const Image<float>& depth_mm, const Roi& roi);
 };
 
 struct EdgeSkinSums {
@@ -65,6 +76,8 @@ struct EdgeSkinObjectiveOptions {
   double lambda = 0.02;   // weight of the edge term
   double lambda_k = 0.1;  // weight of the penalty (mm of penetration)
   double depth_edge_mm = 20.0;
+  double depth_weight = 0.05;    // per mm, for views with a depth observation
+  TileComparisonOptions depth;   // d_m, d_M of the depth term
   double epsilon = 1e-6;
 
   /// Empty when valid, else a message naming the option.
@@ -75,6 +88,7 @@ struct EdgeSkinObjectiveOptions {
 struct EdgeSkinTerms {
   double skin = 0;     // sum over views of the skin term, in [0, views]
   double edge = 0;     // sum over views of the mean edge distance, reference pixels
+  double depth = 0;    // sum over views with depth of B's depth term, mm
   double penalty = 0;  // W without lambda_k
   double total = 0;    // O
 };
@@ -107,6 +121,7 @@ class EdgeSkinObjective final : public BatchObjective {
   std::vector<Camera> views_;
   std::vector<EdgeSkinObservationTile> observations_;
   std::vector<EdgeSkinSums> sums_;
+  std::vector<TileSums> depth_sums_;
   std::vector<EdgeSkinTerms> terms_;
   std::int64_t evaluations_ = 0;
 };

@@ -36,6 +36,14 @@
 
 namespace mbtrack {
 
+/// What each view contributes: colour only (skin + edges, the paper's setting), depth (skin +
+/// attachment B's depth term, no edges) or both.
+enum class HandObjectCues { kColor, kDepth, kBoth };
+/// "color", "depth", "both".
+const char* HandObjectCuesName(HandObjectCues cues);
+/// Throws std::invalid_argument naming the choices for another name.
+HandObjectCues ParseHandObjectCues(const std::string& name);
+
 struct HandObjectTrackerOptions {
   int particles = 64;
   int generations = 40;
@@ -54,7 +62,8 @@ struct HandObjectTrackerOptions {
   /// Object sizes are searched in [min_object_size_mm, max_object_size_mm].
   double min_object_size_mm = 5.0;
   double max_object_size_mm = 300.0;
-  EdgeSkinObjectiveOptions objective;
+  HandObjectCues cues = HandObjectCues::kColor;
+  EdgeSkinObjectiveOptions objective;  // with cues = depth, the edge weight is ignored (0)
   EdgeCueOptions edges;
   SkinDetectorOptions skin;  // defaults: up to 4 blobs, no dilation (see DefaultSkin below)
 
@@ -69,6 +78,7 @@ struct ViewCues {
   int x0 = 0, y0 = 0;
   Image<std::uint8_t> skin;
   Image<float> edge_distance_px;
+  Image<float> depth_mm;  // with depth cues: the window of the view's depth (0 = none)
 };
 
 struct HandObjectTrackResult {
@@ -98,12 +108,15 @@ class HandObjectTracker {
   /// The pose to track from: num_params() values (hand, then object when there is one).
   void SetPose(std::span<const double> params);
   const std::vector<double>& pose() const { return pose_; }
-  /// Processes one multiframe (one colour image per camera, each of its camera's size). Throws
-  /// std::invalid_argument on a wrong count or size, std::logic_error before SetPose.
-  HandObjectTrackResult Track(const std::vector<Image<Rgb8>>& colour);
+  /// Processes one multiframe: one colour image per camera, each of its camera's size, and with
+  /// depth cues one depth image (mm, 0 = none) per camera too. Throws std::invalid_argument on
+  /// a wrong count or size, std::logic_error before SetPose.
+  HandObjectTrackResult Track(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm = {});
 
-  /// The cues of view v over the window around `params` (exposed for tests and overlays).
-  ViewCues ComputeCues(int v, const Image<Rgb8>& colour, std::span<const double> params, Roi* roi) const;
+  /// The cues of view v over the window around `params` (exposed for tests and overlays);
+  /// `depth_mm` may be null (colour cues).
+  ViewCues ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm, std::span<const double> params,
+                       Roi* roi) const;
 
  private:
   std::vector<double> Spreads() const;

@@ -24,6 +24,7 @@ int RunCli(int argc, char** argv) {
   RegisterSelectionBenchCommand(bench);
   RegisterDemoCommand(&app);
   RegisterDataCommands(&app);
+  RegisterPlotCommand(&app);
 
   try {
     app.parse(argc, argv);

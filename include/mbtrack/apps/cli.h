@@ -19,5 +19,6 @@ void RegisterTrackCommands(CLI::App* app);
 void RegisterTrackingExperimentsCommand(CLI::App* bench);
 void RegisterDemoCommand(CLI::App* app);
 void RegisterDataCommands(CLI::App* app);
+void RegisterPlotCommand(CLI::App* app);
 
 }  // namespace mbtrack

@@ -64,9 +64,6 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
                                           const std::function<void(int, int)>& progress) {
   if (o.poses_path.empty()) throw std::invalid_argument("--out is required");
   if (auto m = o.tracker.Validate(); !m.empty()) throw std::invalid_argument(m);
-  if (!o.init_groundtruth) {
-    throw std::invalid_argument(o.input_dir + ": multi-view tracking starts from the ground truth only (--init groundtruth)");
-  }
   std::vector<int> views;
   {
     const CameraRig all = ReadCameraRig((std::filesystem::path(o.input_dir) / "cameras.json").string());
@@ -74,34 +71,38 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   }
   const MultiViewReader reader = MultiViewReader::Open(o.input_dir, views);
   const std::string gt_path = reader.groundtruth_path();
-  if (gt_path.empty()) throw std::runtime_error(o.input_dir + ": --init groundtruth needs groundtruth.jsonl");
-  const std::vector<PoseRecord> gt = ReadPoseRecords(gt_path);
-  const PoseRecord& first = gt.front();
-  if (first.hands.size() != 1) {
+  if (o.init_groundtruth && gt_path.empty()) {
+    throw std::runtime_error(o.input_dir + ": --init groundtruth needs groundtruth.jsonl");
+  }
+  PoseRecord first;
+  if (!gt_path.empty()) first = ReadPoseRecords(gt_path).front();
+  if (o.init_groundtruth && first.hands.size() != 1) {
     throw std::runtime_error(gt_path + ": the first record must hold one hand (it has " +
                              std::to_string(first.hands.size()) + ")");
   }
-  const HandPoseRecord& hand_truth = first.hands[0];
   const HandSpec spec = o.hand_spec_path.empty() ? HandSpec::Default()
                                                  : ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
-  const HandModel hand(spec, hand_truth.side);
+  const HandModel hand(spec, o.init_groundtruth ? first.hands[0].side : o.side);
 
   HandObjectTrackSummary summary;
   std::vector<double> hand_start;
-  if (hand_truth.params.size() == kHandParams) {
-    hand_start = hand_truth.params;
-  } else {
-    const KeypointFit fit = FitHandToKeypoints(hand, hand_truth.keypoints_mm);
-    hand_start.assign(fit.params.begin(), fit.params.end());
-    char text[96];
-    std::snprintf(text, sizeof text, "mean %.2f mm, max %.2f mm", fit.mean_error_mm, fit.max_error_mm);
-    summary.keypoint_fit = text;
+  if (o.init_groundtruth) {
+    const HandPoseRecord& hand_truth = first.hands[0];
+    if (hand_truth.params.size() == kHandParams) {
+      hand_start = hand_truth.params;
+    } else {
+      const KeypointFit fit = FitHandToKeypoints(hand, hand_truth.keypoints_mm);
+      hand_start.assign(fit.params.begin(), fit.params.end());
+      char text[96];
+      std::snprintf(text, sizeof text, "mean %.2f mm, max %.2f mm", fit.mean_error_mm, fit.max_error_mm);
+      summary.keypoint_fit = text;
+    }
   }
 
   // The types to run.
   std::vector<std::optional<ObjectShape>> types;
   std::string object = o.object;
-  if (object.empty()) object = first.objects.empty() ? "none" : first.objects[0].type;
+  if (object.empty()) object = !first.objects.empty() ? first.objects[0].type : gt_path.empty() ? "auto" : "none";
   if (object == "none") {
     types.push_back(std::nullopt);
   } else if (object == "auto") {
@@ -109,7 +110,7 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   } else {
     types.push_back(ParseObjectShape(object, "--object"));
   }
-  if (types.front() && first.objects.empty()) {
+  if (types.front() && o.init_groundtruth && first.objects.empty()) {
     throw std::runtime_error(gt_path + ": the first record has no object to start from (use --object none)");
   }
   if (o.tracker.cues != HandObjectCues::kColor && !reader.has_depth()) {
@@ -127,14 +128,15 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
     run.type = types[t] ? ObjectShapeName(*types[t]) : "none";
     HandObjectTracker tracker(cameras, hand, types[t], o.tracker, skin, o.threads);
     std::vector<double> start = hand_start;
-    if (types[t]) {
+    if (types[t] && o.init_groundtruth) {
       const auto object_start = ObjectStartParams(first.objects[0], *types[t]);
       start.insert(start.end(), object_start.begin(), object_start.end());
     }
-    tracker.SetPose(start);
+    if (o.init_groundtruth) tracker.SetPose(start);
     for (int i = 0; i < n; ++i) {
       const MultiViewFrame frame = reader.Read(i);
-      const HandObjectTrackResult r = tracker.Track(frame.color, frame.depth_mm);
+      const HandObjectTrackResult r =
+          i == 0 && !o.init_groundtruth ? tracker.Initialize(frame.color, frame.depth_mm) : tracker.Track(frame.color, frame.depth_mm);
       run.cues_seconds += r.cues_ms / 1000;
       run.search_seconds += r.search_ms / 1000;
       PoseRecord rec;
@@ -154,7 +156,8 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
       }
       rec.objective = r.terms.total;
       rec.ms = r.cues_ms + r.search_ms;
-      rec.status = "tracking";
+      rec.status = i == 0 && !o.init_groundtruth ? "reinitialized" : "tracking";
+      rec.hands[0].status = rec.status;
       run.records.push_back(std::move(rec));
       run.objective.push_back(r.terms.total);
       if (!o.overlay_dir.empty()) {

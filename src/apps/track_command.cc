@@ -229,9 +229,12 @@ void RegisterTrackCommands(CLI::App* app) {
       if (track->count("--generations")) h.tracker.generations = o->tracker.generations;
       if (track->count("--tile")) h.tracker.tile = o->tracker.tile;
       if (track->count("--seed")) h.tracker.seed = o->tracker.seed;
-      if (track->count("--init") && *init != "groundtruth") {
-        throw std::invalid_argument("--init " + *init + ": multi-view folders start from the ground truth only (--init groundtruth)");
+      // Multi-view folders start from the ground truth unless --init auto asks otherwise.
+      if (track->count("--init") && *init != "groundtruth" && *init != "auto") {
+        throw std::invalid_argument("--init must be auto or groundtruth, got \"" + *init + "\"");
       }
+      h.init_groundtruth = track->count("--init") == 0 || *init == "groundtruth";
+      if (o->side == "left" || o->side == "right") h.side = ParseSideName(o->side, "--side");
       const HandObjectTrackSummary s = RunHandObjectTrack(h);
       std::printf("frames: %d\nviews: %d\ncues: %s\nobject_type: %s\nposes: %s\n", s.frames, s.views, cues->c_str(),
                   s.object_type.c_str(), o->poses_path.c_str());

@@ -10,11 +10,18 @@
 #include "mbtrack/optimize/population.h"
 #include "mbtrack/render/tile_renderer.h"
 #include "mbtrack/track/hand_search.h"
+#include "mbtrack/track/hand_tracker.h"
 
 namespace mbtrack {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Automatic start: a view shows the hand with at least this many skin pixels; the object is
+// looked for within this distance of the palm centre and up to this size.
+constexpr int kMinSkinPixels = 100;
+constexpr double kObjectSearchRadiusMm = 200;
+constexpr double kObjectSearchMaxSizeMm = 160;
 double MsSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
@@ -117,6 +124,12 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
   EdgeSkinObjectiveOptions objective = options_.objective;
   if (options_.cues == HandObjectCues::kDepth) objective.lambda = 0;
   objective_ = std::make_unique<EdgeSkinObjective>(decoder_, &team_, objective, std::move(penalty));
+  hand_decoder_ = MakeDecoder(hand_, std::nullopt, options_);
+  hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, &team_, objective, [this](std::span<const double> p) {
+    HandKinematics k;
+    hand_.Compute(p, &k);
+    return penetration_.SelfMm(k);
+  });
 }
 
 void HandObjectTracker::SetPose(std::span<const double> params) {
@@ -145,24 +158,28 @@ std::vector<double> HandObjectTracker::Spreads() const {
   return s;
 }
 
-ViewCues HandObjectTracker::ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm,
-                                        std::span<const double> params, Roi* roi) const {
+Roi HandObjectTracker::RoiAround(int v, std::span<const double> params) const {
   const Camera& camera = cameras_[v];
-  const int w = camera.intrinsics.width, h = camera.intrinsics.height;
   std::vector<Primitive> prims(decoder_->num_primitives());
   decoder_->Decode(params, prims);
   double box[4];
   if (!ProjectedBox(prims, camera, box)) {
     box[0] = box[1] = -0.5;  // the model is behind this camera: look at the whole image
-    box[2] = w - 0.5;
-    box[3] = h - 0.5;
+    box[2] = camera.intrinsics.width - 0.5;
+    box[3] = camera.intrinsics.height - 0.5;
   }
-  *roi = SquareRoiAround(box[0], box[1], box[2], box[3], options_.roi_margin);
+  return SquareRoiAround(box[0], box[1], box[2], box[3], options_.roi_margin);
+}
+
+ViewCues HandObjectTracker::ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm,
+                                        const Roi& roi) const {
+  const Camera& camera = cameras_[v];
+  const int w = camera.intrinsics.width, h = camera.intrinsics.height;
   ViewCues cues;
-  cues.x0 = std::clamp(static_cast<int>(std::floor(roi->x0 + 0.5)), 0, w - 1);
-  cues.y0 = std::clamp(static_cast<int>(std::floor(roi->y0 + 0.5)), 0, h - 1);
-  const int x1 = std::clamp(static_cast<int>(std::ceil(roi->x0 + roi->width + 0.5)), cues.x0 + 1, w);
-  const int y1 = std::clamp(static_cast<int>(std::ceil(roi->y0 + roi->height + 0.5)), cues.y0 + 1, h);
+  cues.x0 = std::clamp(static_cast<int>(std::floor(roi.x0 + 0.5)), 0, w - 1);
+  cues.y0 = std::clamp(static_cast<int>(std::floor(roi.y0 + 0.5)), 0, h - 1);
+  const int x1 = std::clamp(static_cast<int>(std::ceil(roi.x0 + roi.width + 0.5)), cues.x0 + 1, w);
+  const int y1 = std::clamp(static_cast<int>(std::ceil(roi.y0 + roi.height + 0.5)), cues.y0 + 1, h);
   const Image<Rgb8> window = Crop(colour, cues.x0, cues.y0, x1 - cues.x0, y1 - cues.y0);
   cues.skin = DetectSkin(skin_model_, window, options_.skin);
   if (options_.cues == HandObjectCues::kDepth) {
@@ -179,17 +196,16 @@ ViewCues HandObjectTracker::ComputeCues(int v, const Image<Rgb8>& colour, const 
   return cues;
 }
 
-HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& colour,
-                                               const std::vector<Image<float>>& depth_mm) {
-  if (pose_.empty()) throw std::logic_error("HandObjectTracker: SetPose before Track");
+void HandObjectTracker::CheckImages(const std::vector<Image<Rgb8>>& colour,
+                                    const std::vector<Image<float>>& depth_mm) const {
   if (colour.size() != cameras_.size()) {
     throw std::invalid_argument("Track: " + std::to_string(colour.size()) + " images for " +
                                 std::to_string(cameras_.size()) + " cameras");
   }
   const bool use_depth = options_.cues != HandObjectCues::kColor;
   if (use_depth && depth_mm.size() != cameras_.size()) {
-    throw std::invalid_argument("Track: " + std::string(HandObjectCuesName(options_.cues)) + " cues need one depth image per camera, got " +
-                                std::to_string(depth_mm.size()));
+    throw std::invalid_argument("Track: " + std::string(HandObjectCuesName(options_.cues)) +
+                                " cues need one depth image per camera, got " + std::to_string(depth_mm.size()));
   }
   for (size_t v = 0; v < colour.size(); ++v) {
     const Intrinsics& k = cameras_[v].intrinsics;
@@ -202,48 +218,200 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
                                   std::to_string(k.width) + "x" + std::to_string(k.height));
     }
   }
-  HandObjectTrackResult result;
-  auto t0 = Clock::now();
+}
+
+void HandObjectTracker::Observe(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm,
+                                const std::vector<Roi>& rois, EdgeSkinObjective* objective) {
   const int views = static_cast<int>(cameras_.size());
+  const bool use_depth = options_.cues != HandObjectCues::kColor;
   std::vector<Camera> tile_cameras(views);
   std::vector<EdgeSkinObservationTile> tiles(views);
   team_.ParallelFor(views, 1, [&](int begin, int end, int) {
     for (int v = begin; v < end; ++v) {
-      Roi roi;
-      const ViewCues cues = ComputeCues(v, colour[v], use_depth ? &depth_mm[v] : nullptr, pose_, &roi);
-      Roi local = roi;
+      const ViewCues cues = ComputeCues(v, colour[v], use_depth ? &depth_mm[v] : nullptr, rois[v]);
+      Roi local = rois[v];
       local.x0 -= cues.x0;
       local.y0 -= cues.y0;
       tiles[v] = EdgeSkinObservationTile::Sample(cues.skin, cues.edge_distance_px, local, options_.tile, options_.tile);
       if (use_depth) tiles[v].SampleDepth(cues.depth_mm, local);
-      tile_cameras[v] = ZoomToRoi(cameras_[v], roi, options_.tile, options_.tile);
+      tile_cameras[v] = ZoomToRoi(cameras_[v], rois[v], options_.tile, options_.tile);
     }
   });
-  objective_->SetObservations(std::move(tile_cameras), std::move(tiles));
-  result.cues_ms = MsSince(t0);
+  objective->SetObservations(std::move(tile_cameras), std::move(tiles));
+}
 
-  t0 = Clock::now();
-  Rng rng(SearchSeed(options_.seed, frame_, 0));
+std::vector<double> HandObjectTracker::Search(EdgeSkinObjective& objective, const Bounds& bounds,
+                                              std::span<const double> center, std::span<const double> spread,
+                                              int generations, int search, double* score) {
   PsoOptions pso;
   pso.particles = options_.particles;
-  pso.generations = options_.generations;
+  pso.generations = generations;
   pso.c1 = options_.c1;
   pso.c2 = options_.c2;
   pso.bound_policy = PsoBoundPolicy::kZeroVelocity;
   pso.randomize_every = 0;
-  pso.seed = SearchSeed(options_.seed, frame_, 1);
-  pso.initial_population = PerturbedPopulation(pose_, Spreads(), options_.particles, bounds_, &rng);
-  const std::int64_t before = objective_->evaluations();
-  const OptimizeSummary best = MinimizeParticleSwarm(*objective_, bounds_, pso);
-  result.evaluations = objective_->evaluations() - before;
-  result.params = best.best;
-  NormalizeHandQuaternion(std::span<double>(result.params).first(kHandParams));
-  if (object_) NormalizeHandQuaternion(std::span<double>(result.params).subspan(kHandParams));  // same layout
-  objective_->EvaluateTerms(result.params, std::span<EdgeSkinTerms>(&result.terms, 1));
-  result.search_ms = MsSince(t0);
+  pso.seed = SearchSeed(options_.seed, frame_, 2 * search + 1);
+  if (!center.empty()) {
+    Rng rng(SearchSeed(options_.seed, frame_, 2 * search));
+    pso.initial_population = PerturbedPopulation(center, spread, options_.particles, bounds, &rng);
+  }
+  const OptimizeSummary best = MinimizeParticleSwarm(objective, bounds, pso);
+  std::vector<double> params = best.best;
+  NormalizeHandQuaternion(std::span<double>(params).first(kHandParams));
+  if (static_cast<int>(params.size()) > kHandParams) {
+    NormalizeHandQuaternion(std::span<double>(params).subspan(kHandParams));  // an object's: the same layout
+  }
+  *score = best.best_score;
+  return params;
+}
 
-  result.keypoints_mm = hand_.Keypoints(std::span<const double>(result.params).first(kHandParams));
-  if (object_) result.object = ObjectGeometry::FromParams(*object_, std::span<const double>(result.params).subspan(kHandParams));
+void HandObjectTracker::Finish(HandObjectTrackResult* result) {
+  objective_->EvaluateTerms(result->params, std::span<EdgeSkinTerms>(&result->terms, 1));
+  result->keypoints_mm = hand_.Keypoints(std::span<const double>(result->params).first(kHandParams));
+  if (object_) {
+    result->object = ObjectGeometry::FromParams(*object_, std::span<const double>(result->params).subspan(kHandParams));
+  }
+}
+
+HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& colour,
+                                               const std::vector<Image<float>>& depth_mm) {
+  if (pose_.empty()) throw std::logic_error("HandObjectTracker: SetPose or Initialize before Track");
+  CheckImages(colour, depth_mm);
+  HandObjectTrackResult result;
+  auto t0 = Clock::now();
+  std::vector<Roi> rois(cameras_.size());
+  for (size_t v = 0; v < cameras_.size(); ++v) rois[v] = RoiAround(static_cast<int>(v), pose_);
+  Observe(colour, depth_mm, rois, objective_.get());
+  result.cues_ms = MsSince(t0);
+
+  t0 = Clock::now();
+  const std::int64_t before = objective_->evaluations();
+  result.params = Search(*objective_, bounds_, pose_, Spreads(), options_.generations, 0, &result.terms.total);
+  result.evaluations = objective_->evaluations() - before;
+  Finish(&result);
+  result.search_ms = MsSince(t0);
+  pose_ = result.params;
+  ++frame_;
+  return result;
+}
+
+}  // namespace mbtrack
+
+namespace mbtrack {
+
+HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8>>& colour,
+                                                    const std::vector<Image<float>>& depth_mm) {
+  CheckImages(colour, depth_mm);
+  HandObjectTrackResult result;
+  const auto t0 = Clock::now();
+  const int views = static_cast<int>(cameras_.size());
+  // 1. The hand's skin blob in every view; its centroid's rays meet near the hand.
+  SkinDetectorOptions blob = options_.skin;
+  blob.blobs = 1;
+  std::vector<Roi> rois(views);
+  std::vector<bool> seen(views, false);
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  int seen_views = 0;
+  for (int v = 0; v < views; ++v) {
+    const Image<std::uint8_t> skin = DetectSkin(skin_model_, colour[v], blob);
+    double sx = 0, sy = 0, n = 0, x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (int y = 0; y < skin.height(); ++y) {
+      for (int x = 0; x < skin.width(); ++x) {
+        if (!skin(x, y)) continue;
+        sx += x, sy += y, n += 1;
+        x0 = std::min<double>(x0, x), y0 = std::min<double>(y0, y), x1 = std::max<double>(x1, x), y1 = std::max<double>(y1, y);
+      }
+    }
+    if (n < kMinSkinPixels) continue;
+    seen[v] = true;
+    ++seen_views;
+    // The window leaves room for an object held in the hand.
+    rois[v] = SquareRoiAround(x0 - 0.5, y0 - 0.5, x1 + 0.5, y1 + 0.5, 0.5);
+    const Camera& c = cameras_[v];
+    const Eigen::Isometry3d world_from_cam = c.cam_from_world.inverse();
+    const Eigen::Vector3d centre = world_from_cam.translation();
+    const Eigen::Vector3d ray = (world_from_cam.linear() * c.Unproject(sx / n, sy / n, 1.0)).normalized();
+    const Eigen::Matrix3d m = Eigen::Matrix3d::Identity() - ray * ray.transpose();
+    a += m;
+    b += m * centre;
+  }
+  if (seen_views < 2) {
+    throw std::runtime_error("automatic start: the hand's skin is visible in " + std::to_string(seen_views) +
+                             " view(s); at least two are needed");
+  }
+  const Eigen::Vector3d palm = a.ldlt().solve(b);
+  for (int v = 0; v < views; ++v) {
+    if (!seen[v]) rois[v] = RoiAround(v, HandModel::OpenPalmPose(palm, hand_.side()));
+  }
+  Observe(colour, depth_mm, rois, hand_objective_.get());
+
+  // 2. The hand alone: open hands screened in orientations relative to the first view and to
+  // the view most nearly orthogonal to it, the best refined.
+  HandTrackerOptions init;
+  init.particles = options_.particles;
+  init.c1 = options_.c1;
+  init.c2 = options_.c2;
+  init.seed = options_.seed;
+  init.spread_position_mm = options_.spread_position_mm;
+  init.spread_quaternion = options_.spread_quaternion;
+  init.spread_angle_rad = options_.spread_angle_rad;
+  init.init_orientations = 12;
+  init.init_refine = 3;
+  init.init_generations = options_.generations;
+  int side_view = 0;
+  double least = 2;
+  const Eigen::Vector3d axis0 = cameras_[0].cam_from_world.linear().row(2);
+  for (int v = 1; v < views; ++v) {
+    const double c = std::abs(axis0.dot(cameras_[v].cam_from_world.linear().row(2)));
+    if (c < least) least = c, side_view = v;
+  }
+  const Bounds hand_bounds = hand_decoder_->ParamBounds();
+  std::vector<HandStart> starts;
+  const std::vector<double> none(kHandParams, 0.0);
+  for (int s = 0; s < (side_view > 0 ? 2 : 1); ++s) {
+    const int v = s == 0 ? 0 : side_view;
+    const Eigen::Quaterniond frame(cameras_[v].cam_from_world.linear().transpose());
+    ScreenHandStarts(*hand_objective_, hand_bounds, init, none, 0, hand_.side(), palm, options_.seed, 100 + s, 0,
+                     &starts, frame);
+  }
+  const bool free_hand[1] = {true};
+  const HandStart hand = RefineHandStarts(
+      std::move(starts), [this](int) -> BatchObjective& { return *hand_objective_; }, hand_bounds, init,
+      options_.seed, 102, free_hand);
+  std::vector<double> params = hand.params;
+
+  // 3. The object: searched from a uniform population around the palm with the hand held,
+  // then everything together from there.
+  if (object_) {
+    Bounds bounds = bounds_;
+    for (int i = 0; i < kHandParams; ++i) bounds.lower[i] = bounds.upper[i] = params[i];
+    const Eigen::Vector3d centre(params[0], params[1], params[2]);
+    for (int i = 0; i < 3; ++i) {
+      bounds.lower[kHandParams + i] = centre[i] - kObjectSearchRadiusMm;
+      bounds.upper[kHandParams + i] = centre[i] + kObjectSearchRadiusMm;
+    }
+    for (int i = kHandParams + 7; i < num_params(); ++i) bounds.upper[i] = std::min(bounds.upper[i], kObjectSearchMaxSizeMm);
+    std::vector<double> joint = params;
+    joint.resize(num_params());
+    for (int v = 0; v < views; ++v) {
+      std::vector<double> probe = joint;
+      for (int i = 0; i < 3; ++i) probe[kHandParams + i] = centre[i];
+      probe[kHandParams + 3] = 1;
+      for (int i = kHandParams + 7; i < num_params(); ++i) probe[i] = kObjectSearchRadiusMm;  // the searched space
+      rois[v] = RoiAround(v, probe);
+    }
+    Observe(colour, depth_mm, rois, objective_.get());
+    double score = 0;
+    joint = Search(*objective_, bounds, {}, {}, 3 * options_.generations, 103, &score);
+    params = Search(*objective_, bounds_, joint, Spreads(), options_.generations, 104, &score);
+  }
+  // 4. The final observation around the solution, as Track would have it.
+  for (int v = 0; v < views; ++v) rois[v] = RoiAround(v, params);
+  Observe(colour, depth_mm, rois, objective_.get());
+  result.params = params;
+  Finish(&result);
+  result.search_ms = MsSince(t0);
   pose_ = result.params;
   ++frame_;
   return result;

@@ -110,6 +110,27 @@ TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
   EXPECT_NEAR(std::hypot(std::hypot(r.params[3], r.params[4]), std::hypot(r.params[5], r.params[6])), 1.0, 1e-12);
 }
 
+TEST(HandObjectTracker, AutomaticStartFindsHandAndObjectFromOneMultiframe) {
+  const Scene s = MakeScene(4);
+  HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), 2);
+  std::vector<Image<Rgb8>> images;
+  for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
+  const HandObjectTrackResult r = tracker.Initialize(images);
+  EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 10.0);
+  ASSERT_TRUE(r.object.has_value());
+  const Eigen::Vector3d truth_centre(s.truth[kHandParams], s.truth[kHandParams + 1], s.truth[kHandParams + 2]);
+  EXPECT_LT((r.object->world_from_object.translation() - truth_centre).norm(), 10.0);
+  EXPECT_EQ(tracker.pose(), r.params);
+  // Nothing skin-coloured in view: a clear error.
+  std::vector<Image<Rgb8>> empty(4, Image<Rgb8>(320, 240, Rgb8{25, 25, 28}));
+  try {
+    tracker.Initialize(empty);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("at least two"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HandObjectTracker, DepthCuesNeedDepthAndTrack) {
   const Scene s = MakeScene(2);
   HandObjectTrackerOptions o = FastOptions();

@@ -93,7 +93,8 @@ std::vector<double> SearchHands(BatchObjective& objective, const Bounds& bounds,
 
 void ScreenHandStarts(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
                       std::span<const double> params, int hand, Side side, const Eigen::Vector3d& palm_centre_mm,
-                      std::uint64_t seed, int search, int model, std::vector<HandStart>* starts) {
+                      std::uint64_t seed, int search, int model, std::vector<HandStart>* starts,
+                      const Eigen::Quaterniond& frame) {
   const int hands = static_cast<int>(params.size()) / kHandParams;
   std::vector<double> spread = HandSpreads(options, hands, 3.0);
   // One flag per hand (std::vector<bool> has no contiguous storage for a span).
@@ -105,7 +106,7 @@ void ScreenHandStarts(BatchObjective& objective, const Bounds& bounds, const Han
   for (int k = 0; k < options.init_orientations; ++k) {
     std::vector<double> start(params.begin(), params.end());
     auto open = HandModel::OpenPalmPose(palm_centre_mm, side);
-    const Eigen::Quaterniond q = InitialOrientation(k, options.init_orientations);
+    const Eigen::Quaterniond q = frame * InitialOrientation(k, options.init_orientations);
     open[kHandQuaternion] = q.w();
     open[kHandQuaternion + 1] = q.x();
     open[kHandQuaternion + 2] = q.y();

@@ -26,7 +26,10 @@ if grep -q "^object_type: " <<<"$out" && grep -q "^mean_objective_cylinder: " <<
 expect_fail ho_view_range "view.*4|out of range|range" "$MBTRACK" track --input "$ho" --out "$tmp/x.jsonl" --views 0,4
 expect_fail ho_object_name "unknown object" "$MBTRACK" track --input "$ho" --out "$tmp/x.jsonl" --object sphere
 expect_fail ho_views_single "multi-view" "$MBTRACK" track --input "$tmp/nonexistent" --out "$tmp/x.jsonl" --views 0
-expect_fail ho_init_auto "ground truth" "$MBTRACK" track --input "$ho" --out "$tmp/x.jsonl" --init auto
+out="$("$MBTRACK" track --input "$ho" --out "$tmp/ho_init_auto.jsonl" --init auto --max-frames 2 "${ho_fast[@]}" 2>&1)"
+if grep -qx "object_type: cuboid" <<<"$out" && head -1 "$tmp/ho_init_auto.jsonl" | grep -q '"status":"reinitialized"'; then
+  echo "ok   ho_init_auto"; else echo "FAIL ho_init_auto: $out"; fail=1; fi
+expect_fail ho_init_bad "auto or groundtruth" "$MBTRACK" track --input "$ho" --out "$tmp/x.jsonl" --init guess
 bad="$tmp/ho_bad"
 cp -r "$ho" "$bad"
 rm "$bad/view2/color/000004.png"

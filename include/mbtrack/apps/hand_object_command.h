@@ -19,10 +19,11 @@ struct HandObjectTrackOptions {
   std::string overlay_dir;      // optional: one folder of PNGs per view
   std::string views;            // e.g. "0,3,5"; empty = all
   std::string object;           // ellipsoid | cuboid | cylinder | auto | none; empty = the ground
-                                // truth's type with --init groundtruth, else auto
+                                // truth's type when there is one, else auto
   std::string hand_spec_path;   // optional hand dimensions
   std::string skin_model_path;  // optional skin colour model
-  bool init_groundtruth = true;  // the only start implemented for multi-view folders
+  bool init_groundtruth = true;  // false: found from the first multiframe (HandObjectTracker::Initialize)
+  Side side = Side::kRight;      // of the hand when not starting from the ground truth
   int threads = 0;
   int max_frames = 0;
   HandObjectTrackerOptions tracker;

@@ -108,6 +108,14 @@ class HandObjectTracker {
   /// The pose to track from: num_params() values (hand, then object when there is one).
   void SetPose(std::span<const double> params);
   const std::vector<double>& pose() const { return pose_; }
+  /// Finds the hand (and the object) from this multiframe alone and makes it the pose to track
+  /// from: the skin blob of every view triangulated to a palm position; open hands screened in
+  /// orientations relative to two roughly orthogonal cameras (hand alone, skin + edges), the
+  /// best refined (track/hand_search.h); then the object searched from a uniform population
+  /// around the palm with the hand held, and everything refined jointly. Throws
+  /// std::runtime_error when fewer than two views show skin.
+  HandObjectTrackResult Initialize(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm = {});
+
   /// Processes one multiframe: one colour image per camera, each of its camera's size, and with
   /// depth cues one depth image (mm, 0 = none) per camera too. Throws std::invalid_argument on
   /// a wrong count or size, std::logic_error before SetPose.
@@ -115,11 +123,23 @@ class HandObjectTracker {
 
   /// The cues of view v over the window around `params` (exposed for tests and overlays);
   /// `depth_mm` may be null (colour cues).
-  ViewCues ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm, std::span<const double> params,
-                       Roi* roi) const;
+  ViewCues ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm, const Roi& roi) const;
 
  private:
   std::vector<double> Spreads() const;
+  void CheckImages(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm) const;
+  // Sets `objective`'s observations: view v's cues over rois[v] (window and tile).
+  void Observe(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm,
+               const std::vector<Roi>& rois, EdgeSkinObjective* objective);
+  // One PSO search (velocities zeroed at the bounds): from `center` perturbed by `spread`, or
+  // from a uniform population when `center` is empty; quaternions normalised. `search` numbers
+  // the frame's searches for their seeds.
+  std::vector<double> Search(EdgeSkinObjective& objective, const Bounds& bounds, std::span<const double> center,
+                             std::span<const double> spread, int generations, int search, double* score);
+  // Terms, keypoints and object of result->params against the current observations.
+  void Finish(HandObjectTrackResult* result);
+  // The ROI of view v around the projection of `params` (the model's primitives).
+  Roi RoiAround(int v, std::span<const double> params) const;
 
   std::vector<Camera> cameras_;
   HandModel hand_;
@@ -130,6 +150,8 @@ class HandObjectTracker {
   std::shared_ptr<const CompositeDecoder> decoder_;
   HandPenetration penetration_;
   std::unique_ptr<EdgeSkinObjective> objective_;
+  std::shared_ptr<const CompositeDecoder> hand_decoder_;  // the hand alone, for Initialize
+  std::unique_ptr<EdgeSkinObjective> hand_objective_;
   Bounds bounds_;
   std::vector<double> pose_;
   std::int64_t frame_ = 0;

@@ -61,9 +61,12 @@ struct HandStart {
 /// are, e.g. frozen by `bounds`) placed open at `palm_centre_mm` in each of
 /// options.init_orientations orientations, each searched for options.init_screen_generations.
 /// Appends the results, tagged with `model`, to *starts. Seeds derive from `seed` and `search`.
+/// `frame` rotates the orientations: a camera's world_from_camera rotation makes them relative
+/// to that camera (multi-view starts); identity = the world frame is the camera's.
 void ScreenHandStarts(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
                       std::span<const double> params, int hand, Side side, const Eigen::Vector3d& palm_centre_mm,
-                      std::uint64_t seed, int search, int model, std::vector<HandStart>* starts);
+                      std::uint64_t seed, int search, int model, std::vector<HandStart>* starts,
+                      const Eigen::Quaterniond& frame = Eigen::Quaterniond::Identity());
 
 /// Refinement stage: the options.init_refine lowest-score starts (ties in order), each searched
 /// for options.init_generations by the objective `objective_of(start.model)`; the best result.

@@ -10,6 +10,7 @@
 #     views:  3 objects x 1-8 views, 64 x 40, both methods (Fig. 3 e)
 #     real:   19 and 21 x {2, 4, 8} views, 64 x 40, both methods
 #     types:  --object auto on every sequence (Table 3)
+#     real-auto: 19 and 21 x {2, 4, 8} views, hope, started by --init auto (no ground truth)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 mbtrack="${MBTRACK:-$root/build/mbtrack}"
@@ -36,11 +37,12 @@ synth() {  # object -> folder
 run() {  # data_name folder object views method particles generations [extra track options]
   local name="$1" dir="$2" object="$3" views="$4" method="$5" particles="$6" generations="$7"
   shift 7
-  local tag="$name-$views-$method-${particles}x$generations" obj_opt="$object"
+  local init="${INIT:-groundtruth}"
+  local tag="$name-$views-$method-${particles}x$generations-$init" obj_opt="$object"
   [ "$method" = hand-only ] && obj_opt=none
   local res="$out/$tag"
   mkdir -p "$res"
-  "$mbtrack" track --input "$dir" --out "$res/poses.jsonl" --init groundtruth --views "$(view_list "$views")" \
+  "$mbtrack" track --input "$dir" --out "$res/poses.jsonl" --init "$init" --views "$(view_list "$views")" \
     --object "$obj_opt" --particles "$particles" --generations "$generations" --threads 2 \
     --max-frames "$frames" "$@" > "$res/track.txt"
   "$mbtrack" eval --poses "$res/poses.jsonl" --groundtruth "$dir/groundtruth.jsonl" > "$res/eval.txt"
@@ -88,11 +90,16 @@ case "$what" in
     for object in ellipsoid cuboid cylinder; do
       dir="$(synth "$object")"
       run "synth-$object-auto" "$dir" auto 8 hope 64 40
-      grep -E '^(object_type|mean_objective|frames_best)' "$out/synth-$object-auto-8-hope-64x40/track.txt" | sed 's/^/#  /'
+      grep -E '^(object_type|mean_objective|frames_best)' "$out/synth-$object-auto-8-hope-64x40-groundtruth/track.txt" | sed 's/^/#  /'
     done
     for seq in 19 21; do
       run "real-$seq-auto" "$realdata/$seq" auto 8 hope 64 40
-      grep -E '^(object_type|mean_objective|frames_best)' "$out/real-$seq-auto-8-hope-64x40/track.txt" | sed 's/^/#  /'
+      grep -E '^(object_type|mean_objective|frames_best)' "$out/real-$seq-auto-8-hope-64x40-groundtruth/track.txt" | sed 's/^/#  /'
+    done ;;
+  real-auto)
+    for seq in 19 21; do
+      object="$(head -1 "$realdata/$seq/groundtruth.jsonl" | sed 's/.*"type": *"\([a-z]*\)".*/\1/')"
+      for views in 2 4 8; do INIT=auto run "real-$seq-initauto" "$realdata/$seq" "$object" "$views" hope 64 40; done
     done ;;
   *) echo "unknown experiment $what" >&2; exit 2 ;;
 esac

@@ -34,6 +34,7 @@ struct Run {
   std::vector<double> objective;  // per frame
   std::vector<std::vector<Primitive>> primitives;  // per frame, for overlays
   double cues_seconds = 0, search_seconds = 0;
+  int lost = 0;
 };
 
 }  // namespace
@@ -156,7 +157,8 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
       }
       rec.objective = r.terms.total;
       rec.ms = r.cues_ms + r.search_ms;
-      rec.status = i == 0 && !o.init_groundtruth ? "reinitialized" : "tracking";
+      rec.status = r.lost ? "lost" : i == 0 && !o.init_groundtruth ? "reinitialized" : "tracking";
+      run.lost += r.lost;
       rec.hands[0].status = rec.status;
       run.records.push_back(std::move(rec));
       run.objective.push_back(r.terms.total);
@@ -189,6 +191,7 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   const Run& kept = runs[best];
   summary.object_type = kept.type;
   summary.frames = n;
+  summary.lost = kept.lost;
   summary.cues_seconds = kept.cues_seconds;
   summary.search_seconds = kept.search_seconds;
   summary.seconds_per_frame = (kept.cues_seconds + kept.search_seconds) / std::max(n, 1);

@@ -236,8 +236,8 @@ void RegisterTrackCommands(CLI::App* app) {
       h.init_groundtruth = track->count("--init") == 0 || *init == "groundtruth";
       if (o->side == "left" || o->side == "right") h.side = ParseSideName(o->side, "--side");
       const HandObjectTrackSummary s = RunHandObjectTrack(h);
-      std::printf("frames: %d\nviews: %d\ncues: %s\nobject_type: %s\nposes: %s\n", s.frames, s.views, cues->c_str(),
-                  s.object_type.c_str(), o->poses_path.c_str());
+      std::printf("frames: %d\nviews: %d\ncues: %s\nobject_type: %s\nlost: %d\nposes: %s\n", s.frames, s.views,
+                  cues->c_str(), s.object_type.c_str(), s.lost, o->poses_path.c_str());
       if (!s.keypoint_fit.empty()) std::printf("start_keypoint_fit: %s\n", s.keypoint_fit.c_str());
       for (const auto& [type, e] : s.mean_objective) {
         std::printf("mean_objective_%s: %.4f\nframes_best_explained_pct_%s: %.1f\n", type.c_str(), e, type.c_str(),

@@ -75,6 +75,7 @@ std::string HandObjectTrackerOptions::Validate() const {
                    spread_object_quaternion, spread_object_size_mm}) {
     if (!(s >= 0 && std::isfinite(s))) return "perturbation spreads must be finite and >= 0";
   }
+  if (!(lost_skin_term > 0 && lost_skin_term <= 1)) return "lost skin term must be in (0, 1]";
   if (!(min_object_size_mm > 0 && max_object_size_mm > min_object_size_mm)) {
     return "object sizes need 0 < min < max";
   }
@@ -267,6 +268,7 @@ std::vector<double> HandObjectTracker::Search(EdgeSkinObjective& objective, cons
 
 void HandObjectTracker::Finish(HandObjectTrackResult* result) {
   objective_->EvaluateTerms(result->params, std::span<EdgeSkinTerms>(&result->terms, 1));
+  result->lost = result->terms.skin / static_cast<double>(cameras_.size()) > options_.lost_skin_term;
   result->keypoints_mm = hand_.Keypoints(std::span<const double>(result->params).first(kHandParams));
   if (object_) {
     result->object = ObjectGeometry::FromParams(*object_, std::span<const double>(result->params).subspan(kHandParams));

@@ -121,8 +121,10 @@ TEST(HandObjectTracker, AutomaticStartFindsHandAndObjectFromOneMultiframe) {
   const Eigen::Vector3d truth_centre(s.truth[kHandParams], s.truth[kHandParams + 1], s.truth[kHandParams + 2]);
   EXPECT_LT((r.object->world_from_object.translation() - truth_centre).norm(), 10.0);
   EXPECT_EQ(tracker.pose(), r.params);
-  // Nothing skin-coloured in view: a clear error.
+  EXPECT_FALSE(r.lost);
+  // Nothing skin-coloured in view: tracking reports the hand lost, a start is a clear error.
   std::vector<Image<Rgb8>> empty(4, Image<Rgb8>(320, 240, Rgb8{25, 25, 28}));
+  EXPECT_TRUE(tracker.Track(empty).lost);
   try {
     tracker.Initialize(empty);
     ADD_FAILURE();

@@ -32,6 +32,7 @@ struct HandObjectTrackOptions {
 struct HandObjectTrackSummary {
   int frames = 0;
   int views = 0;
+  int lost = 0;  // frames of the kept run whose fit the verdict rejects (status "lost")
   std::string object_type;  // the kept type ("none" for the hand alone)
   /// Per type tried: the mean objective over the frames, and the share of frames it explained
   /// best (attachment A's Table 3); one entry without --object auto.

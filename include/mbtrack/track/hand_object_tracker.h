@@ -62,6 +62,9 @@ struct HandObjectTrackerOptions {
   /// Object sizes are searched in [min_object_size_mm, max_object_size_mm].
   double min_object_size_mm = 5.0;
   double max_object_size_mm = 300.0;
+  /// The verdict: a solution whose skin term, averaged over the views, exceeds this (the hand
+  /// model and the observed skin overlap by less than about a third) is reported lost.
+  double lost_skin_term = 0.5;
   HandObjectCues cues = HandObjectCues::kColor;
   EdgeSkinObjectiveOptions objective;  // with cues = depth, the edge weight is ignored (0)
   EdgeCueOptions edges;
@@ -86,6 +89,7 @@ struct HandObjectTrackResult {
   std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // world frame
   std::optional<ObjectGeometry> object;
   EdgeSkinTerms terms;  // of the solution
+  bool lost = false;    // the verdict (lost_skin_term): not to be trusted
   std::int64_t evaluations = 0;
   double cues_ms = 0;    // skin + edges + distance transforms, all views
   double search_ms = 0;  // PSO: rendering, comparison, penalties

@@ -11,6 +11,9 @@
 #     real:   19 and 21 x {2, 4, 8} views, 64 x 40, both methods
 #     types:  --object auto on every sequence (Table 3)
 #     real-auto: 19 and 21 x {2, 4, 8} views, hope, started by --init auto (no ground truth)
+#     paper-sizes: the paper's large box (77 x 129 x 156) and cylinder (r 55, h 128), {2, 8} views
+#     timing: the synthetic cuboid, 1/2/4/8 views, 64 x 40, 2 threads, 3 interleaved rounds
+#             (run it on a quiet machine: its last column is what it is for)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 mbtrack="${MBTRACK:-$root/build/mbtrack}"
@@ -26,10 +29,10 @@ view_list() {  # the first N views of the ring order (opposite pairs first)
   echo "$list"
 }
 
-synth() {  # object -> folder
-  local dir="$out/synth-$1"
+synth() {  # object [sizes a,b,c] -> folder
+  local dir="$out/synth-$1${2:+-$2}"
   if [ ! -f "$dir/groundtruth.jsonl" ]; then
-    "$mbtrack" synth --object "$1" --views 8 --frames "$frames" --seed 1 --out "$dir" > /dev/null
+    "$mbtrack" synth --object "$1" ${2:+--object-size "$2"} --views 8 --frames "$frames" --seed 1 --out "$dir" > /dev/null
   fi
   echo "$dir"
 }
@@ -95,6 +98,19 @@ case "$what" in
     for seq in 19 21; do
       run "real-$seq-auto" "$realdata/$seq" auto 8 hope 64 40
       grep -E '^(object_type|mean_objective|frames_best)' "$out/real-$seq-auto-8-hope-64x40-groundtruth/track.txt" | sed 's/^/#  /'
+    done ;;
+  paper-sizes)
+    for spec in cuboid:77,129,156 cylinder:55,128; do
+      object="${spec%%:*}" size="${spec#*:}"
+      dir="$(synth "$object" "$size")"
+      for views in 2 8; do
+        for method in hope hand-only; do run "synth-$object-$size" "$dir" "$object" "$views" "$method" 64 40; done
+      done
+    done ;;
+  timing)
+    dir="$(synth cuboid)"
+    for round in 1 2 3; do
+      for views in 1 2 4 8; do run "synth-cuboid-round$round" "$dir" cuboid "$views" hope 64 40; done
     done ;;
   real-auto)
     for seq in 19 21; do

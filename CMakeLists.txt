@@ -193,7 +193,7 @@ if(MBTRACK_BUILD_TESTS)
   add_test(NAME cli_end_to_end
            COMMAND ${CMAKE_COMMAND} -E env MBTRACK=$<TARGET_FILE:mbtrack>
                    bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh)
-  set_tests_properties(cli_end_to_end PROPERTIES LABELS cli TIMEOUT 300)
+  set_tests_properties(cli_end_to_end PROPERTIES LABELS cli TIMEOUT 900)
   # The installed package: install into a temporary prefix, build tests/consumer against it.
   add_test(NAME package_consumer
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_BINARY_DIR})

@@ -297,10 +297,6 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
   return result;
 }
 
-}  // namespace mbtrack
-
-namespace mbtrack {
-
 HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8>>& colour,
                                                     const std::vector<Image<float>>& depth_mm) {
   CheckImages(colour, depth_mm);

@@ -12,6 +12,7 @@
 #     types:  --object auto on every sequence (Table 3)
 #     real-auto: 19 and 21 x {2, 4, 8} views, hope, started by --init auto (no ground truth)
 #     paper-sizes: the paper's large box (77 x 129 x 156) and cylinder (r 55, h 128), {2, 8} views
+#     seeds: 3 objects x sequences of seeds 2 and 3 x {2, 8} views x both methods, 64 x 40
 #     timing: the synthetic cuboid, 1/2/4/8 views, 64 x 40, 2 threads, 3 interleaved rounds
 #             (run it on a quiet machine: its last column is what it is for)
 set -euo pipefail
@@ -29,10 +30,11 @@ view_list() {  # the first N views of the ring order (opposite pairs first)
   echo "$list"
 }
 
-synth() {  # object [sizes a,b,c] -> folder
-  local dir="$out/synth-$1${2:+-$2}"
+synth() {  # object [sizes a,b,c] -> folder (seed $SEED, default 1)
+  local seed="${SEED:-1}"
+  local dir="$out/synth-$1${2:+-$2}${SEED:+-seed$SEED}"
   if [ ! -f "$dir/groundtruth.jsonl" ]; then
-    "$mbtrack" synth --object "$1" ${2:+--object-size "$2"} --views 8 --frames "$frames" --seed 1 --out "$dir" > /dev/null
+    "$mbtrack" synth --object "$1" ${2:+--object-size "$2"} --views 8 --frames "$frames" --seed "$seed" --out "$dir" > /dev/null
   fi
   echo "$dir"
 }
@@ -105,6 +107,15 @@ case "$what" in
       dir="$(synth "$object" "$size")"
       for views in 2 8; do
         for method in hope hand-only; do run "synth-$object-$size" "$dir" "$object" "$views" "$method" 64 40; done
+      done
+    done ;;
+  seeds)
+    for seed in 2 3; do
+      for object in ellipsoid cuboid cylinder; do
+        dir="$(SEED=$seed synth "$object")"
+        for views in 2 8; do
+          for method in hope hand-only; do run "synth-$object-seed$seed" "$dir" "$object" "$views" "$method" 64 40; done
+        done
       done
     done ;;
   timing)

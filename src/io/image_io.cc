@@ -30,6 +30,11 @@ void WritePngOrThrow(const std::string& path, const cv::Mat& image) {
 
 }  // namespace
 
+void WriteGreyPng(const std::string& path, const Image<std::uint8_t>& image) {
+  const cv::Mat m(image.height(), image.width(), CV_8UC1, const_cast<std::uint8_t*>(image.row(0)));
+  WritePngOrThrow(path, m);
+}
+
 void WriteDepthPng(const std::string& path, const Image<float>& depth_mm) {
   cv::Mat m(depth_mm.height(), depth_mm.width(), CV_16UC1);
   for (int y = 0; y < depth_mm.height(); ++y) {

@@ -1,7 +1,5 @@
 #include "mbtrack/io/multiview.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -102,20 +100,6 @@ void CheckImageSize(const std::string& path, int w, int h, const Intrinsics& k) 
     throw std::runtime_error(path + ": image is " + SizeText(w, h) + ", its camera is " +
                              SizeText(k.width, k.height));
   }
-}
-
-// 8-bit single-channel PNG of raw label values (the data's label/ images).
-void WriteGreyPng(const std::string& path, const Image<std::uint8_t>& image) {
-  const cv::Mat m(image.height(), image.width(), CV_8UC1, const_cast<std::uint8_t*>(image.row(0)));
-  std::vector<std::uint8_t> png;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", m, png);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot encode PNG: " + e.what());
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot encode PNG");
-  WritePngBytes(path, png);
 }
 
 void MakeFolder(const fs::path& p) {

@@ -32,6 +32,9 @@ struct Rgb {
 };
 std::vector<Rgb> LabelPalette(const std::vector<LabelInfo>& labels);
 
+/// Writes an 8-bit single-channel PNG of the raw values (e.g. label images of a dataset).
+void WriteGreyPng(const std::string& path, const Image<std::uint8_t>& image);
+
 /// Writes labels as a colour PNG using `palette` (indexed by label).
 void WriteLabelPng(const std::string& path, const Image<std::uint8_t>& labels,
                    const std::vector<Rgb>& palette);

@@ -33,6 +33,7 @@ struct Run {
   std::vector<PoseRecord> records;
   std::vector<double> objective;  // per frame
   std::vector<std::vector<Primitive>> primitives;  // per frame, for overlays
+  std::vector<LabelInfo> labels;                   // of the model, for overlays
   double cues_seconds = 0, search_seconds = 0;
   int lost = 0;
 };
@@ -128,6 +129,7 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
     Run run;
     run.type = types[t] ? ObjectShapeName(*types[t]) : "none";
     HandObjectTracker tracker(cameras, hand, types[t], o.tracker, skin, o.threads);
+    run.labels = tracker.decoder().Labels();
     std::vector<double> start = hand_start;
     if (types[t] && o.init_groundtruth) {
       const auto object_start = ObjectStartParams(first.objects[0], *types[t]);
@@ -198,22 +200,25 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   WritePoseRecords(o.poses_path, kept.records);
 
   if (!o.overlay_dir.empty()) {
-    HandObjectTracker labels_of(cameras, hand, types[best], o.tracker, skin, 1);
-    const std::vector<Rgb> palette = LabelPalette(labels_of.decoder().Labels());
+    // One writer per view; each multiframe read once.
+    const std::vector<Rgb> palette = LabelPalette(kept.labels);
+    std::vector<std::unique_ptr<OverlayWriter>> overlays;
     for (size_t v = 0; v < cameras.size(); ++v) {
       const std::string dir = (std::filesystem::path(o.overlay_dir) / reader.rig().names[v]).string();
-      OverlayWriter overlay(dir, cameras[v], palette);
-      for (int i = 0; i < n; ++i) {
-        const MultiViewFrame frame = reader.Read(i);
+      overlays.push_back(std::make_unique<OverlayWriter>(dir, cameras[v], palette));
+    }
+    for (int i = 0; i < n; ++i) {
+      const MultiViewFrame frame = reader.Read(i);
+      for (size_t v = 0; v < cameras.size(); ++v) {
         std::array<Eigen::Vector3d, kHandKeypoints> kp;
         for (int k = 0; k < kHandKeypoints; ++k) kp[k] = cameras[v].cam_from_world * kept.records[i].hands[0].keypoints_mm[k];
         char caption[128];
         std::snprintf(caption, sizeof caption, "frame %d  %s  %s  O=%.3f", frame.index, reader.rig().names[v].c_str(),
                       kept.type.c_str(), kept.objective[i]);
-        overlay.Write({&frame.color[v], nullptr, kept.primitives[i], kp, caption});
+        overlays[v]->Write({&frame.color[v], nullptr, kept.primitives[i], kp, caption});
       }
-      overlay.Finish();
     }
+    for (auto& overlay : overlays) overlay->Finish();
   }
   return summary;
 }

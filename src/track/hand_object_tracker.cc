@@ -113,24 +113,22 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
   }
   decoder_ = MakeDecoder(hand_, object_, options_);
   bounds_ = decoder_->ParamBounds();
-  EdgeSkinObjective::Penalty penalty = [this](std::span<const double> params) {
-    HandKinematics k;
-    hand_.Compute(params.first(kHandParams), &k);
-    double w = penetration_.SelfMm(k);
-    if (object_) {
-      w = std::max(w, penetration_.ObjectMm(k, ObjectGeometry::FromParams(*object_, params.subspan(kHandParams))));
-    }
-    return w;
-  };
   EdgeSkinObjectiveOptions objective = options_.objective;
   if (options_.cues == HandObjectCues::kDepth) objective.lambda = 0;
-  objective_ = std::make_unique<EdgeSkinObjective>(decoder_, &team_, objective, std::move(penalty));
+  const auto penalty = [this](std::span<const double> params) { return Penetration(params); };
+  objective_ = std::make_unique<EdgeSkinObjective>(decoder_, &team_, objective, penalty);
   hand_decoder_ = MakeDecoder(hand_, std::nullopt, options_);
-  hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, &team_, objective, [this](std::span<const double> p) {
-    HandKinematics k;
-    hand_.Compute(p, &k);
-    return penetration_.SelfMm(k);
-  });
+  hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, &team_, objective, penalty);
+}
+
+double HandObjectTracker::Penetration(std::span<const double> params) const {
+  HandKinematics k;
+  hand_.Compute(params.first(kHandParams), &k);
+  double w = penetration_.SelfMm(k);
+  if (object_ && static_cast<int>(params.size()) > kHandParams) {
+    w = std::max(w, penetration_.ObjectMm(k, ObjectGeometry::FromParams(*object_, params.subspan(kHandParams))));
+  }
+  return w;
 }
 
 void HandObjectTracker::SetPose(std::span<const double> params) {
@@ -383,7 +381,7 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
   // then everything together from there.
   if (object_) {
     Bounds bounds = bounds_;
-    for (int i = 0; i < kHandParams; ++i) bounds.lower[i] = bounds.upper[i] = params[i];
+    FreezeHand(&bounds, 0, params);
     const Eigen::Vector3d centre(params[0], params[1], params[2]);
     for (int i = 0; i < 3; ++i) {
       bounds.lower[kHandParams + i] = centre[i] - kObjectSearchRadiusMm;

@@ -131,6 +131,9 @@ class HandObjectTracker {
 
  private:
   std::vector<double> Spreads() const;
+  // W of Eq. 1, mm: self-penetration, and with an object's parameters after the hand's, its
+  // penetration by the hand (model/penetration.h). Called from the team's threads.
+  double Penetration(std::span<const double> params) const;
   void CheckImages(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm) const;
   // Sets `objective`'s observations: view v's cues over rois[v] (window and tile).
   void Observe(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm,

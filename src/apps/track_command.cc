@@ -4,12 +4,15 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdarg>
 #include <cstdio>
 #include <memory>
+#include <set>
 #include <stdexcept>
 
 #include "mbtrack/apps/cli.h"
 #include "mbtrack/apps/hand_object_command.h"
+#include "mbtrack/apps/manifest_track.h"
 #include "mbtrack/io/frame_tracker.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
@@ -28,6 +31,96 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+
+// printf into a string.
+[[gnu::format(printf, 2, 3)]] void Appendf(std::string* out, const char* format, ...) {
+  char buffer[1024];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer, sizeof buffer, format, args);
+  va_end(args);
+  *out += buffer;
+}
+
+// The settled options of one `mbtrack track` invocation, for any sequence folder.
+struct TrackCommand {
+  TrackOptions single;           // one or two hands on a depth (+ colour) sequence
+  HandObjectTrackOptions multi;  // a multi-view folder (its input, poses and overlay left empty)
+  bool multiview_flags = false;  // --views, --object or --cues given
+  std::string cues_name;
+};
+
+// Tracks one sequence folder with the command's options; returns the lines `track` prints.
+std::string TrackSequence(const TrackCommand& c, const std::string& input, const std::string& poses,
+                          const std::string& overlay, bool progress_bar) {
+  std::string report;
+  if (IsMultiViewFolder(input)) {
+    HandObjectTrackOptions h = c.multi;
+    h.input_dir = input;
+    h.poses_path = poses;
+    h.overlay_dir = overlay;
+    const HandObjectTrackSummary s = RunHandObjectTrack(h);
+    Appendf(&report, "frames: %d\nviews: %d\ncues: %s\nobject_type: %s\nlost: %d\nposes: %s\n", s.frames, s.views,
+            c.cues_name.c_str(), s.object_type.c_str(), s.lost, poses.c_str());
+    if (!s.keypoint_fit.empty()) Appendf(&report, "start_keypoint_fit: %s\n", s.keypoint_fit.c_str());
+    for (const auto& [type, e] : s.mean_objective) {
+      Appendf(&report, "mean_objective_%s: %.4f\nframes_best_explained_pct_%s: %.1f\n", type.c_str(), e,
+              type.c_str(), s.frames_best_pct.at(type));
+    }
+    const double per_frame = 1000.0 / std::max(s.frames, 1);
+    Appendf(&report, "ms_per_frame_cues: %.1f\nms_per_frame_search: %.1f\nseconds_per_frame: %.3f\n",
+            s.cues_seconds * per_frame, s.search_seconds * per_frame, s.seconds_per_frame);
+    if (!overlay.empty()) Appendf(&report, "overlay: %s\n", overlay.c_str());
+    return report;
+  }
+  if (c.multiview_flags) {
+    throw std::invalid_argument("--views, --object and --cues need a multi-view folder (one with cameras.json)");
+  }
+  TrackOptions o = c.single;
+  o.input_dir = input;
+  o.poses_path = poses;
+  o.overlay_path = overlay;
+  const TrackSummary s = RunTrack(o, [progress_bar](int done, int total) {
+    if (!progress_bar) return;
+    const int width = 30, filled = width * done / std::max(total, 1);
+    std::fprintf(stderr, "\r[%.*s%*s] %d/%d", filled, "##############################", width - filled, "", done,
+                 total);
+    if (done == total) std::fprintf(stderr, "\n");
+  });
+  for (const std::string& w : s.unreadable_frames) {
+    std::fprintf(stderr, "mbtrack: warning: %s (skipped)\n", w.c_str());
+  }
+  Appendf(&report, "frames: %d\nframes_with_pose: %d\nlost: %d\ninitializations: %d\nposes: %s\n", s.frames,
+          s.with_pose, s.lost, s.initializations, poses.c_str());
+  if (!s.unreadable_frames.empty()) Appendf(&report, "unreadable_frames: %zu\n", s.unreadable_frames.size());
+  if (!overlay.empty()) Appendf(&report, "overlay: %s\noverlay_codec: %s\n", overlay.c_str(), s.overlay_codec.c_str());
+  if (s.hand_size) {
+    Appendf(&report, "hand_size_scale: %.3f\nhand_size_palm_width: %.3f\nhand_size_finger_length: %.3f\n",
+            s.hand_size->scale, s.hand_size->palm_width, s.hand_size->finger_length);
+  }
+  const double per_frame = 1000.0 / std::max(s.frames, 1);
+  Appendf(&report, "ms_per_frame_skin: %.1f\nms_per_frame_segmentation: %.1f\nms_per_frame_search: %.1f\n",
+          s.skin_seconds * per_frame, s.segmentation_seconds * per_frame, s.search_seconds * per_frame);
+  Appendf(&report, "end_to_end_frames_per_second: %.1f\nframes_per_second: %.1f\n", s.end_to_end_frames_per_second(),
+          s.frames_per_second());
+  return report;
+}
+
+// The options given that shape the results, as "--name value" in a fixed order: not where the
+// inputs and outputs are, nor the thread count (results do not depend on it), nor how a dataset
+// run is split.
+std::string ResultSettings(const CLI::App& track) {
+  static const std::set<std::string> kPlacement = {"--input", "--out",   "--overlay", "--threads",
+                                                   "--manifest", "--shard", "--resume"};
+  std::string settings;
+  for (const CLI::Option* opt : track.get_options()) {
+    const std::string name = opt->get_name();
+    if (opt->count() == 0 || kPlacement.count(name) || name.rfind("--", 0) != 0) continue;
+    settings += (settings.empty() ? "" : " ") + name;
+    for (const std::string& v : opt->results()) settings += " " + v;
+  }
+  return settings.empty() ? "defaults" : settings;
+}
 
 }  // namespace
 
@@ -133,10 +226,12 @@ void RegisterTrackCommands(CLI::App* app) {
       TileComparisonOptions{}.skin_without_depth_unknown ? "unknown" : "background");
   CLI::App* track =
       app->add_subcommand("track", "Track one hand, or two interacting hands, through a depth (+ colour) sequence");
-  track->add_option("--input", o->input_dir, "Sequence folder")->required();
-  track->add_option("--out", o->poses_path, "Output poses, JSON lines")->required();
+  track->add_option("--input", o->input_dir, "Sequence folder (depth + colour, NYU, or multi-view with cameras.json)");
+  track->add_option("--out", o->poses_path, "Output poses, JSON lines (with --manifest: the output folder)")
+      ->required();
   track->add_option("--format", o->format, "mbtrack | nyu");
-  track->add_option("--overlay", o->overlay_path, "Overlay video (.mp4/.avi) or folder of PNGs");
+  track->add_option("--overlay", o->overlay_path,
+                    "Overlay video (.mp4/.avi) or folder of PNGs (with --manifest: its name in each output folder)");
   track->add_option("--particles", o->tracker.particles, "PSO particles");
   track->add_option("--generations", o->tracker.generations, "PSO generations");
   track->add_option("--threads", o->threads, "Threads (0 = all cores)");
@@ -211,47 +306,46 @@ void RegisterTrackCommands(CLI::App* app) {
                     "Multi-view folders: weight of the edge term (attachment A: 0.02)");
   track->add_option("--penetration-weight", hand_object->objective.lambda_k,
                     "Multi-view folders: weight of the interpenetration W, per mm (attachment A: 0.1)");
-  track->callback([o, init, track, init_box, nearest, calibrate, skin_without_depth, views, object, hand_object, cues] {
-    if (IsMultiViewFolder(o->input_dir)) {
-      HandObjectTrackOptions h;
-      h.input_dir = o->input_dir;
-      h.poses_path = o->poses_path;
-      h.overlay_dir = o->overlay_path;
-      h.views = *views;
-      h.object = *object;
-      h.hand_spec_path = o->hand_spec_path;
-      h.skin_model_path = o->skin_model_path;
-      h.threads = o->threads;
-      h.max_frames = o->max_frames;
-      h.tracker = *hand_object;
-      h.tracker.cues = ParseHandObjectCues(*cues);
-      if (track->count("--particles")) h.tracker.particles = o->tracker.particles;
-      if (track->count("--generations")) h.tracker.generations = o->tracker.generations;
-      if (track->count("--tile")) h.tracker.tile = o->tracker.tile;
-      if (track->count("--seed")) h.tracker.seed = o->tracker.seed;
-      // Multi-view folders start from the ground truth unless --init auto asks otherwise.
-      if (track->count("--init") && *init != "groundtruth" && *init != "auto") {
-        throw std::invalid_argument("--init must be auto or groundtruth, got \"" + *init + "\"");
-      }
-      h.init_groundtruth = track->count("--init") == 0 || *init == "groundtruth";
-      if (o->side == "left" || o->side == "right") h.side = ParseSideName(o->side, "--side");
-      const HandObjectTrackSummary s = RunHandObjectTrack(h);
-      std::printf("frames: %d\nviews: %d\ncues: %s\nobject_type: %s\nlost: %d\nposes: %s\n", s.frames, s.views,
-                  cues->c_str(), s.object_type.c_str(), s.lost, o->poses_path.c_str());
-      if (!s.keypoint_fit.empty()) std::printf("start_keypoint_fit: %s\n", s.keypoint_fit.c_str());
-      for (const auto& [type, e] : s.mean_objective) {
-        std::printf("mean_objective_%s: %.4f\nframes_best_explained_pct_%s: %.1f\n", type.c_str(), e, type.c_str(),
-                    s.frames_best_pct.at(type));
-      }
-      const double per_frame = 1000.0 / std::max(s.frames, 1);
-      std::printf("ms_per_frame_cues: %.1f\nms_per_frame_search: %.1f\nseconds_per_frame: %.3f\n",
-                  s.cues_seconds * per_frame, s.search_seconds * per_frame, s.seconds_per_frame);
-      if (!o->overlay_path.empty()) std::printf("overlay: %s\n", o->overlay_path.c_str());
-      return;
+  auto manifest = std::make_shared<ManifestTrackOptions>();
+  auto shard = std::make_shared<std::string>("1/1");
+  track->add_option("--manifest", manifest->manifest_path,
+                    "Dataset manifest: one sequence folder per line, each tracked into OUT/<its name>/ "
+                    "(--out is then a folder; docs/datasets.md)");
+  track->add_option("--shard", *shard, "With --manifest: track only shard I of N, e.g. 3/8 (a job array's task)");
+  track->add_flag("--resume", manifest->resume,
+                  "With --manifest: skip the sequences already finished with the same settings");
+  track->callback([o, init, track, init_box, nearest, calibrate, skin_without_depth, views, object, hand_object, cues,
+                   manifest, shard] {
+    if (manifest->manifest_path.empty() == o->input_dir.empty()) {
+      throw std::invalid_argument("track needs --input (one sequence) or --manifest (a dataset), not both");
     }
-    if (track->count("--views") || track->count("--object") || track->count("--cues")) {
-      throw std::invalid_argument("--views, --object and --cues need a multi-view folder (one with cameras.json)");
+    if (manifest->manifest_path.empty() && (track->count("--shard") || manifest->resume)) {
+      throw std::invalid_argument("--shard and --resume go with --manifest");
     }
+    TrackCommand c;
+    c.multiview_flags = track->count("--views") || track->count("--object") || track->count("--cues");
+    c.cues_name = *cues;
+    // Multi-view folders (attachment A).
+    HandObjectTrackOptions& h = c.multi;
+    h.views = *views;
+    h.object = *object;
+    h.hand_spec_path = o->hand_spec_path;
+    h.skin_model_path = o->skin_model_path;
+    h.threads = o->threads;
+    h.max_frames = o->max_frames;
+    h.tracker = *hand_object;
+    h.tracker.cues = ParseHandObjectCues(*cues);
+    if (track->count("--particles")) h.tracker.particles = o->tracker.particles;
+    if (track->count("--generations")) h.tracker.generations = o->tracker.generations;
+    if (track->count("--tile")) h.tracker.tile = o->tracker.tile;
+    if (track->count("--seed")) h.tracker.seed = o->tracker.seed;
+    if (*init != "groundtruth" && *init != "auto") {
+      throw std::invalid_argument("--init must be auto or groundtruth, got \"" + *init + "\"");
+    }
+    // Multi-view folders start from the ground truth unless --init auto asks otherwise.
+    h.init_groundtruth = track->count("--init") == 0 || *init == "groundtruth";
+    if (o->side == "left" || o->side == "right") h.side = ParseSideName(o->side, "--side");
+    // Depth sequences (attachments B and C).
     if (*calibrate != "on" && *calibrate != "off") {
       throw std::invalid_argument("--calibrate-size must be on or off, got \"" + *calibrate + "\"");
     }
@@ -281,42 +375,34 @@ void RegisterTrackCommands(CLI::App* app) {
       o->tracker.segmentation.selection.init_box = std::array<double, 4>{b[0], b[1], b[2], b[3]};
     }
     if (*nearest) o->tracker.segmentation.selection.mode = HandSelectionMode::kNearest;
-    if (*init == "auto") {
-      o->init = TrackInit::kAuto;
-    } else if (*init == "groundtruth") {
-      o->init = TrackInit::kGroundTruth;
-    } else {
-      throw std::invalid_argument("--init must be auto or groundtruth, got \"" + *init + "\"");
+    o->init = *init == "auto" ? TrackInit::kAuto : TrackInit::kGroundTruth;
+    c.single = *o;
+
+    if (manifest->manifest_path.empty()) {
+      std::fputs(TrackSequence(c, o->input_dir, o->poses_path, o->overlay_path, isatty(fileno(stderr))).c_str(),
+                 stdout);
+      return;
     }
-    const bool tty = isatty(fileno(stderr));
-    const TrackSummary s = RunTrack(*o, [tty](int done, int total) {
-      if (!tty) return;
-      const int width = 30, filled = width * done / std::max(total, 1);
-      std::fprintf(stderr, "\r[%.*s%*s] %d/%d", filled, "##############################",
-                   width - filled, "", done, total);
-      if (done == total) std::fprintf(stderr, "\n");
-    });
-    for (const std::string& w : s.unreadable_frames) {
-      std::fprintf(stderr, "mbtrack: warning: %s (skipped)\n", w.c_str());
+    ManifestTrackOptions m = *manifest;
+    m.out_dir = o->poses_path;
+    m.overlay_name = o->overlay_path;
+    m.shard = ParseShard(*shard);
+    m.settings = ResultSettings(*track);
+    const ManifestSummary summary = RunManifestTrack(
+        m,
+        [&c](const std::string& input, const std::string& poses, const std::string& overlay) {
+          return TrackSequence(c, input, poses, overlay, false);
+        },
+        [](const ManifestRow& row, int done, int total) {
+          std::printf("[%d/%d] %s: %s%s%s\n", done, total, row.name.c_str(), ManifestOutcomeName(row.outcome),
+                      row.error.empty() ? "" : ": ", row.error.c_str());
+          std::fflush(stdout);
+        });
+    std::fputs(FormatManifestSummary(summary).c_str(), stdout);
+    if (summary.Count(ManifestOutcome::kFailed) > 0) {
+      throw std::runtime_error(std::to_string(summary.Count(ManifestOutcome::kFailed)) + " of " +
+                               std::to_string(summary.rows.size()) + " sequences failed (see the table above)");
     }
-    std::printf("frames: %d\nframes_with_pose: %d\nlost: %d\ninitializations: %d\nposes: %s\n",
-                s.frames, s.with_pose, s.lost, s.initializations, o->poses_path.c_str());
-    if (!s.unreadable_frames.empty()) {
-      std::printf("unreadable_frames: %zu\n", s.unreadable_frames.size());
-    }
-    if (!o->overlay_path.empty()) {
-      std::printf("overlay: %s\noverlay_codec: %s\n", o->overlay_path.c_str(), s.overlay_codec.c_str());
-    }
-    if (s.hand_size) {
-      std::printf("hand_size_scale: %.3f\nhand_size_palm_width: %.3f\nhand_size_finger_length: %.3f\n",
-                  s.hand_size->scale, s.hand_size->palm_width, s.hand_size->finger_length);
-    }
-    const double per_frame = 1000.0 / std::max(s.frames, 1);
-    std::printf("ms_per_frame_skin: %.1f\nms_per_frame_segmentation: %.1f\nms_per_frame_search: %.1f\n",
-                s.skin_seconds * per_frame, s.segmentation_seconds * per_frame,
-                s.search_seconds * per_frame);
-    std::printf("end_to_end_frames_per_second: %.1f\nframes_per_second: %.1f\n",
-                s.end_to_end_frames_per_second(), s.frames_per_second());
   });
 }
 

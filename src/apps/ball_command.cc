@@ -1020,7 +1020,7 @@ void RegisterBallCommands(CLI::App* app) {
 
   auto exp = std::make_shared<BallExperimentsCommandOptions>();
   CLI::App* x = ball->add_subcommand("experiments", "Reproduce paper D's experiments");
-  x->add_option("--out", exp->out_dir, "Output folder (table, runs.csv, PNG plots)");
+  x->add_option("--out", exp->out_dir, "Output folder (table, runs.csv, PNG plots; default out/ball, the committed ones: --out docs/ball)");
   x->add_option("--repetitions", exp->repetitions, "Repetitions per noise level");
   x->add_option("--seed", exp->seed, "Seed of scenes, throws and noise");
   x->add_option("--threads", exp->threads, "Parallel fits (default all cores)");

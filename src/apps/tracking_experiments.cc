@@ -475,13 +475,13 @@ void RegisterTrackingExperimentsCommand(CLI::App* bench) {
   cmd->add_option("--experiment", o->experiment,
                   "all | budget | distance | noise | viewpoint | init | baseline | collision (the last two: --hands 2)");
   cmd->add_option("--hands", o->hands, "1 (paper B) or 2 (paper C)");
-  cmd->add_option("--out", o->out_dir, "Folder for results.md and the PNG plots (default docs/tracking, two hands docs/two_hands)");
+  cmd->add_option("--out", o->out_dir, "Folder for results.md and the PNG plots (default out/tracking, two hands out/two_hands; the committed tables: --out docs/tracking, docs/two_hands)");
   cmd->add_option("--frames", o->frames, "Frames per sequence");
   cmd->add_option("--repetitions", o->repetitions, "Sequences per configuration");
   cmd->add_option("--threads", o->threads, "Threads (0 = all cores)");
   cmd->add_flag("--depth-only", o->depth_only, "Ignore colour (segment by depth)");
   cmd->callback([o, cmd] {
-    if (o->hands == 2 && cmd->count("--out") == 0) o->out_dir = "docs/two_hands";
+    if (o->hands == 2 && cmd->count("--out") == 0) o->out_dir = "out/two_hands";
     RunTrackingExperiments(*o);
   });
 }

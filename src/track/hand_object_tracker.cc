@@ -22,6 +22,15 @@ using Clock = std::chrono::steady_clock;
 constexpr int kMinSkinPixels = 100;
 constexpr double kObjectSearchRadiusMm = 200;
 constexpr double kObjectSearchMaxSizeMm = 160;
+// Every search of a frame draws its own reproducible streams (SearchSeed, two per search: the
+// population's and the PSO's): these number them. The automatic start screens hand orientations
+// relative to two views (kScreenSearch + 0, + 1), refines the best (kRefineSearch), then looks
+// for the object (kObjectSearch) and refines both (kJointSearch).
+constexpr int kTrackSearch = 0;
+constexpr int kScreenSearch = 100;
+constexpr int kRefineSearch = 102;
+constexpr int kObjectSearch = 103;
+constexpr int kJointSearch = 104;
 double MsSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
@@ -286,7 +295,7 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
 
   t0 = Clock::now();
   const std::int64_t before = objective_->evaluations();
-  result.params = Search(*objective_, bounds_, pose_, Spreads(), options_.generations, 0, &result.terms.total);
+  result.params = Search(*objective_, bounds_, pose_, Spreads(), options_.generations, kTrackSearch, &result.terms.total);
   result.evaluations = objective_->evaluations() - before;
   Finish(&result);
   result.search_ms = MsSince(t0);
@@ -368,13 +377,13 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
   for (int s = 0; s < (side_view > 0 ? 2 : 1); ++s) {
     const int v = s == 0 ? 0 : side_view;
     const Eigen::Quaterniond frame(cameras_[v].cam_from_world.linear().transpose());
-    ScreenHandStarts(*hand_objective_, hand_bounds, init, none, 0, hand_.side(), palm, options_.seed, 100 + s, 0,
+    ScreenHandStarts(*hand_objective_, hand_bounds, init, none, 0, hand_.side(), palm, options_.seed, kScreenSearch + s, 0,
                      &starts, frame);
   }
   const bool free_hand[1] = {true};
   const HandStart hand = RefineHandStarts(
       std::move(starts), [this](int) -> BatchObjective& { return *hand_objective_; }, hand_bounds, init,
-      options_.seed, 102, free_hand);
+      options_.seed, kRefineSearch, free_hand);
   std::vector<double> params = hand.params;
 
   // 3. The object: searched from a uniform population around the palm with the hand held,
@@ -399,8 +408,8 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
     }
     Observe(colour, depth_mm, rois, objective_.get());
     double score = 0;
-    joint = Search(*objective_, bounds, {}, {}, 3 * options_.generations, 103, &score);
-    params = Search(*objective_, bounds_, joint, Spreads(), options_.generations, 104, &score);
+    joint = Search(*objective_, bounds, {}, {}, 3 * options_.generations, kObjectSearch, &score);
+    params = Search(*objective_, bounds_, joint, Spreads(), options_.generations, kJointSearch, &score);
   }
   // 4. The final observation around the solution, as Track would have it.
   for (int v = 0; v < views; ++v) rois[v] = RoiAround(v, params);

@@ -17,6 +17,16 @@ namespace {
 // The verdict ignores observed pixels more than this beyond the fitted wrist (the forearm).
 constexpr double kVerdictForearmMarginMm = 5.0;
 
+// Every search of a frame draws its own reproducible streams, SearchSeed(seed, frame, number):
+// these are the numbers. A tracking search draws its population from stream number +
+// kPopulationStream; a start screens side model m's orientations as searches kScreenSearch * m
+// and refines the best as kStartSearch.
+constexpr int kTrackSearch = 0;
+constexpr int kPopulationStream = 999;
+constexpr int kStartSearch = 1000;
+constexpr int kScreenSearch = 100;
+constexpr int kSizeCalibrationSearch = 2000;
+
 }  // namespace
 
 const char* TrackStatusName(TrackStatus status) {
@@ -141,7 +151,7 @@ HandTracker::Params HandTracker::Optimize(SideModel& m, std::span<const double> 
   const bool free_hand[1] = {true};
   const std::vector<double> best =
       SearchHands(*m.objective, HandModel::ParamBounds(), options_, center, HandSpreads(options_, 1, spread_scale),
-                  generations, SearchSeed(options_.seed, frame_, search + 999), SearchSeed(options_.seed, frame_, search),
+                  generations, SearchSeed(options_.seed, frame_, search + kPopulationStream), SearchSeed(options_.seed, frame_, search),
                   free_hand, best_score);
   Params p;
   std::copy(best.begin(), best.end(), p.begin());
@@ -150,7 +160,7 @@ HandTracker::Params HandTracker::Optimize(SideModel& m, std::span<const double> 
 
 void HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* result, int* model_index) {
   const Bounds bounds = HandModel::ParamBounds();
-  const std::uint64_t seed = SearchSeed(options_.seed, frame_, 1000);
+  const std::uint64_t seed = SearchSeed(options_.seed, frame_, kStartSearch);
   std::vector<HandStart> starts;
   // Until a verified start has chosen the side, side_auto tries both.
   const int sides = side_decided_ ? 1 : static_cast<int>(models_.size());
@@ -162,12 +172,12 @@ void HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* resul
         seg.centroid_mm + seg.centroid_mm.normalized() * model.scaled_spec().palm.half_thickness_mm;
     const auto open = HandModel::OpenPalmPose(centre, model.side());
     ScreenHandStarts(*models_[index].objective, bounds, options_, open, 0, model.side(), centre, seed,
-                     100 * index, index, &starts);
+                     kScreenSearch * index, index, &starts);
   }
   const bool free_hand[1] = {true};
   const HandStart best = RefineHandStarts(
       std::move(starts), [this](int model) -> BatchObjective& { return *models_[model].objective; }, bounds,
-      options_, seed, 1000, free_hand);
+      options_, seed, kStartSearch, free_hand);
   std::copy(best.params.begin(), best.params.end(), result->params.begin());
   result->objective = best.score;
   *model_index = best.model;
@@ -180,7 +190,7 @@ void HandTracker::CalibrateSize(HandTrackResult* result) {
       {tile_camera_, ObservationTile::FromImages(tile_depth_mm_, tile_skin_), result->params});
   if (static_cast<int>(calibration_frames_.size()) < o.frames) return;
   const HandSizeEstimate estimate = EstimateHandSize(base_spec_, model().side(), calibration_frames_, options_, o,
-                                                     &team_, SearchSeed(options_.seed, frame_, 2000));
+                                                     &team_, SearchSeed(options_.seed, frame_, kSizeCalibrationSearch));
   const HandSpec spec = ResizeHandSpec(base_spec_, estimate.size);
   for (SideModel& m : models_) m = MakeSideModel(HandModel(spec, m.decoder->model().side()));
   // This frame's refit at the new size (the kept frames' last) is its pose, on its tile.
@@ -231,7 +241,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     double box[4];
     if (!ProjectedBox(prims, camera_, box)) std::copy(seg.box, seg.box + 4, box);
     SetObservation(seg, box);
-    result.params = Optimize(models_[active_], *pose_, 1.0, options_.generations, 0, &result.objective);
+    result.params = Optimize(models_[active_], *pose_, 1.0, options_.generations, kTrackSearch, &result.objective);
     result.quality = Measure(active(), result.params);
     const bool doubtful = JudgeFit(result.quality, options_.verdict) != FitVerdict::kGood;
     // A fit that stays doubtful while the hand is in view: start again around where it is, and

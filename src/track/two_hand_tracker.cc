@@ -19,6 +19,21 @@ using Clock = std::chrono::steady_clock;
 // Pixels around a tracked hand's silhouette that the skin blob's dilation (5 px) may cover.
 constexpr int kExplainedMarginPx = 7;
 
+// Every search of a frame draws its own reproducible streams, SearchSeed(seed, frame, number):
+// these are the numbers. A start of both hands numbers its searches from kStartSearch times
+// 1 + the side assignment tried; a search's population is drawn from stream
+// kPopulationStream + its number, its PSO from the number itself.
+constexpr int kTrackSearch = 0;
+constexpr int kStartSearch = 1000;   // + 0: the nearer hand, + kSecondHand, + kJointRefine
+constexpr int kSecondHand = 100;
+constexpr int kJointRefine = 200;
+constexpr int kRecoverSearch = 3000;  // the lost hand, + kSecondHand: the other alone, + kJointRefine
+constexpr int kPopulationStream = 100000;
+
+// Where a hand waits while it is out of view or the other is initialized: far to the side of
+// and behind every view of the camera frame (|x| <= 5000 mm is the position bound).
+constexpr double kParkedPalmMm[3] = {4900, 0, 200};
+
 std::span<const double> Hand(std::span<const double> p, int hand) {
   return p.subspan(hand * kHandParams, kHandParams);
 }
@@ -52,8 +67,7 @@ bool SplitCentroids(const HandSegmentation& seg, const Camera& camera, const dou
 }  // namespace
 
 std::array<double, kHandParams> ParkedHandPose(Side side) {
-  // Far to the side of and behind every view of the camera frame (|x| <= 5000 is the bound).
-  return HandModel::OpenPalmPose(Eigen::Vector3d(4900, 0, 200), side);
+  return HandModel::OpenPalmPose(Eigen::Vector3d(kParkedPalmMm[0], kParkedPalmMm[1], kParkedPalmMm[2]), side);
 }
 
 std::string TwoHandTrackerOptions::Validate() const {
@@ -154,7 +168,7 @@ TwoHandTracker::Params TwoHandTracker::Search(const Params& center, const Bounds
   }
   const std::vector<double> best =
       SearchHands(*objective_, bounds, options_.search, center, spread, generations,
-                  SearchSeed(options_.search.seed, frame_, 100000 + search),
+                  SearchSeed(options_.search.seed, frame_, kPopulationStream + search),
                   SearchSeed(options_.search.seed, frame_, search), free_hands, score);
   Params p;
   std::copy(best.begin(), best.end(), p.begin());
@@ -224,12 +238,12 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
       const auto parked = ParkedHandPose(models_[h].side());
       std::copy(parked.begin(), parked.end(), p.begin() + h * kHandParams);
     }
-    const int base = 1000 * (1 + assignment);
+    const int base = kStartSearch * (1 + assignment);
     double s = 0;
     p = InitializeHand(first, p, PalmBehind(centre[first], models_[first]), base, &s);
-    p = InitializeHand(1 - first, p, PalmBehind(centre[1 - first], models_[1 - first]), base + 100, &s);
+    p = InitializeHand(1 - first, p, PalmBehind(centre[1 - first], models_[1 - first]), base + kSecondHand, &s);
     const bool both[2] = {true, true};
-    p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.init_generations, base + 200, both, &s);
+    p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.init_generations, base + kJointRefine, both, &s);
     // Against the convention, an assignment must win by the margin; E itself is reported.
     const double ranked = k == 1 ? s * (1 + options_.side_prior_margin) : s;
     if (ranked < best_ranked) {
@@ -279,7 +293,7 @@ void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandT
     SetObservation(seg, box);
     Bounds bounds = decoder_->ParamBounds();
     FreezeHand(&bounds, hand, parked);
-    p = Search(p, bounds, 1.0, options_.search.generations, 3100, tracked_hand, &s);
+    p = Search(p, bounds, 1.0, options_.search.generations, kRecoverSearch + kSecondHand, tracked_hand, &s);
     result->objective = s;
     result->hands[hand].status = TrackStatus::kNoHand;
     result->hands[other].status = TrackStatus::kTracked;
@@ -293,9 +307,9 @@ void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandT
   box[2] = std::max(box[2], regions[0].box[2]);
   box[3] = std::max(box[3], regions[0].box[3]);
   SetObservation(seg, box);
-  p = InitializeHand(hand, p, PalmBehind(centre, models_[hand]), 3000, &s);
+  p = InitializeHand(hand, p, PalmBehind(centre, models_[hand]), kRecoverSearch, &s);
   const bool both[2] = {true, true};
-  p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.generations, 3200, both, &s);
+  p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.generations, kRecoverSearch + kJointRefine, both, &s);
   result->objective = s;
   for (int h = 0; h < 2; ++h) {
     result->hands[h].status = h == hand ? TrackStatus::kInitialized : TrackStatus::kTracked;
@@ -351,7 +365,7 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
     double box[4];
     if (!HandsBox(previous_params, 0, 2, box)) std::copy(seg.box, seg.box + 4, box);
     SetObservation(seg, box);
-    const Params p = Search(previous_params, decoder_->ParamBounds(), 1.0, options_.search.generations, 0, both,
+    const Params p = Search(previous_params, decoder_->ParamBounds(), 1.0, options_.search.generations, kTrackSearch, both,
                             &result.objective);
     for (int h = 0; h < 2; ++h) {
       result.hands[h].status = TrackStatus::kTracked;

@@ -18,8 +18,9 @@ else
   echo "ok   ball_fit_3d"
 fi
 out="$("$MBTRACK" ball eval --fit "$ball/fit.json" --groundtruth "$ball/s/groundtruth.json" 2>&1)"
-if ! tail -n 1 <<<"$out" | grep -qE '^mean_trajectory_error_m: [0-9.]+$' ||
-   ! grep -q '^spin_error_rad_s: ' <<<"$out"; then
+# 3 cm observation noise, a short fit: the trajectory within 3 cm of the truth (8 mm measured).
+trajectory="$(tail -n 1 <<<"$out" | awk '/^mean_trajectory_error_m:/ {print $2}')"
+if ! awk -v e="$trajectory" 'BEGIN{exit !(e != "" && e < 0.03)}' || ! grep -q '^spin_error_rad_s: ' <<<"$out"; then
   echo "FAIL ball_eval: $out"; fail=1
 else
   echo "ok   ball_eval"
@@ -32,6 +33,11 @@ if ! tail -n 1 <<<"$out" | grep -qE '^mean_observation_error_px: [0-9.e-]+$'; th
 else
   echo "ok   ball_fit_2d"
 fi
+# Noise-free pixels, the scene known: the 3D trajectory from one camera within 1 cm (1 um measured).
+out="$("$MBTRACK" ball eval --fit "$ball/fit2d.json" --groundtruth "$ball/s/groundtruth.json" 2>&1)"
+trajectory="$(awk '/^mean_trajectory_error_m:/ {print $2}' <<<"$out")"
+if awk -v e="$trajectory" 'BEGIN{exit !(e != "" && e < 0.01)}'; then echo "ok   ball_fit_2d_accuracy ($trajectory m)"
+else echo "FAIL ball_fit_2d_accuracy: $out"; fail=1; fi
 expect_ok ball_plot_3d "$MBTRACK" ball plot --fit "$ball/fit.json" \
   --observations "$ball/s/observations3d.csv" --groundtruth "$ball/s/groundtruth.json" \
   --out "$ball/plot3d.png"

@@ -6,7 +6,9 @@ cam="$data/kinect_camera.json"
 expect_ok render_example "$MBTRACK" render --pose "$pose" --camera "$cam" --out "$tmp/d.png" --labels "$tmp/l.png"
 [ -s "$tmp/d.png" ] && [ -s "$tmp/l.png" ] || { echo "FAIL render_example: no PNGs"; fail=1; }
 out="$("$MBTRACK" demo --out "$tmp/demo" --frames 8 2>&1)"
-if grep -q "^mean_keypoint_error_mm: " <<<"$out" && [ -s "$tmp/demo/poses.jsonl" ] &&
+# The demo's error must be a number, and a good one (3.0 mm measured on these 8 frames).
+demo_error="$(grep -E '^mean_keypoint_error_mm: ' <<<"$out" | awk '{print $2}')"
+if awk -v e="$demo_error" 'BEGIN{exit !(e != "" && e + 0 == e && e < 6)}' && [ -s "$tmp/demo/poses.jsonl" ] &&
    [ -s "$tmp/demo/accuracy.txt" ] && [ -e "$tmp/demo/overlay.mp4" -o -d "$tmp/demo/overlay" ] &&
    [ "$(ls "$tmp/demo/model"/*.png 2>/dev/null | wc -l)" -eq 8 ]; then
   echo "ok   demo"

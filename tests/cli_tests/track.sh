@@ -7,6 +7,10 @@ expect_ok track_synth_two "$MBTRACK" synth --hands 2 --out "$two" --frames 3 --s
 
 expect_ok track_one "$MBTRACK" track --input "$one" --out "$one/poses.jsonl" --init groundtruth --threads 2
 [ "$(wc -l <"$one/poses.jsonl")" -eq 3 ] || { echo "FAIL track_one: pose lines"; fail=1; }
+# From the ground truth, three frames: 2.9 mm measured.
+error="$("$MBTRACK" eval --poses "$one/poses.jsonl" --groundtruth "$one/groundtruth.jsonl" | awk '/^mean_keypoint_error_mm:/ {print $2}')"
+if awk -v e="$error" 'BEGIN{exit !(e != "" && e < 6)}'; then echo "ok   track_one_accuracy ($error mm)"
+else echo "FAIL track_one_accuracy: $error mm"; fail=1; fi
 # An .mp4 overlay says its codec: H.264 where FFmpeg has an encoder for it (its stream is "avc1").
 out="$("$MBTRACK" track --input "$one" --out "$one/p.jsonl" --init groundtruth --overlay "$one/o.mp4" --threads 2 2>&1)"
 codec="$(grep -E '^overlay_codec: ' <<<"$out" | awk '{print $2}')"

@@ -112,7 +112,7 @@ void RunBallDetect(const BallDetectCommandOptions& options, std::ostream& out);
 /// `ball experiments`: the paper's synthetic protocol, single-camera 3D, occlusion and spin
 /// inference; writes experiments.md, runs.csv and PNG plots into out_dir.
 struct BallExperimentsCommandOptions {
-  std::string out_dir = "docs/ball";
+  std::string out_dir = "out/ball";
   int repetitions = 5;
   std::uint64_t seed = 1;
   int threads = 0;           // Fits run in parallel, one thread each.
@@ -129,7 +129,7 @@ void RunBallExperiments(const BallExperimentsCommandOptions& options, std::ostre
 /// presets; writes real.md, real_runs.csv and PNG plots into out_dir.
 struct BallRealExperimentsOptions {
   std::string data_dir;
-  std::string out_dir = "docs/ball";
+  std::string out_dir = "out/ball";
   int threads = 0;
   std::uint64_t seed = 1;
   double predict_s = 0.2;

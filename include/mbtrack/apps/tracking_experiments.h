@@ -12,7 +12,7 @@ namespace mbtrack {
 struct TrackingExperimentOptions {
   std::string experiment = "all";  // all | budget | distance | noise | viewpoint | init | baseline | collision
   int hands = 1;                   // 1: paper B's experiments; 2: paper C's
-  std::string out_dir = "docs/tracking";
+  std::string out_dir = "out/tracking";
   int frames = 60;       // frames per synthetic sequence
   int repetitions = 3;   // sequences (seeds) per configuration
   int threads = 0;       // 0 = all cores

@@ -93,6 +93,41 @@ Image<std::uint8_t> KeepLargestBlobs(const Image<std::uint8_t>& mask, int count,
   return out;
 }
 
+Image<std::uint8_t> SeededRegions(const Image<std::uint8_t>& levels, int count, double min_fraction) {
+  Image<std::uint8_t> out(levels.width(), levels.height(), 0);
+  if (levels.empty()) return out;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(View(levels) != 0, labels, stats, centroids, 8, CV_32S);
+  std::vector<std::uint8_t> seeded(n, 0);
+  for (int y = 0; y < levels.height(); ++y) {
+    const int* l = labels.ptr<int>(y);
+    const std::uint8_t* v = levels.row(y);
+    for (int x = 0; x < levels.width(); ++x) seeded[l[x]] |= v[x] >= 2;
+  }
+  std::vector<int> order;  // seeded labels by decreasing area (label 0 is the background)
+  for (int l = 1; l < n; ++l) {
+    if (seeded[l]) order.push_back(l);
+  }
+  std::vector<std::uint8_t> keep(n, 0);
+  if (count <= 0) {
+    for (int l : order) keep[l] = 1;
+  } else if (!order.empty()) {
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
+    });
+    const double min_area = min_fraction * stats.at<int>(order[0], cv::CC_STAT_AREA);
+    for (int k = 0; k < std::min<int>(count, order.size()); ++k) {
+      keep[order[k]] = stats.at<int>(order[k], cv::CC_STAT_AREA) >= min_area;
+    }
+  }
+  for (int y = 0; y < levels.height(); ++y) {
+    const int* l = labels.ptr<int>(y);
+    std::uint8_t* dst = out.row(y);
+    for (int x = 0; x < levels.width(); ++x) dst[x] = keep[l[x]];
+  }
+  return out;
+}
+
 Image<std::uint8_t> DilateDisc(const Image<std::uint8_t>& mask, int radius_px) {
   Image<std::uint8_t> out(mask.width(), mask.height(), 0);
   if (mask.empty()) return out;
@@ -113,8 +148,11 @@ Image<std::uint8_t> DilateDisc(const Image<std::uint8_t>& mask, int radius_px) {
 Image<std::uint8_t> DetectSkin(const SkinModel& model, const Image<Rgb8>& rgb,
                                const SkinDetectorOptions& o) {
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  Image<std::uint8_t> mask = HysteresisThreshold(SkinProbability(model, rgb, o.min_luma), o.t_min, o.t_max);
-  if (o.keep_largest_blob) mask = KeepLargestBlobs(mask, o.blobs, o.min_blob_fraction);
+  // The levels and one labelling stand for SkinProbability, HysteresisThreshold and
+  // KeepLargestBlobs (identical masks, a third of the time: bench/skin_benchmark.cc).
+  Image<std::uint8_t> levels(rgb.width(), rgb.height());
+  model.Levels(rgb.pixels(), o.min_luma, o.t_min, o.t_max, levels.pixels());
+  Image<std::uint8_t> mask = SeededRegions(levels, o.keep_largest_blob ? o.blobs : 0, o.min_blob_fraction);
   if (o.dilation_radius_px > 0) mask = DilateDisc(mask, o.dilation_radius_px);
   return mask;
 }

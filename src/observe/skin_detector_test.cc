@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "mbtrack/core/random.h"
+
 namespace mbtrack {
 namespace {
 
@@ -79,6 +81,59 @@ TEST(SkinDetector, DarkPixelsAreNeverSkin) {
   const SkinModel m = DefaultSkinModel();
   EXPECT_EQ(SkinProbability(m, img, 20)(0, 0), 0.0f);
   EXPECT_EQ(SkinProbability(m, img, 0)(0, 0), m.Probability(img(0, 0)));
+}
+
+// The fused detector (levels + one labelling) against the reference chain it replaces, on fresh
+// random blocky images: many regions, weak and strong pixels, dark pixels, equal areas (ties).
+TEST(SkinDetector, FusedChainEqualsProbabilityHysteresisAndBlobs) {
+  const SkinModel model = DefaultSkinModel();
+  const Rgb8 palette[] = {{220, 165, 140}, {205, 150, 125}, {180, 140, 120}, {150, 120, 110}, {90, 120, 160},
+                          {128, 128, 128}, {10, 8, 6},      {200, 190, 60},  {160, 110, 95}};
+  Rng rng(20261218);
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int w = 8 + static_cast<int>(rng.Uniform(0, 40)), h = 8 + static_cast<int>(rng.Uniform(0, 30));
+    const int block = 1 + static_cast<int>(rng.Uniform(0, 3));
+    Image<Rgb8> img(w, h);
+    for (int by = 0; by < h; by += block) {
+      for (int bx = 0; bx < w; bx += block) {
+        const Rgb8 c = palette[static_cast<int>(rng.Uniform(0, 9)) % 9];
+        for (int y = by; y < std::min(h, by + block); ++y)
+          for (int x = bx; x < std::min(w, bx + block); ++x) img(x, y) = c;
+      }
+    }
+    SkinDetectorOptions o;
+    o.t_max = rng.Uniform(0.2, 0.9);
+    o.t_min = rng.Uniform(0.0, o.t_max);
+    o.min_luma = static_cast<int>(rng.Uniform(0, 60));
+    o.keep_largest_blob = rng.Uniform(0, 1) < 0.8;
+    o.blobs = 1 + static_cast<int>(rng.Uniform(0, 4));
+    o.min_blob_fraction = rng.Uniform(0, 1) < 0.5 ? 0.0 : rng.Uniform(0, 0.5);
+    o.dilation_radius_px = static_cast<int>(rng.Uniform(0, 3));
+    Image<std::uint8_t> reference = HysteresisThreshold(SkinProbability(model, img, o.min_luma), o.t_min, o.t_max);
+    if (o.keep_largest_blob) reference = KeepLargestBlobs(reference, o.blobs, o.min_blob_fraction);
+    if (o.dilation_radius_px > 0) reference = DilateDisc(reference, o.dilation_radius_px);
+    const Image<std::uint8_t> fused = DetectSkin(model, img, o);
+    ASSERT_EQ(fused.pixels().size(), reference.pixels().size());
+    ASSERT_TRUE(std::equal(fused.pixels().begin(), fused.pixels().end(), reference.pixels().begin()))
+        << "trial " << trial << ": " << w << "x" << h << " blobs " << o.blobs << " keep " << o.keep_largest_blob;
+    compared += Count(reference) > 0;
+  }
+  EXPECT_GT(compared, 150);  // most trials found some skin
+}
+
+TEST(SkinDetector, LevelsMatchTheProbabilityThresholds) {
+  const SkinModel model = DefaultSkinModel();
+  Rng rng(5);
+  std::vector<Rgb8> colours(5000);
+  for (Rgb8& c : colours) {
+    for (auto& v : c) v = static_cast<std::uint8_t>(rng.Uniform(0, 256));
+  }
+  std::vector<float> p(colours.size());
+  std::vector<std::uint8_t> levels(colours.size());
+  model.Probabilities(colours, 30, p);
+  model.Levels(colours, 30, 0.15, 0.5, levels);
+  for (size_t i = 0; i < colours.size(); ++i) EXPECT_EQ(levels[i], (p[i] > 0.15) + (p[i] > 0.5)) << i;
 }
 
 }  // namespace

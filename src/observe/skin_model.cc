@@ -82,6 +82,23 @@ void SkinModel::Probabilities(std::span<const Rgb8> in, int min_luma, std::span<
   }
 }
 
+void SkinModel::Levels(std::span<const Rgb8> in, int min_luma, double t_min, double t_max,
+                       std::span<std::uint8_t> out) const {
+  if (in.size() != out.size()) throw std::invalid_argument("SkinModel::Levels: sizes differ");
+  // The level depends on the bin alone: one table lookup per pixel.
+  std::vector<std::uint8_t> level(posterior_.size());
+  for (size_t b = 0; b < level.size(); ++b) {
+    const double p = posterior_[b];
+    level[b] = static_cast<std::uint8_t>((p > t_min) + (p > t_max));
+  }
+  // A pixel below min_luma has probability 0 (level 0 unless a threshold is negative).
+  const std::uint8_t dark = static_cast<std::uint8_t>((0.0 > t_min) + (0.0 > t_max));
+  const auto luma = static_cast<float>(min_luma);
+  for (size_t i = 0; i < in.size(); ++i) {
+    out[i] = Luma(in[i]) >= luma ? level[histograms_.BinOf(in[i])] : dark;
+  }
+}
+
 void SkinHistograms::Add(const Image<Rgb8>& image, const Image<std::uint8_t>& mask) {
   if (image.width() != mask.width() || image.height() != mask.height()) {
     throw std::invalid_argument("image is " + std::to_string(image.width()) + "x" +

@@ -41,6 +41,13 @@ Image<std::uint8_t> KeepLargestBlob(const Image<std::uint8_t>& mask);
 /// largest one's area; ties as KeepLargestBlob.
 Image<std::uint8_t> KeepLargestBlobs(const Image<std::uint8_t>& mask, int count, double min_fraction = 0);
 
+/// HysteresisThreshold then KeepLargestBlobs(count, min_fraction) in one labelling (count 0 =
+/// every seeded region): `levels` 0 below t_min, 1 above, 2 above t_max (SkinModel::Levels). The
+/// hysteresis output's regions are exactly the 8-connected regions of levels >= 1 that hold a
+/// level-2 pixel, so one connected-components pass finds them and their areas; the result is
+/// identical to the two-step chain, ties included (tested).
+Image<std::uint8_t> SeededRegions(const Image<std::uint8_t>& levels, int count, double min_fraction = 0);
+
 /// Dilation of the nonzero pixels by a disc of radius `radius_px` (0/1 output).
 Image<std::uint8_t> DilateDisc(const Image<std::uint8_t>& mask, int radius_px);
 

@@ -69,6 +69,10 @@ class SkinModel {
   /// model's translation unit, so the colour conversion is inlined (a frame costs a few
   /// milliseconds instead of ~10 with a call per pixel). out.size() must be in.size().
   void Probabilities(std::span<const Rgb8> in, int min_luma, std::span<float> out) const;
+  /// Per pixel, 2 where Probabilities() would give a value > t_max, else 1 where > t_min, else
+  /// 0 (compared as doubles, like a float image against double thresholds): the hysteresis
+  /// levels in one pass, without the float image. out.size() must be in.size().
+  void Levels(std::span<const Rgb8> in, int min_luma, double t_min, double t_max, std::span<std::uint8_t> out) const;
   /// The table entry of bin (cb_bin, cr_bin).
   float ProbabilityOfBin(int cb_bin, int cr_bin) const {
     return posterior_[cb_bin * histograms_.bins + cr_bin];

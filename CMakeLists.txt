@@ -97,6 +97,10 @@ if(MBTRACK_BUILD_TESTS)
                              MBTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# Skin classification bins colours with float arithmetic in a vectorised clone and in scalar
+# code; without multiply-add contraction both round alike (observe/skin_model.cc).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/observe/skin_model.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
 # Layers, bottom to top (see README "Architecture").
 mbtrack_add_layer(core DEPS Eigen3::Eigen TBB::tbb)
 mbtrack_add_layer(model DEPS mbtrack_core)

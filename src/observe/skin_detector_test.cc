@@ -122,18 +122,27 @@ TEST(SkinDetector, FusedChainEqualsProbabilityHysteresisAndBlobs) {
   EXPECT_GT(compared, 150);  // most trials found some skin
 }
 
-TEST(SkinDetector, LevelsMatchTheProbabilityThresholds) {
+// Every one of the 2^24 colours: the vectorised levels (the clone this machine runs) against the
+// scalar probability, thresholded.
+TEST(SkinDetector, LevelsMatchTheProbabilityThresholdsForEveryColour) {
   const SkinModel model = DefaultSkinModel();
-  Rng rng(5);
-  std::vector<Rgb8> colours(5000);
-  for (Rgb8& c : colours) {
-    for (auto& v : c) v = static_cast<std::uint8_t>(rng.Uniform(0, 256));
-  }
+  std::vector<Rgb8> colours(1 << 16);
   std::vector<float> p(colours.size());
   std::vector<std::uint8_t> levels(colours.size());
-  model.Probabilities(colours, 30, p);
-  model.Levels(colours, 30, 0.15, 0.5, levels);
-  for (size_t i = 0; i < colours.size(); ++i) EXPECT_EQ(levels[i], (p[i] > 0.15) + (p[i] > 0.5)) << i;
+  int mismatches = 0, skin = 0;
+  for (int r = 0; r < 256; ++r) {
+    for (size_t i = 0; i < colours.size(); ++i) {
+      colours[i] = {static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(i >> 8), static_cast<std::uint8_t>(i)};
+    }
+    model.Probabilities(colours, 30, p);
+    model.Levels(colours, 30, 0.15, 0.5, levels);
+    for (size_t i = 0; i < colours.size(); ++i) {
+      mismatches += levels[i] != (p[i] > 0.15) + (p[i] > 0.5);
+      skin += levels[i] == 2;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(skin, 100000);  // the test sees skin colours
 }
 
 }  // namespace

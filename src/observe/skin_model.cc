@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mbtrack/core/simd.h"
+
 namespace mbtrack {
 namespace {
 
@@ -28,6 +30,18 @@ void BlurHistogram(std::vector<double>* h, int bins, double sigma) {
     for (int b = 0; b < bins; ++b)
       for (int k = -r; k <= r; ++k)
         if (b + k >= 0 && b + k < bins) (*h)[a * bins + b] += kernel[k + r] * tmp[a * bins + b + k];
+}
+
+// The level of each pixel: `level[bin]`, or `dark` below min_luma. Branch-free over int32 so both
+// clones vectorise it, gathers included (core/simd.h); the file is compiled without
+// multiply-add contraction, so the AVX2 clone bins every colour exactly like BinOf (tested on
+// all 2^24 colours).
+MBTRACK_SIMD_CLONES
+void LevelsOfPixels(const SkinHistograms& histograms, const std::int32_t* level, std::int32_t dark, float min_luma,
+                    const Rgb8* in, std::uint8_t* out, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    out[i] = static_cast<std::uint8_t>(Luma(in[i]) >= min_luma ? level[histograms.BinOf(in[i])] : dark);
+  }
 }
 
 }  // namespace
@@ -86,17 +100,14 @@ void SkinModel::Levels(std::span<const Rgb8> in, int min_luma, double t_min, dou
                        std::span<std::uint8_t> out) const {
   if (in.size() != out.size()) throw std::invalid_argument("SkinModel::Levels: sizes differ");
   // The level depends on the bin alone: one table lookup per pixel.
-  std::vector<std::uint8_t> level(posterior_.size());
+  std::vector<std::int32_t> level(posterior_.size());
   for (size_t b = 0; b < level.size(); ++b) {
     const double p = posterior_[b];
-    level[b] = static_cast<std::uint8_t>((p > t_min) + (p > t_max));
+    level[b] = (p > t_min) + (p > t_max);
   }
   // A pixel below min_luma has probability 0 (level 0 unless a threshold is negative).
-  const std::uint8_t dark = static_cast<std::uint8_t>((0.0 > t_min) + (0.0 > t_max));
-  const auto luma = static_cast<float>(min_luma);
-  for (size_t i = 0; i < in.size(); ++i) {
-    out[i] = Luma(in[i]) >= luma ? level[histograms_.BinOf(in[i])] : dark;
-  }
+  const std::int32_t dark = (0.0 > t_min) + (0.0 > t_max);
+  LevelsOfPixels(histograms_, level.data(), dark, static_cast<float>(min_luma), in.data(), out.data(), in.size());
 }
 
 void SkinHistograms::Add(const Image<Rgb8>& image, const Image<std::uint8_t>& mask) {

@@ -70,7 +70,7 @@ Eigen::Isometry3d ParseRigid(const json& cam, const std::string& source) {
 
 json RigidToJson(const Eigen::Isometry3d& t) {
   json rows = json::array();
-  const Eigen::Matrix4d m = t.matrix();
+  const Eigen::Matrix4d& m = t.matrix();
   for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
   return rows;
 }

@@ -13,7 +13,7 @@ std::string DepthSkinObjectiveOptions::Validate() const {
   return {};
 }
 
-DepthSkinObjective::DepthSkinObjective(std::shared_ptr<const Decoder> decoder, ThreadTeam* team,
+DepthSkinObjective::DepthSkinObjective(const std::shared_ptr<const Decoder>& decoder, ThreadTeam* team,
                                        DepthSkinObjectiveOptions options, Penalty penalty)
     : evaluator_(decoder, team, options.depth),
       team_(team),

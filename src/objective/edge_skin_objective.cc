@@ -45,6 +45,8 @@ EdgeSkinObservationTile EdgeSkinObservationTile::Sample(const Image<std::uint8_t
       const size_t i = static_cast<size_t>(ty) * tile_width + tx;
       t.skin[i] = total > 0 && 2 * on > total;
       const double cx = std::clamp(fx0 + 0.5 * sx, 0.0, w - 1.0);
+      // cx, cy >= 0 (clamped): adding 0.5 and truncating is the nearest pixel.
+      // NOLINTNEXTLINE(bugprone-incorrect-roundings)
       const float d = edge_distance_px(static_cast<int>(cx + 0.5), static_cast<int>(cy + 0.5)) * to_reference;
       t.edge_distance[i] = static_cast<std::int32_t>(std::lround(std::min(d, 1000.0f) * kEdgeDistanceSteps));
     }

@@ -135,6 +135,7 @@ void Accumulate(const Frame& f, RegionPixels* r) {
       const int i = r->index[j];
       const float z = f.depth.pixels()[i];
       r->points[j] = {(static_cast<float>(i % f.w) - static_cast<float>(k.cx)) * ifx * z,
+                      // NOLINTNEXTLINE(bugprone-integer-division): i / f.w is the pixel's row
                       (static_cast<float>(i / f.w) - static_cast<float>(k.cy)) * ify * z, z};
     }
   }

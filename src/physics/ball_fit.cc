@@ -785,6 +785,7 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
     double score = objective.Objective(objective.Decode(x));
     for (int h = 0; h < hops; ++h) {
       // The whole throw scaled about the camera centre: same image at t0, other depth.
+      // NOLINTNEXTLINE(bugprone-integer-division): hops of 1, 1, 2, 2, ... steps
       const double f = 1.0 + options.depth_hop * (h % 2 == 0 ? 1 : -1) * (1 + h / 2);
       std::vector<double> y = total.best;
       y[kFitPosition + 2] *= f;

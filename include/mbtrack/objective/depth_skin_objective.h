@@ -49,7 +49,7 @@ class DepthSkinObjective final : public BatchObjective {
 
   /// `penalty` may be empty (no penalty); it is called from the team's threads. `team` must
   /// outlive the objective.
-  DepthSkinObjective(std::shared_ptr<const Decoder> decoder, ThreadTeam* team,
+  DepthSkinObjective(const std::shared_ptr<const Decoder>& decoder, ThreadTeam* team,
                      DepthSkinObjectiveOptions options, Penalty penalty);
 
   /// One tile camera and one observation tile (same size) per view.

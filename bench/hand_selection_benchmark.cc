@@ -1,6 +1,6 @@
 // Google Benchmark of hand selection (observe/hand_selection.h) on one 640x480 frame of a person
 // facing the camera: a hand raised in front of the body with its forearm, the face 250 mm
-// behind it, a neck, a clothed torso and a wall, rendered with the analytic renderer (the io
+// behind it, a neck, a clothed torso and a wall, rendered with the analytic renderer (the synth
 // layer's `synth --scene person` is not linked here); Kinect-like dropouts.
 //   build/mbtrack_benchmarks --benchmark_filter=SelectHand
 #include <benchmark/benchmark.h>

@@ -12,7 +12,7 @@
 #include "mbtrack/apps/cli.h"
 #include "mbtrack/io/evaluation.h"
 #include "mbtrack/io/file_output.h"
-#include "mbtrack/io/hand_object_synth.h"
+#include "mbtrack/synth/hand_object_synth.h"
 #include "mbtrack/io/object_evaluation.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"

@@ -8,7 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "mbtrack/io/hand_object_synth.h"
+#include "mbtrack/synth/hand_object_synth.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
 #include "mbtrack/io/multiview.h"

@@ -3,7 +3,7 @@
 // Before selection the largest skin region (the face, or the forearm) was taken for the hand.
 #include <gtest/gtest.h>
 
-#include "mbtrack/io/synth.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/observe/skin_model.h"
 #include "mbtrack/track/hand_tracker.h"

@@ -16,7 +16,7 @@
 #include "mbtrack/core/random.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
-#include "mbtrack/io/synth.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/skin_detector.h"
 
 namespace mbtrack {

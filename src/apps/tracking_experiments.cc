@@ -16,7 +16,7 @@
 #include "mbtrack/apps/cli.h"
 #include "mbtrack/io/file_output.h"
 #include "mbtrack/io/plot.h"
-#include "mbtrack/io/synth.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/track/hand_tracker.h"
 #include "mbtrack/track/two_hand_tracker.h"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "mbtrack/io/synth.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/skin_detector.h"
 
 namespace CLI {
@@ -29,7 +29,7 @@ struct SynthCommandOptions {
   bool depth_noise_given = false;
   bool dropout_given = false;
   /// Non-empty ("cuboid", "ellipsoid", "cylinder"): a multi-view hand-object sequence
-  /// (io/hand_object_synth.h) with synth.frames, synth.seed and synth.side; the single-view
+  /// (synth/hand_object_synth.h) with synth.frames, synth.seed and synth.side; the single-view
   /// options do not apply.
   std::string object;
   std::string object_size;  // "a,b,c" (cylinder: "radius,height") in mm; empty = default

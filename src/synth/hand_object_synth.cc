@@ -1,4 +1,4 @@
-#include "mbtrack/io/hand_object_synth.h"
+#include "mbtrack/synth/hand_object_synth.h"
 
 #include "mbtrack/model/penetration.h"
 

@@ -1,11 +1,11 @@
-// Hand selection (observe/hand_selection.h) on synthetic person scenes (io/synth.h): the test
+// Hand selection (observe/hand_selection.h) on synthetic person scenes (synth/sequence_synthesizer.h): the test
 // lives in the io layer because it needs the synthesizer.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <vector>
 
-#include "mbtrack/io/synth.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/hand_selection.h"
 #include "mbtrack/observe/skin_detector.h"
 

@@ -1,4 +1,4 @@
-#include "mbtrack/io/synth.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 
 #include <gtest/gtest.h>
 

@@ -29,64 +29,11 @@
 #include "mbtrack/core/image.h"
 #include "mbtrack/model/hand_model.h"
 #include "mbtrack/observe/skin_model.h"
+#include "mbtrack/synth/hand_motion.h"
+#include "mbtrack/synth/scene_composition.h"
+#include "mbtrack/synth/sensor_model.h"
 
 namespace mbtrack {
-
-/// Procedural motions. One hand: kWaving .. kGrasp; kEveryday strings those four together with
-/// smooth transitions. Two hands (left and right together): kCrossing .. kPalmTouch;
-/// kInteraction strings those five together likewise.
-enum class HandMotion {
-  kWaving,
-  kPalmRotation,
-  kFingers,
-  kGrasp,
-  kEveryday,
-  kCrossing,     // the hands swap sides, one passing ~70 mm in front of the other
-  kOneInFront,   // one hand moves in front of the other, hiding most of it, and back
-  kClasping,     // palms together, each hand's fingers wrapped around the other hand
-  kInterleaved,  // palms facing, fingers spread and flexed into the other hand's gaps
-  kPalmTouch,    // the right index finger (others curled) touches the left palm
-  kInteraction,
-};
-/// "waving", "palm_rotation", "fingers", "grasp", "everyday", "crossing", "one_in_front",
-/// "clasping", "interleaved_fingers", "palm_touch", "interaction".
-const char* HandMotionName(HandMotion motion);
-/// Inverse of HandMotionName; throws std::invalid_argument naming the choices.
-HandMotion ParseHandMotion(const std::string& name);
-/// Whether `motion` moves two hands.
-bool IsTwoHandMotion(HandMotion motion);
-/// The default motion for a hand count: kEveryday for 1, kInteraction for 2.
-HandMotion DefaultMotion(int hands);
-
-/// What surrounds the hand: a wall 700 mm behind the hand's mean position and a desk 300 mm
-/// below it (both seen in depth and colour), or nothing (depth 0, a dark grey colour), or a
-/// person facing the camera (kPerson: head with hair, neck, clothed torso and upper arms, a
-/// skin-coloured forearm joined at each hand's wrist, a wall behind; the hand in front of the
-/// body or beside the face, drawn per seed; docs/data.md).
-enum class SynthScene { kWallAndDesk, kNone, kPerson };
-/// "wall_desk", "none", "person" and back (throws std::invalid_argument naming the choices).
-const char* SynthSceneName(SynthScene scene);
-SynthScene ParseSynthScene(const std::string& name);
-
-/// Named settings of the sensor model (docs/data.md, "Sensor presets"). kDefault: what the
-/// project's recorded synthetic results use (1 px silhouette band, 0.2 % dropouts, shadows,
-/// 1/8 px disparity steps, no noise); kKinect1: a Kinect v1 as in ../shared/realdata/hand/*-kinect
-/// (sigma 1.5 mm noise, depth dropped with p = 0.6 within 2 px of silhouettes, at grazing angles
-/// and in small holes, 0.5 % dropouts, shadows, 1/8 px disparity steps); kClean: the paper's
-/// clean setting (no sensor effect at all).
-enum class SensorPreset { kDefault, kKinect1, kClean };
-/// "default", "kinect1", "clean" and back (throws std::invalid_argument naming the choices).
-const char* SensorPresetName(SensorPreset preset);
-SensorPreset ParseSensorPreset(const std::string& name);
-
-/// Skin tones of the rendered hand, light to dark.
-enum class SkinTone { kLight, kMedium, kTan, kBrown, kDark };
-/// "light", "medium", "tan", "brown", "dark" and back (throws std::invalid_argument).
-const char* SkinToneName(SkinTone tone);
-SkinTone ParseSkinTone(const std::string& name);
-/// The tone's colour under full light.
-Rgb8 SkinToneColor(SkinTone tone);
-
 struct SynthOptions {
   int frames = 100;
   std::uint64_t seed = 1;
@@ -147,39 +94,6 @@ struct SynthOptions {
   std::string Validate() const;
 };
 
-/// What a pixel of a person scene shows (SynthFrame::scene_labels, the label/ PNGs).
-enum class SceneEntity : std::uint8_t {
-  kNothing = 0,
-  kHand = 1,        // the one hand; with two hands the left one
-  kSecondHand = 2,  // the right hand of two
-  kForearm = 10,    // skin, from a wrist towards its elbow (also the other, hanging arm's)
-  kSleeve = 11,     // elbow and upper arm, clothing
-  kHead = 12,       // face and head, skin
-  kHair = 13,
-  kNeck = 14,       // skin
-  kTorso = 15,      // clothing
-  kWall = 16,       // behind the person (and the wall/desk of the other scenes)
-};
-
-/// The person of a kPerson scene, drawn per seed (camera frame, mm). Plain data for tests and
-/// experiments: where the face is, and how the hands relate to it.
-struct PersonLayout {
-  /// The hand is beside the face at a similar depth (else in front of the body, the face
-  /// 150-400 mm behind it). Two hands are always in front of the body.
-  bool beside_face = false;
-  Eigen::Vector3d head_mm = Eigen::Vector3d::Zero();     // centre of the head ellipsoid
-  Eigen::Vector3d head_radii_mm = Eigen::Vector3d::Zero();
-  /// Per hand: unit direction from the wrist to its elbow, and the forearm's length (mm) and
-  /// half-widths at the wrist and the elbow (its cross-section is 0.72 as thick as wide).
-  std::vector<Eigen::Vector3d> forearm_dir;
-  std::vector<Eigen::Vector3d> shoulder_mm;  // per hand: where its upper arm ends
-  double forearm_length_mm = 250;
-  double wrist_half_width_mm = 30;
-  double elbow_half_width_mm = 42;
-  Rgb8 clothing{}, hair{};
-  double wall_depth_mm = 0;  // of the wall behind the person, on the optical axis (view 0,0)
-};
-
 /// One synthesized frame.
 struct SynthFrame {
   Image<float> depth_mm;            // as the sensor reports it (0 = none)
@@ -198,10 +112,6 @@ struct SynthScratch {
   std::vector<std::uint32_t> keys;
   Image<std::uint8_t> labels, lost, edge, band;
 };
-
-/// Maximum interpenetration of the two hands' collision spheres (HandInterpenetrationMm, a sum
-/// over sphere pairs) left in two-hand ground truth; larger overlaps are pushed apart.
-inline constexpr double kSynthInterpenetrationToleranceMm = 3.0;
 
 /// The hands' parameters for each frame: kHandParams x options.hands values per frame (left hand
 /// first for two), in the camera frame (the camera is the world), at realistic speeds; angles

@@ -113,9 +113,10 @@ mbtrack_add_layer(physics DEPS mbtrack_optimize)
 mbtrack_add_layer(io DEPS mbtrack_track mbtrack_physics nlohmann_json::nlohmann_json
                   OpenCV::core OpenCV::imgproc
                   OpenCV::imgcodecs OpenCV::videoio)
+mbtrack_add_layer(eval DEPS mbtrack_io)
 mbtrack_add_layer(synth DEPS mbtrack_io)
 mbtrack_add_layer(experiments DEPS mbtrack_synth)
-mbtrack_add_layer(apps DEPS mbtrack_experiments CLI11::CLI11)
+mbtrack_add_layer(apps DEPS mbtrack_experiments mbtrack_eval CLI11::CLI11)
 
 add_executable(mbtrack ${PROJECT_SOURCE_DIR}/tools/mbtrack.cc)
 target_compile_options(mbtrack PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
@@ -123,9 +124,9 @@ target_link_libraries(mbtrack PRIVATE mbtrack_apps)
 
 # The CMake package (find_package(mbtrack) -> mbtrack::mbtrack, every library below the CLI) and
 # a pkg-config file; tests/consumer builds a project against the installed tree.
-set(MBTRACK_LIBRARY_LAYERS experiments synth io track physics objective optimize observe render model core)  # top first
+set(MBTRACK_LIBRARY_LAYERS experiments synth eval io track physics objective optimize observe render model core)  # top first
 add_library(mbtrack_umbrella INTERFACE)
-target_link_libraries(mbtrack_umbrella INTERFACE mbtrack_experiments)
+target_link_libraries(mbtrack_umbrella INTERFACE mbtrack_experiments mbtrack_eval)
 set_target_properties(mbtrack_umbrella PROPERTIES EXPORT_NAME mbtrack)
 add_library(mbtrack::mbtrack ALIAS mbtrack_umbrella)
 list(TRANSFORM MBTRACK_LIBRARY_LAYERS PREPEND mbtrack_ OUTPUT_VARIABLE mbtrack_library_targets)

@@ -10,10 +10,10 @@
 #include <stdexcept>
 
 #include "mbtrack/apps/cli.h"
-#include "mbtrack/io/evaluation.h"
+#include "mbtrack/eval/evaluation.h"
 #include "mbtrack/io/file_output.h"
 #include "mbtrack/synth/hand_object_synth.h"
-#include "mbtrack/io/object_evaluation.h"
+#include "mbtrack/eval/object_evaluation.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
 #include "mbtrack/io/skin_model_io.h"

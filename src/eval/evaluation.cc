@@ -1,4 +1,4 @@
-#include "mbtrack/io/evaluation.h"
+#include "mbtrack/eval/evaluation.h"
 
 #include <cmath>
 #include <cstdio>

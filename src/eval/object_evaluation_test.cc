@@ -1,4 +1,4 @@
-#include "mbtrack/io/object_evaluation.h"
+#include "mbtrack/eval/object_evaluation.h"
 
 #include <gtest/gtest.h>
 

@@ -19,6 +19,7 @@ option(MBTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(MBTRACK_BUILD_TESTS "Build the unit tests" ON)
 option(MBTRACK_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 option(MBTRACK_PYTHON "Build the Python module (when Python 3 and pybind11 are found)" ON)
+option(MBTRACK_OPENNI2 "Live and recorded depth cameras through OpenNI2 (when libopenni2-dev is found)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -27,6 +28,29 @@ find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+
+# OpenNI2 (Debian: libopenni2-dev) is optional: without it `openni:` and .oni inputs give a clear
+# error and everything else is the same. Its pkg-config file when there is one, else a search.
+set(MBTRACK_OPENNI2_FOUND OFF)
+if(MBTRACK_OPENNI2)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(OPENNI2 QUIET libopenni2)
+  endif()
+  if(OPENNI2_FOUND AND OPENNI2_LINK_LIBRARIES)
+    set(MBTRACK_OPENNI2_INCLUDE_DIRS ${OPENNI2_INCLUDE_DIRS})
+    set(MBTRACK_OPENNI2_LIBRARIES ${OPENNI2_LINK_LIBRARIES})
+  else()
+    find_path(MBTRACK_OPENNI2_INCLUDE_DIRS OpenNI.h PATH_SUFFIXES openni2)
+    find_library(MBTRACK_OPENNI2_LIBRARIES OpenNI2)
+  endif()
+  if(MBTRACK_OPENNI2_INCLUDE_DIRS AND MBTRACK_OPENNI2_LIBRARIES)
+    set(MBTRACK_OPENNI2_FOUND ON)
+    message(STATUS "mbtrack: OpenNI2 cameras and .oni recordings: ${MBTRACK_OPENNI2_LIBRARIES}")
+  else()
+    message(STATUS "mbtrack: OpenNI2 not found: openni: and .oni inputs are not built (Debian: libopenni2-dev)")
+  endif()
+endif()
 
 # Warnings are errors in project code only (not in third-party headers, which are SYSTEM).
 set(MBTRACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
@@ -105,6 +129,30 @@ mbtrack_add_layer(physics DEPS mbtrack_optimize)
 mbtrack_add_layer(io DEPS mbtrack_track mbtrack_physics nlohmann_json::nlohmann_json
                   OpenCV::core OpenCV::imgproc
                   OpenCV::imgcodecs OpenCV::videoio)
+if(MBTRACK_OPENNI2_FOUND)
+  # Only the OpenNI source sees OpenNI's headers (as system headers: they are not -Werror clean).
+  # The library is linked by its path, so the installed package needs no OpenNI2 target.
+  set(openni_source ${PROJECT_SOURCE_DIR}/src/io/openni_source.cc)
+  set_property(SOURCE ${openni_source} APPEND PROPERTY COMPILE_DEFINITIONS MBTRACK_HAVE_OPENNI2)
+  foreach(dir ${MBTRACK_OPENNI2_INCLUDE_DIRS})
+    set_property(SOURCE ${openni_source} APPEND PROPERTY COMPILE_OPTIONS -isystem${dir})
+  endforeach()
+  target_link_libraries(mbtrack_io PRIVATE ${MBTRACK_OPENNI2_LIBRARIES})
+  list(JOIN MBTRACK_OPENNI2_LIBRARIES " " MBTRACK_PC_OPENNI2_LIBS)
+  if(MBTRACK_BUILD_TESTS)
+    # The io tests and the command-line tests record OpenNI2's DummyDevice into .oni files
+    # (tests/mbtrack_testing/dummy_oni.h).
+    add_executable(mbtrack_make_dummy_oni ${PROJECT_SOURCE_DIR}/tests/tools/make_dummy_oni.cc)
+    foreach(target mbtrack_io_tests mbtrack_make_dummy_oni)
+      foreach(dir ${MBTRACK_OPENNI2_INCLUDE_DIRS})
+        target_compile_options(${target} PRIVATE -isystem${dir})
+      endforeach()
+      target_compile_options(${target} PRIVATE ${MBTRACK_WARNINGS})
+      target_compile_definitions(${target} PRIVATE MBTRACK_HAVE_OPENNI2)
+      target_link_libraries(${target} PRIVATE mbtrack_testing ${MBTRACK_OPENNI2_LIBRARIES})
+    endforeach()
+  endif()
+endif()
 mbtrack_add_layer(apps DEPS mbtrack_io CLI11::CLI11)
 
 add_executable(mbtrack ${PROJECT_SOURCE_DIR}/tools/mbtrack.cc)
@@ -194,6 +242,13 @@ if(MBTRACK_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env MBTRACK=$<TARGET_FILE:mbtrack>
                    bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh)
   set_tests_properties(cli_end_to_end PROPERTIES LABELS cli TIMEOUT 900)
+  # Cameras and recordings: without OpenNI2 the commands must say so (tests/cli_tests/openni.sh).
+  if(MBTRACK_OPENNI2_FOUND)
+    set_property(TEST cli_end_to_end APPEND PROPERTY ENVIRONMENT MBTRACK_OPENNI2=1
+                 MBTRACK_MAKE_DUMMY_ONI=$<TARGET_FILE:mbtrack_make_dummy_oni>)
+  else()
+    set_property(TEST cli_end_to_end APPEND PROPERTY ENVIRONMENT MBTRACK_OPENNI2=0)
+  endif()
   # The installed package: install into a temporary prefix, build tests/consumer against it.
   add_test(NAME package_consumer
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_BINARY_DIR})

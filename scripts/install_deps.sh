@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libtbb-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenni2-dev  # depth cameras and .oni recordings (optional: built when found)
   pybind11-dev python3-dev python3-numpy python3-pytest
 )
 

@@ -1,0 +1,84 @@
+#include "mbtrack/io/frame_source.h"
+
+#include <cctype>
+#include <filesystem>
+
+#include "mbtrack/io/openni_source.h"
+
+namespace mbtrack {
+namespace {
+
+// A sequence folder read frame after frame; a frame whose files cannot be read is reported as
+// UnreadableFrameError with SequenceReader::Read's message, and the next call goes on.
+class FolderSource : public FrameSource {
+ public:
+  explicit FolderSource(SequenceReader reader) : reader_(std::move(reader)) {}
+  const Camera& camera() const override { return reader_.camera(); }
+  int num_frames() const override { return reader_.num_frames(); }
+  std::string groundtruth_path() const override { return reader_.groundtruth_path(); }
+  bool Next(SequenceFrame* frame) override {
+    if (next_ >= reader_.num_frames()) return false;
+    const int i = next_++;
+    try {
+      *frame = reader_.Read(i);
+    } catch (const std::runtime_error& e) {
+      throw UnreadableFrameError(reader_.first_index() + i, e.what());
+    }
+    return true;
+  }
+
+ private:
+  SequenceReader reader_;
+  int next_ = 0;
+};
+
+// "name:" at the start, as in a URI (RFC 3986: a letter, then letters, digits, + - .); the
+// scheme of two letters or more, so that "C:" stays a path.
+std::string SchemeOf(const std::string& input) {
+  const size_t colon = input.find(':');
+  if (colon == std::string::npos || colon < 2 ||
+      !std::isalpha(static_cast<unsigned char>(input[0])))
+    return {};
+  for (size_t i = 1; i < colon; ++i) {
+    const unsigned char c = static_cast<unsigned char>(input[i]);
+    if (!std::isalnum(c) && c != '+' && c != '-' && c != '.') return {};
+  }
+  return input.substr(0, colon);
+}
+
+}  // namespace
+
+FrameInputKind ClassifyFrameInput(const std::string& input) {
+  if (input.empty())
+    throw std::invalid_argument(
+        "--input is empty (a sequence folder, FILE.oni, openni: or openni:URI)");
+  const std::string scheme = SchemeOf(input);
+  if (scheme == "openni") return FrameInputKind::kOpenNiDevice;
+  if (input.size() > 4 && input.ends_with(".oni")) return FrameInputKind::kOpenNiFile;
+  std::error_code ec;
+  if (!scheme.empty() && !std::filesystem::exists(input, ec)) {
+    throw std::invalid_argument(
+        input + ": unknown input scheme \"" + scheme +
+        ":\" (inputs are a sequence folder, FILE.oni, openni: or openni:URI)");
+  }
+  return FrameInputKind::kFolder;
+}
+
+std::unique_ptr<FrameSource> OpenFrameSource(const std::string& input, SequenceFormat format,
+                                             const FrameSourceOptions& options) {
+  const FrameInputKind kind = ClassifyFrameInput(input);
+  if (kind == FrameInputKind::kFolder) {
+    return std::make_unique<FolderSource>(SequenceReader::Open(input, format));
+  }
+  if (format != SequenceFormat::kMbtrack) {
+    const std::string name =
+        input == "openni:" ? "openni" : input;  // as io/openni_source.h names it
+    throw std::invalid_argument(
+        name + ": --format applies to sequence folders, not to cameras or .oni recordings");
+  }
+  OpenNiOptions o;
+  o.end_on_interrupt = options.end_live_on_interrupt;
+  return OpenNiSource::Open(input, o);
+}
+
+}  // namespace mbtrack

@@ -44,11 +44,16 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   if (auto msg = fo.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (o.poses_path.empty()) throw std::invalid_argument("--out is required");
   const auto start = Clock::now();
-  const SequenceReader reader = SequenceReader::Open(o.input_dir, ParseSequenceFormat(o.format));
+  // A folder, a recording or a live camera (io/frame_source.h); Ctrl-C ends a live run with
+  // the poses so far committed.
+  FrameSourceOptions source_options;
+  source_options.end_live_on_interrupt = true;
+  const std::unique_ptr<FrameSource> source =
+      OpenFrameSource(o.input_dir, ParseSequenceFormat(o.format), source_options);
   if (!o.hand_spec_path.empty()) fo.spec = ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
   std::vector<double> start_pose;
   if (o.init == TrackInit::kGroundTruth) {
-    const std::string gt = reader.groundtruth_path();
+    const std::string gt = source->groundtruth_path();
     if (gt.empty()) throw std::runtime_error(o.input_dir + ": --init groundtruth needs groundtruth.jsonl");
     const std::vector<PoseRecord> records = ReadPoseRecords(gt);
     const PoseRecord& first = records.front();
@@ -68,32 +73,36 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
     }
   }
   if (!o.skin_model_path.empty()) fo.skin_model = ReadSkinModel(o.skin_model_path);
-  FrameTracker tracker(reader.camera(), fo);
+  FrameTracker tracker(source->camera(), fo);
   if (!start_pose.empty()) tracker.SetPose(start_pose);
   PoseRecordWriter writer(o.poses_path);
   std::unique_ptr<OverlayWriter> overlay;
   if (!o.overlay_path.empty()) {
-    overlay = std::make_unique<OverlayWriter>(o.overlay_path, reader.camera(), LabelPalette(tracker.Labels()));
+    overlay = std::make_unique<OverlayWriter>(o.overlay_path, source->camera(), LabelPalette(tracker.Labels()));
   }
 
   TrackSummary summary;
   if (overlay) summary.overlay_codec = overlay->codec();
-  const int n = o.max_frames > 0 ? std::min(o.max_frames, reader.num_frames()) : reader.num_frames();
-  for (int i = 0; i < n; ++i) {
+  // A live camera (num_frames -1) runs until --max-frames, its end or Ctrl-C; without
+  // --max-frames there is no total, and no progress to report.
+  const int available = source->num_frames();
+  const bool bounded = available >= 0 || o.max_frames > 0;
+  const int n = available < 0 ? o.max_frames : o.max_frames > 0 ? std::min(o.max_frames, available) : available;
+  for (int i = 0; !bounded || i < n; ++i) {
     SequenceFrame frame;
     try {
-      frame = reader.Read(i);
-    } catch (const std::runtime_error& e) {
+      if (!source->Next(&frame)) break;
+    } catch (const UnreadableFrameError& e) {
       // One bad file in a long recording should not end the run: the frame is reported and
       // skipped, and the tracker goes on from its last pose.
       PoseRecord skipped;
-      skipped.frame = reader.first_index() + i;
+      skipped.frame = e.index();
       skipped.status = "unreadable";
       writer.Write(skipped);
       summary.unreadable_frames.push_back("frame " + std::to_string(skipped.frame) + ": " +
                                           e.what());
       ++summary.frames;
-      if (progress) progress(i + 1, n);
+      if (progress && bounded) progress(i + 1, n);
       continue;
     }
     const auto t0 = Clock::now();
@@ -116,8 +125,11 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
                     TrackStatusName(r.status), r.objective, ms);
       overlay->Write({frame.rgb.empty() ? nullptr : &frame.rgb, &frame.depth_mm, r.primitives, r.keypoints, caption});
     }
-    if (progress) progress(i + 1, n);
+    if (progress && bounded) progress(i + 1, n);
   }
+  // A stream that ended early (a recording's first depth frames without colour are skipped,
+  // Ctrl-C): the progress ends where the run did.
+  if (progress && bounded && summary.frames < n) progress(summary.frames, summary.frames);
   summary.hand_size = tracker.HandSizeEstimate();
   writer.Commit();
   if (overlay) overlay->Finish();

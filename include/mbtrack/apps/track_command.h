@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mbtrack/io/frame_source.h"  // RunTrack reads any frame source
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/track/hand_tracker.h"
 #include "mbtrack/track/two_hand_tracker.h"
@@ -18,7 +19,7 @@ namespace mbtrack {
 enum class TrackInit { kAuto, kGroundTruth };
 
 struct TrackOptions {
-  std::string input_dir;
+  std::string input_dir;           // a folder, FILE.oni, openni: or openni:URI (io/frame_source.h)
   std::string format = "mbtrack";  // or "nyu"
   std::string poses_path;          // output JSON lines
   std::string overlay_path;        // optional: OUT.mp4 | OUT.avi | OUTDIR
@@ -59,8 +60,10 @@ struct TrackSummary {
 
 /// Tracks the sequence and writes one record per frame (frames without a pose carry a status).
 /// The poses file (and a video overlay) appear complete when the run ends, or not at all when
-/// it stops with an error (io/file_output.h).
-/// `progress(done, total)` is called after every frame when set.
+/// it stops with an error (io/file_output.h). A live camera runs until max_frames, the end of
+/// its stream or Ctrl-C, which ends the run like the end of a sequence (poses committed).
+/// `progress(done, total)` is called after every frame when set and the total is known (not
+/// for a live camera without max_frames).
 TrackSummary RunTrack(const TrackOptions& options,
                       const std::function<void(int, int)>& progress = nullptr);
 

@@ -20,6 +20,7 @@ int RunCli(int argc, char** argv) {
   RegisterBenchOptimizeCommand(bench);
   RegisterBallCommands(&app);
   RegisterTrackCommands(&app);
+  RegisterRecordCommand(&app);
   RegisterTrackingExperimentsCommand(bench);
   RegisterSelectionBenchCommand(bench);
   RegisterDemoCommand(&app);

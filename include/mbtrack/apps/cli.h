@@ -16,6 +16,7 @@ void RegisterRenderCommands(CLI::App* app, CLI::App* bench);
 void RegisterBenchOptimizeCommand(CLI::App* bench);
 void RegisterBallCommands(CLI::App* app);
 void RegisterTrackCommands(CLI::App* app);
+void RegisterRecordCommand(CLI::App* app);
 void RegisterTrackingExperimentsCommand(CLI::App* bench);
 void RegisterDemoCommand(CLI::App* app);
 void RegisterDataCommands(CLI::App* app);

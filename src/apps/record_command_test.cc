@@ -1,6 +1,7 @@
 #include "mbtrack/apps/record_command.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,8 +15,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// This test process's files, under one folder removed when the process ends.
+const fs::path& TestDir() {
+  static const struct Dir {
+    fs::path path = fs::temp_directory_path() / ("mbtrack_record_" + std::to_string(getpid()));
+    Dir() { fs::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } dir;
+  return dir.path;
+}
+
 std::string TempPath(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("mbtrack_record_" + name);
+  const fs::path p = TestDir() / name;
   fs::remove_all(p);
   return p.string();
 }

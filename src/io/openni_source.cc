@@ -214,7 +214,6 @@ struct OpenNiSource::Impl {
   bool registered = false;
   bool depth_mirrored = false;
   bool color_mirrored = false;
-  double mm_per_unit = 1;
   int num_frames = -1;
   Camera camera;
   std::string intrinsics_origin = "device";
@@ -291,7 +290,6 @@ struct OpenNiSource::Impl {
       Fail("depth pixel format " + std::to_string(static_cast<int>(mode.getPixelFormat())) +
            " is not supported (DEPTH_1_MM or DEPTH_100_UM)");
     }
-    mm_per_unit = mode.getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM ? 0.1 : 1.0;
     if (!is_file && depth.isPropertySupported(openni::STREAM_PROPERTY_MIRRORING))
       depth.setMirroringEnabled(false);
     depth_mirrored = depth.getMirroringEnabled();  // a recording keeps its own: flipped back
@@ -456,8 +454,10 @@ struct OpenNiSource::Impl {
     DepthPixelsToMillimetres(static_cast<const std::uint16_t*>(d.getData()), d.getWidth(),
                              d.getHeight(), d.getStrideInBytes(), scale, depth_mirrored,
                              &frame->depth_mm);
-    frame->rgb = Image<Rgb8>();
-    if (!color_started) return;
+    if (!color_started) {
+      frame->rgb = Image<Rgb8>();
+      return;
+    }
     const openni::VideoFrameRef& c = latest_color;
     if (c.getWidth() != k.width || c.getHeight() != k.height ||
         c.getVideoMode().getPixelFormat() != openni::PIXEL_FORMAT_RGB888) {

@@ -24,7 +24,7 @@
 namespace mbtrack::testing {
 
 struct DummyOniOptions {
-  int frames = 10;        // depth frames recorded
+  int frames = 10;        // depth frames read while recording (a few less may be recorded)
   bool color = true;      // record the colour stream too (uncompressed)
   bool playable = true;   // add the cropping and field-of-view records (see above)
   double hfov_rad = 1.0;  // the field of view written when playable
@@ -123,14 +123,16 @@ inline std::string RecordDummyOni(const std::string& path, const DummyOniOptions
         VideoFrameRef f;
         depth.readFrame(&f);
       }
-      recorder.stop();
     }
-    recorder.destroy();  // writes the seek tables and the end record
+    // Streams first: the Recorder starts and stops asynchronously, and destroying it while a
+    // frame arrives deadlocks OpenNI2 (the frame callback and the detach take two locks in
+    // opposite orders). The DummyDevice's frame threads end after their next frame (33 ms);
+    // destroyed before, a stream crashes the process (see io/openni_source.cc).
     depth.stop();
     color.stop();
-    // The DummyDevice's frame threads end after their next frame (33 ms): destroyed before,
-    // a stream crashes the process (see io/openni_source.cc).
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    recorder.stop();
+    recorder.destroy();  // writes the seek tables and the end record
     depth.destroy();
     color.destroy();
     device.close();

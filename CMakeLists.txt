@@ -50,6 +50,8 @@ if(MBTRACK_OPENNI2)
   else()
     message(STATUS "mbtrack: OpenNI2 not found: openni: and .oni inputs are not built (Debian: libopenni2-dev)")
   endif()
+else()
+  message(STATUS "mbtrack: OpenNI2 off (-DMBTRACK_OPENNI2=OFF): openni: and .oni inputs are not built")
 endif()
 
 # Warnings are errors in project code only (not in third-party headers, which are SYSTEM).
@@ -129,6 +131,7 @@ mbtrack_add_layer(physics DEPS mbtrack_optimize)
 mbtrack_add_layer(io DEPS mbtrack_track mbtrack_physics nlohmann_json::nlohmann_json
                   OpenCV::core OpenCV::imgproc
                   OpenCV::imgcodecs OpenCV::videoio)
+mbtrack_add_layer(apps DEPS mbtrack_io CLI11::CLI11)
 if(MBTRACK_OPENNI2_FOUND)
   # Only the OpenNI source sees OpenNI's headers (as system headers: they are not -Werror clean).
   # The library is linked by its path, so the installed package needs no OpenNI2 target.
@@ -140,10 +143,10 @@ if(MBTRACK_OPENNI2_FOUND)
   target_link_libraries(mbtrack_io PRIVATE ${MBTRACK_OPENNI2_LIBRARIES})
   list(JOIN MBTRACK_OPENNI2_LIBRARIES " " MBTRACK_PC_OPENNI2_LIBS)
   if(MBTRACK_BUILD_TESTS)
-    # The io tests and the command-line tests record OpenNI2's DummyDevice into .oni files
-    # (tests/mbtrack_testing/dummy_oni.h).
+    # The io and apps tests open OpenNI2's DummyDevice (tests/mbtrack_testing/openni_leaks.h);
+    # the io and command-line tests also record it into .oni files (mbtrack_testing/dummy_oni.h).
     add_executable(mbtrack_make_dummy_oni ${PROJECT_SOURCE_DIR}/tests/tools/make_dummy_oni.cc)
-    foreach(target mbtrack_io_tests mbtrack_make_dummy_oni)
+    foreach(target mbtrack_io_tests mbtrack_apps_tests mbtrack_make_dummy_oni)
       foreach(dir ${MBTRACK_OPENNI2_INCLUDE_DIRS})
         target_compile_options(${target} PRIVATE -isystem${dir})
       endforeach()
@@ -153,7 +156,6 @@ if(MBTRACK_OPENNI2_FOUND)
     endforeach()
   endif()
 endif()
-mbtrack_add_layer(apps DEPS mbtrack_io CLI11::CLI11)
 
 add_executable(mbtrack ${PROJECT_SOURCE_DIR}/tools/mbtrack.cc)
 target_compile_options(mbtrack PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})

@@ -10,6 +10,10 @@
 #include "mbtrack/io/openni_source.h"
 #include "mbtrack/io/sequence.h"
 
+#ifdef MBTRACK_HAVE_OPENNI2
+#include "mbtrack_testing/openni_leaks.h"
+#endif
+
 namespace mbtrack {
 namespace {
 

@@ -12,6 +12,7 @@
 
 #ifdef MBTRACK_HAVE_OPENNI2
 #include "mbtrack_testing/dummy_oni.h"
+#include "mbtrack_testing/openni_leaks.h"
 #endif
 
 namespace mbtrack {

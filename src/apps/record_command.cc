@@ -94,7 +94,7 @@ RecordSummary RunRecord(const RecordOptions& o, const std::function<void(int)>& 
                              " has no frames)");
   }
   s.dropped_frames = source->dropped_frames();
-  // Colour given up during the stream (no colour frames came) is noted after the first frames.
+  // Colour given up before the first frame (none came with the first depth frames) shows only now.
   if (s.color != "none" && !source->has_color()) s.color = "none";
   s.notes = source->notes();
   WriteRecordingJson(o, s);

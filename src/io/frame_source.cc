@@ -71,8 +71,8 @@ std::unique_ptr<FrameSource> OpenFrameSource(const std::string& input, SequenceF
     return std::make_unique<FolderSource>(SequenceReader::Open(input, format));
   }
   if (format != SequenceFormat::kMbtrack) {
-    const std::string name =
-        input == "openni:" ? "openni" : input;  // as io/openni_source.h names it
+    // Named as io/openni_source.h names it.
+    const std::string name = input == "openni:" ? "openni" : input;
     throw std::invalid_argument(
         name + ": --format applies to sequence folders, not to cameras or .oni recordings");
   }

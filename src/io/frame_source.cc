@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <filesystem>
+#include <future>
 
 #include "mbtrack/io/openni_source.h"
 
@@ -9,7 +10,10 @@ namespace mbtrack {
 namespace {
 
 // A sequence folder read frame after frame; a frame whose files cannot be read is reported as
-// UnreadableFrameError with SequenceReader::Read's message, and the next call goes on.
+// UnreadableFrameError with SequenceReader::Read's message, and the next call goes on. The next
+// frame is decoded on another thread while the caller works on this one (PNG decoding is a
+// third of a frame's time otherwise): SequenceReader::Read is const and thread-safe, and the
+// frames come out in order, the same as without it.
 class FolderSource : public FrameSource {
  public:
   explicit FolderSource(SequenceReader reader) : reader_(std::move(reader)) {}
@@ -19,8 +23,10 @@ class FolderSource : public FrameSource {
   bool Next(SequenceFrame* frame) override {
     if (next_ >= reader_.num_frames()) return false;
     const int i = next_++;
+    std::future<SequenceFrame> current = ahead_.valid() ? std::move(ahead_) : ReadAsync(i);
+    if (next_ < reader_.num_frames()) ahead_ = ReadAsync(next_);
     try {
-      *frame = reader_.Read(i);
+      *frame = current.get();
     } catch (const std::runtime_error& e) {
       throw UnreadableFrameError(reader_.first_index() + i, e.what());
     }
@@ -28,8 +34,13 @@ class FolderSource : public FrameSource {
   }
 
  private:
+  std::future<SequenceFrame> ReadAsync(int i) const {
+    return std::async(std::launch::async, [this, i] { return reader_.Read(i); });
+  }
+
   SequenceReader reader_;
   int next_ = 0;
+  std::future<SequenceFrame> ahead_;  // frame next_, being decoded; destroyed (waited for) first
 };
 
 // "name:" at the start, as in a URI (RFC 3986: a letter, then letters, digits, + - .); the

@@ -77,8 +77,8 @@ void HandObjectBatch(benchmark::State& state) {
     benchmark::DoNotOptimize(scores.data());
   }
   state.SetItemsProcessed(state.iterations() * batch);  // hypotheses (all views) per second
-  state.counters["tiles_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()) * batch * views,
-                                                     benchmark::Counter::kIsRate);
+  state.counters["tiles_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * batch * views, benchmark::Counter::kIsRate);
 }
 BENCHMARK(HandObjectBatch)
     ->ArgsProduct({{64}, {1, 2, 8}, {1, 2}})

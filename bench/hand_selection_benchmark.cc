@@ -40,7 +40,7 @@ PersonFrame MakePersonFrame() {
   prims.back().label = 100;
   prims.back().capped = true;
   const Eigen::Vector3d head(60, -140, 990);
-  prims.push_back(Ellipsoid(head, {75, 100, 90}, 101));                                  // face
+  prims.push_back(Ellipsoid(head, {75, 100, 90}, 101));  // face
   prims.push_back(MakeSegmentCone(head + Eigen::Vector3d(0, 50, 10), head + Eigen::Vector3d(0, 180, 15), 54, 54,
                                   Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()));  // neck
   prims.back().label = 102;

@@ -25,7 +25,8 @@ Image<Rgb8> MakeFrame() {
   for (int y = 0; y < f.height(); ++y) {
     for (int x = 0; x < f.width(); ++x) {
       // A wall and a desk of slowly varying colours, then the face and the hand.
-      double r = 100 + 40 * std::sin(x * 0.02), g = 115 + 30 * std::cos(y * 0.03), b = 135 + 30 * std::sin((x + y) * 0.01);
+      double r = 100 + 40 * std::sin(x * 0.02), g = 115 + 30 * std::cos(y * 0.03),
+             b = 135 + 30 * std::sin((x + y) * 0.01);
       if (y > 360) r = 150, g = 110, b = 70;
       if (inside(x, y, 420, 140, 60, 80)) r = 205, g = 150, b = 125;  // face
       if (inside(x, y, 250, 260, 55, 70)) r = 220, g = 165, b = 140;  // hand

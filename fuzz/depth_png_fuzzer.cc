@@ -9,15 +9,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   static const std::filesystem::path dir = [] {
     const std::filesystem::path d = fz::ScratchDir() / "seq_depth";
     std::filesystem::create_directories(d / "depth");
-    std::ofstream(d / "camera.json")
-        << R"({"width": 4, "height": 3, "fx": 4, "fy": 4, "cx": 2, "cy": 1.5})";
+    std::ofstream(d / "camera.json") << R"({"width": 4, "height": 3, "fx": 4, "fy": 4, "cx": 2, "cy": 1.5})";
     return d;
   }();
   const std::string path = (dir / "depth" / "000000.png").string();
   fz::WriteInput(path, data, size);
   fz::ExpectCleanFailure(path, [&] { mbtrack::ReadDepthPng(path, 1.0); });
-  fz::ExpectCleanFailure(path, [&] {
-    mbtrack::SequenceReader::Open(dir.string(), mbtrack::SequenceFormat::kMbtrack).Read(0);
-  });
+  fz::ExpectCleanFailure(
+      path, [&] { mbtrack::SequenceReader::Open(dir.string(), mbtrack::SequenceFormat::kMbtrack).Read(0); });
   return 0;
 }

@@ -19,9 +19,8 @@ namespace mbtrack::fuzz {
 /// A per-process scratch folder (in /dev/shm when it exists: no disk traffic).
 inline const std::filesystem::path& ScratchDir() {
   static const std::filesystem::path dir = [] {
-    const std::filesystem::path base = std::filesystem::is_directory("/dev/shm")
-                                           ? "/dev/shm"
-                                           : std::filesystem::temp_directory_path();
+    const std::filesystem::path base =
+        std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
     std::filesystem::path d = base / ("mbtrack_fuzz_" + std::to_string(getpid()));
     std::filesystem::create_directories(d);
     return d;

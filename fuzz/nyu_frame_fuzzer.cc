@@ -7,8 +7,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   const std::filesystem::path dir = fz::ScratchDir() / "nyu";
   const std::string path = (dir / "depth_1_0000001.png").string();
   fz::WriteInput(path, data, size);
-  fz::ExpectCleanFailure(path, [&] {
-    mbtrack::SequenceReader::Open(dir.string(), mbtrack::SequenceFormat::kNyu).Read(0);
-  });
+  fz::ExpectCleanFailure(path,
+                         [&] { mbtrack::SequenceReader::Open(dir.string(), mbtrack::SequenceFormat::kNyu).Read(0); });
   return 0;
 }

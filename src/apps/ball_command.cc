@@ -16,9 +16,9 @@
 #include <stdexcept>
 
 #include "mbtrack/apps/cli.h"
+#include "mbtrack/core/parallel.h"
 #include "mbtrack/experiments/ball_fit_presets.h"
 #include "mbtrack/experiments/ball_reports.h"
-#include "mbtrack/core/parallel.h"
 #include "mbtrack/io/ball_detect.h"
 #include "mbtrack/io/ball_files.h"
 #include "mbtrack/io/plot.h"
@@ -54,8 +54,7 @@ std::pair<double, double> ParseTimeWindow(const std::string& text) {
     size_t used0 = 0, used1 = 0;
     const std::string a = text.substr(0, comma), b = text.substr(comma + 1);
     const double t0 = std::stod(a, &used0), t1 = std::stod(b, &used1);
-    if (used0 != a.size() || used1 != b.size() || !std::isfinite(t0) || !std::isfinite(t1) ||
-        !(t0 < t1)) {
+    if (used0 != a.size() || used1 != b.size() || !std::isfinite(t0) || !std::isfinite(t1) || !(t0 < t1)) {
       throw std::invalid_argument("bad numbers");
     }
     return {t0, t1};
@@ -86,8 +85,8 @@ void RunBallSynth(const BallSynthCommandOptions& o, std::ostream& out) {
     WriteBallObservations2d((dir / ("cam" + std::to_string(obs.camera) + ".csv")).string(), obs);
   }
   BallThrowFile gt{scene.world, scene.truth, scene.truth_trajectory, nlohmann::json::object()};
-  gt.extra["synth"] = {{"seed", o.seed}, {"noise_m", o.noise_m}, {"noise_px", o.noise_px},
-                       {"duration_s", o.duration_s}, {"fps", o.fps}};
+  gt.extra["synth"] = {
+      {"seed", o.seed}, {"noise_m", o.noise_m}, {"noise_px", o.noise_px}, {"duration_s", o.duration_s}, {"fps", o.fps}};
   if (so.occlusion_s) gt.extra["synth"]["occlusion_s"] = {so.occlusion_s->first, so.occlusion_s->second};
   WriteBallThrow((dir / "groundtruth.json").string(), gt);
   int frames = 0;
@@ -122,9 +121,9 @@ void RunBallSynth(const BallSynthCommandOptions& o, std::ostream& out) {
       }
     }
   }
-  out << "wrote " << o.out_dir << ": " << scene.observations3d.times_s.size()
-      << " 3D observations, " << scene.cameras.size() << " cameras, "
-      << scene.truth_trajectory.bounces.size() << " bounces in " << o.duration_s << " s";
+  out << "wrote " << o.out_dir << ": " << scene.observations3d.times_s.size() << " 3D observations, "
+      << scene.cameras.size() << " cameras, " << scene.truth_trajectory.bounces.size() << " bounces in " << o.duration_s
+      << " s";
   if (o.images) out << ", " << frames << " images";
   out << "\n";
 }
@@ -132,8 +131,9 @@ void RunBallSynth(const BallSynthCommandOptions& o, std::ostream& out) {
 void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
   const bool three_d = !o.observations.empty();
   if (three_d == !o.observations2d.empty()) {
-    throw std::invalid_argument("give either --observations FILE.csv or --observations2d FILE.csv "
-                                "with --cameras and --camera");
+    throw std::invalid_argument(
+        "give either --observations FILE.csv or --observations2d FILE.csv "
+        "with --cameras and --camera");
   }
   if (o.out.empty()) throw std::invalid_argument("--out is required");
   if (!(o.trajectory_rate_hz > 0 && o.trajectory_rate_hz <= 10000)) {
@@ -171,9 +171,8 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
     for (const std::string& w : warnings) std::cerr << "mbtrack: warning: " << w << "\n";
     observations = static_cast<int>(obs.times_s.size());
     if (observations < kMinFitObservations) {
-      throw std::invalid_argument(
-          o.observations + ": too few observations for a fit: " + std::to_string(observations) +
-          ", need at least " + std::to_string(kMinFitObservations));
+      throw std::invalid_argument(o.observations + ": too few observations for a fit: " + std::to_string(observations) +
+                                  ", need at least " + std::to_string(kMinFitObservations));
     }
     table = ConfigureFit3d(o, format, obs, o.observations, &fo);
     last_time = obs.times_s.back();
@@ -191,12 +190,10 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
     format = BallFileFormat::kCsv;
     const std::vector<BallCamera> cameras = ReadBallCameras(o.cameras);
     if (o.camera < 0 || o.camera >= static_cast<int>(cameras.size())) {
-      throw std::invalid_argument("unknown camera index " + std::to_string(o.camera) + ": " +
-                                  o.cameras + " defines " + std::to_string(cameras.size()) +
-                                  " cameras");
+      throw std::invalid_argument("unknown camera index " + std::to_string(o.camera) + ": " + o.cameras + " defines " +
+                                  std::to_string(cameras.size()) + " cameras");
     }
-    const std::vector<BallObservations2d> obs = {
-        ReadBallObservations2d(o.observations2d, o.camera, &warnings)};
+    const std::vector<BallObservations2d> obs = {ReadBallObservations2d(o.observations2d, o.camera, &warnings)};
     for (const std::string& w : warnings) std::cerr << "mbtrack: warning: " << w << "\n";
     observations = static_cast<int>(obs[0].times_s.size());
     if (!o.table_z_m.empty() && o.table_z_m != "auto") {
@@ -213,19 +210,16 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
     }
   }
   if (fit.timed_out) {
-    std::cerr << "mbtrack: warning: " << input << ": the fit stopped at its time limit ("
-              << fo.time_limit_s << " s, --time-limit-s); the best throw found so far is kept\n";
+    std::cerr << "mbtrack: warning: " << input << ": the fit stopped at its time limit (" << fo.time_limit_s
+              << " s, --time-limit-s); the best throw found so far is kept\n";
   }
   const BallState& start = fit.params.initial;
   const Vector3d observable = ObservableSpin(start);
   BallThrowFile file{fo.world, fit.params, Sampled(fo.world, fit.params, last_time, o.trajectory_rate_hz),
                      nlohmann::json::object()};
-  file.extra["angular_velocity_observable_rad_s"] = {observable.x(), observable.y(),
-                                                     observable.z()};
+  file.extra["angular_velocity_observable_rad_s"] = {observable.x(), observable.y(), observable.z()};
   file.extra["spin_along_flight_rad_s"] =
-      start.velocity_m_s.norm() > 0
-          ? start.angular_velocity_rad_s.dot(start.velocity_m_s.normalized())
-          : 0.0;
+      start.velocity_m_s.norm() > 0 ? start.angular_velocity_rad_s.dot(start.velocity_m_s.normalized()) : 0.0;
   nlohmann::json& stats = file.extra["fit"] = BallFitStatisticsJson(fit);
   stats.update({{"population", o.population},
                 {"horizon_stages", o.stages},
@@ -247,16 +241,15 @@ void RunBallFit(const BallFitCommandOptions& o, std::ostream& out) {
   WriteBallThrow(o.out, file);
   out << fit.OneLine() << "\n";
   out << "restitution: " << fit.params.scene.restitution << "  friction: " << fit.params.scene.friction
-      << "  spin: " << SpinKind(TopSpin(fit.params.initial)) << " "
-      << Fmt("%.1f", TopSpin(fit.params.initial)) << " rad/s\n";
+      << "  spin: " << SpinKind(TopSpin(fit.params.initial)) << " " << Fmt("%.1f", TopSpin(fit.params.initial))
+      << " rad/s\n";
   if (three_d) {
     out << "table_z_m: " << Fmt("%.4f", fo.world.table_z_m) << " (" << table.source << ")\n";
   }
-  out << "angular_velocity_observable_rad_s: " << Fmt("%.1f", observable.x()) << " "
-      << Fmt("%.1f", observable.y()) << " " << Fmt("%.1f", observable.z()) << "\n";
+  out << "angular_velocity_observable_rad_s: " << Fmt("%.1f", observable.x()) << " " << Fmt("%.1f", observable.y())
+      << " " << Fmt("%.1f", observable.z()) << "\n";
   out << "fit_seconds: " << Fmt("%.3f", fit.fit_seconds) << "\n";
-  out << "mean_observation_error_" << fit.error_unit << ": " << Fmt("%.6g", fit.mean_observation_error)
-      << "\n";
+  out << "mean_observation_error_" << fit.error_unit << ": " << Fmt("%.6g", fit.mean_observation_error) << "\n";
 }
 
 void RunBallEval(const BallEvalCommandOptions& o, std::ostream& out) {
@@ -268,8 +261,7 @@ void RunBallEval(const BallEvalCommandOptions& o, std::ostream& out) {
   if (gt.trajectory.times_s.empty()) {
     throw std::invalid_argument(o.groundtruth + ": has no trajectory to compare with");
   }
-  const double error = TrajectoryError(fit.world, fit.params, gt.trajectory,
-                                       -std::numeric_limits<double>::infinity(),
+  const double error = TrajectoryError(fit.world, fit.params, gt.trajectory, -std::numeric_limits<double>::infinity(),
                                        std::numeric_limits<double>::infinity());
   // Spins are compared where the fit starts (the truth has decayed a little by then).
   const BallState true_state = StateAt(gt.world, gt.params, fit.params.start_time_s);
@@ -283,7 +275,8 @@ void RunBallEval(const BallEvalCommandOptions& o, std::ostream& out) {
   out << "top_spin_rad_s: true " << Fmt("%.1f", TopSpin(true_state)) << " (" << SpinKind(TopSpin(true_state))
       << ") fitted " << Fmt("%.1f", TopSpin(fit.params.initial)) << " (" << SpinKind(TopSpin(fit.params.initial))
       << ")\n";
-  out << "spin_kind_correct: " << (SpinKind(TopSpin(true_state)) == SpinKind(TopSpin(fit.params.initial)) ? "yes" : "no") << "\n";
+  out << "spin_kind_correct: "
+      << (SpinKind(TopSpin(true_state)) == SpinKind(TopSpin(fit.params.initial)) ? "yes" : "no") << "\n";
   out << "spin_angle_error_deg: " << Fmt("%.1f", angle) << "\n";
   out << "spin_error_rad_s: " << Fmt("%.3f", (wf - wt).norm()) << "\n";
   out << "mean_trajectory_error_m: " << Fmt("%.6f", error) << "\n";
@@ -300,8 +293,8 @@ void RunBallPlot(const BallPlotCommandOptions& o, std::ostream& out) {
     if (o.cameras.empty()) throw std::invalid_argument("--observations2d needs --cameras");
     const std::vector<BallCamera> cameras = ReadBallCameras(o.cameras);
     if (o.camera < 0 || o.camera >= static_cast<int>(cameras.size())) {
-      throw std::invalid_argument("unknown camera index " + std::to_string(o.camera) + ": " +
-                                  o.cameras + " defines " + std::to_string(cameras.size()) + " cameras");
+      throw std::invalid_argument("unknown camera index " + std::to_string(o.camera) + ": " + o.cameras + " defines " +
+                                  std::to_string(cameras.size()) + " cameras");
     }
     const BallObservations2d obs = ReadBallObservations2d(o.observations2d, o.camera);
     WritePlotPng(o.out, CameraFigure("fit", cameras[o.camera], obs, fit.trajectory, truth));
@@ -375,8 +368,7 @@ void RegisterBallCommands(CLI::App* app) {
   f->add_option("--stages", fit->stages, "Time-continuation stages (1 = plain DE on all data)");
   f->add_option("--refine-simulations", fit->refine_simulations,
                 "Simulations of the budget for the Levenberg-Marquardt refinement after DE");
-  f->add_option("--restarts", fit->restarts,
-                "Independent runs sharing the budget; the best explanation wins");
+  f->add_option("--restarts", fit->restarts, "Independent runs sharing the budget; the best explanation wins");
   f->add_option("--depth-hops", fit->depth_hops, "2D: refinements from rescaled depths");
   f->add_option("--loss", fit->loss, "Refinement loss: squared or distance");
   f->add_option("--radius-m", fit->radius_m, "Ball radius (m)");
@@ -394,14 +386,11 @@ void RegisterBallCommands(CLI::App* app) {
   f->add_option("--magnus-range", fit->magnus_range,
                 "K/m range LO,HI (1/rad) or physical (from radius, mass, air density); "
                 "default: csv -0.02,0.02 (the paper's), real formats physical");
-  f->add_option("--air-density", fit->air_density_kg_m3,
-                "Air density for the Magnus range (kg/m^3)");
-  f->add_option("--max-spin-rad-s", fit->max_spin_rad_s,
-                "Spin bound per axis (default: csv 300, real 600)");
+  f->add_option("--air-density", fit->air_density_kg_m3, "Air density for the Magnus range (kg/m^3)");
+  f->add_option("--max-spin-rad-s", fit->max_spin_rad_s, "Spin bound per axis (default: csv 300, real 600)");
   f->add_option("--time-limit-s", fit->time_limit_s,
                 "Stop a fit after this many seconds (0: never; default: real 2, csv 10)");
-  f->add_option("--priors", fit->priors,
-                "Scene priors: none or table-tennis (default: csv none, real table-tennis)");
+  f->add_option("--priors", fit->priors, "Scene priors: none or table-tennis (default: csv none, real table-tennis)");
   f->callback([fit] { RunBallFit(*fit, std::cout); });
 
   auto eval = std::make_shared<BallEvalCommandOptions>();
@@ -436,7 +425,8 @@ void RegisterBallCommands(CLI::App* app) {
 
   auto exp = std::make_shared<BallExperimentsOptions>();
   CLI::App* x = ball->add_subcommand("experiments", "Reproduce paper D's experiments");
-  x->add_option("--out", exp->out_dir, "Output folder (table, runs.csv, PNG plots; default out/ball, the committed ones: --out docs/ball)");
+  x->add_option("--out", exp->out_dir,
+                "Output folder (table, runs.csv, PNG plots; default out/ball, the committed ones: --out docs/ball)");
   x->add_option("--repetitions", exp->repetitions, "Repetitions per noise level");
   x->add_option("--seed", exp->seed, "Seed of scenes, throws and noise");
   x->add_option("--threads", exp->threads, "Parallel fits (default all cores)");

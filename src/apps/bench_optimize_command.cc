@@ -26,8 +26,7 @@ double Median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-constexpr DeBoundPolicy kBoundPolicies[] = {DeBoundPolicy::kClamp, DeBoundPolicy::kReflect,
-                                            DeBoundPolicy::kResample};
+constexpr DeBoundPolicy kBoundPolicies[] = {DeBoundPolicy::kClamp, DeBoundPolicy::kReflect, DeBoundPolicy::kResample};
 
 std::string BoundPolicyName(DeBoundPolicy policy) {
   switch (policy) {
@@ -53,14 +52,13 @@ std::string BenchOptimizeOptions::Validate() const {
   const bool pso = algorithm == BenchAlgorithm::kPso;
   const int min_dim = function == TestFunction::kRosenbrock ? 2 : 1;
   if (dim < min_dim) {
-    return "--dim must be at least " + std::to_string(min_dim) + " for " +
-           std::string(TestFunctionName(function)) + " (got " + std::to_string(dim) + ")";
+    return "--dim must be at least " + std::to_string(min_dim) + " for " + std::string(TestFunctionName(function)) +
+           " (got " + std::to_string(dim) + ")";
   }
   const int min_population = pso ? 1 : 4;
   if (population && *population < min_population) {
-    return std::string(pso ? "--particles" : "--population") + " must be at least " +
-           std::to_string(min_population) + " for " + (pso ? "pso" : "de") + " (got " +
-           std::to_string(*population) + ")";
+    return std::string(pso ? "--particles" : "--population") + " must be at least " + std::to_string(min_population) +
+           " for " + (pso ? "pso" : "de") + " (got " + std::to_string(*population) + ")";
   }
   if (generations && *generations < 1) {
     return "--generations must be at least 1 (got " + std::to_string(*generations) + ")";
@@ -69,22 +67,19 @@ std::string BenchOptimizeOptions::Validate() const {
   if (!(de_dither >= 0.0) || !std::isfinite(de_dither)) {
     return "--dither must be finite and >= 0 (got " + std::to_string(de_dither) + ")";
   }
-  if (threads < 0)
-    return "--threads must be >= 0, 0 = all cores (got " + std::to_string(threads) + ")";
+  if (threads < 0) return "--threads must be >= 0, 0 = all cores (got " + std::to_string(threads) + ")";
   return {};
 }
 
 std::string BenchOptimizeResult::Report() const {
   std::string report = "bench optimize: " + setup + "\n";
-  report +=
-      "seeds: 1.." + std::to_string(finals.size()) + ", threads: " + std::to_string(threads) + "\n";
+  report += "seeds: 1.." + std::to_string(finals.size()) + ", threads: " + std::to_string(threads) + "\n";
   report += "best: " + Format("%.6g", best) + "\n";
   report += "median: " + Format("%.6g", median) + "\n";
   report += "worst: " + Format("%.6g", worst) + "\n";
   report += "evaluations: " + std::to_string(evaluations_per_run) + " per run\n";
   report += "seconds: " + Format("%.3f", seconds) + " total, " +
-            Format("%.4f", seconds / static_cast<double>(std::max<size_t>(1, finals.size()))) +
-            " per run\n";
+            Format("%.4f", seconds / static_cast<double>(std::max<size_t>(1, finals.size()))) + " per run\n";
   report += "median_best: " + Format("%.6g", median) + "\n";
   return report;
 }
@@ -94,10 +89,8 @@ BenchOptimizeResult RunBenchOptimize(const BenchOptimizeOptions& options) {
     throw std::invalid_argument(message);
   }
   const bool pso = options.algorithm == BenchAlgorithm::kPso;
-  const int population =
-      options.population.value_or(pso ? PsoOptions{}.particles : DeOptions{}.population);
-  const int generations =
-      options.generations.value_or(pso ? PsoOptions{}.generations : DeOptions{}.generations);
+  const int population = options.population.value_or(pso ? PsoOptions{}.particles : DeOptions{}.population);
+  const int generations = options.generations.value_or(pso ? PsoOptions{}.generations : DeOptions{}.generations);
   ThreadTeam team(options.threads);
   TestFunctionObjective objective(options.function, options.dim, &team);
   const Bounds bounds = StandardBounds(options.function, options.dim);
@@ -107,12 +100,10 @@ BenchOptimizeResult RunBenchOptimize(const BenchOptimizeOptions& options) {
   std::string method = "pso";
   if (!pso) {
     method = options.de_variant == DeVariant::kSerial ? "de serial" : "de parallel";
-    method += " (dither " + Format("%g", options.de_dither) + ", " +
-              BoundPolicyName(options.de_bound_policy) + ")";
+    method += " (dither " + Format("%g", options.de_dither) + ", " + BoundPolicyName(options.de_bound_policy) + ")";
   }
-  result.setup = method + " " + std::to_string(population) + " x " + std::to_string(generations) +
-                 " on " + std::string(TestFunctionName(options.function)) + ", dim " +
-                 std::to_string(options.dim);
+  result.setup = method + " " + std::to_string(population) + " x " + std::to_string(generations) + " on " +
+                 std::string(TestFunctionName(options.function)) + ", dim " + std::to_string(options.dim);
   const auto start = std::chrono::steady_clock::now();
   for (int seed = 1; seed <= options.seeds; ++seed) {
     OptimizeSummary summary;
@@ -153,28 +144,21 @@ void RegisterBenchOptimizeCommand(CLI::App* bench) {
     BenchOptimizeOptions options;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = bench->add_subcommand(
-      "optimize", "PSO or DE from a uniform start on a test function, over seeds 1..K");
+  CLI::App* cmd =
+      bench->add_subcommand("optimize", "PSO or DE from a uniform start on a test function, over seeds 1..K");
   cmd->add_option("--algorithm", args->algorithm, "pso or de")->capture_default_str();
-  cmd->add_option("--function", args->function, "sphere, rosenbrock, rastrigin or ackley")
-      ->capture_default_str();
+  cmd->add_option("--function", args->function, "sphere, rosenbrock, rastrigin or ackley")->capture_default_str();
   cmd->add_option("--dim", args->options.dim, "Problem dimension")->capture_default_str();
-  CLI::Option* particles =
-      cmd->add_option("--particles", args->population, "PSO particles (default 64)");
-  CLI::Option* population =
-      cmd->add_option("--population", args->population, "DE population (default 72)");
+  CLI::Option* particles = cmd->add_option("--particles", args->population, "PSO particles (default 64)");
+  CLI::Option* population = cmd->add_option("--population", args->population, "DE population (default 72)");
   particles->excludes(population);
   population->excludes(particles);
-  CLI::Option* generations =
-      cmd->add_option("--generations", args->generations,
-                      "Generations, the initial one included (default 25 for PSO, 300 for DE)");
+  CLI::Option* generations = cmd->add_option("--generations", args->generations,
+                                             "Generations, the initial one included (default 25 for PSO, 300 for DE)");
   cmd->add_option("--seeds", args->options.seeds, "Runs with seeds 1..K")->capture_default_str();
-  cmd->add_option("--threads", args->options.threads, "Threads (0 = all cores)")
-      ->capture_default_str();
-  cmd->add_option("--variant", args->variant, "DE only: serial (paper D) or parallel")
-      ->capture_default_str();
-  cmd->add_option("--dither", args->options.de_dither,
-                  "DE only: half-width of the per-generation dither of F")
+  cmd->add_option("--threads", args->options.threads, "Threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--variant", args->variant, "DE only: serial (paper D) or parallel")->capture_default_str();
+  cmd->add_option("--dither", args->options.de_dither, "DE only: half-width of the per-generation dither of F")
       ->capture_default_str();
   cmd->add_option("--bounds", args->bounds, "DE only: clamp, reflect or resample out-of-box trials")
       ->capture_default_str();
@@ -182,8 +166,7 @@ void RegisterBenchOptimizeCommand(CLI::App* bench) {
     BenchOptimizeOptions options = args->options;
     const std::optional<BenchAlgorithm> algorithm = ParseBenchAlgorithm(args->algorithm);
     if (!algorithm) {
-      throw std::invalid_argument("--algorithm: unknown algorithm '" + args->algorithm +
-                                  "' (expected pso or de)");
+      throw std::invalid_argument("--algorithm: unknown algorithm '" + args->algorithm + "' (expected pso or de)");
     }
     options.algorithm = *algorithm;
     const std::optional<TestFunction> function = ParseTestFunction(args->function);
@@ -198,9 +181,8 @@ void RegisterBenchOptimizeCommand(CLI::App* bench) {
       throw std::invalid_argument("--variant: unknown DE variant '" + args->variant +
                                   "' (expected serial or parallel)");
     }
-    const auto* policy =
-        std::find_if(std::begin(kBoundPolicies), std::end(kBoundPolicies),
-                     [&](DeBoundPolicy p) { return BoundPolicyName(p) == args->bounds; });
+    const auto* policy = std::find_if(std::begin(kBoundPolicies), std::end(kBoundPolicies),
+                                      [&](DeBoundPolicy p) { return BoundPolicyName(p) == args->bounds; });
     if (policy == std::end(kBoundPolicies)) {
       throw std::invalid_argument("--bounds: unknown bound policy '" + args->bounds +
                                   "' (expected clamp, reflect or resample)");

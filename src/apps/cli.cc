@@ -1,7 +1,6 @@
 #include "mbtrack/apps/cli.h"
 
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <exception>
 

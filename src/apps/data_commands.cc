@@ -1,7 +1,6 @@
 #include "mbtrack/apps/data_commands.h"
 
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,12 +10,12 @@
 
 #include "mbtrack/apps/cli.h"
 #include "mbtrack/eval/evaluation.h"
-#include "mbtrack/io/file_output.h"
-#include "mbtrack/synth/hand_object_synth.h"
 #include "mbtrack/eval/object_evaluation.h"
+#include "mbtrack/io/file_output.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
 #include "mbtrack/io/skin_model_io.h"
+#include "mbtrack/synth/hand_object_synth.h"
 
 namespace mbtrack {
 
@@ -152,8 +151,8 @@ std::string RunSkinTrain(const SkinTrainCommandOptions& o) {
   }
   if (o.images.empty()) throw std::invalid_argument("give --image and --mask pairs, or --prior-only");
   if (o.images.size() != o.masks.size()) {
-    throw std::invalid_argument("need one --mask per --image, got " + std::to_string(o.images.size()) +
-                                " images and " + std::to_string(o.masks.size()) + " masks");
+    throw std::invalid_argument("need one --mask per --image, got " + std::to_string(o.images.size()) + " images and " +
+                                std::to_string(o.masks.size()) + " masks");
   }
   std::vector<Image<Rgb8>> images;
   std::vector<Image<std::uint8_t>> masks;
@@ -163,9 +162,8 @@ std::string RunSkinTrain(const SkinTrainCommandOptions& o) {
     masks.push_back(ReadMaskPng(o.masks[i]));
     if (images.back().width() != masks.back().width() || images.back().height() != masks.back().height()) {
       throw std::runtime_error(o.masks[i] + ": mask is " + std::to_string(masks.back().width()) + "x" +
-                               std::to_string(masks.back().height()) + ", its image " + o.images[i] +
-                               " is " + std::to_string(images.back().width()) + "x" +
-                               std::to_string(images.back().height()));
+                               std::to_string(masks.back().height()) + ", its image " + o.images[i] + " is " +
+                               std::to_string(images.back().width()) + "x" + std::to_string(images.back().height()));
     }
     for (std::uint8_t m : masks.back().pixels()) skin += m != 0;
     total += static_cast<std::int64_t>(masks.back().pixels().size());
@@ -257,8 +255,7 @@ void RegisterDataCommands(CLI::App* app) {
   t->add_option("--bins", train->train.bins, "Histogram bins per chrominance axis");
   t->add_option("--blur", train->train.blur_sigma_bins, "Gaussian blur of the histograms (bins)");
   t->add_option("--prior", train->train.skin_prior, "P(skin) (default: fraction of skin pixels)");
-  t->add_option("--with-prior", train->train.prior_pseudo_pixels,
-                "Add the published prior as this many pseudo-pixels");
+  t->add_option("--with-prior", train->train.prior_pseudo_pixels, "Add the published prior as this many pseudo-pixels");
   t->add_flag("--prior-only", train->prior_only, "Write the published-prior model (no images)");
   t->callback([train] { std::printf("%s\n", RunSkinTrain(*train).c_str()); });
 

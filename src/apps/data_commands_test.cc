@@ -1,10 +1,9 @@
 #include "mbtrack/apps/data_commands.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
-
-#include <unistd.h>
 
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
@@ -118,7 +117,7 @@ TEST(DataCommands, SkinTrainAndDetectOnSyntheticFrames) {
   EXPECT_EQ(ReadMaskPng(d.out_path).width(), 640);
 
   t.images.pop_back();
-  EXPECT_THROW(RunSkinTrain(t), std::invalid_argument);  // one mask too many
+  EXPECT_THROW(RunSkinTrain(t), std::invalid_argument);   // one mask too many
   t.masks = {SequenceFramePath(Sequence(), "depth", 0)};  // a 16-bit image is no mask
   EXPECT_THROW(RunSkinTrain(t), std::runtime_error);
   SkinTrainCommandOptions p;

@@ -1,7 +1,6 @@
 #include "mbtrack/apps/demo_command.h"
 
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -59,8 +58,8 @@ DemoOutputs RunDemo(const DemoOptions& o) {
   std::snprintf(line, sizeof line,
                 "frames: %d, with a pose: %d, initializations: %d; %.1f frames/s pose estimation, "
                 "%.1f frames/s end to end",
-                summary.frames, summary.with_pose, summary.initializations,
-                summary.frames_per_second(), summary.end_to_end_frames_per_second());
+                summary.frames, summary.with_pose, summary.initializations, summary.frames_per_second(),
+                summary.end_to_end_frames_per_second());
   out.tracking = line;
 
   EvalCommandOptions eval;
@@ -75,8 +74,8 @@ DemoOutputs RunDemo(const DemoOptions& o) {
 
 void RegisterDemoCommand(CLI::App* app) {
   auto o = std::make_shared<DemoOptions>();
-  CLI::App* demo = app->add_subcommand(
-      "demo", "Built-in example: synthesize a sequence, track it, write overlay and accuracy");
+  CLI::App* demo =
+      app->add_subcommand("demo", "Built-in example: synthesize a sequence, track it, write overlay and accuracy");
   demo->add_option("--out", o->out_dir, "Output folder");
   demo->add_option("--frames", o->frames, "Frames to synthesize");
   demo->add_option("--threads", o->threads, "Threads (0 = all cores)");
@@ -84,8 +83,8 @@ void RegisterDemoCommand(CLI::App* app) {
   demo->callback([o] {
     const DemoOutputs d = RunDemo(*o);
     std::printf("%s\n\n%s\n\nsequence: %s\nposes:    %s\noverlay:  %s (%s)\nreport:   %s\nmodel renders: %s\n",
-                d.tracking.c_str(), d.accuracy.c_str(), d.sequence_dir.c_str(), d.poses.c_str(),
-                d.overlay.c_str(), d.overlay_codec.c_str(), d.report.c_str(),
+                d.tracking.c_str(), d.accuracy.c_str(), d.sequence_dir.c_str(), d.poses.c_str(), d.overlay.c_str(),
+                d.overlay_codec.c_str(), d.report.c_str(),
                 std::filesystem::path(d.gallery.front()).parent_path().c_str());
   });
 }

@@ -8,13 +8,13 @@
 #include <memory>
 #include <stdexcept>
 
-#include "mbtrack/synth/hand_object_synth.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
 #include "mbtrack/io/multiview.h"
 #include "mbtrack/io/overlay.h"
 #include "mbtrack/io/skin_model_io.h"
 #include "mbtrack/model/keypoint_fit.h"
+#include "mbtrack/synth/hand_object_synth.h"
 
 namespace mbtrack {
 namespace {
@@ -31,7 +31,7 @@ ObjectShape ParseObjectShape(const std::string& name, const std::string& what) {
 struct Run {
   std::string type;
   std::vector<PoseRecord> records;
-  std::vector<double> objective;  // per frame
+  std::vector<double> objective;                   // per frame
   std::vector<std::vector<Primitive>> primitives;  // per frame, for overlays
   std::vector<LabelInfo> labels;                   // of the model, for overlays
   double cues_seconds = 0, search_seconds = 0;
@@ -49,15 +49,27 @@ std::vector<double> ObjectStartParams(const ObjectPoseRecord& truth, ObjectShape
   // Half-extents along the object's x, y, z.
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
   switch (from) {
-    case ObjectShape::kEllipsoid: half = {s[0], s[1], s[2]}; break;
-    case ObjectShape::kCuboid: half = {s[0] / 2, s[1] / 2, s[2] / 2}; break;
-    case ObjectShape::kCylinder: half = {s[0], s[0], s[1] / 2}; break;
+    case ObjectShape::kEllipsoid:
+      half = {s[0], s[1], s[2]};
+      break;
+    case ObjectShape::kCuboid:
+      half = {s[0] / 2, s[1] / 2, s[2] / 2};
+      break;
+    case ObjectShape::kCylinder:
+      half = {s[0], s[0], s[1] / 2};
+      break;
   }
   std::vector<double> size;
   switch (shape) {
-    case ObjectShape::kEllipsoid: size = {half.x(), half.y(), half.z()}; break;
-    case ObjectShape::kCuboid: size = {2 * half.x(), 2 * half.y(), 2 * half.z()}; break;
-    case ObjectShape::kCylinder: size = {0.5 * (half.x() + half.y()), 2 * half.z()}; break;
+    case ObjectShape::kEllipsoid:
+      size = {half.x(), half.y(), half.z()};
+      break;
+    case ObjectShape::kCuboid:
+      size = {2 * half.x(), 2 * half.y(), 2 * half.z()};
+      break;
+    case ObjectShape::kCylinder:
+      size = {0.5 * (half.x() + half.y()), 2 * half.z()};
+      break;
   }
   return ObjectParams(truth.world_from_object, size);
 }
@@ -82,8 +94,8 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
     throw std::runtime_error(gt_path + ": the first record must hold one hand (it has " +
                              std::to_string(first.hands.size()) + ")");
   }
-  const HandSpec spec = o.hand_spec_path.empty() ? HandSpec::Default()
-                                                 : ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
+  const HandSpec spec =
+      o.hand_spec_path.empty() ? HandSpec::Default() : ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
   const HandModel hand(spec, o.init_groundtruth ? first.hands[0].side : o.side);
 
   HandObjectTrackSummary summary;
@@ -138,8 +150,8 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
     if (o.init_groundtruth) tracker.SetPose(start);
     for (int i = 0; i < n; ++i) {
       const MultiViewFrame frame = reader.Read(i);
-      const HandObjectTrackResult r =
-          i == 0 && !o.init_groundtruth ? tracker.Initialize(frame.color, frame.depth_mm) : tracker.Track(frame.color, frame.depth_mm);
+      const HandObjectTrackResult r = i == 0 && !o.init_groundtruth ? tracker.Initialize(frame.color, frame.depth_mm)
+                                                                    : tracker.Track(frame.color, frame.depth_mm);
       run.cues_seconds += r.cues_ms / 1000;
       run.search_seconds += r.search_ms / 1000;
       PoseRecord rec;
@@ -211,7 +223,8 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
       const MultiViewFrame frame = reader.Read(i);
       for (size_t v = 0; v < cameras.size(); ++v) {
         std::array<Eigen::Vector3d, kHandKeypoints> kp;
-        for (int k = 0; k < kHandKeypoints; ++k) kp[k] = cameras[v].cam_from_world * kept.records[i].hands[0].keypoints_mm[k];
+        for (int k = 0; k < kHandKeypoints; ++k)
+          kp[k] = cameras[v].cam_from_world * kept.records[i].hands[0].keypoints_mm[k];
         char caption[128];
         std::snprintf(caption, sizeof caption, "frame %d  %s  %s  O=%.3f", frame.index, reader.rig().names[v].c_str(),
                       kept.type.c_str(), kept.objective[i]);

@@ -1,5 +1,9 @@
 #include "mbtrack/apps/manifest_track.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -7,10 +11,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include "mbtrack/io/file_output.h"
 
@@ -111,16 +111,19 @@ ManifestRow RunEntry(const ManifestTrackOptions& o, const ManifestEntry& entry, 
 
 const char* ManifestOutcomeName(ManifestOutcome outcome) {
   switch (outcome) {
-    case ManifestOutcome::kTracked: return "tracked";
-    case ManifestOutcome::kSkipped: return "skipped";
-    case ManifestOutcome::kFailed: return "failed";
+    case ManifestOutcome::kTracked:
+      return "tracked";
+    case ManifestOutcome::kSkipped:
+      return "skipped";
+    case ManifestOutcome::kFailed:
+      return "failed";
   }
   return "?";
 }
 
 int ManifestSummary::Count(ManifestOutcome outcome) const {
-  return static_cast<int>(std::count_if(rows.begin(), rows.end(),
-                                        [outcome](const ManifestRow& r) { return r.outcome == outcome; }));
+  return static_cast<int>(
+      std::count_if(rows.begin(), rows.end(), [outcome](const ManifestRow& r) { return r.outcome == outcome; }));
 }
 
 std::string ReportValue(const std::string& report, const std::string& key) {

@@ -1,8 +1,7 @@
 #include "mbtrack/apps/manifest_track.h"
 
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/file.h>
 #include <unistd.h>
 

@@ -3,9 +3,9 @@
 // Before selection the largest skin region (the face, or the forearm) was taken for the hand.
 #include <gtest/gtest.h>
 
-#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/observe/skin_model.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/track/hand_tracker.h"
 
 namespace mbtrack {
@@ -36,8 +36,8 @@ TEST(PersonScene, TheTrackerStartsOnTheHandNotTheFaceAndKeepsIt) {
       worst = std::max(worst, error);
       verified += r.status != TrackStatus::kLost;
     }
-    std::printf("seed %d: worst frame %.1f mm, %d of %d frames verified\n", static_cast<int>(seed), worst,
-                verified, synth.num_frames());
+    std::printf("seed %d: worst frame %.1f mm, %d of %d frames verified\n", static_cast<int>(seed), worst, verified,
+                synth.num_frames());
     EXPECT_LT(worst, 20.0) << "seed " << seed;  // the face is 150-400 mm away from the hand
     EXPECT_GE(verified, synth.num_frames() - 2) << "seed " << seed;
   }

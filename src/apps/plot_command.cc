@@ -1,7 +1,6 @@
 #include "mbtrack/apps/plot_command.h"
 
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -32,7 +31,7 @@ std::string Join(const std::vector<std::string>& values, const std::vector<std::
 }
 
 // Distinguishable colours for up to eight curves, then repeating.
-constexpr unsigned char kColours[8][3] = {{31, 119, 180}, {214, 39, 40},  {44, 160, 44},  {255, 127, 14},
+constexpr unsigned char kColours[8][3] = {{31, 119, 180},  {214, 39, 40}, {44, 160, 44},   {255, 127, 14},
                                           {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127}};
 
 }  // namespace

@@ -65,14 +65,12 @@ TEST(RunRecord, RefusesFoldersAndUsedOutputFolders) {
   o.out_dir = TempPath("out_folder");
   EXPECT_THROW(RunRecord(o), std::invalid_argument);
   o.input = "foo:bar";
-  EXPECT_NE(MessageOf([&] { RunRecord(o); }).find("unknown input scheme \"foo:\""),
-            std::string::npos);
+  EXPECT_NE(MessageOf([&] { RunRecord(o); }).find("unknown input scheme \"foo:\""), std::string::npos);
   o.input = "openni:Dummy";
   fs::create_directories(o.out_dir);
   std::ofstream(o.out_dir + "/old.txt") << "x";
-  EXPECT_EQ(
-      MessageOf([&] { RunRecord(o); }),
-      o.out_dir + ": exists and is not an empty folder (record writes a new sequence folder)");
+  EXPECT_EQ(MessageOf([&] { RunRecord(o); }),
+            o.out_dir + ": exists and is not an empty folder (record writes a new sequence folder)");
   o.input = TempPath("missing.oni");
   o.out_dir = TempPath("out_missing");
   EXPECT_NE(MessageOf([&] { RunRecord(o); }).find(o.input + ": "), std::string::npos);
@@ -121,8 +119,7 @@ TEST(RunTrack, LiveCameraStopsAtMaxFrames) {
   t.threads = 1;
   t.max_frames = 3;
   std::vector<std::pair<int, int>> progress;
-  const TrackSummary s =
-      RunTrack(t, [&](int done, int total) { progress.emplace_back(done, total); });
+  const TrackSummary s = RunTrack(t, [&](int done, int total) { progress.emplace_back(done, total); });
   EXPECT_EQ(s.frames, 3);
   ASSERT_EQ(progress.size(), 3u);
   EXPECT_EQ(progress.back(), std::make_pair(3, 3));

@@ -1,7 +1,6 @@
 #include "mbtrack/apps/render_commands.h"
 
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,8 +22,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-RenderedImages RenderFull(const Decoder& decoder, std::span<const double> params,
-                          const Camera& camera) {
+RenderedImages RenderFull(const Decoder& decoder, std::span<const double> params, const Camera& camera) {
   std::vector<Primitive> prims(decoder.num_primitives());
   decoder.Decode(params, prims);
   return RenderImages(prims, camera);
@@ -35,9 +33,8 @@ RenderedImages RenderFull(const Decoder& decoder, std::span<const double> params
 std::string RunRender(const RenderOptions& options) {
   const HandPoseFile pose = ParseHandPose(ReadJsonFile(options.pose_path), options.pose_path);
   const Camera camera = ParseCamera(ReadJsonFile(options.camera_path), options.camera_path);
-  const HandSpec spec = options.spec_path.empty()
-                            ? HandSpec::Default()
-                            : ParseHandSpec(ReadJsonFile(options.spec_path), options.spec_path);
+  const HandSpec spec = options.spec_path.empty() ? HandSpec::Default()
+                                                  : ParseHandSpec(ReadJsonFile(options.spec_path), options.spec_path);
   const HandDecoder decoder{HandModel(spec, pose.side)};
   const RenderedImages img = RenderFull(decoder, pose.params, camera);
   WriteDepthPng(options.depth_path, img.depth_mm);
@@ -70,15 +67,14 @@ std::string BenchRenderResult::Report() const {
   std::snprintf(buf, sizeof buf,
                 "hypotheses: %lld\nmicroseconds_per_batch: %.1f\npixel_tests_per_hypothesis_view: "
                 "%.0f\nhand_pixels_per_tile: %.0f\nhypotheses_per_second: %.0f",
-                static_cast<long long>(hypotheses), microseconds_per_batch,
-                pixel_tests_per_hypothesis, hand_pixels_per_tile, hypotheses_per_second);
+                static_cast<long long>(hypotheses), microseconds_per_batch, pixel_tests_per_hypothesis,
+                hand_pixels_per_tile, hypotheses_per_second);
   return buf;
 }
 
 BenchRenderResult RunBenchRender(const BenchRenderOptions& o) {
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  const HandBenchmarkScene scene =
-      MakeHandBenchmarkScene(o.tile, o.batch, o.views, o.distance_mm, o.seed, 8, o.hands);
+  const HandBenchmarkScene scene = MakeHandBenchmarkScene(o.tile, o.batch, o.views, o.distance_mm, o.seed, 8, o.hands);
   ThreadTeam team(o.threads);
   HypothesisEvaluator evaluator(scene.decoder, &team);
   evaluator.SetObservations(scene.tile_cameras, scene.observations);
@@ -148,10 +144,8 @@ std::vector<std::string> RunModelGallery(const std::string& out_dir) {
 void RegisterRenderCommands(CLI::App* app, CLI::App* bench) {
   auto render_opt = std::make_shared<RenderOptions>();
   CLI::App* render = app->add_subcommand("render", "Render a hand pose to a depth PNG (mm) and labels");
-  render->add_option("--pose", render_opt->pose_path, "Pose JSON: {\"params\": [27 numbers], \"side\"}")
-      ->required();
-  render->add_option("--camera", render_opt->camera_path, "Camera JSON: width, height, fx, fy, cx, cy")
-      ->required();
+  render->add_option("--pose", render_opt->pose_path, "Pose JSON: {\"params\": [27 numbers], \"side\"}")->required();
+  render->add_option("--camera", render_opt->camera_path, "Camera JSON: width, height, fx, fy, cx, cy")->required();
   render->add_option("--out", render_opt->depth_path, "Output 16-bit depth PNG")->required();
   render->add_option("--labels", render_opt->labels_path, "Output colour label PNG");
   render->add_option("--hand-spec", render_opt->spec_path, "Hand dimensions JSON (default: average adult)");
@@ -170,10 +164,9 @@ void RegisterRenderCommands(CLI::App* app, CLI::App* bench) {
   br->add_option("--batches", bench_opt->batches, "Run exactly this many batches (overrides --seconds)");
   br->callback([bench_opt] {
     const BenchRenderResult r = RunBenchRender(*bench_opt);
-    std::printf("tile: %d\nbatch: %d\nthreads: %d\nviews: %d\n%s\n", bench_opt->tile,
-                bench_opt->batch, bench_opt->threads, bench_opt->views, r.Report().c_str());
+    std::printf("tile: %d\nbatch: %d\nthreads: %d\nviews: %d\n%s\n", bench_opt->tile, bench_opt->batch,
+                bench_opt->threads, bench_opt->views, r.Report().c_str());
   });
-
 }
 
 }  // namespace mbtrack

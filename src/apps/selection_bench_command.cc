@@ -1,23 +1,20 @@
-#include "mbtrack/apps/selection_bench.h"
-
 #include <CLI/CLI.hpp>
-
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "mbtrack/apps/selection_bench.h"
 #include "mbtrack/core/random.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
-#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 
 namespace mbtrack {
 namespace {
@@ -28,27 +25,37 @@ namespace fs = std::filesystem;
 struct Outcome {
   bool correct = false;
   int candidates = 0;
-  double error_mm = -1;     // palm estimate to the true palm of the matched hand (first hand)
+  double error_mm = -1;           // palm estimate to the true palm of the matched hand (first hand)
   double centroid_error_mm = -1;  // the same for the candidate's centroid
-  double precision = 0;     // of the chosen mask, the share of the hand's pixels
-  double recall = 0;        // of the hand, the share in the chosen mask
+  double precision = 0;           // of the chosen mask, the share of the hand's pixels
+  double recall = 0;              // of the hand, the share in the chosen mask
   double ms = 0;
-  std::string chosen;       // what the chosen candidate mostly is (person scenes)
-  std::string describe;     // the chosen candidate's features
+  std::string chosen;    // what the chosen candidate mostly is (person scenes)
+  std::string describe;  // the chosen candidate's features
 };
 
 const char* EntityName(SceneEntity e) {
   switch (e) {
-    case SceneEntity::kHand: return "hand";
-    case SceneEntity::kSecondHand: return "second_hand";
-    case SceneEntity::kForearm: return "forearm";
-    case SceneEntity::kSleeve: return "sleeve";
-    case SceneEntity::kHead: return "face";
-    case SceneEntity::kHair: return "hair";
-    case SceneEntity::kNeck: return "neck";
-    case SceneEntity::kTorso: return "torso";
-    case SceneEntity::kWall: return "wall";
-    default: return "nothing";
+    case SceneEntity::kHand:
+      return "hand";
+    case SceneEntity::kSecondHand:
+      return "second_hand";
+    case SceneEntity::kForearm:
+      return "forearm";
+    case SceneEntity::kSleeve:
+      return "sleeve";
+    case SceneEntity::kHead:
+      return "face";
+    case SceneEntity::kHair:
+      return "hair";
+    case SceneEntity::kNeck:
+      return "neck";
+    case SceneEntity::kTorso:
+      return "torso";
+    case SceneEntity::kWall:
+      return "wall";
+    default:
+      return "nothing";
   }
 }
 
@@ -124,9 +131,11 @@ void DumpScene(const std::string& path, Image<Rgb8> rgb, const std::vector<HandC
       if (!candidates[c].mask.pixels()[i]) continue;
       Rgb8& p = rgb.pixels()[i];
       if (c == 0) {
-        p = {static_cast<std::uint8_t>(p[0] / 2), static_cast<std::uint8_t>(128 + p[1] / 2), static_cast<std::uint8_t>(p[2] / 2)};
+        p = {static_cast<std::uint8_t>(p[0] / 2), static_cast<std::uint8_t>(128 + p[1] / 2),
+             static_cast<std::uint8_t>(p[2] / 2)};
       } else {
-        p = {static_cast<std::uint8_t>(p[0] / 2), static_cast<std::uint8_t>(p[1] / 2), static_cast<std::uint8_t>(128 + p[2] / 2)};
+        p = {static_cast<std::uint8_t>(p[0] / 2), static_cast<std::uint8_t>(p[1] / 2),
+             static_cast<std::uint8_t>(128 + p[2] / 2)};
       }
     }
   }
@@ -224,7 +233,8 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
     }
     non_hand_accepted += other_accepted;
     correct += r.correct;
-    centroid_within += r.precision >= o.min_precision && r.centroid_error_mm >= 0 && r.centroid_error_mm <= o.max_error_mm;
+    centroid_within +=
+        r.precision >= o.min_precision && r.centroid_error_mm >= 0 && r.centroid_error_mm <= o.max_error_mm;
     face += r.chosen == "face" || r.chosen == "neck";
     none += candidates.empty();
     beside += synth.person().beside_face;
@@ -303,8 +313,9 @@ std::string RunSelectionBench(const SelectionBenchOptions& o) {
                   "selection_ms_mean: %.2f\nselection_ms_max: %.2f\n",
                   o.scenes, static_cast<unsigned long long>(o.seed),
                   static_cast<unsigned long long>(o.seed + o.scenes - 1), o.hands, o.sensor.c_str(),
-                  o.depth_only ? "depth only" : "skin + depth", beside, beside_correct, face, none, non_hand_accepted, pct(0.5),
-                  pct(0.9), 100.0 * centroid_within / o.scenes, 100.0 * largest_is_hand / o.scenes, ms_total / o.scenes, ms_max);
+                  o.depth_only ? "depth only" : "skin + depth", beside, beside_correct, face, none, non_hand_accepted,
+                  pct(0.5), pct(0.9), 100.0 * centroid_within / o.scenes, 100.0 * largest_is_hand / o.scenes,
+                  ms_total / o.scenes, ms_max);
     report << line;
   }
   if (real_total > 0) {

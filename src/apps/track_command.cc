@@ -1,8 +1,8 @@
 #include "mbtrack/apps/track_command.h"
 
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
@@ -27,10 +27,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
-
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 // printf into a string.
 [[gnu::format(printf, 2, 3)]] void Appendf(std::string* out, const char* format, ...) {
@@ -64,8 +61,8 @@ std::string TrackSequence(const TrackCommand& c, const std::string& input, const
             c.cues_name.c_str(), s.object_type.c_str(), s.lost, poses.c_str());
     if (!s.keypoint_fit.empty()) Appendf(&report, "start_keypoint_fit: %s\n", s.keypoint_fit.c_str());
     for (const auto& [type, e] : s.mean_objective) {
-      Appendf(&report, "mean_objective_%s: %.4f\nframes_best_explained_pct_%s: %.1f\n", type.c_str(), e,
-              type.c_str(), s.frames_best_pct.at(type));
+      Appendf(&report, "mean_objective_%s: %.4f\nframes_best_explained_pct_%s: %.1f\n", type.c_str(), e, type.c_str(),
+              s.frames_best_pct.at(type));
     }
     const double per_frame = 1000.0 / std::max(s.frames, 1);
     Appendf(&report, "ms_per_frame_cues: %.1f\nms_per_frame_search: %.1f\nseconds_per_frame: %.3f\n",
@@ -110,7 +107,7 @@ std::string TrackSequence(const TrackCommand& c, const std::string& input, const
 // inputs and outputs are, nor the thread count (results do not depend on it), nor how a dataset
 // run is split.
 std::string ResultSettings(const CLI::App& track) {
-  static const std::set<std::string> kPlacement = {"--input", "--out",   "--overlay", "--threads",
+  static const std::set<std::string> kPlacement = {"--input",    "--out",   "--overlay", "--threads",
                                                    "--manifest", "--shard", "--resume"};
   std::string settings;
   for (const CLI::Option* opt : track.get_options()) {
@@ -192,8 +189,7 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
       skipped.frame = e.index();
       skipped.status = "unreadable";
       writer.Write(skipped);
-      summary.unreadable_frames.push_back("frame " + std::to_string(skipped.frame) + ": " +
-                                          e.what());
+      summary.unreadable_frames.push_back("frame " + std::to_string(skipped.frame) + ": " + e.what());
       ++summary.frames;
       if (progress && bounded) progress(i + 1, n);
       continue;
@@ -214,8 +210,8 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
 
     if (overlay) {
       char caption[128];
-      std::snprintf(caption, sizeof caption, "frame %d  %s  E=%.2f  %.0f ms", frame.index,
-                    TrackStatusName(r.status), r.objective, ms);
+      std::snprintf(caption, sizeof caption, "frame %d  %s  E=%.2f  %.0f ms", frame.index, TrackStatusName(r.status),
+                    r.objective, ms);
       overlay->Write({frame.rgb.empty() ? nullptr : &frame.rgb, &frame.depth_mm, r.primitives, r.keypoints, caption});
     }
     if (progress && bounded) progress(i + 1, n);
@@ -234,8 +230,8 @@ void RegisterTrackCommands(CLI::App* app) {
   auto o = std::make_shared<TrackOptions>();
   auto init = std::make_shared<std::string>("auto");
   auto calibrate = std::make_shared<std::string>(HandTrackerOptions{}.calibrate_size ? "on" : "off");
-  auto skin_without_depth = std::make_shared<std::string>(
-      TileComparisonOptions{}.skin_without_depth_unknown ? "unknown" : "background");
+  auto skin_without_depth =
+      std::make_shared<std::string>(TileComparisonOptions{}.skin_without_depth_unknown ? "unknown" : "background");
   CLI::App* track =
       app->add_subcommand("track", "Track one hand, or two interacting hands, through a depth (+ colour) sequence");
   track->add_option("--input", o->input_dir, "Sequence folder (depth + colour, NYU, or multi-view with cameras.json)");
@@ -250,8 +246,9 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--seed", o->tracker.seed, "Random seed");
   track->add_option("--init", *init, "auto | groundtruth");
   auto init_box = std::make_shared<std::vector<double>>();
-  track->add_option("--init-box", *init_box,
-                    "Automatic start: look for the hand only inside this pixel box x,y,w,h (hard scenes)")
+  track
+      ->add_option("--init-box", *init_box,
+                   "Automatic start: look for the hand only inside this pixel box x,y,w,h (hard scenes)")
       ->delimiter(',')
       ->expected(4);
   auto nearest = std::make_shared<bool>(false);
@@ -261,8 +258,9 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--hands", o->hands, "1, or 2 (a left and a right hand, tracked jointly)");
   track->add_option("--collision-weight", o->collision_weight,
                     "Two hands: weight of their collision-sphere interpenetration (per mm; 0 = off, the paper)");
-  track->add_option("--view", o->view,
-                    "Two hands: facing (the camera faces the person: right hand on the image's left) | egocentric")
+  track
+      ->add_option("--view", o->view,
+                   "Two hands: facing (the camera faces the person: right hand on the image's left) | egocentric")
       ->check(CLI::IsMember({"facing", "egocentric"}));
   track->add_option("--hand-spec", o->hand_spec_path, "Hand dimensions JSON");
   track->add_option("--calibrate-size", *calibrate,
@@ -290,7 +288,8 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--init-screen-generations", o->tracker.init_screen_generations,
                     "Automatic start: PSO generations screening each orientation");
   track->add_option("--init-refine", o->tracker.init_refine, "Automatic start: best screened starts refined");
-  track->add_option("--init-generations", o->tracker.init_generations, "Automatic start: PSO generations per refined start");
+  track->add_option("--init-generations", o->tracker.init_generations,
+                    "Automatic start: PSO generations per refined start");
   track->add_option("--reinit-after", o->tracker.reinit_after,
                     "Unverified frames (hand in view) before a re-initialization; 0 = never");
   track->add_option("--min-explained", o->tracker.verdict.min_explained,
@@ -369,8 +368,8 @@ void RegisterTrackCommands(CLI::App* app) {
       o->tracker.calibrate_size = false;
     }
     if (*skin_without_depth != "unknown" && *skin_without_depth != "background") {
-      throw std::invalid_argument("--skin-without-depth must be unknown or background, got \"" +
-                                  *skin_without_depth + "\"");
+      throw std::invalid_argument("--skin-without-depth must be unknown or background, got \"" + *skin_without_depth +
+                                  "\"");
     }
     o->tracker.objective.depth.skin_without_depth_unknown = *skin_without_depth == "unknown";
     if (o->hands == 2 && track->count("--generations") == 0) {

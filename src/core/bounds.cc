@@ -9,8 +9,8 @@ std::string Bounds::Validate() const {
   if (lower.empty()) return "bounds: dimension must be at least 1";
   for (size_t i = 0; i < lower.size(); ++i) {
     if (!std::isfinite(lower[i]) || !std::isfinite(upper[i]) || lower[i] > upper[i]) {
-      return "bounds: dimension " + std::to_string(i) + " has an invalid range [" +
-             std::to_string(lower[i]) + ", " + std::to_string(upper[i]) + "]";
+      return "bounds: dimension " + std::to_string(i) + " has an invalid range [" + std::to_string(lower[i]) + ", " +
+             std::to_string(upper[i]) + "]";
     }
   }
   return {};

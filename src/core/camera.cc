@@ -7,8 +7,7 @@ namespace mbtrack {
 
 std::string Intrinsics::Validate() const {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
-    return "camera width and height must be in [1, 16384], got " + std::to_string(width) + "x" +
-           std::to_string(height);
+    return "camera width and height must be in [1, 16384], got " + std::to_string(width) + "x" + std::to_string(height);
   }
   for (double v : {fx, fy, cx, cy}) {
     if (!std::isfinite(v)) return "camera intrinsics must be finite numbers";

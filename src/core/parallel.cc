@@ -17,13 +17,11 @@ struct ThreadTeam::Impl {
 int HardwareThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 ThreadTeam::ThreadTeam(int num_threads)
-    : num_threads_(num_threads > 0 ? num_threads : HardwareThreads()),
-      impl_(std::make_unique<Impl>(num_threads_)) {}
+    : num_threads_(num_threads > 0 ? num_threads : HardwareThreads()), impl_(std::make_unique<Impl>(num_threads_)) {}
 
 ThreadTeam::~ThreadTeam() = default;
 
-void ThreadTeam::ParallelFor(int n, int grain,
-                             const std::function<void(int begin, int end, int slot)>& fn) {
+void ThreadTeam::ParallelFor(int n, int grain, const std::function<void(int begin, int end, int slot)>& fn) {
   if (n <= 0) return;
   grain = std::max(1, grain);
   if (num_threads_ == 1 || n <= grain) {

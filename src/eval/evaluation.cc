@@ -17,8 +17,7 @@ struct HandSums {
 };
 
 // The estimate of a ground-truth hand, or null when there is none with a trustworthy pose.
-const HandPoseRecord* FindHand(const PoseRecord& estimate, const PoseRecord& truth,
-                               const HandPoseRecord& hand) {
+const HandPoseRecord* FindHand(const PoseRecord& estimate, const PoseRecord& truth, const HandPoseRecord& hand) {
   const HandPoseRecord* found = nullptr;
   if (estimate.hands.size() == 1 && truth.hands.size() == 1) {
     found = &estimate.hands[0];
@@ -42,15 +41,13 @@ std::string Number(double v) {
 
 const char* KeypointName(int i) {
   static const char* const kNames[kHandKeypoints] = {
-      "wrist",      "thumb_cmc",  "thumb_mcp",  "thumb_ip",   "thumb_tip", "index_mcp",
-      "index_pip",  "index_dip",  "index_tip",  "middle_mcp", "middle_pip", "middle_dip",
-      "middle_tip", "ring_mcp",   "ring_pip",   "ring_dip",   "ring_tip",  "little_mcp",
-      "little_pip", "little_dip", "little_tip"};
+      "wrist",     "thumb_cmc", "thumb_mcp",  "thumb_ip",   "thumb_tip",  "index_mcp",  "index_pip",
+      "index_dip", "index_tip", "middle_mcp", "middle_pip", "middle_dip", "middle_tip", "ring_mcp",
+      "ring_pip",  "ring_dip",  "ring_tip",   "little_mcp", "little_pip", "little_dip", "little_tip"};
   return kNames[i];
 }
 
-EvaluationSummary Evaluate(const std::vector<PoseRecord>& estimates,
-                           const std::vector<PoseRecord>& groundtruth) {
+EvaluationSummary Evaluate(const std::vector<PoseRecord>& estimates, const std::vector<PoseRecord>& groundtruth) {
   EvaluationSummary s;
   std::map<int, const PoseRecord*> by_frame;
   for (const PoseRecord& e : estimates) by_frame[e.frame] = &e;
@@ -149,15 +146,16 @@ double EvaluationSummary::pose_coverage_pct() const {
 std::string EvaluationSummary::OneLine() const {
   std::ostringstream o;
   o << "mean " << Number(mean_keypoint_error_mm) << " mm over " << Number(pose_coverage_pct())
-    << "% of frames with a pose, " << Number(within_pct[1]) << "% of " << frames.size()
-    << " frames within 40 mm, " << frames_failed << " failed";
+    << "% of frames with a pose, " << Number(within_pct[1]) << "% of " << frames.size() << " frames within 40 mm, "
+    << frames_failed << " failed";
   return o.str();
 }
 
 std::string EvaluationSummary::Report() const {
   std::ostringstream o;
   o << "groundtruth_frames: " << frames.size() << "\n";
-  o << "frames_failed: " << frames_failed << " (missing from the estimates, a status other than ok, or a hand absent)\n";
+  o << "frames_failed: " << frames_failed
+    << " (missing from the estimates, a status other than ok, or a hand absent)\n";
   if (groundtruth_frames_without_hand > 0) {
     o << "groundtruth_frames_without_hand: " << groundtruth_frames_without_hand << " (skipped)\n";
   }

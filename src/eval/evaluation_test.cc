@@ -78,13 +78,12 @@ TEST(Evaluation, StatusMeansFailureEvenWithKeypoints) {
 
 TEST(Evaluation, TwoHandsAreMatchedBySideAndReportedEach) {
   const std::vector<PoseRecord> truth = {
-      Record(0, {Hand(Side::kLeft), Hand(Side::kRight)}),
-      Record(1, {Hand(Side::kLeft), Hand(Side::kRight)}),
+      Record(0, {Hand(Side::kLeft), Hand(Side::kRight)}), Record(1, {Hand(Side::kLeft), Hand(Side::kRight)}),
       Record(2, {}, "no_hand"),  // nothing to measure: skipped
   };
   const std::vector<PoseRecord> est = {
       Record(0, {Hand(Side::kRight, 4), Hand(Side::kLeft, 2)}),  // order does not matter
-      Record(1, {Hand(Side::kLeft, 2)}),                          // right hand missing: failed
+      Record(1, {Hand(Side::kLeft, 2)}),                         // right hand missing: failed
   };
   const EvaluationSummary s = Evaluate(est, truth);
   EXPECT_TRUE(s.two_hands);

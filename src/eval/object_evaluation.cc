@@ -15,9 +15,7 @@ namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-bool SameSize(double a, double b) {
-  return std::abs(a - b) <= std::max(0.01 * std::max(a, b), 0.5);
-}
+bool SameSize(double a, double b) { return std::abs(a - b) <= std::max(0.01 * std::max(a, b), 0.5); }
 
 // Angle (radians) of the rotation a^T b.
 double RotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
@@ -64,12 +62,10 @@ std::array<int, 3> RankOrder(const std::vector<double>& size) {
   return order;
 }
 
-ObjectError CompareTriaxial(const ObjectPoseRecord& estimate, const ObjectPoseRecord& truth,
-                            bool ellipsoid) {
+ObjectError CompareTriaxial(const ObjectPoseRecord& estimate, const ObjectPoseRecord& truth, bool ellipsoid) {
   ObjectError e;
   e.type_matches = true;
-  e.position_mm =
-      (estimate.world_from_object.translation() - truth.world_from_object.translation()).norm();
+  e.position_mm = (estimate.world_from_object.translation() - truth.world_from_object.translation()).norm();
   const Eigen::Matrix3d rt = truth.world_from_object.rotation();
   const Eigen::Matrix3d re = estimate.world_from_object.rotation();
   const std::vector<double>& ts = truth.size_mm;
@@ -78,8 +74,7 @@ ObjectError CompareTriaxial(const ObjectPoseRecord& estimate, const ObjectPoseRe
   const std::array<int, 3> truth_rank = RankOrder(ts), est_rank = RankOrder(es);
   std::array<int, 3> class_of_rank = {0, 0, 0};
   for (int k = 1; k < 3; ++k) {
-    class_of_rank[k] =
-        class_of_rank[k - 1] + (SameSize(ts[truth_rank[k - 1]], ts[truth_rank[k]]) ? 0 : 1);
+    class_of_rank[k] = class_of_rank[k - 1] + (SameSize(ts[truth_rank[k - 1]], ts[truth_rank[k]]) ? 0 : 1);
   }
   const int classes = class_of_rank[2] + 1;
   std::array<int, 3> truth_class{}, est_class{};  // per axis
@@ -166,21 +161,18 @@ ObjectError CompareObject(const ObjectPoseRecord& estimate, const ObjectPoseReco
     for (const ObjectPoseRecord* o : {&estimate, &truth}) {
       if (o->size_mm.size() != want) {
         throw std::invalid_argument("object \"" + o->name + "\" (" + type + ") has " +
-                                    std::to_string(o->size_mm.size()) + " sizes, wanted " +
-                                    std::to_string(want));
+                                    std::to_string(o->size_mm.size()) + " sizes, wanted " + std::to_string(want));
       }
     }
   }
-  if (type == "ellipsoid" || type == "cuboid")
-    return CompareTriaxial(estimate, truth, type == "ellipsoid");
+  if (type == "ellipsoid" || type == "cuboid") return CompareTriaxial(estimate, truth, type == "ellipsoid");
   e.type_matches = true;
-  e.position_mm =
-      (estimate.world_from_object.translation() - truth.world_from_object.translation()).norm();
+  e.position_mm = (estimate.world_from_object.translation() - truth.world_from_object.translation()).norm();
   if (type == "cylinder") {
-    e.orientation_deg = kRadToDeg * AxisAngle(truth.world_from_object.rotation().col(2),
-                                              estimate.world_from_object.rotation().col(2));
-    e.size_mm = 0.5 * (std::abs(estimate.size_mm[0] - truth.size_mm[0]) +
-                       std::abs(estimate.size_mm[1] - truth.size_mm[1]));
+    e.orientation_deg =
+        kRadToDeg * AxisAngle(truth.world_from_object.rotation().col(2), estimate.world_from_object.rotation().col(2));
+    e.size_mm =
+        0.5 * (std::abs(estimate.size_mm[0] - truth.size_mm[0]) + std::abs(estimate.size_mm[1] - truth.size_mm[1]));
     e.estimated_size_mm = estimate.size_mm;
   } else {
     e.orientation_deg = e.size_mm = kNan;
@@ -285,8 +277,7 @@ ObjectEvaluationSummary EvaluateObjects(const std::vector<PoseRecord>& estimates
 std::string ObjectEvaluationSummary::Report() const {
   std::ostringstream o;
   o << "object_groundtruth_frames: " << frames << "\n";
-  o << "object_frames_failed: " << frames_failed
-    << " (missing from the estimates or a status other than a pose)\n";
+  o << "object_frames_failed: " << frames_failed << " (missing from the estimates or a status other than a pose)\n";
   o << "object_comparisons: " << compared << "\n";
   o << "object_type_matches: " << type_matches << " of " << compared << "\n";
   for (size_t i = 0; i < objects.size(); ++i) {
@@ -298,8 +289,7 @@ std::string ObjectEvaluationSummary::Report() const {
     if (s.estimated_type_counts.empty()) o << " none";
     for (const auto& [type, n] : s.estimated_type_counts) o << " " << type << "=" << n;
     o << "\n";
-    o << p << "type_accuracy_pct: "
-      << Number(s.compared > 0 ? 100.0 * s.type_matches / s.compared : kNan) << "\n";
+    o << p << "type_accuracy_pct: " << Number(s.compared > 0 ? 100.0 * s.type_matches / s.compared : kNan) << "\n";
     o << p << "mean_estimated_size_mm: " << Sizes(s.mean_estimated_size_mm) << "\n";
     o << p << "mean_true_size_mm: " << Sizes(s.mean_true_size_mm) << "\n";
     o << p << "position_error_mm: " << Number(s.position_mean_mm) << "\n";

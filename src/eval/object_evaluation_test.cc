@@ -62,8 +62,7 @@ TEST(CompareObject, RelabelledBoxesAndEllipsoidsScoreZero) {
   ASSERT_EQ(perms.size(), 24u);
   for (const char* type : {"cuboid", "ellipsoid"}) {
     for (int trial = 0; trial < 5; ++trial) {
-      const ObjectPoseRecord truth =
-          Object(type, RandomRotation(&rng), Eigen::Vector3d(10, -20, 500), {30, 50, 80});
+      const ObjectPoseRecord truth = Object(type, RandomRotation(&rng), Eigen::Vector3d(10, -20, 500), {30, 50, 80});
       for (const Eigen::Matrix3d& p : perms) {
         const ObjectError e = CompareObject(Relabelled(truth, p), truth);
         EXPECT_TRUE(e.type_matches);
@@ -82,12 +81,10 @@ TEST(CompareObject, TenDegreesAboutADistinctAxisScoresTen) {
   const auto perms = ProperPermutationMatrices();
   for (const char* type : {"cuboid", "ellipsoid"}) {
     for (int axis = 0; axis < 3; ++axis) {
-      const ObjectPoseRecord truth =
-          Object(type, RandomRotation(&rng), Eigen::Vector3d::Zero(), {30, 50, 80});
+      const ObjectPoseRecord truth = Object(type, RandomRotation(&rng), Eigen::Vector3d::Zero(), {30, 50, 80});
       ObjectPoseRecord turned = truth;
-      turned.world_from_object.linear() =
-          truth.world_from_object.rotation() *
-          Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+      turned.world_from_object.linear() = truth.world_from_object.rotation() *
+                                          Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
       turned.world_from_object.translation() = Eigen::Vector3d(3, 4, 0);
       // Also with the axes relabelled: still the same 10°.
       const ObjectError e = CompareObject(Relabelled(turned, perms[(axis * 7 + 5) % 24]), truth);
@@ -101,12 +98,10 @@ TEST(CompareObject, TenDegreesAboutADistinctAxisScoresTen) {
 TEST(CompareObject, ATurnWithoutRelabelledSizesIsAnError) {
   // Turning a box by 90° about z without swapping its x and y edges makes a different solid.
   std::mt19937 rng(18);
-  ObjectPoseRecord truth =
-      Object("cuboid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {30, 50, 80});
+  ObjectPoseRecord truth = Object("cuboid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {30, 50, 80});
   ObjectPoseRecord e = truth;
   e.world_from_object.linear() =
-      truth.world_from_object.rotation() *
-      Eigen::AngleAxisd(90 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      truth.world_from_object.rotation() * Eigen::AngleAxisd(90 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   EXPECT_NEAR(CompareObject(e, truth).orientation_deg, 90, 1e-6);
   e.type = truth.type = "ellipsoid";
   EXPECT_NEAR(CompareObject(e, truth).orientation_deg, 90, 1e-6);
@@ -114,8 +109,7 @@ TEST(CompareObject, ATurnWithoutRelabelledSizesIsAnError) {
 
 TEST(CompareObject, SizeErrorUsesTheMatchedAxes) {
   std::mt19937 rng(13);
-  const ObjectPoseRecord truth =
-      Object("cuboid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {30, 50, 80});
+  const ObjectPoseRecord truth = Object("cuboid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {30, 50, 80});
   ObjectPoseRecord e = truth;
   e.size_mm = {33, 50, 74};  // 3 and 6 mm off
   const ObjectError err = CompareObject(Relabelled(e, ProperPermutationMatrices()[9]), truth);
@@ -127,8 +121,7 @@ TEST(CompareObject, SizeErrorUsesTheMatchedAxes) {
 TEST(CompareObject, SphereHasNoOrientationError) {
   std::mt19937 rng(14);
   for (int trial = 0; trial < 10; ++trial) {
-    const ObjectPoseRecord truth =
-        Object("ellipsoid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {21, 21, 21});
+    const ObjectPoseRecord truth = Object("ellipsoid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {21, 21, 21});
     const ObjectPoseRecord estimate =
         Object("ellipsoid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {21.1, 20.9, 21.15});
     const ObjectError e = CompareObject(estimate, truth);
@@ -141,12 +134,11 @@ TEST(CompareObject, CubeUsesAll24Symmetries) {
   std::mt19937 rng(15);
   const auto perms = ProperPermutationMatrices();
   for (int trial = 0; trial < 24; ++trial) {
-    const ObjectPoseRecord truth =
-        Object("cuboid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {53, 53, 53});
+    const ObjectPoseRecord truth = Object("cuboid", RandomRotation(&rng), Eigen::Vector3d::Zero(), {53, 53, 53});
     ObjectPoseRecord estimate = truth;
     const Eigen::Vector3d axis = RandomRotation(&rng).col(0);
-    estimate.world_from_object.linear() = truth.world_from_object.rotation() * perms[trial] *
-                                          Eigen::AngleAxisd(10 * kDeg, axis).toRotationMatrix();
+    estimate.world_from_object.linear() =
+        truth.world_from_object.rotation() * perms[trial] * Eigen::AngleAxisd(10 * kDeg, axis).toRotationMatrix();
     EXPECT_NEAR(CompareObject(estimate, truth).orientation_deg, 10, 1e-6);
     estimate.world_from_object.linear() = truth.world_from_object.rotation() * perms[trial];
     EXPECT_NEAR(CompareObject(estimate, truth).orientation_deg, 0, 1e-4);
@@ -161,36 +153,29 @@ TEST(CompareObject, SpheroidAndCylinderIgnoreTheSpinAboutTheirAxis) {
     // Spheroid with the distinct axis y.
     const ObjectPoseRecord spheroid = Object("ellipsoid", r, Eigen::Vector3d::Zero(), {20, 40, 20});
     ObjectPoseRecord e = spheroid;
-    e.world_from_object.linear() =
-        r * Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    e.world_from_object.linear() = r * Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitY()).toRotationMatrix();
     EXPECT_NEAR(CompareObject(e, spheroid).orientation_deg, 0, 1e-4);
-    e.world_from_object.linear() =
-        r * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    e.world_from_object.linear() = r * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
     EXPECT_NEAR(CompareObject(e, spheroid).orientation_deg, 0, 1e-4);  // flipped
-    e.world_from_object.linear() =
-        r * Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    e.world_from_object.linear() = r * Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     EXPECT_NEAR(CompareObject(e, spheroid).orientation_deg, 10, 1e-6);
 
     const ObjectPoseRecord cylinder = Object("cylinder", r, Eigen::Vector3d::Zero(), {30, 100});
     ObjectPoseRecord c = cylinder;
     c.size_mm = {32, 96};
-    c.world_from_object.linear() =
-        r * Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    c.world_from_object.linear() = r * Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     ObjectError ce = CompareObject(c, cylinder);
     EXPECT_NEAR(ce.orientation_deg, 0, 1e-4);  // spun
     EXPECT_NEAR(ce.size_mm, 3, 1e-12);
-    c.world_from_object.linear() =
-        r * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    c.world_from_object.linear() = r * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitY()).toRotationMatrix();
     EXPECT_NEAR(CompareObject(c, cylinder).orientation_deg, 0, 1e-4);  // flipped
-    c.world_from_object.linear() =
-        r * Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    c.world_from_object.linear() = r * Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
     EXPECT_NEAR(CompareObject(c, cylinder).orientation_deg, 10, 1e-6);
   }
 }
 
 TEST(CompareObject, TypeMismatchAndBadSizes) {
-  const ObjectPoseRecord box =
-      Object("cuboid", Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), {1, 2, 3});
+  const ObjectPoseRecord box = Object("cuboid", Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), {1, 2, 3});
   ObjectPoseRecord ball = box;
   ball.type = "ellipsoid";
   const ObjectError e = CompareObject(ball, box);
@@ -219,16 +204,14 @@ TEST(EvaluateObjects, MeansFailuresAndReport) {
   std::mt19937 rng(17);
   std::vector<PoseRecord> truth, estimates;
   for (int f = 0; f < 6; ++f) {
-    const ObjectPoseRecord t =
-        Object("cuboid", RandomRotation(&rng), Eigen::Vector3d(f, 0, 500), {40, 60, 80});
+    const ObjectPoseRecord t = Object("cuboid", RandomRotation(&rng), Eigen::Vector3d(f, 0, 500), {40, 60, 80});
     truth.push_back(Frame(f, {t}));
     ObjectPoseRecord e = t;
     e.world_from_object.translation() += Eigen::Vector3d(0, 2, 0);
     e.size_mm = {42, 60, 80};
     if (f == 4) e.type = "ellipsoid";  // misclassified
     if (f == 1) continue;              // missing
-    estimates.push_back(
-        Frame(f, {Relabelled(e, ProperPermutationMatrices()[f])}, f == 2 ? "lost" : "tracking"));
+    estimates.push_back(Frame(f, {Relabelled(e, ProperPermutationMatrices()[f])}, f == 2 ? "lost" : "tracking"));
   }
   const ObjectEvaluationSummary s = EvaluateObjects(estimates, truth);
   EXPECT_EQ(s.frames, 6);
@@ -249,10 +232,8 @@ TEST(EvaluateObjects, MeansFailuresAndReport) {
   EXPECT_NE(report.find("\nobject_position_error_mm: 2.00\n"), std::string::npos) << report;
   EXPECT_NE(report.find("\nobject_orientation_error_deg: 0.00\n"), std::string::npos) << report;
   EXPECT_NE(report.find("\nobject_size_error_mm: 0.67"), std::string::npos) << report;
-  EXPECT_NE(report.find("object0_estimated_types: cuboid=3 ellipsoid=1"), std::string::npos)
-      << report;
-  EXPECT_NE(report.find("object0_mean_estimated_size_mm: [42.00, 60.00, 80.00]"), std::string::npos)
-      << report;
+  EXPECT_NE(report.find("object0_estimated_types: cuboid=3 ellipsoid=1"), std::string::npos) << report;
+  EXPECT_NE(report.find("object0_mean_estimated_size_mm: [42.00, 60.00, 80.00]"), std::string::npos) << report;
   EXPECT_THROW(EvaluateObjects(estimates, {Frame(0, {})}), std::invalid_argument);
 }
 

@@ -71,11 +71,11 @@ std::string Cm(const MeanStd& s) { return Fmt("%.2f", 100 * s.mean) + " ± " + F
 // properties are given, whether the throws are hidden in a window, which throws.
 enum class BallInput { k3d, kCamera0 };  // 3D observations, or camera 0's 2D observations
 struct BallSection {
-  const char* name;      // runs.csv's "section"
+  const char* name;  // runs.csv's "section"
   BallInput input;
-  bool known_scene;      // scene properties given: only the initial state (9-D) is fitted
-  bool occluded;         // no observations in the hidden window
-  bool spin_throws;      // the throws along +x with strong back- or top-spin
+  bool known_scene;  // scene properties given: only the initial state (9-D) is fitted
+  bool occluded;     // no observations in the hidden window
+  bool spin_throws;  // the throws along +x with strong back- or top-spin
 };
 constexpr BallSection kBallSections[] = {
     {"noise", BallInput::k3d, false, false, false},
@@ -182,8 +182,7 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
         fo.known_scene = truth.scene;
       }
       const std::vector<BallObservations2d> cam0 = {scene.observations2d[0]};
-      const BallFitResult fit =
-          camera ? FitBall2d(cam0, scene.cameras, fo) : FitBall3d(scene.observations3d, fo);
+      const BallFitResult fit = camera ? FitBall2d(cam0, scene.cameras, fo) : FitBall3d(scene.observations3d, fo);
       ExperimentRun& run = runs[k];
       run.section = job.section->name;
       run.scene = job.scene;
@@ -191,9 +190,9 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
       run.noise_m = so.noise_m;
       run.repetition = job.repetition;
       run.trajectory_error_m = TrajectoryError(world, fit.params, scene.truth_trajectory, 0, duration);
-      run.window_error_m = so.occlusion_s ? TrajectoryError(world, fit.params, scene.truth_trajectory,
-                                                            window.first, window.second)
-                                          : 0.0;
+      run.window_error_m = so.occlusion_s
+                               ? TrajectoryError(world, fit.params, scene.truth_trajectory, window.first, window.second)
+                               : 0.0;
       run.observation_error = fit.mean_observation_error;
       run.fit_seconds = fit.fit_seconds;
       run.true_top_spin = TopSpin(StateAt(world, truth, fit.params.start_time_s));
@@ -212,10 +211,9 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
     csv << "section,scene,throw,noise_m,repetition,trajectory_error_m,window_error_m,"
            "observation_error,fit_seconds,true_top_spin_rad_s,fitted_top_spin_rad_s\n";
     for (const ExperimentRun& r : runs) {
-      csv << r.section << "," << r.scene << "," << r.throw_index << "," << r.noise_m << ","
-          << r.repetition << "," << r.trajectory_error_m << "," << r.window_error_m << ","
-          << r.observation_error << "," << r.fit_seconds << "," << r.true_top_spin << ","
-          << r.fitted_top_spin << "\n";
+      csv << r.section << "," << r.scene << "," << r.throw_index << "," << r.noise_m << "," << r.repetition << ","
+          << r.trajectory_error_m << "," << r.window_error_m << "," << r.observation_error << "," << r.fit_seconds
+          << "," << r.true_top_spin << "," << r.fitted_top_spin << "\n";
     }
     WriteTextFile((dir / "runs.csv").string(), csv.str());
   }
@@ -239,13 +237,12 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
 
   std::ostringstream md;
   md << "# Bouncing-ball experiments (generated)\n\n"
-     << "Command: `mbtrack ball experiments --out " << o.out_dir << " --repetitions "
-     << o.repetitions << " --seed " << o.seed << " --threads " << team.num_threads()
-     << " --generations " << o.generations << "`\n\n"
-     << "Run time: " << Fmt("%.1f", total_seconds) << " s for " << runs.size() << " fits on "
-     << team.num_threads() << " threads (one thread per fit); one fit (36 x " << o.generations
-     << " simulations of a 4 s throw, 2 restarts of serial DE + refinement) took " << Fmt("%.2f", fit_times.mean) << " ± "
-     << Fmt("%.2f", fit_times.std) << " s.\n\n"
+     << "Command: `mbtrack ball experiments --out " << o.out_dir << " --repetitions " << o.repetitions << " --seed "
+     << o.seed << " --threads " << team.num_threads() << " --generations " << o.generations << "`\n\n"
+     << "Run time: " << Fmt("%.1f", total_seconds) << " s for " << runs.size() << " fits on " << team.num_threads()
+     << " threads (one thread per fit); one fit (36 x " << o.generations
+     << " simulations of a 4 s throw, 2 restarts of serial DE + refinement) took " << Fmt("%.2f", fit_times.mean)
+     << " ± " << Fmt("%.2f", fit_times.std) << " s.\n\n"
      << "Errors are the paper's metric: the mean Euclidean distance between the true and the "
         "fitted 3D trajectory, sampled at 200 Hz over the 4 s throw, in cm (mean ± std over "
         "runs).\n\n";
@@ -255,8 +252,12 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
      << "3 scene property vectors x 3 initial conditions x " << o.repetitions
      << " repetitions per noise level; 3D observations at 100 Hz with Gaussian noise of the "
         "given σ on each axis.\n\n| σ (m) | scene 1 | scene 2 | scene 3 | all |\n|---|---|---|---|---|\n";
-  PlotPanel noise_panel{"Trajectory error against observation noise (3D observations)", "noise sigma (m)",
-                        "mean trajectory error (m)", {}, false, false};
+  PlotPanel noise_panel{"Trajectory error against observation noise (3D observations)",
+                        "noise sigma (m)",
+                        "mean trajectory error (m)",
+                        {},
+                        false,
+                        false};
   const unsigned char colours[4][3] = {{30, 90, 200}, {40, 160, 40}, {230, 140, 20}, {200, 30, 30}};
   std::vector<PlotSeries> per_scene(4);
   for (int s = 0; s < 4; ++s) {
@@ -266,9 +267,8 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
   for (double noise : noises) {
     md << "| " << noise << " |";
     for (int s = 0; s < 4; ++s) {
-      const MeanStd st = Stats(errors(select("noise", [&](const ExperimentRun& r) {
-        return r.noise_m == noise && (s == 3 || r.scene == s);
-      })));
+      const MeanStd st = Stats(errors(
+          select("noise", [&](const ExperimentRun& r) { return r.noise_m == noise && (s == 3 || r.scene == s); })));
       md << " " << Cm(st) << " |";
       per_scene[s].x.push_back(noise + (s - 1.5) * 0.004);  // Offsets keep error bars apart.
       per_scene[s].y.push_back(st.mean);
@@ -302,16 +302,15 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
     const auto v = select(section, [](const ExperimentRun&) { return true; });
     std::vector<double> e = errors(v), px;
     for (const ExperimentRun* r : v) px.push_back(r->observation_error);
-    md << "| " << (std::string(section) == "camera_known" ? "known world" : "free") << " | "
-       << Cm(Stats(e)) << " | " << Fmt("%.2f", 100 * *std::max_element(e.begin(), e.end())) << " | "
-       << Fmt("%.2f", Stats(px).mean) << " |\n";
+    md << "| " << (std::string(section) == "camera_known" ? "known world" : "free") << " | " << Cm(Stats(e)) << " | "
+       << Fmt("%.2f", 100 * *std::max_element(e.begin(), e.end())) << " | " << Fmt("%.2f", Stats(px).mean) << " |\n";
   }
   for (size_t k = 0; k < runs.size(); ++k) {
     if (runs[k].section == "camera_known") {
       const BallTrajectory fitted = Sampled(world, runs[k].fitted, duration, 200);
-      WritePlotPng((dir / "single_camera_image.png").string(),
-                   CameraFigure("one camera", observed[k].cameras[0], observed[k].observations2d[0],
-                                fitted, &truths[k]));
+      WritePlotPng(
+          (dir / "single_camera_image.png").string(),
+          CameraFigure("one camera", observed[k].cameras[0], observed[k].observations2d[0], fitted, &truths[k]));
       WritePlotPng((dir / "single_camera_3d.png").string(),
                    TrajectoryFigure("from one camera", nullptr, fitted, &truths[k]));
       md << "\n![single camera, image](single_camera_image.png)\n\n"
@@ -328,8 +327,8 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
         "|---|---|---|\n";
   for (const char* section : {"occlusion_3d", "occlusion_camera"}) {
     const auto v = select(section, [](const ExperimentRun&) { return true; });
-    md << "| " << (std::string(section) == "occlusion_3d" ? "3D, σ = 0.03 m" : "camera 0 (2D)")
-       << " | " << Cm(Stats(errors(v))) << " | " << Cm(Stats(errors(v, true))) << " |\n";
+    md << "| " << (std::string(section) == "occlusion_3d" ? "3D, σ = 0.03 m" : "camera 0 (2D)") << " | "
+       << Cm(Stats(errors(v))) << " | " << Cm(Stats(errors(v, true))) << " |\n";
   }
   for (size_t k = 0; k < runs.size(); ++k) {
     if (runs[k].section == "occlusion_3d") {
@@ -348,8 +347,12 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
         "(ω × up) · direction of travel, at the first observation.\n\n"
      << "| throw | true (rad/s) | known world: fitted | free: fitted |\n|---|---|---|---|\n";
   int correct_known = 0, correct_free = 0, spin_count = 0;
-  PlotPanel spin_panel{"Top-spin rate: true against fitted (one camera)", "true top-spin (rad/s)",
-                       "fitted top-spin (rad/s)", {}, true, false};
+  PlotPanel spin_panel{"Top-spin rate: true against fitted (one camera)",
+                       "true top-spin (rad/s)",
+                       "fitted top-spin (rad/s)",
+                       {},
+                       true,
+                       false};
   PlotSeries known_pts = Series("known world", {}, {}, 30, 90, 200, false);
   PlotSeries free_pts = Series("free", {}, {}, 210, 40, 40, false);
   for (int j = 0; j < static_cast<int>(spin_throws.size()); ++j) {
@@ -364,19 +367,17 @@ void RunBallExperiments(const BallExperimentsOptions& o, std::ostream& out) {
     free_pts.x.push_back(t);
     free_pts.y.push_back(free[0]->fitted_top_spin);
     md << "| " << j + 1 << " | " << Fmt("%.1f", t) << " (" << SpinKind(t) << ") | "
-       << Fmt("%.1f", known[0]->fitted_top_spin) << " | " << Fmt("%.1f", free[0]->fitted_top_spin)
-       << " |\n";
+       << Fmt("%.1f", known[0]->fitted_top_spin) << " | " << Fmt("%.1f", free[0]->fitted_top_spin) << " |\n";
   }
   PlotSeries diagonal = Series("", {-160, 160}, {-160, 160}, 160, 160, 160, true);
   spin_panel.series = {diagonal, known_pts, free_pts};
   WritePlotPng((dir / "spin.png").string(), {{spin_panel}, 1, 700, 500});
-  md << "\nBack-spin vs top-spin recognised: known world " << correct_known << "/" << spin_count
-     << ", free " << correct_free << "/" << spin_count << ".\n\n![spin](spin.png)\n";
+  md << "\nBack-spin vs top-spin recognised: known world " << correct_known << "/" << spin_count << ", free "
+     << correct_free << "/" << spin_count << ".\n\n![spin](spin.png)\n";
   WriteTextFile((dir / "experiments.md").string(), md.str());
   out << md.str();
   out << "total_seconds: " << Fmt("%.1f", total_seconds) << "\n";
 }
-
 
 namespace {
 
@@ -504,8 +505,7 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
   if (!(o.predict_s > 0)) throw std::invalid_argument("predict_s must be positive");
   const auto start_all = std::chrono::steady_clock::now();
   const fs::path data(o.data_dir);
-  const std::map<std::string, Vector3d> spins =
-      ReadSpinIndex((data / "spindoe" / "index.csv").string());
+  const std::map<std::string, Vector3d> spins = ReadSpinIndex((data / "spindoe" / "index.csv").string());
   std::vector<RealRun> runs;
   for (const char* dataset : {"spindoe", "tt3d"}) {
     for (const auto& [number, path] : NumberedCsvs(data / dataset)) {
@@ -520,13 +520,11 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
   MakeDirectories(o.out_dir);
   const fs::path dir(o.out_dir);
   ThreadTeam team(o.threads);
-  out << "ball experiments --real: " << runs.size() << " trajectories on " << team.num_threads()
-      << " threads\n";
+  out << "ball experiments --real: " << runs.size() << " trajectories on " << team.num_threads() << " threads\n";
   team.ParallelFor(static_cast<int>(runs.size()), 1, [&](int begin, int end, int) {
     for (int k = begin; k < end; ++k) {
       RealRun& r = runs[k];
-      const BallFileFormat format =
-          r.dataset == "tt3d" ? BallFileFormat::kTt3d : BallFileFormat::kSpindoe;
+      const BallFileFormat format = r.dataset == "tt3d" ? BallFileFormat::kTt3d : BallFileFormat::kSpindoe;
       try {
         std::vector<std::string> warnings;
         BallObservations3d obs = ReadBallObservations3d(r.path, format, &warnings);
@@ -564,8 +562,7 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
           r.cosine = ne > 0 && nm > 0 ? r.estimated_perp.dot(r.measured_perp) / (ne * nm) : 0.0;
           r.angle_deg = std::acos(std::clamp(r.cosine, -1.0, 1.0)) * 180.0 / M_PI;
           r.ratio = nm > 0 ? ne / nm : 0.0;
-          r.curvature_cosine =
-              CurvatureCosine(fo.world, obs, FindObservedBounces(fo.world, obs), r.measured);
+          r.curvature_cosine = CurvatureCosine(fo.world, obs, FindObservedBounces(fo.world, obs), r.measured);
         }
         if (r.dataset == "tt3d") {
           const std::vector<BallObservedBounce> bounces = FindObservedBounces(fo.world, obs);
@@ -624,18 +621,16 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
   auto even = [](const RealRun& r) { return std::stoi(r.name) % 2 == 0; };
   std::ostringstream md;
   md << "# Bouncing ball on real trajectories (generated)\n\n"
-     << "Command: `mbtrack ball experiments --real " << o.data_dir << " --out " << o.out_dir
-     << " --threads " << team.num_threads() << " --seed " << o.seed
+     << "Command: `mbtrack ball experiments --real " << o.data_dir << " --out " << o.out_dir << " --threads "
+     << team.num_threads() << " --seed " << o.seed
      << (o.parity >= 0 ? " --parity " + std::to_string(o.parity) : std::string()) << "`\n\n"
      << "Every trajectory of the folders, none left out; `ball fit`'s defaults for the real "
         "formats (physically signed Magnus term in its prior range, table from the observed "
         "bounces or the dataset's nominal height, ITTF table extent, table-tennis priors, "
         "spin <= 600 rad/s per axis, default budget 21,600 simulations, seed "
-     << o.seed << "). Run time " << Fmt("%.1f", total_seconds) << " s for " << runs.size()
-     << " trajectories.\n\n";
+     << o.seed << "). Run time " << Fmt("%.1f", total_seconds) << " s for " << runs.size() << " trajectories.\n\n";
   for (const RealRun& r : runs) {
-    if (!r.error.empty())
-      md << "- **" << r.dataset << " " << r.name << ": failed**: " << r.error << "\n";
+    if (!r.error.empty()) md << "- **" << r.dataset << " " << r.name << ": failed**: " << r.error << "\n";
   }
 
   // SpinDOE.
@@ -653,16 +648,13 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       ratio_ok += r->ratio >= 1 / 1.5 && r->ratio <= 1.5;
     }
     const double n = std::max<double>(1, static_cast<double>(v.size()));
-    md << "| " << label << " | " << v.size() << " | " << Fmt("%.2f", Percentile(cosines, 0.5))
-       << " | " << Fmt("%.0f", 100 * within / n) << " % | " << Fmt("%.2f", Percentile(ratios, 0.5))
-       << " | " << Fmt("%.0f", 100 * ratio_ok / n) << " % | " << Mm(Percentile(errors, 0.5))
-       << " / " << Mm(Percentile(errors, 1.0)) << " | " << Fmt("%.2f", Percentile(seconds, 1.0))
-       << " | " << Fmt("%.2f", Percentile(curvature, 0.5)) << " / "
-       << Fmt("%.0f", 100 * curvature_within / n) << " % |\n";
+    md << "| " << label << " | " << v.size() << " | " << Fmt("%.2f", Percentile(cosines, 0.5)) << " | "
+       << Fmt("%.0f", 100 * within / n) << " % | " << Fmt("%.2f", Percentile(ratios, 0.5)) << " | "
+       << Fmt("%.0f", 100 * ratio_ok / n) << " % | " << Mm(Percentile(errors, 0.5)) << " / "
+       << Mm(Percentile(errors, 1.0)) << " | " << Fmt("%.2f", Percentile(seconds, 1.0)) << " | "
+       << Fmt("%.2f", Percentile(curvature, 0.5)) << " / " << Fmt("%.0f", 100 * curvature_within / n) << " % |\n";
   };
-  auto spin_runs = [&](auto pred) {
-    return pick("spindoe", [&](const RealRun& r) { return r.has_spin && pred(r); });
-  };
+  auto spin_runs = [&](auto pred) { return pick("spindoe", [&](const RealRun& r) { return r.has_spin && pred(r); }); };
   md << "## SpinDOE: spin against the measured spin\n\n"
      << "Measured spin: `index.csv` (from the ball's printed dots, independent of the "
         "trajectory). Both spins are compared on their component perpendicular to the fitted "
@@ -676,14 +668,12 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
      << "| trajectories | n | median cosine | within 30° | median magnitude ratio | ratio in "
         "[1/1.5, 1.5] | fit error median / worst (mm) | slowest fit (s) | curvature reference |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
-  spin_summary("with a bounce (target set)",
-               spin_runs([](const RealRun& r) { return r.observed_bounces > 0; }));
+  spin_summary("with a bounce (target set)", spin_runs([](const RealRun& r) { return r.observed_bounces > 0; }));
   spin_summary("with a bounce, even files",
                spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && even(r); }));
   spin_summary("with a bounce, odd files",
                spin_runs([&](const RealRun& r) { return r.observed_bounces > 0 && !even(r); }));
-  spin_summary("without a bounce",
-               spin_runs([](const RealRun& r) { return r.observed_bounces == 0; }));
+  spin_summary("without a bounce", spin_runs([](const RealRun& r) { return r.observed_bounces == 0; }));
   spin_summary("all", spin_runs([](const RealRun&) { return true; }));
   md << "\nEvery SpinDOE trajectory:\n\n"
      << "| file | samples | merged | cut | bounces seen | table z (mm) | fit error (mm) | fit (s) "
@@ -696,12 +686,11 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       md << "| " << r.name << " | failed | | | | | | | | | | | | |\n";
       continue;
     }
-    md << "| " << r.name << " | " << r.observations << " | " << r.warnings << " | " << r.cut
-       << " | " << r.observed_bounces << " | " << Mm(r.world.table_z_m) << " | "
-       << Mm(r.fit_error_m) << " | " << Fmt("%.2f", r.fit_seconds) << " | "
-       << Fmt("%.0f", r.measured_perp.norm()) << " | " << Fmt("%.0f", r.estimated_perp.norm())
-       << " | " << Fmt("%.2f", r.cosine) << " | " << Fmt("%.0f", r.angle_deg) << " | "
-       << Fmt("%.2f", r.ratio) << " | " << Fmt("%.2f", r.curvature_cosine) << " |\n";
+    md << "| " << r.name << " | " << r.observations << " | " << r.warnings << " | " << r.cut << " | "
+       << r.observed_bounces << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m) << " | "
+       << Fmt("%.2f", r.fit_seconds) << " | " << Fmt("%.0f", r.measured_perp.norm()) << " | "
+       << Fmt("%.0f", r.estimated_perp.norm()) << " | " << Fmt("%.2f", r.cosine) << " | " << Fmt("%.0f", r.angle_deg)
+       << " | " << Fmt("%.2f", r.ratio) << " | " << Fmt("%.2f", r.curvature_cosine) << " |\n";
   }
 
   // TT3D.
@@ -719,10 +708,9 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       fit_errors.push_back(r->prefit_error_m);
     }
     md << "| " << label << " | " << v.size() << " | " << Mm(Percentile(means, 0.5)) << " | "
-       << Mm(Percentile(means, 0.25)) << " / " << Mm(Percentile(means, 0.75)) << " / "
-       << Mm(Percentile(means, 0.9)) << " / " << Mm(Percentile(means, 1.0)) << " | "
-       << Mm(Percentile(pooled, 0.5)) << " / " << Mm(Percentile(pooled, 0.9)) << " | "
-       << Mm(Percentile(fit_errors, 0.5)) << " |\n";
+       << Mm(Percentile(means, 0.25)) << " / " << Mm(Percentile(means, 0.75)) << " / " << Mm(Percentile(means, 0.9))
+       << " / " << Mm(Percentile(means, 1.0)) << " | " << Mm(Percentile(pooled, 0.5)) << " / "
+       << Mm(Percentile(pooled, 0.9)) << " | " << Mm(Percentile(fit_errors, 0.5)) << " |\n";
   };
   md << "| trajectories | n | median of per-trajectory mean error (mm) | p25 / p75 / p90 / worst "
         "(mm) | all samples: median / p90 (mm) | fit error before the bounce, median (mm) |\n"
@@ -736,9 +724,9 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       e.push_back(r->fit_error_m);
       sec.push_back(r->fit_seconds);
     }
-    md << "\nWhole-trajectory fits: mean observation error median " << Mm(Percentile(e, 0.5))
-       << " mm, worst " << Mm(Percentile(e, 1.0)) << " mm over " << e.size()
-       << " trajectories; slowest fit " << Fmt("%.2f", Percentile(sec, 1.0)) << " s.\n";
+    md << "\nWhole-trajectory fits: mean observation error median " << Mm(Percentile(e, 0.5)) << " mm, worst "
+       << Mm(Percentile(e, 1.0)) << " mm over " << e.size() << " trajectories; slowest fit "
+       << Fmt("%.2f", Percentile(sec, 1.0)) << " s.\n";
   }
   md << "\nEvery TT3D trajectory:\n\n"
      << "| file | samples | cut | bounces seen | table z (mm) | whole fit error (mm) | fitted "
@@ -750,9 +738,8 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
       md << "| " << r.name << " | failed | | | | | | |\n";
       continue;
     }
-    md << "| " << r.name << " | " << r.observations << " | " << r.cut << " | " << r.observed_bounces
-       << " | " << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m) << " | " << r.fit_samples
-       << " | "
+    md << "| " << r.name << " | " << r.observations << " | " << r.cut << " | " << r.observed_bounces << " | "
+       << Mm(r.world.table_z_m) << " | " << Mm(r.fit_error_m) << " | " << r.fit_samples << " | "
        << (r.predicted ? Mm(r.predict_mean_m) + " / " + Mm(r.predict_max_m)
                        : std::string(r.observed_bounces == 0 ? "no bounce" : "too few samples"))
        << " |\n";
@@ -766,17 +753,15 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
            "predict_max_m,restitution,friction,inertia_ratio,magnus_per_mass,linear_damping,"
            "angular_damping,curvature_cosine,error\n";
     for (const RealRun& r : runs) {
-      csv << r.dataset << "," << r.name << "," << r.observations << "," << r.warnings << ","
-          << r.cut << "," << r.observed_bounces << "," << r.world.table_z_m << "," << r.fit_error_m
-          << "," << r.fit_seconds << "," << r.cosine << "," << r.angle_deg << "," << r.ratio << ","
-          << r.measured_perp.norm() << "," << r.estimated_perp.norm() << "," << r.predict_mean_m
-          << "," << r.predict_max_m << "," << r.params.scene.restitution << ","
-          << r.params.scene.friction << ","
-          << r.params.scene.inertia_kg_m2 /
-                 (r.params.scene.mass_kg * r.world.radius_m * r.world.radius_m)
-          << "," << r.params.scene.magnus_kg / r.params.scene.mass_kg << ","
-          << r.params.scene.linear_damping_per_s << "," << r.params.scene.angular_damping_per_s
-          << "," << r.curvature_cosine << "," << (r.error.empty() ? "" : "failed") << "\n";
+      csv << r.dataset << "," << r.name << "," << r.observations << "," << r.warnings << "," << r.cut << ","
+          << r.observed_bounces << "," << r.world.table_z_m << "," << r.fit_error_m << "," << r.fit_seconds << ","
+          << r.cosine << "," << r.angle_deg << "," << r.ratio << "," << r.measured_perp.norm() << ","
+          << r.estimated_perp.norm() << "," << r.predict_mean_m << "," << r.predict_max_m << ","
+          << r.params.scene.restitution << "," << r.params.scene.friction << ","
+          << r.params.scene.inertia_kg_m2 / (r.params.scene.mass_kg * r.world.radius_m * r.world.radius_m) << ","
+          << r.params.scene.magnus_kg / r.params.scene.mass_kg << "," << r.params.scene.linear_damping_per_s << ","
+          << r.params.scene.angular_damping_per_s << "," << r.curvature_cosine << ","
+          << (r.error.empty() ? "" : "failed") << "\n";
     }
     WriteTextFile((dir / "real_runs.csv").string(), csv.str());
   }
@@ -789,13 +774,12 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
     std::sort(cos_sorted.begin(), cos_sorted.end());
     std::vector<double> rank(cos_sorted.size());
     for (size_t i = 0; i < rank.size(); ++i) rank[i] = static_cast<double>(i + 1);
-    PlotPanel a{
-        "SpinDOE (with a bounce): cosine, estimated vs measured spin perpendicular to flight",
-        "trajectory (sorted)",
-        "cosine",
-        {},
-        false,
-        false};
+    PlotPanel a{"SpinDOE (with a bounce): cosine, estimated vs measured spin perpendicular to flight",
+                "trajectory (sorted)",
+                "cosine",
+                {},
+                false,
+                false};
     a.series.push_back(Series("cosine", rank, cos_sorted, 30, 90, 200, false));
     a.series.push_back(Series("cos 30 deg", {1.0, std::max(1.0, static_cast<double>(rank.size()))},
                               {std::cos(M_PI / 6), std::cos(M_PI / 6)}, 200, 30, 30, true));
@@ -844,8 +828,8 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
                 false,
                 false};
     b.series.push_back(Series("trajectories", rank, means, 30, 90, 200, false));
-    b.series.push_back(Series("5 cm", {1.0, std::max(1.0, static_cast<double>(rank.size()))},
-                              {0.05, 0.05}, 200, 30, 30, true));
+    b.series.push_back(
+        Series("5 cm", {1.0, std::max(1.0, static_cast<double>(rank.size()))}, {0.05, 0.05}, 200, 30, 30, true));
     PlotFigure fig;
     fig.panels = {a, b};
     fig.panel_height = 420;
@@ -853,18 +837,16 @@ void RunBallRealExperiments(const BallRealExperimentsOptions& o, std::ostream& o
     // The trajectory with the median prediction error, fitted part and prediction.
     if (!v.empty()) {
       std::vector<const RealRun*> sorted = v;
-      std::sort(sorted.begin(), sorted.end(), [](const RealRun* x, const RealRun* y) {
-        return x->predict_mean_m < y->predict_mean_m;
-      });
+      std::sort(sorted.begin(), sorted.end(),
+                [](const RealRun* x, const RealRun* y) { return x->predict_mean_m < y->predict_mean_m; });
       const RealRun& r = *sorted[sorted.size() / 2];
       const BallObservations3d obs = ReadBallObservations3d(r.path, BallFileFormat::kTt3d);
       const double t_end = obs.times_s[r.fit_samples - 1] + r.predict_dt_s.back();
-      WritePlotPng(
-          (dir / "real_tt3d_example.png").string(),
-          TrajectoryFigure("TT3D " + r.name +
-                               " (median prediction error): fit before the "
-                               "bounce, predicted after",
-                           &obs, Sampled(r.prefit_world, r.prefit, t_end, 500.0), nullptr));
+      WritePlotPng((dir / "real_tt3d_example.png").string(),
+                   TrajectoryFigure("TT3D " + r.name +
+                                        " (median prediction error): fit before the "
+                                        "bounce, predicted after",
+                                    &obs, Sampled(r.prefit_world, r.prefit, t_end, 500.0), nullptr));
       md << "\nMedian case (" << r.name << "): ![TT3D prediction](real_tt3d_example.png)\n";
     }
   }

@@ -22,14 +22,13 @@ std::vector<double> ParseNumbers(const std::string& text, size_t count, const st
     values.push_back(v);
   }
   if (!ok || values.size() != count) {
-    throw std::invalid_argument(option + " must be " + std::to_string(count) +
-                                " comma-separated numbers, got '" + text + "'");
+    throw std::invalid_argument(option + " must be " + std::to_string(count) + " comma-separated numbers, got '" +
+                                text + "'");
   }
   return values;
 }
 
-BallObservations3d UntilNonTableImpact(const BallObservations3d& obs, const BallWorld& world,
-                                       const std::string& path,
+BallObservations3d UntilNonTableImpact(const BallObservations3d& obs, const BallWorld& world, const std::string& path,
                                        std::vector<std::string>* warnings) {
   const int cut = FindNonTableImpact(world, obs);
   if (cut < 0) return obs;
@@ -37,16 +36,14 @@ BallObservations3d UntilNonTableImpact(const BallObservations3d& obs, const Ball
   kept.times_s.assign(obs.times_s.begin(), obs.times_s.begin() + cut + 1);
   kept.positions_m.assign(obs.positions_m.begin(), obs.positions_m.begin() + cut + 1);
   std::ostringstream w;
-  w << path << ": the ball hits something that is not the table after t = " << obs.times_s[cut]
-    << " s (observation " << cut + 1 << "): the " << obs.times_s.size() - kept.times_s.size()
-    << " observations after it are left out";
+  w << path << ": the ball hits something that is not the table after t = " << obs.times_s[cut] << " s (observation "
+    << cut + 1 << "): the " << obs.times_s.size() - kept.times_s.size() << " observations after it are left out";
   warnings->push_back(w.str());
   return kept;
 }
 
-TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format,
-                           const BallObservations3d& obs, const std::string& path,
-                           BallFitOptions* fo) {
+TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format, const BallObservations3d& obs,
+                           const std::string& path, BallFitOptions* fo) {
   const bool real = format != BallFileFormat::kCsv;
   fo->world.radius_m = o.radius_m;
   fo->mass_kg = o.mass_kg;
@@ -92,8 +89,8 @@ TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format
                                   "give --table-z-m");
     }
     fo->world.table_z_m = *estimate;
-    choice.source = "estimated from " + std::to_string(bounces.size()) + " observed bounce" +
-                    (bounces.size() == 1 ? "" : "s");
+    choice.source =
+        "estimated from " + std::to_string(bounces.size()) + " observed bounce" + (bounces.size() == 1 ? "" : "s");
   } else if (o.table_z_m.empty()) {
     // TT3D's frame puts the table at z = 0; SpinDOE's bounce points have the ball centre near
     // z = 0 (its README), so its table is a radius below.

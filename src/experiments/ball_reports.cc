@@ -45,15 +45,14 @@ BallState StateAt(const BallWorld& world, const BallParams& params, double t) {
   return SimulateBallTrajectory(world, params, times).states[0];
 }
 
-BallTrajectory Sampled(const BallWorld& world, const BallParams& params, double end_s,
-                       double rate_hz) {
+BallTrajectory Sampled(const BallWorld& world, const BallParams& params, double end_s, double rate_hz) {
   std::vector<double> times = UniformTimes(params.start_time_s, end_s, 1.0 / rate_hz);
   if (times.back() < end_s - 1e-12) times.push_back(end_s);
   return SimulateBallTrajectory(world, params, times);
 }
 
-PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<double> y,
-                  unsigned char r, unsigned char g, unsigned char b, bool line) {
+PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<double> y, unsigned char r,
+                  unsigned char g, unsigned char b, bool line) {
   PlotSeries s;
   s.label = label;
   s.x = std::move(x);
@@ -63,8 +62,8 @@ PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<d
   return s;
 }
 
-PlotFigure TrajectoryFigure(const std::string& title, const BallObservations3d* observed,
-                            const BallTrajectory& fitted, const BallTrajectory* truth) {
+PlotFigure TrajectoryFigure(const std::string& title, const BallObservations3d* observed, const BallTrajectory& fitted,
+                            const BallTrajectory* truth) {
   static const char* names[] = {"x", "y", "z"};
   PlotFigure fig;
   fig.columns = 2;
@@ -99,11 +98,9 @@ PlotFigure TrajectoryFigure(const std::string& title, const BallObservations3d* 
   return fig;
 }
 
-PlotFigure CameraFigure(const std::string& title, const BallCamera& cam,
-                        const BallObservations2d& observed, const BallTrajectory& fitted,
-                        const BallTrajectory* truth) {
-  auto project = [&](const BallTrajectory& tr, std::vector<double>* t, std::vector<double>* u,
-                     std::vector<double>* v) {
+PlotFigure CameraFigure(const std::string& title, const BallCamera& cam, const BallObservations2d& observed,
+                        const BallTrajectory& fitted, const BallTrajectory* truth) {
+  auto project = [&](const BallTrajectory& tr, std::vector<double>* t, std::vector<double>* u, std::vector<double>* v) {
     for (size_t i = 0; i < tr.states.size(); ++i) {
       const Vector3d p = cam.camera.cam_from_world * tr.states[i].position_m;
       if (p.z() <= 0) continue;
@@ -144,8 +141,8 @@ PlotFigure CameraFigure(const std::string& title, const BallCamera& cam,
   return fig;
 }
 
-double TrajectoryError(const BallWorld& world, const BallParams& params,
-                       const BallTrajectory& reference, double from_s, double to_s) {
+double TrajectoryError(const BallWorld& world, const BallParams& params, const BallTrajectory& reference, double from_s,
+                       double to_s) {
   std::vector<double> times;
   std::vector<Vector3d> expected;
   for (size_t i = 0; i < reference.times_s.size(); ++i) {

@@ -13,8 +13,8 @@
 
 #include "mbtrack/io/file_output.h"
 #include "mbtrack/io/plot.h"
-#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/track/hand_tracker.h"
 #include "mbtrack/track/two_hand_tracker.h"
 
@@ -50,7 +50,8 @@ Sequence Synthesize(const SynthOptions& synth_options, bool depth_only) {
 
 // Mean keypoint error over the hands of one frame, mm.
 double KeypointError(const Sequence& s, int frame, int hand, std::span<const Eigen::Vector3d> keypoints) {
-  const auto gt = s.models[hand].Keypoints(std::span<const double>(s.truth[frame]).subspan(hand * kHandParams, kHandParams));
+  const auto gt =
+      s.models[hand].Keypoints(std::span<const double>(s.truth[frame]).subspan(hand * kHandParams, kHandParams));
   double e = 0;
   for (int k = 0; k < kHandKeypoints; ++k) e += (keypoints[k] - gt[k]).norm();
   return e / kHandKeypoints;
@@ -148,9 +149,8 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<double> y,
-                  int colour) {
-  static const unsigned char kColours[6][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
+PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<double> y, int colour) {
+  static const unsigned char kColours[6][3] = {{31, 119, 180}, {255, 127, 14},  {44, 160, 44},
                                                {214, 39, 40},  {148, 103, 189}, {140, 86, 75}};
   PlotSeries s;
   s.label = label;
@@ -171,9 +171,7 @@ class Report {
     std::fflush(stdout);
   }
   std::string str() const { return text_.str(); }
-  std::string Path(const std::string& name) const {
-    return (std::filesystem::path(o_.out_dir) / name).string();
-  }
+  std::string Path(const std::string& name) const { return (std::filesystem::path(o_.out_dir) / name).string(); }
 
  private:
   const TrackingExperimentOptions& o_;
@@ -181,7 +179,8 @@ class Report {
 };
 
 void Budget(const TrackingExperimentOptions& o, Report* rep) {
-  const std::vector<int> particles = o.hands == 2 ? std::vector<int>{16, 32, 64, 128} : std::vector<int>{8, 16, 32, 64, 128};
+  const std::vector<int> particles =
+      o.hands == 2 ? std::vector<int>{16, 32, 64, 128} : std::vector<int>{8, 16, 32, 64, 128};
   const std::vector<int> generations =
       o.hands == 2 ? std::vector<int>{10, 20, 30, 45, 60} : std::vector<int>{5, 10, 15, 20, 25, 30, 40, 50};
   std::vector<Sequence> seqs;
@@ -222,12 +221,11 @@ void Budget(const TrackingExperimentOptions& o, Report* rep) {
 }
 
 // A one-parameter sweep: label, values, how to set up the synthetic sequence for a value.
-void Sweep(const TrackingExperimentOptions& o, Report* rep, const std::string& title,
-           const std::string& unit, const std::vector<double>& values,
-           const std::function<void(double, SynthOptions*)>& setup, const std::string& file) {
-  rep->Line("### " + title + " (" + BudgetName(o.hands) + ", " +
-            std::to_string(o.repetitions) + " sequences of " + std::to_string(o.frames) +
-            " frames)\n");
+void Sweep(const TrackingExperimentOptions& o, Report* rep, const std::string& title, const std::string& unit,
+           const std::vector<double>& values, const std::function<void(double, SynthOptions*)>& setup,
+           const std::string& file) {
+  rep->Line("### " + title + " (" + BudgetName(o.hands) + ", " + std::to_string(o.repetitions) + " sequences of " +
+            std::to_string(o.frames) + " frames)\n");
   rep->Line("| " + unit + " | mean keypoint error (mm) | median over sequences (mm) | frames/s |");
   rep->Line("|---|---|---|---|");
   std::vector<double> xs, ys;
@@ -291,10 +289,9 @@ void Noise(const TrackingExperimentOptions& o, Report* rep) {
 
 void Viewpoint(const TrackingExperimentOptions& o, Report* rep) {
   // Eight cameras on the hemisphere in front of the hand.
-  const double views[8][2] = {{0, 0},   {45, 0},  {-45, 0}, {0, 45},
-                              {0, -30}, {45, 30}, {-45, 30}, {90, 20}};
-  rep->Line("### Error against viewpoint (" + std::to_string(BaseSynth(o, 0).distance_mm / 1000).substr(0, 3) +
-            " m, " + BudgetName(o.hands) + ")\n");
+  const double views[8][2] = {{0, 0}, {45, 0}, {-45, 0}, {0, 45}, {0, -30}, {45, 30}, {-45, 30}, {90, 20}};
+  rep->Line("### Error against viewpoint (" + std::to_string(BaseSynth(o, 0).distance_mm / 1000).substr(0, 3) + " m, " +
+            BudgetName(o.hands) + ")\n");
   rep->Line("| azimuth, elevation (deg) | mean keypoint error (mm) |");
   rep->Line("|---|---|");
   std::vector<double> xs, ys;
@@ -331,7 +328,8 @@ void Init(const TrackingExperimentOptions& o, Report* rep) {
         TwoHandTracker tracker(s.camera, s.models[0], s.models[1], TwoHandTrackerOptions{}, o.threads);
         const TwoHandTrackResult t = tracker.Track(s.frames[i]);
         double e = 0;
-        for (int h = 0; h < 2; ++h) e += t.hands[h].has_pose ? KeypointError(s, i, h, t.hands[h].keypoints_mm) : kNoPoseErrorMm;
+        for (int h = 0; h < 2; ++h)
+          e += t.hands[h].has_pose ? KeypointError(s, i, h, t.hands[h].keypoints_mm) : kNoPoseErrorMm;
         errors.push_back(e / 2);
       } else {
         HandTracker tracker(s.camera, s.models[0], HandTrackerOptions{}, o.threads);
@@ -385,17 +383,17 @@ void Models(const TrackingExperimentOptions& o, Report* rep, bool baseline) {
     variants = {{"joint 54-D model + collision term (default)", {}},
                 {"joint 54-D model, no collision term (attachment C)", {false, 0.0}},
                 {"two independent single-hand trackers", {true, 0.0}}};
-    rep->Line("### Joint model against two independent single-hand trackers (" +
-              std::to_string(o.repetitions) + " sequences of " + std::to_string(o.frames) + " frames, " +
-              BudgetName(2) + " per frame for the joint model, " + BudgetName(2) + " per hand for the baseline)\n");
+    rep->Line("### Joint model against two independent single-hand trackers (" + std::to_string(o.repetitions) +
+              " sequences of " + std::to_string(o.frames) + " frames, " + BudgetName(2) +
+              " per frame for the joint model, " + BudgetName(2) + " per hand for the baseline)\n");
   } else {
     for (double w : {0.0, 0.003, 0.01, 0.03, 0.1}) {
       char name[64];
       std::snprintf(name, sizeof name, "collision weight %g /mm", w);
       variants.push_back({name, {false, w}});
     }
-    rep->Line("### Collision-sphere term between the hands (" + std::to_string(o.repetitions) +
-              " sequences of " + std::to_string(o.frames) + " frames, " + BudgetName(2) + ")\n");
+    rep->Line("### Collision-sphere term between the hands (" + std::to_string(o.repetitions) + " sequences of " +
+              std::to_string(o.frames) + " frames, " + BudgetName(2) + ")\n");
   }
   rep->Line("| tracker | mean keypoint error (mm) | median over sequences (mm) | worst sequence (mm) | frames/s |");
   rep->Line("|---|---|---|---|---|");
@@ -424,14 +422,16 @@ void Models(const TrackingExperimentOptions& o, Report* rep, bool baseline) {
   series.line = !baseline;
   WritePlotPng(rep->Path(file), {{PlotPanel{baseline ? "Joint (1, 2) vs independent (3) trackers" : "Collision term",
                                             baseline ? "tracker (see table)" : "collision weight (1/mm)",
-                                            "mean keypoint error (mm)", {series}}}});
+                                            "mean keypoint error (mm)",
+                                            {series}}}});
   rep->Line("\n![" + file + "](" + file + ")\n");
 }
 
 }  // namespace
 
 std::string TrackingExperimentOptions::Validate() const {
-  static const char* const kNames[] = {"all", "budget", "distance", "noise", "viewpoint", "init", "baseline", "collision"};
+  static const char* const kNames[] = {"all",       "budget", "distance", "noise",
+                                       "viewpoint", "init",   "baseline", "collision"};
   if (std::find(std::begin(kNames), std::end(kNames), experiment) == std::end(kNames)) {
     return "--experiment must be all, budget, distance, noise, viewpoint, init, baseline or collision";
   }
@@ -453,8 +453,9 @@ std::string RunTrackingExperiments(const TrackingExperimentOptions& o) {
   auto want = [&](const char* name) { return o.experiment == "all" || o.experiment == name; };
   if (want("budget")) Budget(o, &rep);
   if (want("distance")) {
-    Sweep(o, &rep, "Error against distance", "distance (mm)", {500, 1000, 1500, 2000, 2500},
-          [](double v, SynthOptions* s) { s->distance_mm = v; }, "distance.png");
+    Sweep(
+        o, &rep, "Error against distance", "distance (mm)", {500, 1000, 1500, 2000, 2500},
+        [](double v, SynthOptions* s) { s->distance_mm = v; }, "distance.png");
   }
   if (want("noise")) Noise(o, &rep);
   if (want("viewpoint")) Viewpoint(o, &rep);
@@ -462,8 +463,7 @@ std::string RunTrackingExperiments(const TrackingExperimentOptions& o) {
   if (o.hands == 2 && want("baseline")) Models(o, &rep, true);
   if (o.hands == 2 && want("collision")) Models(o, &rep, false);
   char line[96];
-  std::snprintf(line, sizeof line, "run time: %.0f s",
-                std::chrono::duration<double>(Clock::now() - start).count());
+  std::snprintf(line, sizeof line, "run time: %.0f s", std::chrono::duration<double>(Clock::now() - start).count());
   rep.Line(line);
   WriteTextFile(rep.Path("results.md"), rep.str());
   return rep.str();

@@ -94,8 +94,7 @@ Eigen::Vector3d TriangulateBall(std::span<const BallCamera> cameras, std::span<c
   return x.head<3>() / x[3];
 }
 
-BallFolderDetections DetectBallInFolder(const std::string& dir,
-                                        std::span<const BallCamera> cameras,
+BallFolderDetections DetectBallInFolder(const std::string& dir, std::span<const BallCamera> cameras,
                                         const BallDetectOptions& options) {
   if (auto msg = options.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   BallFolderDetections out;
@@ -132,8 +131,8 @@ BallFolderDetections DetectBallInFolder(const std::string& dir,
   }
   bool synchronised = !cameras.empty();
   for (const BallCamera& cam : cameras) {
-    synchronised = synchronised && std::abs(cam.fps - cameras[0].fps) < 1e-9 &&
-                   std::abs(cam.phase_s - cameras[0].phase_s) < 1e-9;
+    synchronised =
+        synchronised && std::abs(cam.fps - cameras[0].fps) < 1e-9 && std::abs(cam.phase_s - cameras[0].phase_s) < 1e-9;
   }
   if (synchronised) {
     for (const auto& [frame, seen] : by_frame) {
@@ -164,9 +163,10 @@ cv::Mat RenderBallFrame(const BallCamera& cam, std::span<const Eigen::Vector3d> 
       const double r = k.fx * options.radius_m / p_in_cam.z();
       const double scale = 1 << kShift;
       if (uv.allFinite() && std::abs(uv.x()) < 1e5 && std::abs(uv.y()) < 1e5) {
-        cv::circle(frame, cv::Point(static_cast<int>(std::lround(uv.x() * scale)),
-                                    static_cast<int>(std::lround(uv.y() * scale))),
-                   static_cast<int>(std::lround(r * scale)), ball, cv::FILLED, cv::LINE_AA, kShift);
+        cv::circle(
+            frame,
+            cv::Point(static_cast<int>(std::lround(uv.x() * scale)), static_cast<int>(std::lround(uv.y() * scale))),
+            static_cast<int>(std::lround(r * scale)), ball, cv::FILLED, cv::LINE_AA, kShift);
       }
     }
     cv::Mat f;

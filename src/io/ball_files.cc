@@ -57,8 +57,8 @@ struct Row {
 // Reads the rows of `columns` numbers separated by `separator`, after the exact header `header`
 // (empty: no header). Time (the first column) must not go back; rows that repeat a time are
 // merged into their mean, with a warning naming their lines (real recordings have them).
-std::vector<Row> ReadRows(const std::string& path, const std::string& header, char separator,
-                          size_t columns, std::vector<std::string>* warnings) {
+std::vector<Row> ReadRows(const std::string& path, const std::string& header, char separator, size_t columns,
+                          std::vector<std::string>* warnings) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open file");
   std::string line;
@@ -73,8 +73,7 @@ std::vector<Row> ReadRows(const std::string& path, const std::string& header, ch
     for (int l : merged_lines) w << " " << l;
     w << " repeat the time t = " << rows.back().values[0] << " s; merged into their mean";
     if (warnings != nullptr) warnings->push_back(w.str());
-    for (size_t c = 1; c < columns; ++c)
-      rows.back().values[c] /= static_cast<double>(merged_lines.size());
+    for (size_t c = 1; c < columns; ++c) rows.back().values[c] /= static_cast<double>(merged_lines.size());
   };
   while (std::getline(in, line)) {
     ++line_number;
@@ -83,21 +82,19 @@ std::vector<Row> ReadRows(const std::string& path, const std::string& header, ch
     const std::string where = path + ":" + std::to_string(line_number);
     if (!have_header) {
       if (Compact(row) != header) {
-        throw std::invalid_argument(where + ": expected the header '" + header + "', got '" +
-                                    row + "'");
+        throw std::invalid_argument(where + ": expected the header '" + header + "', got '" + row + "'");
       }
       have_header = true;
       continue;
     }
     std::vector<double> values = ParseRow(row, separator, where);
     if (values.size() != columns) {
-      throw std::invalid_argument(where + ": expected " + std::to_string(columns) +
-                                  " values, got " + std::to_string(values.size()));
+      throw std::invalid_argument(where + ": expected " + std::to_string(columns) + " values, got " +
+                                  std::to_string(values.size()));
     }
     if (!rows.empty() && values[0] < rows.back().values[0]) {
       std::ostringstream m;
-      m << where << ": time must increase, got t = " << values[0]
-        << " after t = " << rows.back().values[0];
+      m << where << ": time must increase, got t = " << values[0] << " after t = " << rows.back().values[0];
       throw std::invalid_argument(m.str());
     }
     if (!rows.empty() && values[0] == rows.back().values[0]) {
@@ -113,8 +110,7 @@ std::vector<Row> ReadRows(const std::string& path, const std::string& header, ch
   flush_merge();
   if (!have_header) throw std::invalid_argument(path + ": empty file, expected the header '" + header + "'");
   if (rows.size() < 2) {
-    throw std::invalid_argument(path + ": needs at least 2 observations, got " +
-                                std::to_string(rows.size()));
+    throw std::invalid_argument(path + ": needs at least 2 observations, got " + std::to_string(rows.size()));
   }
   return rows;
 }
@@ -181,8 +177,8 @@ std::string BallFileFormatName(BallFileFormat format) {
 }
 
 BallFileFormat ParseBallFileFormat(const std::string& name) {
-  for (BallFileFormat f : {BallFileFormat::kAuto, BallFileFormat::kCsv, BallFileFormat::kTt3d,
-                           BallFileFormat::kSpindoe}) {
+  for (BallFileFormat f :
+       {BallFileFormat::kAuto, BallFileFormat::kCsv, BallFileFormat::kTt3d, BallFileFormat::kSpindoe}) {
     if (name == BallFileFormatName(f)) return f;
   }
   throw std::invalid_argument("--format must be auto, csv, tt3d or spindoe, got '" + name + "'");
@@ -234,8 +230,7 @@ void WriteBallObservations3d(const std::string& path, const BallObservations3d& 
   WriteTextFile(path, text);
 }
 
-BallObservations2d ReadBallObservations2d(const std::string& path, int camera,
-                                          std::vector<std::string>* warnings) {
+BallObservations2d ReadBallObservations2d(const std::string& path, int camera, std::vector<std::string>* warnings) {
   BallObservations2d obs;
   obs.camera = camera;
   for (const Row& row : ReadRows(path, "t,u,v", ',', 3, warnings)) {
@@ -276,8 +271,8 @@ std::vector<BallCamera> ReadBallCameras(const std::string& path) {
     Intrinsics& in = cam.camera.intrinsics;
     // Checked before the conversion to int, which is undefined out of int's range.
     const double width = Number(c, "width", source), height = Number(c, "height", source);
-    if (width != std::floor(width) || height != std::floor(height) || width < 1 || height < 1 ||
-        width > 16384 || height > 16384) {
+    if (width != std::floor(width) || height != std::floor(height) || width < 1 || height < 1 || width > 16384 ||
+        height > 16384) {
       throw std::invalid_argument(source + ": width and height must be integers in [1, 16384]");
     }
     in.width = static_cast<int>(width);
@@ -324,8 +319,14 @@ void WriteBallCameras(const std::string& path, const std::vector<BallCamera>& ca
     json m = json::array();
     const Eigen::Matrix4d mat = cam.camera.cam_from_world.matrix();
     for (int r = 0; r < 4; ++r) m.push_back({mat(r, 0), mat(r, 1), mat(r, 2), mat(r, 3)});
-    j.push_back({{"width", in.width}, {"height", in.height}, {"fx", in.fx}, {"fy", in.fy},
-                 {"cx", in.cx}, {"cy", in.cy}, {"cam_from_world", m}, {"fps", cam.fps},
+    j.push_back({{"width", in.width},
+                 {"height", in.height},
+                 {"fx", in.fx},
+                 {"fy", in.fy},
+                 {"cx", in.cx},
+                 {"cy", in.cy},
+                 {"cam_from_world", m},
+                 {"fps", cam.fps},
                  {"phase_s", cam.phase_s}});
   }
   WriteTextFile(path, j.dump(2) + "\n");
@@ -383,8 +384,7 @@ json BallThrowToJson(const BallThrowFile& file) {
     vel.push_back(ToJson(st.velocity_m_s));
     spin.push_back(ToJson(st.angular_velocity_rad_s));
   }
-  j["trajectory"] = {{"t", t}, {"position_m", pos}, {"velocity_m_s", vel},
-                     {"angular_velocity_rad_s", spin}};
+  j["trajectory"] = {{"t", t}, {"position_m", pos}, {"velocity_m_s", vel}, {"angular_velocity_rad_s", spin}};
   json bounces = json::array();
   for (const BallBounce& b : file.trajectory.bounces) {
     bounces.push_back({{"t", b.time_s},
@@ -422,10 +422,8 @@ BallThrowFile BallThrowFromJson(const json& j, const std::string& source) {
     file.world.table_z_m = NumberOr(w, "table_z_m", file.world.table_z_m, ws);
     for (int a = 0; a < 2; ++a) {
       const std::string axis = a == 0 ? "x" : "y";
-      file.world.table_min_xy_m[a] =
-          NumberOr(w, "table_min_" + axis + "_m", file.world.table_min_xy_m[a], ws);
-      file.world.table_max_xy_m[a] =
-          NumberOr(w, "table_max_" + axis + "_m", file.world.table_max_xy_m[a], ws);
+      file.world.table_min_xy_m[a] = NumberOr(w, "table_min_" + axis + "_m", file.world.table_min_xy_m[a], ws);
+      file.world.table_max_xy_m[a] = NumberOr(w, "table_max_" + axis + "_m", file.world.table_max_xy_m[a], ws);
     }
     if (auto msg = file.world.Validate(); !msg.empty()) throw std::invalid_argument(ws + ": " + msg);
   }
@@ -450,10 +448,11 @@ BallThrowFile BallThrowFromJson(const json& j, const std::string& source) {
     }
   }
   for (const auto& [key, value] : j.items()) {
-    static const char* known[] = {"position_m", "velocity_m_s", "angular_velocity_rad_s",
-                                  "start_time_s", "restitution", "friction", "magnus",
-                                  "magnus_per_mass", "linear_damping", "angular_damping",
-                                  "mass_kg", "inertia_kg_m2", "world", "trajectory", "bounces"};
+    static const char* known[] = {"position_m",      "velocity_m_s",    "angular_velocity_rad_s",
+                                  "start_time_s",    "restitution",     "friction",
+                                  "magnus",          "magnus_per_mass", "linear_damping",
+                                  "angular_damping", "mass_kg",         "inertia_kg_m2",
+                                  "world",           "trajectory",      "bounces"};
     bool is_known = false;
     for (const char* k : known) is_known = is_known || key == k;
     if (!is_known) file.extra[key] = value;
@@ -461,9 +460,7 @@ BallThrowFile BallThrowFromJson(const json& j, const std::string& source) {
   return file;
 }
 
-BallThrowFile ReadBallThrow(const std::string& path) {
-  return BallThrowFromJson(ReadBallJson(path), path);
-}
+BallThrowFile ReadBallThrow(const std::string& path) { return BallThrowFromJson(ReadBallJson(path), path); }
 
 void WriteBallThrow(const std::string& path, const BallThrowFile& file) {
   WriteTextFile(path, BallThrowToJson(file).dump(1) + "\n");

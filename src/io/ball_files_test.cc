@@ -76,11 +76,9 @@ TEST_F(BallFilesTest, BadCsvsNameTheFileAndLine) {
   const std::string header = Write("header.csv", "t,u,v\n0,1,2\n0.1,1,2\n");
   EXPECT_NE(ErrorOf([&] { ReadBallObservations3d(header); }).find("header"), std::string::npos);
   const std::string columns = Write("columns.csv", "t,u,v\n0,1,2\n0.1,1\n");
-  EXPECT_NE(ErrorOf([&] { ReadBallObservations2d(columns, 0); }).find("expected 3 values"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadBallObservations2d(columns, 0); }).find("expected 3 values"), std::string::npos);
   const std::string text = Write("text.csv", "t,u,v\n0,1,2\n0.1,a,2\n");
-  EXPECT_NE(ErrorOf([&] { ReadBallObservations2d(text, 0); }).find("'a' is not a number"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadBallObservations2d(text, 0); }).find("'a' is not a number"), std::string::npos);
 }
 
 TEST_F(BallFilesTest, CamerasRoundTripAndBadOnesAreNamed) {
@@ -94,7 +92,8 @@ TEST_F(BallFilesTest, CamerasRoundTripAndBadOnesAreNamed) {
     EXPECT_DOUBLE_EQ(back[k].phase_s, cams[k].phase_s);
     EXPECT_TRUE(back[k].camera.cam_from_world.isApprox(cams[k].camera.cam_from_world, 1e-12));
   }
-  const std::string bad = Write("bad.json", R"([{"width": 640, "height": 480, "fx": 500, "fy": 500, "cx": 320, "cy": 240, "fps": 30}])");
+  const std::string bad =
+      Write("bad.json", R"([{"width": 640, "height": 480, "fx": 500, "fy": 500, "cx": 320, "cy": 240, "fps": 30}])");
   EXPECT_NE(ErrorOf([&] { ReadBallCameras(bad); }).find("cam_from_world"), std::string::npos);
   const std::string notjson = Write("notjson.json", "{");
   EXPECT_NE(ErrorOf([&] { ReadBallCameras(notjson); }).find("invalid JSON"), std::string::npos);
@@ -117,8 +116,7 @@ TEST_F(BallFilesTest, CameraSizesAreCheckedBeforeTheyBecomeIntegers) {
       "huge.json",
       R"([{"width": 1e300, "height": 480, "fx": 500, "fy": 500, "cx": 320, "cy": 240, "fps": 30, "cam_from_world": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])");
   const std::string what = ErrorOf([&] { ReadBallCameras(path); });
-  EXPECT_NE(what.find("huge.json: camera 0: width and height must be integers"), std::string::npos)
-      << what;
+  EXPECT_NE(what.find("huge.json: camera 0: width and height must be integers"), std::string::npos) << what;
 }
 
 TEST_F(BallFilesTest, ThrowRoundTripKeepsParametersAndTrajectory) {
@@ -135,13 +133,11 @@ TEST_F(BallFilesTest, ThrowRoundTripKeepsParametersAndTrajectory) {
   EXPECT_EQ(back.trajectory.states[10].position_m, scene.truth_trajectory.states[10].position_m);
   EXPECT_EQ(back.extra["seed"], 1);
   const std::string bad = Write("badthrow.json", R"({"position_m": [0, 0], "velocity_m_s": [0, 0, 0]})");
-  EXPECT_NE(ErrorOf([&] { ReadBallThrow(bad); }).find("'position_m' must be a list of 3"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadBallThrow(bad); }).find("'position_m' must be a list of 3"), std::string::npos);
 }
 
 TEST_F(BallFilesTest, RealFormatsAreReadAndDetected) {
-  const std::string tt3d =
-      Write("t.csv", "Timestamp,X,Y,Z\n493.5,0.1,1.1,0.2\n493.51,0.2,1.0,0.21\n");
+  const std::string tt3d = Write("t.csv", "Timestamp,X,Y,Z\n493.5,0.1,1.1,0.2\n493.51,0.2,1.0,0.21\n");
   const std::string spindoe = Write("s.csv", "0.000;0.002;0.898;0.440\n0.007;0.005;0.846;0.456\n");
   const std::string csv = Write("c.csv", "t,x,y,z\n0,1,2,3\n0.1,1,2,3\n");
   EXPECT_EQ(DetectBallFileFormat(tt3d), BallFileFormat::kTt3d);
@@ -155,20 +151,16 @@ TEST_F(BallFilesTest, RealFormatsAreReadAndDetected) {
   ASSERT_EQ(b.times_s.size(), 2u);
   EXPECT_DOUBLE_EQ(b.positions_m[0].y(), 0.898);
   // A file read in the wrong layout names what it expected.
-  EXPECT_NE(ErrorOf([&] {
-              ReadBallObservations3d(spindoe, BallFileFormat::kTt3d);
-            }).find("Timestamp,X,Y,Z"),
+  EXPECT_NE(ErrorOf([&] { ReadBallObservations3d(spindoe, BallFileFormat::kTt3d); }).find("Timestamp,X,Y,Z"),
             std::string::npos);
   const std::string odd = Write("odd.csv", "a b c\n");
-  EXPECT_NE(ErrorOf([&] { DetectBallFileFormat(odd); }).find("unknown 3D observation format"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { DetectBallFileFormat(odd); }).find("unknown 3D observation format"), std::string::npos);
   EXPECT_EQ(ParseBallFileFormat("spindoe"), BallFileFormat::kSpindoe);
   EXPECT_NE(ErrorOf([] { ParseBallFileFormat("xyz"); }).find("--format"), std::string::npos);
 }
 
 TEST_F(BallFilesTest, RepeatedTimesAreMergedWithAWarningNamingTheLines) {
-  const std::string path =
-      Write("dup.csv", "0.000;0;0;0.4\n0.007;0;1;0.5\n0.007;0;3;0.7\n0.014;0;2;0.6\n");
+  const std::string path = Write("dup.csv", "0.000;0;0;0.4\n0.007;0;1;0.5\n0.007;0;3;0.7\n0.014;0;2;0.6\n");
   std::vector<std::string> warnings;
   const BallObservations3d obs = ReadBallObservations3d(path, BallFileFormat::kSpindoe, &warnings);
   ASSERT_EQ(obs.times_s.size(), 3u);
@@ -181,14 +173,12 @@ TEST_F(BallFilesTest, RepeatedTimesAreMergedWithAWarningNamingTheLines) {
   const std::string msg = ErrorOf([&] { ReadBallObservations3d(back, BallFileFormat::kSpindoe); });
   EXPECT_NE(msg.find("back.csv:3"), std::string::npos) << msg;
   const std::string nan = Write("nan.csv", "0.000;0;0;0.4\n0.007;nan;1;0.5\n");
-  EXPECT_NE(
-      ErrorOf([&] { ReadBallObservations3d(nan, BallFileFormat::kSpindoe); }).find("nan.csv:2"),
-      std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadBallObservations3d(nan, BallFileFormat::kSpindoe); }).find("nan.csv:2"),
+            std::string::npos);
 }
 
 TEST_F(BallFilesTest, TheSharedSpinDoeRepeatsAreMerged) {
-  const std::string path =
-      std::string(MBTRACK_SOURCE_DIR) + "/../shared/realdata/ball/spindoe/109.csv";
+  const std::string path = std::string(MBTRACK_SOURCE_DIR) + "/../shared/realdata/ball/spindoe/109.csv";
   if (!fs::exists(path)) GTEST_SKIP() << path << " not present";
   std::vector<std::string> warnings;
   const BallObservations3d obs = ReadBallObservations3d(path, BallFileFormat::kAuto, &warnings);

@@ -14,9 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Reason(int error) {
-  return error != 0 ? std::string(": ") + std::strerror(error) : std::string();
-}
+std::string Reason(int error) { return error != 0 ? std::string(": ") + std::strerror(error) : std::string(); }
 
 // A path that exists and is neither a regular file nor a folder: written in place.
 bool IsSpecial(const std::string& path) {
@@ -74,8 +72,7 @@ AtomicFileWriter::~AtomicFileWriter() {
 void AtomicFileWriter::Append(std::string_view bytes) {
   if (!file_) throw std::logic_error(path_ + ": Append after Commit");
   errno = 0;
-  if (std::fwrite(bytes.data(), 1, bytes.size(), file_.get()) != bytes.size() ||
-      std::fflush(file_.get()) != 0) {
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_.get()) != bytes.size() || std::fflush(file_.get()) != 0) {
     throw std::runtime_error(path_ + ": write failed" + Reason(errno));
   }
 }
@@ -102,8 +99,6 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes) {
   writer.Commit();
 }
 
-void WriteTextFile(const std::string& path, const std::string& text) {
-  WriteFileAtomically(path, text);
-}
+void WriteTextFile(const std::string& path, const std::string& text) { WriteFileAtomically(path, text); }
 
 }  // namespace mbtrack

@@ -47,9 +47,7 @@ class FolderSource : public FrameSource {
 // scheme of two letters or more, so that "C:" stays a path.
 std::string SchemeOf(const std::string& input) {
   const size_t colon = input.find(':');
-  if (colon == std::string::npos || colon < 2 ||
-      !std::isalpha(static_cast<unsigned char>(input[0])))
-    return {};
+  if (colon == std::string::npos || colon < 2 || !std::isalpha(static_cast<unsigned char>(input[0]))) return {};
   for (size_t i = 1; i < colon; ++i) {
     const unsigned char c = static_cast<unsigned char>(input[i]);
     if (!std::isalnum(c) && c != '+' && c != '-' && c != '.') return {};
@@ -61,16 +59,14 @@ std::string SchemeOf(const std::string& input) {
 
 FrameInputKind ClassifyFrameInput(const std::string& input) {
   if (input.empty())
-    throw std::invalid_argument(
-        "--input is empty (a sequence folder, FILE.oni, openni: or openni:URI)");
+    throw std::invalid_argument("--input is empty (a sequence folder, FILE.oni, openni: or openni:URI)");
   const std::string scheme = SchemeOf(input);
   if (scheme == "openni") return FrameInputKind::kOpenNiDevice;
   if (input.size() > 4 && input.ends_with(".oni")) return FrameInputKind::kOpenNiFile;
   std::error_code ec;
   if (!scheme.empty() && !std::filesystem::exists(input, ec)) {
-    throw std::invalid_argument(
-        input + ": unknown input scheme \"" + scheme +
-        ":\" (inputs are a sequence folder, FILE.oni, openni: or openni:URI)");
+    throw std::invalid_argument(input + ": unknown input scheme \"" + scheme +
+                                ":\" (inputs are a sequence folder, FILE.oni, openni: or openni:URI)");
   }
   return FrameInputKind::kFolder;
 }
@@ -84,8 +80,7 @@ std::unique_ptr<FrameSource> OpenFrameSource(const std::string& input, SequenceF
   if (format != SequenceFormat::kMbtrack) {
     // Named as io/openni_source.h names it.
     const std::string name = input == "openni:" ? "openni" : input;
-    throw std::invalid_argument(
-        name + ": --format applies to sequence folders, not to cameras or .oni recordings");
+    throw std::invalid_argument(name + ": --format applies to sequence folders, not to cameras or .oni recordings");
   }
   OpenNiOptions o;
   o.end_on_interrupt = options.end_live_on_interrupt;

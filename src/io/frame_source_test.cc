@@ -64,10 +64,9 @@ TEST(ClassifyFrameInput, CamerasRecordingsFoldersAndUnknownSchemes) {
   EXPECT_EQ(ClassifyFrameInput("dir/rec.oni"), FrameInputKind::kOpenNiFile);
   EXPECT_EQ(ClassifyFrameInput("seq"), FrameInputKind::kFolder);
   EXPECT_EQ(ClassifyFrameInput("./a:b"), FrameInputKind::kFolder);  // a path, not a scheme
-  EXPECT_EQ(
-      MessageOf([] { ClassifyFrameInput("foo:bar"); }),
-      "foo:bar: unknown input scheme \"foo:\" (inputs are a sequence folder, FILE.oni, openni: or "
-      "openni:URI)");
+  EXPECT_EQ(MessageOf([] { ClassifyFrameInput("foo:bar"); }),
+            "foo:bar: unknown input scheme \"foo:\" (inputs are a sequence folder, FILE.oni, openni: or "
+            "openni:URI)");
   EXPECT_THROW(ClassifyFrameInput(""), std::invalid_argument);
   // A folder that happens to look like a scheme is still a folder.
   const std::string dir = FreshDir("x") + "/foo:bar";
@@ -118,12 +117,10 @@ TEST(OpenFrameSource, ErrorsNameTheInput) {
   EXPECT_THROW(OpenFrameSource("foo:bar", SequenceFormat::kMbtrack), std::invalid_argument);
   EXPECT_EQ(MessageOf([] { OpenFrameSource("openni:", SequenceFormat::kNyu); }),
             "openni: --format applies to sequence folders, not to cameras or .oni recordings");
-  const std::string missing =
-      MessageOf([] { OpenFrameSource("missing.oni", SequenceFormat::kMbtrack); });
-  EXPECT_EQ(missing, OpenNiAvailable()
-                         ? "missing.oni: no such file"
-                         : "missing.oni: mbtrack was built without OpenNI2 (install libopenni2-dev "
-                           "and rebuild)");
+  const std::string missing = MessageOf([] { OpenFrameSource("missing.oni", SequenceFormat::kMbtrack); });
+  EXPECT_EQ(missing, OpenNiAvailable() ? "missing.oni: no such file"
+                                       : "missing.oni: mbtrack was built without OpenNI2 (install libopenni2-dev "
+                                         "and rebuild)");
 }
 
 TEST(OpenFrameSource, OpenNiInputsGoToOpenNi) {

@@ -87,8 +87,7 @@ class OneHand final : public FrameTracker::Hands {
 class TwoHands final : public FrameTracker::Hands {
  public:
   TwoHands(const Camera& camera, const FrameTrackerOptions& o)
-      : tracker_(camera, HandModel(o.spec, Side::kLeft), HandModel(o.spec, Side::kRight), Options(o),
-                 o.threads) {}
+      : tracker_(camera, HandModel(o.spec, Side::kLeft), HandModel(o.spec, Side::kRight), Options(o), o.threads) {}
   static TwoHandTrackerOptions Options(const FrameTrackerOptions& o) {
     TwoHandTrackerOptions t;
     t.search = o.tracker;

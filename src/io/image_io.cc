@@ -1,12 +1,11 @@
 #include "mbtrack/io/image_io.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "mbtrack/io/file_output.h"
@@ -50,20 +49,17 @@ void WriteDepthPng(const std::string& path, const Image<float>& depth_mm) {
 std::pair<std::uint32_t, std::uint32_t> CheckPngHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::runtime_error(
-        path + (std::filesystem::exists(path) ? ": cannot open file" : ": no such file"));
+    throw std::runtime_error(path + (std::filesystem::exists(path) ? ": cannot open file" : ": no such file"));
   }
   unsigned char h[24] = {};
   in.read(reinterpret_cast<char*>(h), sizeof h);
   static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   static constexpr unsigned char kIhdr[4] = {'I', 'H', 'D', 'R'};
   if (!in || !std::equal(kSignature, kSignature + 8, h) || !std::equal(kIhdr, kIhdr + 4, h + 12)) {
-    throw std::runtime_error(
-        path + ": not a readable image (not a PNG file, or truncated before its header)");
+    throw std::runtime_error(path + ": not a readable image (not a PNG file, or truncated before its header)");
   }
   const auto be32 = [](const unsigned char* b) {
-    return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) |
-           b[3];
+    return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) | b[3];
   };
   return {be32(h + 16), be32(h + 20)};
 }
@@ -78,13 +74,13 @@ Image<float> ReadDepthPng(const std::string& path, double scale_mm) {
   }
   if (m.empty()) throw std::runtime_error(path + ": not a readable image (corrupt or unknown format)");
   if (m.channels() != 1) {
-    throw std::runtime_error(path + ": depth must be a single-channel image, got " +
-                             std::to_string(m.channels()) + " channels");
+    throw std::runtime_error(path + ": depth must be a single-channel image, got " + std::to_string(m.channels()) +
+                             " channels");
   }
   Image<float> out(m.cols, m.rows);
   for (int y = 0; y < m.rows; ++y) {
     for (int x = 0; x < m.cols; ++x) {
-      const double v = m.depth() == CV_16U ? m.at<std::uint16_t>(y, x)
+      const double v = m.depth() == CV_16U  ? m.at<std::uint16_t>(y, x)
                        : m.depth() == CV_8U ? m.at<std::uint8_t>(y, x)
                                             : -1.0;
       if (v < 0) throw std::runtime_error(path + ": depth must be 8- or 16-bit unsigned");
@@ -96,9 +92,9 @@ Image<float> ReadDepthPng(const std::string& path, double scale_mm) {
 
 std::vector<Rgb> LabelPalette(const std::vector<LabelInfo>& labels) {
   std::vector<Rgb> palette(256, Rgb{0, 0, 0});
-  const std::map<std::string, Rgb> hues = {
-      {"palm", {200, 170, 150}}, {"thumb", {230, 60, 60}},  {"index", {240, 150, 40}},
-      {"middle", {230, 220, 50}}, {"ring", {70, 200, 90}}, {"little", {60, 130, 240}}};
+  const std::map<std::string, Rgb> hues = {{"palm", {200, 170, 150}}, {"thumb", {230, 60, 60}},
+                                           {"index", {240, 150, 40}}, {"middle", {230, 220, 50}},
+                                           {"ring", {70, 200, 90}},   {"little", {60, 130, 240}}};
   std::map<std::string, int> entity_index;
   for (const LabelInfo& info : labels) {
     if (!info.skin()) {
@@ -115,22 +111,19 @@ std::vector<Rgb> LabelPalette(const std::vector<LabelInfo>& labels) {
     if (info.part.find("middle", info.part.find('_') + 1) != std::string::npos ||
         info.part.find("_pip") != std::string::npos || info.part.find("_ip") != std::string::npos) {
       shade = 0.85;
-    } else if (info.part.find("distal") != std::string::npos ||
-               info.part.find("_dip") != std::string::npos) {
+    } else if (info.part.find("distal") != std::string::npos || info.part.find("_dip") != std::string::npos) {
       shade = 0.7;
     } else if (info.part.find("_tip") != std::string::npos) {
       shade = 0.6;
     }
     if (entity % 2 == 1) c = {static_cast<std::uint8_t>(c.b), c.r, c.g};  // the second hand
-    palette[info.label] = {static_cast<std::uint8_t>(c.r * shade),
-                           static_cast<std::uint8_t>(c.g * shade),
+    palette[info.label] = {static_cast<std::uint8_t>(c.r * shade), static_cast<std::uint8_t>(c.g * shade),
                            static_cast<std::uint8_t>(c.b * shade)};
   }
   return palette;
 }
 
-void WriteLabelPng(const std::string& path, const Image<std::uint8_t>& labels,
-                   const std::vector<Rgb>& palette) {
+void WriteLabelPng(const std::string& path, const Image<std::uint8_t>& labels, const std::vector<Rgb>& palette) {
   cv::Mat m(labels.height(), labels.width(), CV_8UC3);
   for (int y = 0; y < labels.height(); ++y) {
     for (int x = 0; x < labels.width(); ++x) {

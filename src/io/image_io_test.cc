@@ -8,9 +8,7 @@
 namespace mbtrack {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / name).string();
-}
+std::string TempPath(const std::string& name) { return (std::filesystem::temp_directory_path() / name).string(); }
 
 TEST(ImageIo, DepthPngRoundTripsMillimetres) {
   Image<float> depth(5, 3, 0.0f);

@@ -12,20 +12,18 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<double> RequireNumbers(const json& j, const std::string& key, size_t count,
-                                   const std::string& source) {
+std::vector<double> RequireNumbers(const json& j, const std::string& key, size_t count, const std::string& source) {
   if (!j.contains(key)) throw std::invalid_argument(source + ": missing \"" + key + "\"");
   const json& a = j.at(key);
   if (!a.is_array()) throw std::invalid_argument(source + ": \"" + key + "\" must be an array");
   if (count != 0 && a.size() != count) {
-    throw std::invalid_argument(source + ": \"" + key + "\" must have " + std::to_string(count) +
-                                " numbers, got " + std::to_string(a.size()));
+    throw std::invalid_argument(source + ": \"" + key + "\" must have " + std::to_string(count) + " numbers, got " +
+                                std::to_string(a.size()));
   }
   std::vector<double> v;
   for (size_t i = 0; i < a.size(); ++i) {
     if (!a[i].is_number() || !std::isfinite(a[i].get<double>())) {
-      throw std::invalid_argument(source + ": \"" + key + "\"[" + std::to_string(i) +
-                                  "] is not a finite number");
+      throw std::invalid_argument(source + ": \"" + key + "\"[" + std::to_string(i) + "] is not a finite number");
     }
     v.push_back(a[i].get<double>());
   }
@@ -33,15 +31,13 @@ std::vector<double> RequireNumbers(const json& j, const std::string& key, size_t
 }
 
 template <size_t N>
-void OptionalArray(const json& j, const std::string& key, std::array<double, N>* out,
-                   const std::string& source) {
+void OptionalArray(const json& j, const std::string& key, std::array<double, N>* out, const std::string& source) {
   if (!j.contains(key)) return;
   const auto v = RequireNumbers(j, key, N, source);
   std::copy(v.begin(), v.end(), out->begin());
 }
 
-void OptionalNumber(const json& j, const std::string& key, double* out, double unit,
-                    const std::string& source) {
+void OptionalNumber(const json& j, const std::string& key, double* out, double unit, const std::string& source) {
   if (j.contains(key)) *out = RequireNumber(j, key, source) * unit;
 }
 

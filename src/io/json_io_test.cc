@@ -27,16 +27,18 @@ TEST(JsonIo, CameraWithPose) {
 
 TEST(JsonIo, CameraErrorsNameTheFileAndField) {
   try {
-    ParseCamera(json::parse(R"({"width": 320, "height": 240, "fx": 300, "fy": 300, "cx": 160})"),
-                "cam.json");
+    ParseCamera(json::parse(R"({"width": 320, "height": 240, "fx": 300, "fy": 300, "cx": 160})"), "cam.json");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("cam.json: missing \"cy\""), std::string::npos);
   }
   EXPECT_THROW(ParseCamera(json::parse(R"({"width": 0, "height": 240, "fx": 1, "fy": 1, "cx": 0,
-      "cy": 0})"), "c"), std::invalid_argument);
+      "cy": 0})"),
+                           "c"),
+               std::invalid_argument);
   EXPECT_THROW(ParseCamera(json::parse(R"({"width": 10, "height": 10, "fx": 1, "fy": 1, "cx": 0,
-      "cy": 0, "cam_from_world": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]})"), "c"),
+      "cy": 0, "cam_from_world": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]})"),
+                           "c"),
                std::invalid_argument);  // not a rotation
   EXPECT_THROW(ParseCamera(json::parse("[1, 2]"), "c"), std::invalid_argument);
 }
@@ -53,17 +55,15 @@ TEST(JsonIo, PoseAndSide) {
 }
 
 TEST(JsonIo, HandSpecOverridesOnlyGivenFields) {
-  const HandSpec s = ParseHandSpec(
-      json::parse(R"({"scale": 1.1, "palm": {"half_width_mm": 42},
+  const HandSpec s = ParseHandSpec(json::parse(R"({"scale": 1.1, "palm": {"half_width_mm": 42},
                       "index": {"lengths_mm": [41, 24, 16], "rest_abduction_deg": 10}})"),
-      "spec.json");
+                                   "spec.json");
   EXPECT_DOUBLE_EQ(s.scale, 1.1);
   EXPECT_DOUBLE_EQ(s.palm.half_width_mm, 42);
   EXPECT_DOUBLE_EQ(s.digits[1].lengths_mm[0], 41);
   EXPECT_NEAR(s.digits[1].rest_abduction_rad, 10 * M_PI / 180, 1e-12);
   EXPECT_DOUBLE_EQ(s.digits[2].lengths_mm[0], HandSpec::Default().digits[2].lengths_mm[0]);
-  EXPECT_THROW(ParseHandSpec(json::parse(R"({"ring": {"radii_mm": [1, 2]}})"), "s"),
-               std::invalid_argument);
+  EXPECT_THROW(ParseHandSpec(json::parse(R"({"ring": {"radii_mm": [1, 2]}})"), "s"), std::invalid_argument);
 }
 
 TEST(JsonIo, ReadJsonFileErrors) {

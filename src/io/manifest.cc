@@ -51,9 +51,8 @@ std::vector<ManifestEntry> ReadManifest(const std::string& path) {
                                "\" has no folder name to name its outputs by");
     }
     if (auto [it, fresh] = line_of_name.emplace(e.name, line); !fresh) {
-      throw std::runtime_error(path + ":" + std::to_string(line) + ": folder name \"" + e.name +
-                               "\" is also on line " + std::to_string(it->second) +
-                               " (outputs go to OUT/<name>: rename one of the folders)");
+      throw std::runtime_error(path + ":" + std::to_string(line) + ": folder name \"" + e.name + "\" is also on line " +
+                               std::to_string(it->second) + " (outputs go to OUT/<name>: rename one of the folders)");
     }
     entries.push_back(std::move(e));
   }

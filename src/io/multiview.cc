@@ -1,13 +1,12 @@
 #include "mbtrack/io/multiview.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
-
-#include <Eigen/SVD>
-#include <nlohmann/json.hpp>
 
 #include "mbtrack/io/file_output.h"
 #include "mbtrack/io/image_io.h"
@@ -43,8 +42,8 @@ Eigen::Isometry3d ParseRigid(const json& cam, const std::string& source) {
     for (int c = 0; c < 4; ++c) {
       const json& v = m[r][c];
       if (!v.is_number() || !std::isfinite(v.get<double>())) {
-        throw std::invalid_argument(source + ": \"cam_from_world\"[" + std::to_string(r) + "][" +
-                                    std::to_string(c) + "] is not a finite number");
+        throw std::invalid_argument(source + ": \"cam_from_world\"[" + std::to_string(r) + "][" + std::to_string(c) +
+                                    "] is not a finite number");
       }
       a(r, c) = v.get<double>();
     }
@@ -97,8 +96,7 @@ std::vector<int> FrameNumbers(const fs::path& dir) {
 
 void CheckImageSize(const std::string& path, int w, int h, const Intrinsics& k) {
   if (w != k.width || h != k.height) {
-    throw std::runtime_error(path + ": image is " + SizeText(w, h) + ", its camera is " +
-                             SizeText(k.width, k.height));
+    throw std::runtime_error(path + ": image is " + SizeText(w, h) + ", its camera is " + SizeText(k.width, k.height));
   }
 }
 
@@ -153,8 +151,9 @@ void WriteCameraRig(const std::string& path, const CameraRig& rig) {
       throw std::invalid_argument("camera rig: camera " + std::to_string(i) + " (\"" + rig.names[i] + "\"): " + msg);
     }
     const Intrinsics& k = c.intrinsics;
-    const json cam = {{"name", rig.names[i]}, {"width", k.width}, {"height", k.height},
-                      {"fx", k.fx},           {"fy", k.fy},       {"cx", k.cx},
+    const json cam = {{"name", rig.names[i]}, {"width", k.width},
+                      {"height", k.height},   {"fx", k.fx},
+                      {"fy", k.fy},           {"cx", k.cx},
                       {"cy", k.cy},           {"cam_from_world", RigidToJson(c.cam_from_world)}};
     text += "  " + cam.dump() + (i + 1 < rig.cameras.size() ? ",\n" : "\n");
   }
@@ -180,8 +179,8 @@ std::vector<int> ParseViewList(const std::string& text, int num_views) {
     if (!digits) throw std::invalid_argument(what + ": \"" + item + "\" is not a view index");
     const int v = std::stoi(item);
     if (v >= num_views) {
-      throw std::invalid_argument(what + ": view " + item + " out of range (the rig has " +
-                                  std::to_string(num_views) + " views, 0 to " + std::to_string(num_views - 1) + ")");
+      throw std::invalid_argument(what + ": view " + item + " out of range (the rig has " + std::to_string(num_views) +
+                                  " views, 0 to " + std::to_string(num_views - 1) + ")");
     }
     if (std::find(views.begin(), views.end(), v) != views.end()) {
       throw std::invalid_argument(what + ": view " + item + " given twice");
@@ -225,8 +224,8 @@ MultiViewReader MultiViewReader::Open(const std::string& dir, std::vector<int> v
   for (size_t k = 0; k < views.size(); ++k) {
     const fs::path view_dir = ViewFolder(dir, views[k]);
     if (!fs::is_directory(view_dir)) {
-      throw std::runtime_error(view_dir.string() + ": no such view folder (camera " + std::to_string(views[k]) +
-                               " \"" + all.names[views[k]] + "\")");
+      throw std::runtime_error(view_dir.string() + ": no such view folder (camera " + std::to_string(views[k]) + " \"" +
+                               all.names[views[k]] + "\")");
     }
     const fs::path color_dir = view_dir / "color";
     if (!fs::is_directory(color_dir)) throw std::runtime_error(color_dir.string() + ": no such folder");

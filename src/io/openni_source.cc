@@ -19,13 +19,13 @@ namespace mbtrack {
 
 Intrinsics IntrinsicsFromFieldOfView(int width, int height, double hfov_rad, double vfov_rad) {
   if (width < 1 || height < 1) {
-    throw std::invalid_argument("image size " + std::to_string(width) + "x" +
-                                std::to_string(height) + " must be at least 1x1");
+    throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                                " must be at least 1x1");
   }
   const auto valid = [](double fov) { return fov > 0 && fov < std::numbers::pi; };
   if (!valid(hfov_rad) || !valid(vfov_rad)) {
-    throw std::invalid_argument("field of view " + std::to_string(hfov_rad) + " x " +
-                                std::to_string(vfov_rad) + " rad must be in (0, pi)");
+    throw std::invalid_argument("field of view " + std::to_string(hfov_rad) + " x " + std::to_string(vfov_rad) +
+                                " rad must be in (0, pi)");
   }
   Intrinsics k;
   k.width = width;
@@ -42,19 +42,17 @@ std::pair<double, double> NominalFieldOfView() {
   return {2 * std::atan(k.width / (2 * k.fx)), 2 * std::atan(k.height / (2 * k.fy))};
 }
 
-void DepthPixelsToMillimetres(const std::uint16_t* pixels, int width, int height, int stride_bytes,
-                              double mm_per_unit, bool mirrored, Image<float>* out) {
+void DepthPixelsToMillimetres(const std::uint16_t* pixels, int width, int height, int stride_bytes, double mm_per_unit,
+                              bool mirrored, Image<float>* out) {
   if (width < 1 || height < 1 || stride_bytes < 2 * width) {
-    throw std::invalid_argument("depth frame " + std::to_string(width) + "x" +
-                                std::to_string(height) + " with " + std::to_string(stride_bytes) +
-                                " bytes per row");
+    throw std::invalid_argument("depth frame " + std::to_string(width) + "x" + std::to_string(height) + " with " +
+                                std::to_string(stride_bytes) + " bytes per row");
   }
   if (out->width() != width || out->height() != height) *out = Image<float>(width, height);
   const auto scale = static_cast<float>(mm_per_unit);
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(pixels);
   for (int y = 0; y < height; ++y) {
-    const auto* src =
-        reinterpret_cast<const std::uint16_t*>(bytes + static_cast<size_t>(y) * stride_bytes);
+    const auto* src = reinterpret_cast<const std::uint16_t*>(bytes + static_cast<size_t>(y) * stride_bytes);
     float* dst = out->row(y);
     if (mirrored) {
       for (int x = 0; x < width; ++x) dst[x] = static_cast<float>(src[width - 1 - x]) * scale;
@@ -64,12 +62,11 @@ void DepthPixelsToMillimetres(const std::uint16_t* pixels, int width, int height
   }
 }
 
-void Rgb888PixelsToImage(const std::uint8_t* pixels, int width, int height, int stride_bytes,
-                         bool mirrored, Image<Rgb8>* out) {
+void Rgb888PixelsToImage(const std::uint8_t* pixels, int width, int height, int stride_bytes, bool mirrored,
+                         Image<Rgb8>* out) {
   if (width < 1 || height < 1 || stride_bytes < 3 * width) {
-    throw std::invalid_argument("colour frame " + std::to_string(width) + "x" +
-                                std::to_string(height) + " with " + std::to_string(stride_bytes) +
-                                " bytes per row");
+    throw std::invalid_argument("colour frame " + std::to_string(width) + "x" + std::to_string(height) + " with " +
+                                std::to_string(stride_bytes) + " bytes per row");
   }
   if (out->width() != width || out->height() != height) *out = Image<Rgb8>(width, height);
   for (int y = 0; y < height; ++y) {
@@ -93,9 +90,8 @@ struct OpenNiSource::Impl {
 };
 
 std::unique_ptr<OpenNiSource> OpenNiSource::Open(const std::string& input, const OpenNiOptions&) {
-  throw std::runtime_error(
-      (input == "openni:" ? std::string("openni") : input) +
-      ": mbtrack was built without OpenNI2 (install libopenni2-dev and rebuild)");
+  throw std::runtime_error((input == "openni:" ? std::string("openni") : input) +
+                           ": mbtrack was built without OpenNI2 (install libopenni2-dev and rebuild)");
 }
 OpenNiSource::OpenNiSource(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 OpenNiSource::~OpenNiSource() = default;
@@ -231,17 +227,14 @@ struct OpenNiSource::Impl {
     if (color_started) color.stop();
     // OpenNI2's DummyDevice driver ends its frame threads only after their next frame (33 ms):
     // destroyed before that, a stream (or the unloaded driver) crashes the process.
-    if ((depth_started || color_started) && !is_file)
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if ((depth_started || color_started) && !is_file) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     depth.destroy();
     color.destroy();
     device.close();
     if (initialized) openni::OpenNI::shutdown();
   }
 
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw std::runtime_error(name + ": " + what);
-  }
+  [[noreturn]] void Fail(const std::string& what) const { throw std::runtime_error(name + ": " + what); }
   void DropColor(const std::string& why) {
     if (color_started) color.stop();
     color_started = false;
@@ -279,8 +272,7 @@ struct OpenNiSource::Impl {
     if (!IsDepthFormat(mode.getPixelFormat()) && !is_file) {
       openni::VideoMode mm;
       const openni::SensorInfo* info = device.getSensorInfo(openni::SENSOR_DEPTH);
-      if ((FindMode(info, openni::PIXEL_FORMAT_DEPTH_1_MM, mode.getResolutionX(),
-                    mode.getResolutionY(), &mm) ||
+      if ((FindMode(info, openni::PIXEL_FORMAT_DEPTH_1_MM, mode.getResolutionX(), mode.getResolutionY(), &mm) ||
            FindMode(info, openni::PIXEL_FORMAT_DEPTH_1_MM, 0, 0, &mm)) &&
           depth.setVideoMode(mm) == openni::STATUS_OK) {
         mode = depth.getVideoMode();
@@ -290,8 +282,7 @@ struct OpenNiSource::Impl {
       Fail("depth pixel format " + std::to_string(static_cast<int>(mode.getPixelFormat())) +
            " is not supported (DEPTH_1_MM or DEPTH_100_UM)");
     }
-    if (!is_file && depth.isPropertySupported(openni::STREAM_PROPERTY_MIRRORING))
-      depth.setMirroringEnabled(false);
+    if (!is_file && depth.isPropertySupported(openni::STREAM_PROPERTY_MIRRORING)) depth.setMirroringEnabled(false);
     depth_mirrored = depth.getMirroringEnabled();  // a recording keeps its own: flipped back
   }
 
@@ -305,13 +296,13 @@ struct OpenNiSource::Impl {
     const openni::VideoMode d = depth.getVideoMode();
     openni::VideoMode mode = color.getVideoMode();
     const auto fits = [&](const openni::VideoMode& m) {
-      return m.getPixelFormat() == openni::PIXEL_FORMAT_RGB888 &&
-             m.getResolutionX() == d.getResolutionX() && m.getResolutionY() == d.getResolutionY();
+      return m.getPixelFormat() == openni::PIXEL_FORMAT_RGB888 && m.getResolutionX() == d.getResolutionX() &&
+             m.getResolutionY() == d.getResolutionY();
     };
     if (!fits(mode) && !is_file) {
       openni::VideoMode rgb;
-      if (FindMode(device.getSensorInfo(openni::SENSOR_COLOR), openni::PIXEL_FORMAT_RGB888,
-                   d.getResolutionX(), d.getResolutionY(), &rgb) &&
+      if (FindMode(device.getSensorInfo(openni::SENSOR_COLOR), openni::PIXEL_FORMAT_RGB888, d.getResolutionX(),
+                   d.getResolutionY(), &rgb) &&
           color.setVideoMode(rgb) == openni::STATUS_OK) {
         mode = color.getVideoMode();
       }
@@ -325,8 +316,7 @@ struct OpenNiSource::Impl {
       DropColor("the recording has no colour frames");
       return false;
     }
-    if (!is_file && color.isPropertySupported(openni::STREAM_PROPERTY_MIRRORING))
-      color.setMirroringEnabled(false);
+    if (!is_file && color.isPropertySupported(openni::STREAM_PROPERTY_MIRRORING)) color.setMirroringEnabled(false);
     color_mirrored = color.getMirroringEnabled();
     return true;
   }
@@ -334,8 +324,7 @@ struct OpenNiSource::Impl {
   void Register() {
     if (is_file) return;  // a recording's registration is what it was recorded with
     if (device.isImageRegistrationModeSupported(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) &&
-        device.setImageRegistrationMode(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) ==
-            openni::STATUS_OK) {
+        device.setImageRegistrationMode(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) == openni::STATUS_OK) {
       registered = true;
     } else {
       notes.push_back(
@@ -351,21 +340,18 @@ struct OpenNiSource::Impl {
   void DeriveIntrinsics() {
     const openni::VideoMode d = depth.getVideoMode();
     double hfov = 0, vfov = 0;
-    const bool known =
-        (registered && FieldOfView(color, &hfov, &vfov)) || FieldOfView(depth, &hfov, &vfov);
+    const bool known = (registered && FieldOfView(color, &hfov, &vfov)) || FieldOfView(depth, &hfov, &vfov);
     if (!known) {
       std::tie(hfov, vfov) = NominalFieldOfView();
       intrinsics_origin = "nominal";
       char note[160];
-      std::snprintf(
-          note, sizeof note,
-          "the device reports no field of view: the Kinect v1 depth camera's (%.1f x %.1f degrees) "
-          "is used",
-          hfov * 180 / std::numbers::pi, vfov * 180 / std::numbers::pi);
+      std::snprintf(note, sizeof note,
+                    "the device reports no field of view: the Kinect v1 depth camera's (%.1f x %.1f degrees) "
+                    "is used",
+                    hfov * 180 / std::numbers::pi, vfov * 180 / std::numbers::pi);
       notes.push_back(note);
     }
-    camera.intrinsics =
-        IntrinsicsFromFieldOfView(d.getResolutionX(), d.getResolutionY(), hfov, vfov);
+    camera.intrinsics = IntrinsicsFromFieldOfView(d.getResolutionX(), d.getResolutionY(), hfov, vfov);
   }
 
   void Start() {
@@ -405,10 +391,8 @@ struct OpenNiSource::Impl {
       if (s == openni::STATUS_TIME_OUT) {
         if (Clock::now() < deadline) continue;
         char what[200];
-        std::snprintf(what, sizeof what, "no depth frame for %.1f s after frame %d",
-                      options.timeout_s, emitted);
-        std::string hint =
-            is_file ? " of " + std::to_string(num_frames) : " (was the camera unplugged?)";
+        std::snprintf(what, sizeof what, "no depth frame for %.1f s after frame %d", options.timeout_s, emitted);
+        std::string hint = is_file ? " of " + std::to_string(num_frames) : " (was the camera unplugged?)";
         if (is_file && emitted == 0) {
           hint +=
               " (OpenNI2 plays no frames of a recording without cropping information, e.g. one of "
@@ -418,8 +402,7 @@ struct OpenNiSource::Impl {
       }
       if (s != openni::STATUS_OK) Fail("waiting for frames: " + OpenNiError());
       openni::VideoFrameRef f;
-      if (streams[ready]->readFrame(&f) != openni::STATUS_OK)
-        Fail("cannot read a frame: " + OpenNiError());
+      if (streams[ready]->readFrame(&f) != openni::STATUS_OK) Fail("cannot read a frame: " + OpenNiError());
       if (streams[ready] == &color) {
         latest_color = f;
         continue;
@@ -431,8 +414,7 @@ struct OpenNiSource::Impl {
       last_device_index = index;
       if (color_started && !latest_color.isValid()) {
         if (++depth_without_color <= kMaxDepthWithoutColor) continue;
-        DropColor("no colour frame came with the first " + std::to_string(kMaxDepthWithoutColor) +
-                  " depth frames");
+        DropColor("no colour frame came with the first " + std::to_string(kMaxDepthWithoutColor) + " depth frames");
       }
       Convert(f, frame);
       frame->index = emitted++;
@@ -442,18 +424,15 @@ struct OpenNiSource::Impl {
 
   void Convert(const openni::VideoFrameRef& d, SequenceFrame* frame) const {
     const Intrinsics& k = camera.intrinsics;
-    if (d.getWidth() != k.width || d.getHeight() != k.height ||
-        !IsDepthFormat(d.getVideoMode().getPixelFormat())) {
-      Fail("depth frame " + std::to_string(d.getFrameIndex()) + " is " +
-           std::to_string(d.getWidth()) + "x" + std::to_string(d.getHeight()) + " (format " +
+    if (d.getWidth() != k.width || d.getHeight() != k.height || !IsDepthFormat(d.getVideoMode().getPixelFormat())) {
+      Fail("depth frame " + std::to_string(d.getFrameIndex()) + " is " + std::to_string(d.getWidth()) + "x" +
+           std::to_string(d.getHeight()) + " (format " +
            std::to_string(static_cast<int>(d.getVideoMode().getPixelFormat())) + "), the stream " +
            std::to_string(k.width) + "x" + std::to_string(k.height) + " in millimetres");
     }
-    const double scale =
-        d.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM ? 0.1 : 1.0;
-    DepthPixelsToMillimetres(static_cast<const std::uint16_t*>(d.getData()), d.getWidth(),
-                             d.getHeight(), d.getStrideInBytes(), scale, depth_mirrored,
-                             &frame->depth_mm);
+    const double scale = d.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM ? 0.1 : 1.0;
+    DepthPixelsToMillimetres(static_cast<const std::uint16_t*>(d.getData()), d.getWidth(), d.getHeight(),
+                             d.getStrideInBytes(), scale, depth_mirrored, &frame->depth_mm);
     if (!color_started) {
       frame->rgb = Image<Rgb8>();
       return;
@@ -461,31 +440,27 @@ struct OpenNiSource::Impl {
     const openni::VideoFrameRef& c = latest_color;
     if (c.getWidth() != k.width || c.getHeight() != k.height ||
         c.getVideoMode().getPixelFormat() != openni::PIXEL_FORMAT_RGB888) {
-      Fail("colour frame " + std::to_string(c.getFrameIndex()) + " is " +
-           std::to_string(c.getWidth()) + "x" + std::to_string(c.getHeight()) +
-           ", not RGB888 of the depth's size");
+      Fail("colour frame " + std::to_string(c.getFrameIndex()) + " is " + std::to_string(c.getWidth()) + "x" +
+           std::to_string(c.getHeight()) + ", not RGB888 of the depth's size");
     }
     Rgb888PixelsToImage(static_cast<const std::uint8_t*>(c.getData()), c.getWidth(), c.getHeight(),
                         c.getStrideInBytes(), color_mirrored, &frame->rgb);
   }
 };
 
-std::unique_ptr<OpenNiSource> OpenNiSource::Open(const std::string& input,
-                                                 const OpenNiOptions& options) {
+std::unique_ptr<OpenNiSource> OpenNiSource::Open(const std::string& input, const OpenNiOptions& options) {
   if (!(options.timeout_s > 0)) throw std::invalid_argument("OpenNI timeout must be positive");
   auto impl = std::make_unique<Impl>();
   impl->name = InputName(input);
   impl->options = options;
-  if (openni::OpenNI::initialize() != openni::STATUS_OK)
-    impl->Fail("OpenNI2 cannot start: " + OpenNiError());
+  if (openni::OpenNI::initialize() != openni::STATUS_OK) impl->Fail("OpenNI2 cannot start: " + OpenNiError());
   impl->initialized = true;
   impl->OpenDevice(input);
   impl->OpenDepth();
   if (impl->OpenColor()) impl->Register();
   impl->DeriveIntrinsics();
   impl->Start();
-  if (options.end_on_interrupt && !impl->is_file)
-    impl->interrupt = std::make_unique<InterruptScope>();
+  if (options.end_on_interrupt && !impl->is_file) impl->interrupt = std::make_unique<InterruptScope>();
   return std::unique_ptr<OpenNiSource>(new OpenNiSource(std::move(impl)));
 }
 

@@ -62,8 +62,7 @@ TEST(IntrinsicsFromFieldOfView, PinholeOfTheFieldOfViewWithPixelCentresAtInteger
   EXPECT_DOUBLE_EQ(k.cy, 239.5);
   EXPECT_EQ(k.Validate(), "");
   // A 90 degree field of view: the image edge is as far from the centre as the focal length.
-  const Intrinsics wide =
-      IntrinsicsFromFieldOfView(320, 240, std::numbers::pi / 2, std::numbers::pi / 2);
+  const Intrinsics wide = IntrinsicsFromFieldOfView(320, 240, std::numbers::pi / 2, std::numbers::pi / 2);
   EXPECT_NEAR(wide.fx, 160, 1e-9);
   EXPECT_NEAR(wide.fy, 120, 1e-9);
 }
@@ -98,14 +97,12 @@ TEST(DepthPixelsToMillimetres, HonoursStrideUnitsAndMirroring) {
   EXPECT_FLOAT_EQ(mm(0, 0), 120);
   EXPECT_FLOAT_EQ(mm(2, 0), 100);
   EXPECT_FLOAT_EQ(mm(0, 1), 220);
-  EXPECT_THROW(DepthPixelsToMillimetres(pixels.data(), 3, 2, 4, 1.0, false, &mm),
-               std::invalid_argument);
+  EXPECT_THROW(DepthPixelsToMillimetres(pixels.data(), 3, 2, 4, 1.0, false, &mm), std::invalid_argument);
 }
 
 TEST(Rgb888PixelsToImage, KeepsChannelOrderAndMirrors) {
-  const std::vector<std::uint8_t> pixels = {
-      1, 2, 3, 4,  5,  6,  0, 0,  // a row of 2 pixels + padding
-      7, 8, 9, 10, 11, 12, 0, 0};
+  const std::vector<std::uint8_t> pixels = {1, 2, 3, 4,  5,  6,  0, 0,  // a row of 2 pixels + padding
+                                            7, 8, 9, 10, 11, 12, 0, 0};
   Image<Rgb8> rgb;
   Rgb888PixelsToImage(pixels.data(), 2, 2, 8, false, &rgb);
   EXPECT_EQ(rgb(0, 0), (Rgb8{1, 2, 3}));
@@ -123,9 +120,8 @@ TEST(OpenNiSource, MissingRecordingIsNamed) {
 
 TEST(OpenNiSource, WithoutOpenNiTheBuildSaysSo) {
   if (OpenNiAvailable()) GTEST_SKIP() << "built with OpenNI2";
-  ExpectErrorMentions(
-      [] { OpenNiSource::Open("openni:"); },
-      "openni: mbtrack was built without OpenNI2 (install libopenni2-dev and rebuild)");
+  ExpectErrorMentions([] { OpenNiSource::Open("openni:"); },
+                      "openni: mbtrack was built without OpenNI2 (install libopenni2-dev and rebuild)");
 }
 
 #ifdef MBTRACK_HAVE_OPENNI2
@@ -143,9 +139,8 @@ TEST(OpenNiSource, NoDeviceIsOneClearLine) {
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "openni: no device found (is the camera plugged in?)");
   }
-  ExpectErrorMentions(
-      [] { OpenNiSource::Open("openni:no-such-device"); },
-      "openni:no-such-device: cannot open: DeviceOpen: Couldn't open device 'no-such-device'");
+  ExpectErrorMentions([] { OpenNiSource::Open("openni:no-such-device"); },
+                      "openni:no-such-device: cannot open: DeviceOpen: Couldn't open device 'no-such-device'");
 }
 
 TEST(OpenNiSource, NotARecordingIsNamedWithOpenNisReason) {
@@ -231,8 +226,7 @@ TEST(OpenNiSource, RecordingThatPlaysNoFramesTimesOutWithAHint) {
   EXPECT_EQ(s->intrinsics_origin(), "nominal");
   SequenceFrame f;
   ExpectErrorMentions([&] { s->Next(&f); }, path + ": no depth frame for 0.3 s after frame 0 of ");
-  ExpectErrorMentions([&] { s->Next(&f); },
-                      "OpenNI2 plays no frames of a recording without cropping information");
+  ExpectErrorMentions([&] { s->Next(&f); }, "OpenNI2 plays no frames of a recording without cropping information");
 }
 
 TEST(OpenNiSource, DepthOnlyWhenColourIsNotWanted) {

@@ -1,12 +1,11 @@
 #include "mbtrack/io/overlay.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <span>
 #include <stdexcept>
 #include <utility>
@@ -24,9 +23,9 @@ bool IsVideoPath(const std::string& path) {
 }
 
 // Bones of the 21-keypoint skeleton: wrist to each digit's base, then along each digit.
-constexpr int kBones[20][2] = {{0, 1},   {1, 2},   {2, 3},   {3, 4},   {0, 5},  {5, 6},   {6, 7},
-                               {7, 8},   {0, 9},   {9, 10},  {10, 11}, {11, 12}, {0, 13}, {13, 14},
-                               {14, 15}, {15, 16}, {0, 17},  {17, 18}, {18, 19}, {19, 20}};
+constexpr int kBones[20][2] = {{0, 1},   {1, 2},   {2, 3},  {3, 4},   {0, 5},   {5, 6},  {6, 7},
+                               {7, 8},   {0, 9},   {9, 10}, {10, 11}, {11, 12}, {0, 13}, {13, 14},
+                               {14, 15}, {15, 16}, {0, 17}, {17, 18}, {18, 19}, {19, 20}};
 
 cv::Mat Background(const OverlayFrame& f, int w, int h) {
   cv::Mat out(h, w, CV_8UC3, cv::Scalar(0, 0, 0));
@@ -71,8 +70,7 @@ struct OverlayWriter::Impl {
   std::vector<std::uint32_t> keys;
 };
 
-OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera,
-                             std::vector<Rgb> palette, double fps)
+OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera, std::vector<Rgb> palette, double fps)
     : path_(path), impl_(std::make_unique<Impl>()) {
   impl_->camera = camera;
   impl_->palette = std::move(palette);
@@ -88,9 +86,8 @@ OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera,
     // writes to a temporary name; Finish() renames it (io/file_output.h).
     impl_->temporary_path = TemporaryPathFor(path);
     const bool avi = std::filesystem::path(path).extension() == ".avi";
-    const std::pair<int, const char*> codecs[] = {
-        {cv::VideoWriter::fourcc('a', 'v', 'c', '1'), "h264"},
-        {cv::VideoWriter::fourcc('m', 'p', '4', 'v'), "mpeg4"}};
+    const std::pair<int, const char*> codecs[] = {{cv::VideoWriter::fourcc('a', 'v', 'c', '1'), "h264"},
+                                                  {cv::VideoWriter::fourcc('m', 'p', '4', 'v'), "mpeg4"}};
     const std::pair<int, const char*> mjpeg{cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), "mjpeg"};
     for (const auto& [fourcc, name] : avi ? std::span(&mjpeg, 1) : std::span(codecs)) {
       if (impl_->writer.open(impl_->temporary_path, fourcc, fps, cv::Size(k.width, k.height))) {
@@ -99,7 +96,8 @@ OverlayWriter::OverlayWriter(const std::string& path, const Camera& camera,
       }
     }
     if (!impl_->writer.isOpened()) {
-      throw std::runtime_error(path + ": cannot open the video for writing (no encoder?); "
+      throw std::runtime_error(path +
+                               ": cannot open the video for writing (no encoder?); "
                                "give a folder instead to write PNG frames");
     }
   } else {

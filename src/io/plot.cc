@@ -78,8 +78,7 @@ void DrawPanel(cv::Mat& img, const cv::Rect& area, const PlotPanel& panel) {
     cv::line(img, {x, plot.y}, {x, plot.y + plot.height}, kGrid, 1);
     const std::string label = TickLabel(t, xs);
     const cv::Size sz = cv::getTextSize(label, kFont, 0.42, 1, nullptr);
-    cv::putText(img, label, {x - sz.width / 2, plot.y + plot.height + 18}, kFont, 0.42, kInk, 1,
-                cv::LINE_AA);
+    cv::putText(img, label, {x - sz.width / 2, plot.y + plot.height + 18}, kFont, 0.42, kInk, 1, cv::LINE_AA);
   }
   for (double t : yt) {
     const int y = static_cast<int>(std::lround(py(t)));
@@ -92,8 +91,8 @@ void DrawPanel(cv::Mat& img, const cv::Rect& area, const PlotPanel& panel) {
   // Titles.
   cv::putText(img, panel.title, {plot.x, area.y + 18}, kFont, 0.5, kInk, 1, cv::LINE_AA);
   const cv::Size xl = cv::getTextSize(panel.x_label, kFont, 0.45, 1, nullptr);
-  cv::putText(img, panel.x_label, {plot.x + plot.width / 2 - xl.width / 2, area.y + area.height - 12},
-              kFont, 0.45, kInk, 1, cv::LINE_AA);
+  cv::putText(img, panel.x_label, {plot.x + plot.width / 2 - xl.width / 2, area.y + area.height - 12}, kFont, 0.45,
+              kInk, 1, cv::LINE_AA);
   cv::putText(img, panel.y_label, {area.x + 6, plot.y - 10}, kFont, 0.45, kInk, 1, cv::LINE_AA);
   // Series, clipped to the plot box.
   for (const PlotSeries& s : panel.series) {
@@ -159,19 +158,16 @@ void WritePlotPng(const std::string& path, const PlotFigure& figure) {
   for (const PlotPanel& p : figure.panels) {
     for (const PlotSeries& s : p.series) {
       if (s.x.size() != s.y.size() || (!s.y_error.empty() && s.y_error.size() != s.y.size())) {
-        throw std::invalid_argument("plot " + path + ": series '" + s.label +
-                                    "' has mismatched sizes");
+        throw std::invalid_argument("plot " + path + ": series '" + s.label + "' has mismatched sizes");
       }
     }
   }
   const int n = static_cast<int>(figure.panels.size());
   const int rows = (n + figure.columns - 1) / figure.columns;
-  cv::Mat img(rows * figure.panel_height, figure.columns * figure.panel_width, CV_8UC3,
-              cv::Scalar(255, 255, 255));
+  cv::Mat img(rows * figure.panel_height, figure.columns * figure.panel_width, CV_8UC3, cv::Scalar(255, 255, 255));
   for (int i = 0; i < n; ++i) {
-    const cv::Rect area((i % figure.columns) * figure.panel_width,
-                        (i / figure.columns) * figure.panel_height, figure.panel_width,
-                        figure.panel_height);
+    const cv::Rect area((i % figure.columns) * figure.panel_width, (i / figure.columns) * figure.panel_height,
+                        figure.panel_width, figure.panel_height);
     DrawPanel(img, area, figure.panels[i]);
   }
   std::vector<std::uint8_t> png;

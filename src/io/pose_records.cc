@@ -32,8 +32,8 @@ HandPoseRecord ParseHand(const json& j, const std::string& source) {
   if (!j.contains("keypoints_mm")) throw std::invalid_argument(source + ": missing \"keypoints_mm\"");
   const json& k = j.at("keypoints_mm");
   if (!k.is_array() || k.size() != kHandKeypoints) {
-    throw std::invalid_argument(source + ": \"keypoints_mm\" must be a list of " +
-                                std::to_string(kHandKeypoints) + " [x, y, z] points");
+    throw std::invalid_argument(source + ": \"keypoints_mm\" must be a list of " + std::to_string(kHandKeypoints) +
+                                " [x, y, z] points");
   }
   for (int i = 0; i < kHandKeypoints; ++i) {
     const std::string what = "\"keypoints_mm\"[" + std::to_string(i) + "]";
@@ -45,8 +45,7 @@ HandPoseRecord ParseHand(const json& j, const std::string& source) {
   if (j.contains("params")) {
     const json& p = j.at("params");
     if (!p.is_array() || p.size() != kHandParams) {
-      throw std::invalid_argument(source + ": \"params\" must have " + std::to_string(kHandParams) +
-                                  " numbers");
+      throw std::invalid_argument(source + ": \"params\" must have " + std::to_string(kHandParams) + " numbers");
     }
     for (size_t i = 0; i < p.size(); ++i) {
       hand.params.push_back(FiniteNumber(p[i], "\"params\"[" + std::to_string(i) + "]", source));
@@ -90,8 +89,8 @@ ObjectPoseRecord ParseObject(const json& j, const std::string& source) {
     for (int c = 0; c < 4; ++c) t(r, c) = FiniteNumber(m[r][c], "\"world_from_object\"", source);
   }
   const Eigen::Matrix3d rot = t.topLeftCorner<3, 3>();
-  if ((rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
-      rot.determinant() < 0 || (t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
+  if ((rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 || rot.determinant() < 0 ||
+      (t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
     throw std::invalid_argument(source + ": \"world_from_object\" is not a rigid transform (rotation and translation)");
   }
   o.world_from_object.matrix() = t;
@@ -143,8 +142,8 @@ json HandToJson(const HandPoseRecord& hand) {
 }  // namespace
 
 bool IsPoseStatus(const std::string& status) {
-  return status.empty() || status == "ok" || status == "tracking" || status == "tracked" ||
-         status == "reinitialized" || status == "initialized";
+  return status.empty() || status == "ok" || status == "tracking" || status == "tracked" || status == "reinitialized" ||
+         status == "initialized";
 }
 
 bool HandPoseRecord::has_pose() const { return IsPoseStatus(status); }
@@ -245,8 +244,7 @@ std::vector<PoseRecord> ReadPoseRecords(const std::string& path) {
                    [](const PoseRecord& a, const PoseRecord& b) { return a.frame < b.frame; });
   for (size_t i = 1; i < records.size(); ++i) {
     if (records[i].frame == records[i - 1].frame) {
-      throw std::runtime_error(path + ": frame " + std::to_string(records[i].frame) +
-                               " appears more than once");
+      throw std::runtime_error(path + ": frame " + std::to_string(records[i].frame) + " appears more than once");
     }
   }
   return records;
@@ -254,9 +252,7 @@ std::vector<PoseRecord> ReadPoseRecords(const std::string& path) {
 
 PoseRecordWriter::PoseRecordWriter(const std::string& path) : file_(path) {}
 
-void PoseRecordWriter::Write(const PoseRecord& record) {
-  file_.Append(PoseRecordToJson(record).dump() + "\n");
-}
+void PoseRecordWriter::Write(const PoseRecord& record) { file_.Append(PoseRecordToJson(record).dump() + "\n"); }
 
 void PoseRecordWriter::Commit() { file_.Commit(); }
 
@@ -272,8 +268,8 @@ PoseRecord MakePoseRecord(int frame, const HandModel& model, std::span<const dou
 
 PoseRecord MakePoseRecord(int frame, std::span<const HandModel> models, std::span<const double> params) {
   if (params.size() != models.size() * kHandParams) {
-    throw std::invalid_argument("MakePoseRecord: " + std::to_string(params.size()) +
-                                " parameters for " + std::to_string(models.size()) + " hands");
+    throw std::invalid_argument("MakePoseRecord: " + std::to_string(params.size()) + " parameters for " +
+                                std::to_string(models.size()) + " hands");
   }
   PoseRecord r;
   r.frame = frame;

@@ -177,7 +177,8 @@ TEST(PoseRecords, HandObjectRecordsRoundTripInTheHandsForm) {
   ObjectPoseRecord box;
   box.type = "cuboid";
   box.name = "Box";
-  box.world_from_object = Eigen::Translation3d(1.5, -2, 600) * Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
+  box.world_from_object =
+      Eigen::Translation3d(1.5, -2, 600) * Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
   box.size_mm = {53, 54.5, 60};
   r.objects = {box};
   const std::string path = TempPath("objects.jsonl");

@@ -1,13 +1,12 @@
 #include "mbtrack/io/sequence.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <vector>
 
@@ -55,17 +54,15 @@ void WritePng(const std::string& path, const cv::Mat& m) {
 void CheckPngSize(const std::string& path, const Intrinsics& k) {
   const auto [w, h] = CheckPngHeader(path);
   if (w != static_cast<std::uint32_t>(k.width) || h != static_cast<std::uint32_t>(k.height)) {
-    throw std::runtime_error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
-                             ", the camera is " + std::to_string(k.width) + "x" +
-                             std::to_string(k.height));
+    throw std::runtime_error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) + ", the camera is " +
+                             std::to_string(k.width) + "x" + std::to_string(k.height));
   }
 }
 
 void CheckSize(const cv::Mat& m, const Intrinsics& k, const std::string& path) {
   if (m.cols != k.width || m.rows != k.height) {
-    throw std::runtime_error(path + ": image is " + std::to_string(m.cols) + "x" +
-                             std::to_string(m.rows) + ", the camera is " + std::to_string(k.width) +
-                             "x" + std::to_string(k.height));
+    throw std::runtime_error(path + ": image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                             ", the camera is " + std::to_string(k.width) + "x" + std::to_string(k.height));
   }
 }
 
@@ -76,16 +73,15 @@ std::vector<int> FrameNumbers(const fs::path& dir, const std::string& prefix, in
   std::vector<int> numbers;
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    const bool matches = name.size() == prefix.size() + width + 4 && name.rfind(prefix, 0) == 0 &&
-                         name.ends_with(".png") &&
-                         std::all_of(name.begin() + prefix.size(), name.end() - 4,
-                                     [](char c) { return c >= '0' && c <= '9'; });
+    const bool matches =
+        name.size() == prefix.size() + width + 4 && name.rfind(prefix, 0) == 0 && name.ends_with(".png") &&
+        std::all_of(name.begin() + prefix.size(), name.end() - 4, [](char c) { return c >= '0' && c <= '9'; });
     if (matches) {
       numbers.push_back(std::stoi(name.substr(prefix.size(), width)));
     } else if (strict && !name.starts_with(".")) {
-      throw std::runtime_error((dir / name).string() + ": unexpected file name (frames are named " +
-                               prefix + std::string(width, '0') + ".png, " + prefix +
-                               std::string(width - 1, '0') + "1.png, ...)");
+      throw std::runtime_error((dir / name).string() + ": unexpected file name (frames are named " + prefix +
+                               std::string(width, '0') + ".png, " + prefix + std::string(width - 1, '0') +
+                               "1.png, ...)");
     }
   }
   std::sort(numbers.begin(), numbers.end());
@@ -99,17 +95,15 @@ std::string Numbered(const std::string& prefix, int width, int index) {
 }
 
 // Checks that `numbers` run consecutively and returns the first, naming the first gap.
-int CheckConsecutive(const std::vector<int>& numbers, const fs::path& dir, const std::string& prefix,
-                     int width) {
+int CheckConsecutive(const std::vector<int>& numbers, const fs::path& dir, const std::string& prefix, int width) {
   if (numbers.empty()) {
-    throw std::runtime_error(dir.string() + ": no frames (expected " + Numbered(prefix, width, 0) +
-                             ", ...)");
+    throw std::runtime_error(dir.string() + ": no frames (expected " + Numbered(prefix, width, 0) + ", ...)");
   }
   for (size_t i = 1; i < numbers.size(); ++i) {
     if (numbers[i] != numbers[i - 1] + 1) {
       throw std::runtime_error((dir / Numbered(prefix, width, numbers[i - 1] + 1)).string() +
-                               ": missing frame (a gap in the numbering before " +
-                               Numbered(prefix, width, numbers[i]) + ")");
+                               ": missing frame (a gap in the numbering before " + Numbered(prefix, width, numbers[i]) +
+                               ")");
     }
   }
   return numbers.front();
@@ -117,9 +111,8 @@ int CheckConsecutive(const std::vector<int>& numbers, const fs::path& dir, const
 
 Image<Rgb8> ToRgb(const cv::Mat& m, const std::string& path) {
   if (m.depth() != CV_8U || (m.channels() != 3 && m.channels() != 4)) {
-    throw std::runtime_error(path + ": a colour image must be 8-bit RGB (got " +
-                             std::to_string(m.channels()) + " channel(s), " +
-                             (m.depth() == CV_8U ? "8" : "16 or more") + "-bit)");
+    throw std::runtime_error(path + ": a colour image must be 8-bit RGB (got " + std::to_string(m.channels()) +
+                             " channel(s), " + (m.depth() == CV_8U ? "8" : "16 or more") + "-bit)");
   }
   Image<Rgb8> out(m.cols, m.rows);
   const int step = m.channels();
@@ -182,8 +175,7 @@ SequenceReader SequenceReader::Open(const std::string& dir, SequenceFormat forma
   if (r.has_color_) {
     for (int i = 0; i < r.num_frames_; ++i) {
       if (!fs::exists(r.ColorPath(i))) {
-        throw std::runtime_error(r.ColorPath(i) + ": missing colour frame (depth " + r.DepthPath(i) +
-                                 " exists)");
+        throw std::runtime_error(r.ColorPath(i) + ": missing colour frame (depth " + r.DepthPath(i) + " exists)");
       }
     }
   }
@@ -210,8 +202,7 @@ std::string SequenceReader::ColorPath(int i) const {
 
 SequenceFrame SequenceReader::Read(int i) const {
   if (i < 0 || i >= num_frames_) {
-    throw std::out_of_range("frame " + std::to_string(i) + " out of range [0, " +
-                            std::to_string(num_frames_) + ")");
+    throw std::out_of_range("frame " + std::to_string(i) + " out of range [0, " + std::to_string(num_frames_) + ")");
   }
   SequenceFrame f;
   f.index = first_index_ + i;
@@ -233,8 +224,8 @@ SequenceFrame SequenceReader::Read(int i) const {
   } else {
     if (d.channels() != 1 || d.depth() != CV_16U) {
       throw std::runtime_error(depth_path + ": depth must be a 16-bit single-channel PNG (got " +
-                               std::to_string(d.channels()) + " channel(s), " +
-                               (d.depth() == CV_8U ? "8" : "not 16") + "-bit)");
+                               std::to_string(d.channels()) + " channel(s), " + (d.depth() == CV_8U ? "8" : "not 16") +
+                               "-bit)");
     }
     const auto scale = static_cast<float>(depth_scale_mm_);
     for (int y = 0; y < d.rows; ++y) {
@@ -261,11 +252,14 @@ void WriteSequenceCamera(const std::string& dir, const Intrinsics& k, double dep
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "depth", ec);
   if (ec || !fs::is_directory(fs::path(dir) / "depth")) {
-    throw std::runtime_error(dir + ": cannot create the sequence folder" +
-                             (ec ? ": " + ec.message() : std::string()));
+    throw std::runtime_error(dir + ": cannot create the sequence folder" + (ec ? ": " + ec.message() : std::string()));
   }
-  const nlohmann::json j = {{"width", k.width}, {"height", k.height}, {"fx", k.fx},
-                            {"fy", k.fy},       {"cx", k.cx},         {"cy", k.cy},
+  const nlohmann::json j = {{"width", k.width},
+                            {"height", k.height},
+                            {"fx", k.fx},
+                            {"fy", k.fy},
+                            {"cx", k.cx},
+                            {"cy", k.cy},
                             {"depth_scale_mm", depth_scale_mm}};
   const std::string path = (fs::path(dir) / "camera.json").string();
   WriteTextFile(path, j.dump(2) + "\n");

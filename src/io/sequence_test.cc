@@ -2,10 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 
 namespace mbtrack {
 namespace {
@@ -112,14 +111,14 @@ TEST(Sequence, NyuDepthIsGreenTimes256PlusBlue) {
 }
 
 TEST(Sequence, LayoutErrorsNameTheFile) {
-  ExpectErrorMentions([] { SequenceReader::Open("/nonexistent/seq", SequenceFormat::kMbtrack); },
-                      "/nonexistent/seq");
+  ExpectErrorMentions([] { SequenceReader::Open("/nonexistent/seq", SequenceFormat::kMbtrack); }, "/nonexistent/seq");
   const std::string dir = FreshDir("errors");
   ExpectErrorMentions([&] { SequenceReader::Open(dir, SequenceFormat::kMbtrack); }, "camera.json");
   ExpectErrorMentions([&] { SequenceReader::Open(dir, SequenceFormat::kNyu); }, "no frames");
   std::ofstream(dir + "/camera.json") << R"({"width": 8, "height": 6, "fx": 500})";
   ExpectErrorMentions([&] { SequenceReader::Open(dir, SequenceFormat::kMbtrack); }, "missing \"fy\"");
-  std::ofstream(dir + "/camera.json") << R"({"width": 8, "height": 6, "fx": 5, "fy": 5, "cx": 1, "cy": 1, "depth_scale_mm": -1})";
+  std::ofstream(dir + "/camera.json")
+      << R"({"width": 8, "height": 6, "fx": 5, "fy": 5, "cx": 1, "cy": 1, "depth_scale_mm": -1})";
   ExpectErrorMentions([&] { SequenceReader::Open(dir, SequenceFormat::kMbtrack); }, "depth_scale_mm");
   WriteSequenceCamera(dir, SmallCamera());
   ExpectErrorMentions([&] { SequenceReader::Open(dir, SequenceFormat::kMbtrack); }, "no frames");
@@ -131,8 +130,7 @@ TEST(Sequence, LayoutErrorsNameTheFile) {
   ExpectErrorMentions([&] { SequenceReader::Open(dir, SequenceFormat::kMbtrack); }, "notes.txt");
   fs::remove(dir + "/depth/notes.txt");
   fs::create_directories(dir + "/color");
-  ExpectErrorMentions([&] { SequenceReader::Open(dir, SequenceFormat::kMbtrack); },
-                      "color/000000.png");
+  ExpectErrorMentions([&] { SequenceReader::Open(dir, SequenceFormat::kMbtrack); }, "color/000000.png");
 }
 
 TEST(Sequence, FrameErrorsNameTheFile) {

@@ -40,9 +40,12 @@ void WriteSkinModel(const std::string& path, const SkinModel& model) {
     skin.push_back(Rounded(h.skin[i]));
     nonskin.push_back(Rounded(h.nonskin[i]));
   }
-  const nlohmann::json j = {{"format", kFormat},       {"version", 1},
-                            {"chrominance", kChrominance}, {"bins", h.bins},
-                            {"skin_prior", model.skin_prior()}, {"skin", std::move(skin)},
+  const nlohmann::json j = {{"format", kFormat},
+                            {"version", 1},
+                            {"chrominance", kChrominance},
+                            {"bins", h.bins},
+                            {"skin_prior", model.skin_prior()},
+                            {"skin", std::move(skin)},
                             {"nonskin", std::move(nonskin)}};
   WriteTextFile(path, j.dump() + "\n");
 }
@@ -52,8 +55,7 @@ SkinModel ReadSkinModel(const std::string& path) {
   // A string field, or "" when absent or not a string (nlohmann's value() throws a type_error
   // without the file's name for a field of another type).
   const auto text = [&j](const char* key) {
-    return j.is_object() && j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>()
-                                                                     : std::string();
+    return j.is_object() && j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>() : std::string();
   };
   if (text("format") != kFormat) {
     throw std::runtime_error(path + ": not a skin model (\"format\" must be \"" + kFormat + "\")");

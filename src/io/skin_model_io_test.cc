@@ -27,8 +27,8 @@ TEST(SkinModelIo, RoundTripKeepsTheClassifier) {
 }
 
 TEST(SkinModelIo, ShippedDefaultFileIsTheDefaultModel) {
-  ExpectSameTable(DefaultSkinModel(),
-                  ReadSkinModel(std::string(MBTRACK_SOURCE_DIR) + "/" + kDefaultSkinModelFile), 1e-5);
+  ExpectSameTable(DefaultSkinModel(), ReadSkinModel(std::string(MBTRACK_SOURCE_DIR) + "/" + kDefaultSkinModelFile),
+                  1e-5);
 }
 
 TEST(SkinModelIo, BadFilesGiveClearErrors) {
@@ -43,8 +43,7 @@ TEST(SkinModelIo, BadFilesGiveClearErrors) {
        "prior"},
       {R"({"format": "mbtrack_skin_model", "chrominance": "bt601_cbcr_intensity_normalised", "bins": 2, "skin_prior": 0.5, "skin": [1, 0, 0, "x"], "nonskin": [1, 0, 0, 0]})",
        "numbers only"},
-      {R"({"format": "mbtrack_skin_model", "chrominance": "bt601_cbcr_intensity_normalised", "bins": 2.5})",
-       "bins"},
+      {R"({"format": "mbtrack_skin_model", "chrominance": "bt601_cbcr_intensity_normalised", "bins": 2.5})", "bins"},
       // Fuzzing findings (docs/reliability.md): fields of the wrong type.
       {R"({"format": 1})", "not a skin model"},
       {R"({"format": "mbtrack_skin_model", "chrominance": []})", "chrominance"},

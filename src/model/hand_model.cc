@@ -17,8 +17,8 @@ Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::Unit
 HandSpec Scaled(const HandSpec& spec) {
   HandSpec s = spec;
   const double k = spec.scale;
-  for (double* v : {&s.palm.half_width_mm, &s.palm.half_thickness_mm, &s.palm.half_length_mm,
-                    &s.palm.top_cap_mm, &s.palm.bottom_cap_mm}) {
+  for (double* v : {&s.palm.half_width_mm, &s.palm.half_thickness_mm, &s.palm.half_length_mm, &s.palm.top_cap_mm,
+                    &s.palm.bottom_cap_mm}) {
     *v *= k;
   }
   for (auto& d : s.digits) {
@@ -41,8 +41,8 @@ Primitive SphereAt(const Eigen::Vector3d& centre, double r) {
 // Quaternion parameters to a rotation; a (near) zero quaternion, which a search can propose,
 // means identity.
 Eigen::Matrix3d RotationFromParams(std::span<const double> params) {
-  Eigen::Quaterniond q(params[kHandQuaternion], params[kHandQuaternion + 1],
-                       params[kHandQuaternion + 2], params[kHandQuaternion + 3]);
+  Eigen::Quaterniond q(params[kHandQuaternion], params[kHandQuaternion + 1], params[kHandQuaternion + 2],
+                       params[kHandQuaternion + 3]);
   const double n = q.norm();
   if (!(n > 1e-12)) return Eigen::Matrix3d::Identity();
   q.coeffs() /= n;
@@ -53,15 +53,12 @@ Eigen::Matrix3d RotationFromParams(std::span<const double> params) {
 
 const char* HandPrimitiveName(int i) {
   static const char* const kNames[kHandPrimitives] = {
-      "palm",          "palm_distal_cap", "palm_proximal_cap", "thumb_metacarpal",
-      "thumb_mcp",     "thumb_ip",        "thumb_tip",         "thumb_proximal",
-      "thumb_distal",  "index_mcp",       "index_pip",         "index_dip",
-      "index_tip",     "index_proximal",  "index_middle",      "index_distal",
-      "middle_mcp",    "middle_pip",      "middle_dip",        "middle_tip",
-      "middle_proximal", "middle_middle", "middle_distal",     "ring_mcp",
-      "ring_pip",      "ring_dip",        "ring_tip",          "ring_proximal",
-      "ring_middle",   "ring_distal",     "little_mcp",        "little_pip",
-      "little_dip",    "little_tip",      "little_proximal",   "little_middle",
+      "palm",         "palm_distal_cap", "palm_proximal_cap", "thumb_metacarpal", "thumb_mcp",       "thumb_ip",
+      "thumb_tip",    "thumb_proximal",  "thumb_distal",      "index_mcp",        "index_pip",       "index_dip",
+      "index_tip",    "index_proximal",  "index_middle",      "index_distal",     "middle_mcp",      "middle_pip",
+      "middle_dip",   "middle_tip",      "middle_proximal",   "middle_middle",    "middle_distal",   "ring_mcp",
+      "ring_pip",     "ring_dip",        "ring_tip",          "ring_proximal",    "ring_middle",     "ring_distal",
+      "little_mcp",   "little_pip",      "little_dip",        "little_tip",       "little_proximal", "little_middle",
       "little_distal"};
   return kNames[i];
 }
@@ -109,8 +106,7 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
   // Rotation-only arithmetic (3x3 frames and points), cheaper than chaining 4x4 transforms.
   Eigen::Matrix3d hand_axes = RotationFromParams(params);
   if (side_ == Side::kLeft) hand_axes.col(0) *= -1.0;  // mirror x
-  const Eigen::Vector3d origin(params[kHandPosition], params[kHandPosition + 1],
-                               params[kHandPosition + 2]);
+  const Eigen::Vector3d origin(params[kHandPosition], params[kHandPosition + 1], params[kHandPosition + 2]);
   out->world_from_hand.linear() = hand_axes;
   out->world_from_hand.translation() = origin;
   auto to_world = [&](const Eigen::Vector3d& p_in_hand) { return origin + hand_axes * p_in_hand; };
@@ -127,16 +123,17 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
     prims[0] = MakeSegmentCone(a, b, 1.0, 1.0, hand_axes.col(0) * palm.half_width_mm,
                                hand_axes.col(2) * palm.half_thickness_mm);
     prims[1] = EllipsoidAt(hand_axes, b, {palm.half_width_mm, palm.top_cap_mm, palm.half_thickness_mm});
-    prims[2] =
-        EllipsoidAt(hand_axes, a, {palm.half_width_mm, palm.bottom_cap_mm, palm.half_thickness_mm});
+    prims[2] = EllipsoidAt(hand_axes, a, {palm.half_width_mm, palm.bottom_cap_mm, palm.half_thickness_mm});
     kp[0] = to_world({0, -palm.half_length_mm - palm.bottom_cap_mm, 0});
     // Collision spheres across the palm: three near the knuckles, two near the wrist.
     const double r = palm.half_thickness_mm;
     const double xs = 0.55 * palm.half_width_mm;
     const double yd = 0.55 * palm.half_length_mm;
-    const Eigen::Vector3d palm_centres[5] = {
-        {-xs, yd, 0}, {0, yd, 0}, {xs, yd, 0}, {-0.35 * palm.half_width_mm, -yd, 0},
-        {0.35 * palm.half_width_mm, -yd, 0}};
+    const Eigen::Vector3d palm_centres[5] = {{-xs, yd, 0},
+                                             {0, yd, 0},
+                                             {xs, yd, 0},
+                                             {-0.35 * palm.half_width_mm, -yd, 0},
+                                             {0.35 * palm.half_width_mm, -yd, 0}};
     for (int i = 0; i < 5; ++i) spheres[i] = {to_world(palm_centres[i]), r};
   }
 
@@ -186,15 +183,13 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
   for (int i = 0; i < kHandPrimitives; ++i) prims[i].label = static_cast<std::uint8_t>(1 + i);
 }
 
-std::array<Eigen::Vector3d, kHandKeypoints> HandModel::Keypoints(
-    std::span<const double> params) const {
+std::array<Eigen::Vector3d, kHandKeypoints> HandModel::Keypoints(std::span<const double> params) const {
   HandKinematics k;
   Compute(params, &k);
   return k.keypoints;
 }
 
-std::array<double, kHandParams> HandModel::OpenPalmPose(const Eigen::Vector3d& position_mm,
-                                                        Side /*side*/) {
+std::array<double, kHandParams> HandModel::OpenPalmPose(const Eigen::Vector3d& position_mm, Side /*side*/) {
   // Rotation by pi about x: hand +y (distal) -> camera -y (up), hand +z (palmar) -> camera -z
   // (towards the camera). The same rotation shows the mirrored left hand's palm too.
   std::array<double, kHandParams> p{};
@@ -231,10 +226,8 @@ Bounds HandModel::ParamBounds() {
 
 std::vector<std::string> HandModel::ParamNames() {
   std::vector<std::string> names = {"x_mm", "y_mm", "z_mm", "qw", "qx", "qy", "qz"};
-  static const char* const kThumb[4] = {"cmc_abduction", "cmc_flexion", "mcp_flexion",
-                                        "ip_flexion"};
-  static const char* const kFinger[4] = {"mcp_abduction", "mcp_flexion", "pip_flexion",
-                                         "dip_flexion"};
+  static const char* const kThumb[4] = {"cmc_abduction", "cmc_flexion", "mcp_flexion", "ip_flexion"};
+  static const char* const kFinger[4] = {"mcp_abduction", "mcp_flexion", "pip_flexion", "dip_flexion"};
   for (int d = 0; d < kNumDigits; ++d) {
     for (int a = 0; a < 4; ++a) {
       names.push_back(std::string(DigitName(d)) + "_" + (d == 0 ? kThumb[a] : kFinger[a]));
@@ -247,8 +240,7 @@ double HandModel::AbductionAngle(std::span<const double> params, int digit) cons
   return spec_.digits[digit].rest_abduction_rad + params[DigitParam(digit)];
 }
 
-HandDecoder::HandDecoder(HandModel model, std::uint8_t label_base)
-    : model_(std::move(model)), label_base_(label_base) {
+HandDecoder::HandDecoder(HandModel model, std::uint8_t label_base) : model_(std::move(model)), label_base_(label_base) {
   if (label_base < 1 || label_base + kHandPrimitives - 1 > 127) {
     throw std::invalid_argument("HandDecoder: skin labels must lie in [1, 127]");
   }

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
-
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -38,8 +37,7 @@ TEST(HandModel, CountsMatchThePaper) {
       ++cones;
       continue;
     }
-    const Eigen::Vector3d axes = Eigen::JacobiSVD<Eigen::Matrix3d>(p.world_from_unit.linear())
-                                     .singularValues();
+    const Eigen::Vector3d axes = Eigen::JacobiSVD<Eigen::Matrix3d>(p.world_from_unit.linear()).singularValues();
     (axes.maxCoeff() - axes.minCoeff() < 1e-9 ? spheres : ellipsoids)++;
   }
   // Palm cylinder + 4 fingers x 3 cones + thumb 2 cones; palm caps + thumb metacarpal.
@@ -210,8 +208,7 @@ TEST(ObjectDecoder, CuboidMapsTheUnitCubeToItsEdges) {
   Primitive out[1];
   box.Decode(p, out);
   EXPECT_EQ(out[0].kind, PrimitiveKind::kBox);
-  EXPECT_TRUE(NearInf(out[0].world_from_unit * Eigen::Vector3d(1, 1, 1),
-                      Eigen::Vector3d(21, 32, 43), 1e-12));
+  EXPECT_TRUE(NearInf(out[0].world_from_unit * Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(21, 32, 43), 1e-12));
 }
 
 }  // namespace

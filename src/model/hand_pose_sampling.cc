@@ -9,8 +9,7 @@ Eigen::Quaterniond RandomRotation(Rng& rng) {
   const double u1 = rng.Uniform(), u2 = rng.Uniform(), u3 = rng.Uniform();
   const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
   const double t2 = 2 * std::numbers::pi * u2, t3 = 2 * std::numbers::pi * u3;
-  return Eigen::Quaterniond(b * std::cos(t3), a * std::sin(t2), a * std::cos(t2),
-                            b * std::sin(t3));
+  return Eigen::Quaterniond(b * std::cos(t3), a * std::sin(t2), a * std::cos(t2), b * std::sin(t3));
 }
 
 std::array<double, kHandParams> RandomHandPose(Rng& rng, const Eigen::Vector3d& position_mm) {

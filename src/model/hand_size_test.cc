@@ -4,16 +4,14 @@
 
 #include <cmath>
 
-#include "mbtrack/model/hand_model.h"
 #include "mbtrack/core/random.h"
+#include "mbtrack/model/hand_model.h"
 
 namespace mbtrack {
 namespace {
 
 // Keypoints of the 21-point convention: 5, 9, 13, 17 the finger MCPs; 2-4 the thumb's MCP, IP, tip.
-double Distance(const std::array<Eigen::Vector3d, kHandKeypoints>& k, int a, int b) {
-  return (k[a] - k[b]).norm();
-}
+double Distance(const std::array<Eigen::Vector3d, kHandKeypoints>& k, int a, int b) { return (k[a] - k[b]).norm(); }
 
 std::array<double, kHandParams> RandomPose(Rng& rng) {
   std::array<double, kHandParams> p{};
@@ -50,13 +48,12 @@ TEST(HandSize, EachFactorChangesItsOwnDimensionsOnly) {
     // The MCPs lie in the palm's plane: their spread across it grows with the width, their
     // offsets along it only with the scale.
     const HandModel resized(ResizeHandSpec(base, size));
-    const auto& d0 = base.digits, d = resized.scaled_spec().digits;
+    const auto &d0 = base.digits, d = resized.scaled_spec().digits;
     for (int f = 1; f < kNumDigits; ++f) {
       EXPECT_NEAR(d[f].base_mm.x(), size.scale * size.palm_width * d0[f].base_mm.x(), 1e-9);
       EXPECT_NEAR(d[f].base_mm.y(), size.scale * d0[f].base_mm.y(), 1e-9);
     }
-    EXPECT_NEAR(resized.scaled_spec().palm.half_width_mm, size.scale * size.palm_width * base.palm.half_width_mm,
-                1e-9);
+    EXPECT_NEAR(resized.scaled_spec().palm.half_width_mm, size.scale * size.palm_width * base.palm.half_width_mm, 1e-9);
     EXPECT_NEAR(resized.scaled_spec().palm.half_thickness_mm, size.scale * base.palm.half_thickness_mm, 1e-9);
   }
 }

@@ -62,8 +62,8 @@ HandSpec HandSpec::Default() {
 
 std::string HandSpec::Validate() const {
   if (!Positive(scale) || scale < 0.3 || scale > 3.0) return "hand spec: scale must be in [0.3, 3]";
-  for (double v : {palm.half_width_mm, palm.half_thickness_mm, palm.half_length_mm,
-                   palm.top_cap_mm, palm.bottom_cap_mm}) {
+  for (double v :
+       {palm.half_width_mm, palm.half_thickness_mm, palm.half_length_mm, palm.top_cap_mm, palm.bottom_cap_mm}) {
     if (!Positive(v)) return "hand spec: palm dimensions must be positive";
   }
   for (int d = 0; d < kNumDigits; ++d) {

@@ -45,8 +45,7 @@ Params Moved(const Params& p, const Step& step, const Bounds& bounds, bool clamp
   Params out = p;
   for (int i = 0; i < 3; ++i) out[kHandPosition + i] += step[i];
   const Eigen::Vector3d w = step.segment<3>(3);
-  Eigen::Quaterniond q(p[kHandQuaternion], p[kHandQuaternion + 1], p[kHandQuaternion + 2],
-                       p[kHandQuaternion + 3]);
+  Eigen::Quaterniond q(p[kHandQuaternion], p[kHandQuaternion + 1], p[kHandQuaternion + 2], p[kHandQuaternion + 3]);
   const double angle = w.norm();
   if (angle > 0) q = Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) * q;
   q.normalize();
@@ -95,8 +94,8 @@ LmResult LevenbergMarquardt(const Problem& problem, Params p, const KeypointFitO
     for (int a = 0; a < kAngles; ++a) {
       const double v = p[7 + a];
       const double descent = -g[6 + a];
-      fixed[6 + a] = (v <= problem.bounds.lower[7 + a] && descent < 0) ||
-                     (v >= problem.bounds.upper[7 + a] && descent > 0);
+      fixed[6 + a] =
+          (v <= problem.bounds.lower[7 + a] && descent < 0) || (v >= problem.bounds.upper[7 + a] && descent > 0);
     }
     bool accepted = false;
     double new_cost = cost;
@@ -138,8 +137,7 @@ LmResult LevenbergMarquardt(const Problem& problem, Params p, const KeypointFitO
 
 // Rotation R and translation t with target ≈ R * source + t (least squares, no scale).
 void Kabsch(const std::array<Eigen::Vector3d, kPalmKeypoints.size()>& source,
-            const std::array<Eigen::Vector3d, kPalmKeypoints.size()>& target, Eigen::Matrix3d* r,
-            Eigen::Vector3d* t) {
+            const std::array<Eigen::Vector3d, kPalmKeypoints.size()>& target, Eigen::Matrix3d* r, Eigen::Vector3d* t) {
   Eigen::Vector3d cs = Eigen::Vector3d::Zero(), ct = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < source.size(); ++i) {
     cs += source[i];
@@ -159,22 +157,18 @@ void Kabsch(const std::array<Eigen::Vector3d, kPalmKeypoints.size()>& source,
 }  // namespace
 
 std::string KeypointFitOptions::Validate() const {
-  if (!(wrist_cmc_weight >= 0 && wrist_cmc_weight <= 1))
-    return "wrist_cmc_weight must be in [0, 1]";
+  if (!(wrist_cmc_weight >= 0 && wrist_cmc_weight <= 1)) return "wrist_cmc_weight must be in [0, 1]";
   if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (!(relative_tolerance > 0 && relative_tolerance < 1))
-    return "relative_tolerance must be in (0, 1)";
+  if (!(relative_tolerance > 0 && relative_tolerance < 1)) return "relative_tolerance must be in (0, 1)";
   return "";
 }
 
 KeypointFit FitHandToKeypoints(const HandModel& model, const Keypoints& keypoints_mm,
                                const KeypointFitOptions& options) {
-  if (auto msg = options.Validate(); !msg.empty())
-    throw std::invalid_argument("KeypointFitOptions: " + msg);
+  if (auto msg = options.Validate(); !msg.empty()) throw std::invalid_argument("KeypointFitOptions: " + msg);
   for (int i = 0; i < kHandKeypoints; ++i) {
     if (!keypoints_mm[i].allFinite()) {
-      throw std::invalid_argument("FitHandToKeypoints: keypoint " + std::to_string(i) +
-                                  " is not finite");
+      throw std::invalid_argument("FitHandToKeypoints: keypoint " + std::to_string(i) + " is not finite");
     }
   }
   Problem problem{model, keypoints_mm, {}, HandModel::ParamBounds()};

@@ -17,8 +17,8 @@ namespace {
 
 // A random pose with every angle in the middle 60% of its range (moderate flexions).
 std::array<double, kHandParams> ModeratePose(Rng& rng) {
-  std::array<double, kHandParams> p = RandomHandPose(
-      rng, Eigen::Vector3d(rng.Uniform(-100, 100), rng.Uniform(-100, 100), rng.Uniform(400, 800)));
+  std::array<double, kHandParams> p =
+      RandomHandPose(rng, Eigen::Vector3d(rng.Uniform(-100, 100), rng.Uniform(-100, 100), rng.Uniform(400, 800)));
   const Bounds b = HandModel::ParamBounds();
   for (int i = 7; i < kHandParams; ++i) {
     const double span = b.upper[i] - b.lower[i];
@@ -46,8 +46,7 @@ TEST(FitHandToKeypoints, RecoversRandomPoses) {
         EXPECT_LE(fit.params[i], b.upper[i]);
       }
     }
-    std::printf("[ keypoint fit ] %s hand, 20 random poses: worst mean error %.4f mm\n",
-                SideName(side), worst_mean);
+    std::printf("[ keypoint fit ] %s hand, 20 random poses: worst mean error %.4f mm\n", SideName(side), worst_mean);
   }
 }
 
@@ -77,9 +76,7 @@ bool FirstKeypoints(const std::string& path, std::array<Eigen::Vector3d, kHandKe
   const char* c = line.c_str() + pos + 14;
   for (int i = 0; i < kHandKeypoints; ++i) {
     for (int k = 0; k < 3; ++k) {
-      while (*c != '\0' &&
-             !(std::isdigit(static_cast<unsigned char>(*c)) || *c == '-' || *c == '.'))
-        ++c;
+      while (*c != '\0' && !(std::isdigit(static_cast<unsigned char>(*c)) || *c == '-' || *c == '.')) ++c;
       char* end = nullptr;
       (*out)[i][k] = std::strtod(c, &end);
       if (end == c) return false;

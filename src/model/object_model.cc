@@ -23,8 +23,7 @@ ObjectShape ParseObjectShape(const std::string& name) {
   throw std::invalid_argument("unknown object \"" + name + "\" (cuboid, ellipsoid or cylinder)");
 }
 
-ObjectDecoder::ObjectDecoder(ObjectShape shape, double min_size_mm, double max_size_mm,
-                             std::uint8_t label)
+ObjectDecoder::ObjectDecoder(ObjectShape shape, double min_size_mm, double max_size_mm, std::uint8_t label)
     : shape_(shape), min_size_mm_(min_size_mm), max_size_mm_(max_size_mm), label_(label) {
   if (!(min_size_mm > 0 && max_size_mm >= min_size_mm)) {
     throw std::invalid_argument("ObjectDecoder: need 0 < min_size_mm <= max_size_mm");
@@ -65,9 +64,7 @@ std::vector<std::string> ObjectDecoder::ParamNames() const {
   return names;
 }
 
-std::vector<LabelInfo> ObjectDecoder::Labels() const {
-  return {{label_, "object", ObjectShapeName(shape_)}};
-}
+std::vector<LabelInfo> ObjectDecoder::Labels() const { return {{label_, "object", ObjectShapeName(shape_)}}; }
 
 void ObjectDecoder::Decode(std::span<const double> params, std::span<Primitive> out) const {
   Eigen::Affine3d world_from_object = Eigen::Affine3d::Identity();
@@ -80,8 +77,7 @@ void ObjectDecoder::Decode(std::span<const double> params, std::span<Primitive> 
   switch (shape_) {
     case ObjectShape::kEllipsoid:
       p.kind = PrimitiveKind::kEllipsoid;
-      p.world_from_unit =
-          world_from_object * Eigen::Scaling(Eigen::Vector3d(params[7], params[8], params[9]));
+      p.world_from_unit = world_from_object * Eigen::Scaling(Eigen::Vector3d(params[7], params[8], params[9]));
       break;
     case ObjectShape::kCylinder: {
       // Unit cone z in [0, 1] -> centred along the object's z axis.
@@ -95,8 +91,7 @@ void ObjectDecoder::Decode(std::span<const double> params, std::span<Primitive> 
     }
     case ObjectShape::kCuboid:
       p.kind = PrimitiveKind::kBox;
-      p.world_from_unit = world_from_object *
-                          Eigen::Scaling(Eigen::Vector3d(params[7], params[8], params[9]) * 0.5);
+      p.world_from_unit = world_from_object * Eigen::Scaling(Eigen::Vector3d(params[7], params[8], params[9]) * 0.5);
       break;
   }
 }

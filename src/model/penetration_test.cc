@@ -17,7 +17,8 @@ std::vector<Eigen::Vector3d> SurfaceSamples(const ObjectGeometry& o, int n) {
       for (int i = 0; i <= n; ++i) {
         for (int j = 0; j < 2 * n; ++j) {
           const double th = pi * i / n, ph = pi * j / n;
-          pts.push_back(o.size.cwiseProduct(Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th))));
+          pts.push_back(o.size.cwiseProduct(
+              Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th))));
         }
       }
       break;
@@ -63,8 +64,8 @@ TEST(Penetration, SignedDistancesMatchDenseSurfaceSampling) {
   std::uniform_real_distribution<double> u(-1, 1);
   for (ObjectShape shape : {ObjectShape::kEllipsoid, ObjectShape::kCuboid, ObjectShape::kCylinder}) {
     for (int trial = 0; trial < 4; ++trial) {
-      const double params[10] = {u(rng) * 50, u(rng) * 50, 500 + u(rng) * 50, u(rng), u(rng), u(rng), u(rng),
-                                 30 + 20 * u(rng), 45 + 20 * u(rng), 60 + 20 * u(rng)};
+      const double params[10] = {u(rng) * 50, u(rng) * 50, 500 + u(rng) * 50, u(rng),           u(rng),
+                                 u(rng),      u(rng),      30 + 20 * u(rng),  45 + 20 * u(rng), 60 + 20 * u(rng)};
       const ObjectGeometry o = ObjectGeometry::FromParams(shape, params);
       const auto surface = SurfaceSamples(o, 120);
       const double resolution = 2.0;  // ~ sampling step of the largest face

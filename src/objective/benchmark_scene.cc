@@ -12,8 +12,7 @@ namespace mbtrack {
 namespace {
 
 Eigen::Quaterniond Perturbed(const Eigen::Quaterniond& q, Rng& rng, double sigma_rad) {
-  const Eigen::Vector3d w(rng.Normal(0, sigma_rad), rng.Normal(0, sigma_rad),
-                          rng.Normal(0, sigma_rad));
+  const Eigen::Vector3d w(rng.Normal(0, sigma_rad), rng.Normal(0, sigma_rad), rng.Normal(0, sigma_rad));
   const double angle = w.norm();
   if (angle == 0) return q;
   return (Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) * q).normalized();
@@ -21,8 +20,8 @@ Eigen::Quaterniond Perturbed(const Eigen::Quaterniond& q, Rng& rng, double sigma
 
 }  // namespace
 
-HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double distance_mm,
-                                          std::uint64_t seed, int num_batches, int hands) {
+HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double distance_mm, std::uint64_t seed,
+                                          int num_batches, int hands) {
   if (tile < 1 || tile > 4096 || batch < 1 || views < 1 || num_batches < 1) {
     throw std::invalid_argument("benchmark scene: tile, batch, views and batches must be >= 1");
   }
@@ -53,13 +52,11 @@ HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double
     // Cameras rotated about the hand's vertical axis through its centre.
     Camera cam;
     const double angle = 2 * std::numbers::pi * v / views;
-    cam.cam_from_world = Eigen::Translation3d(centre) *
-                         Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()) *
+    cam.cam_from_world = Eigen::Translation3d(centre) * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()) *
                          Eigen::Translation3d(-centre);
     double box[4];
     if (!ProjectedBox(prims, cam, box)) throw std::runtime_error("benchmark scene: hand not in view");
-    const Camera tile_cam =
-        ZoomToRoi(cam, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    const Camera tile_cam = ZoomToRoi(cam, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
     // The whole hand is skin: o_s is the rendered silhouette (nonzero labels).
     const RenderedImages img = RenderImages(prims, tile_cam);
     scene.tile_cameras.push_back(tile_cam);
@@ -71,8 +68,8 @@ HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double
       for (int h = 0; h < hands; ++h) {
         const double* b0 = base.data() + h * kHandParams;
         const Eigen::Quaterniond q0(b0[3], b0[4], b0[5], b0[6]);
-        auto p = RandomHandPose(rng, centres[h] + Eigen::Vector3d(rng.Normal(0, 10), rng.Normal(0, 10),
-                                                                   rng.Normal(0, 10)));
+        auto p =
+            RandomHandPose(rng, centres[h] + Eigen::Vector3d(rng.Normal(0, 10), rng.Normal(0, 10), rng.Normal(0, 10)));
         const Eigen::Quaterniond q = Perturbed(q0, rng, 15 * std::numbers::pi / 180 / std::sqrt(3.0));
         p[3] = q.w();
         p[4] = q.x();

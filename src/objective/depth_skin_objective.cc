@@ -23,19 +23,16 @@ DepthSkinObjective::DepthSkinObjective(const std::shared_ptr<const Decoder>& dec
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
 }
 
-void DepthSkinObjective::SetObservations(std::vector<Camera> tile_cameras,
-                                         std::vector<ObservationTile> observations) {
+void DepthSkinObjective::SetObservations(std::vector<Camera> tile_cameras, std::vector<ObservationTile> observations) {
   evaluator_.SetObservations(std::move(tile_cameras), std::move(observations));
 }
 
-void DepthSkinObjective::EvaluateTerms(std::span<const double> params,
-                                       std::span<DepthSkinTerms> terms) {
+void DepthSkinObjective::EvaluateTerms(std::span<const double> params, std::span<DepthSkinTerms> terms) {
   const size_t n = terms.size();
   const int views = evaluator_.num_views();
   if (params.size() != n * dim_) {
-    throw std::invalid_argument("DepthSkinObjective: " + std::to_string(params.size()) +
-                                " parameters for " + std::to_string(n) + " candidates of " +
-                                std::to_string(dim_));
+    throw std::invalid_argument("DepthSkinObjective: " + std::to_string(params.size()) + " parameters for " +
+                                std::to_string(n) + " candidates of " + std::to_string(dim_));
   }
   sums_.resize(n * views);
   evaluator_.ComputeSums(params, sums_);

@@ -44,13 +44,11 @@ Scene MakeScene(int n) {
   for (int v = 0; v < 2; ++v) {
     Camera cam;
     if (v == 1) {
-      cam.cam_from_world =
-          Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(300, 0, 0);
+      cam.cam_from_world = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(300, 0, 0);
     }
     double box[4];
     EXPECT_TRUE(ProjectedBox(prims, cam, box));
-    const Camera tile_cam =
-        ZoomToRoi(cam, SquareRoiAround(box[0], box[1], box[2], box[3], 0.1), 48, 48);
+    const Camera tile_cam = ZoomToRoi(cam, SquareRoiAround(box[0], box[1], box[2], box[3], 0.1), 48, 48);
     const RenderedImages img = RenderImages(prims, tile_cam);
     s.views.push_back(tile_cam);
     s.observations.push_back(ObservationTile::FromImages(img.depth_mm, img.labels));
@@ -73,9 +71,7 @@ TEST(DepthSkinObjective, CombinesTheTermsAsEquationsOneAndTwo) {
   std::vector<TileSums> sums(n * 2);
   evaluator.ComputeSums(s.params, sums);
   const HandModel model;
-  const auto penalty = [&model](std::span<const double> p) {
-    return AdjacentFingerPenalty(model, p);
-  };
+  const auto penalty = [&model](std::span<const double> p) { return AdjacentFingerPenalty(model, p); };
   for (const auto& [lambda, lambda_k] :
        {std::pair{20.0, 10.0}, std::pair{0.0, 10.0}, std::pair{20.0, 0.0}, std::pair{3.5, 250.0}}) {
     DepthSkinObjectiveOptions o;
@@ -94,15 +90,14 @@ TEST(DepthSkinObjective, CombinesTheTermsAsEquationsOneAndTwo) {
         depth += DepthTerm(sums[2 * i + v], o.epsilon);
         skin += SkinTerm(sums[2 * i + v], o.epsilon);
       }
-      const double kc = AdjacentFingerPenalty(
-          model, std::span<const double>(s.params).subspan(i * kHandParams, kHandParams));
+      const double kc =
+          AdjacentFingerPenalty(model, std::span<const double>(s.params).subspan(i * kHandParams, kHandParams));
       with_penalty += kc > 0;
       EXPECT_NEAR(terms[i].depth, depth, 1e-9 * (1 + depth));
       EXPECT_NEAR(terms[i].skin, skin, 1e-12);
       EXPECT_DOUBLE_EQ(terms[i].penalty, kc);
       const double e = depth + lambda * skin + lambda_k * kc;
-      EXPECT_NEAR(terms[i].total, e, 1e-9 * (1 + e))
-          << "lambda " << lambda << " lambda_k " << lambda_k;
+      EXPECT_NEAR(terms[i].total, e, 1e-9 * (1 + e)) << "lambda " << lambda << " lambda_k " << lambda_k;
       EXPECT_EQ(scores[i], terms[i].total);
     }
     EXPECT_GT(with_penalty, 0) << "no candidate exercises the penalty";
@@ -116,9 +111,8 @@ TEST(DepthSkinObjective, AttachmentCWeightsAreATenthOfAttachmentB) {
   Scene s = MakeScene(n);
   ThreadTeam team(1);
   const HandModel model;
-  DepthSkinObjective b(s.decoder, &team, {}, [&model](std::span<const double> p) {
-    return AdjacentFingerPenalty(model, p);
-  });
+  DepthSkinObjective b(s.decoder, &team, {},
+                       [&model](std::span<const double> p) { return AdjacentFingerPenalty(model, p); });
   b.SetObservations(s.views, s.observations);
   std::vector<DepthSkinTerms> terms(n);
   b.EvaluateTerms(s.params, terms);

@@ -77,7 +77,8 @@ EdgeSkinSums CompareEdgeSkinTile(const TileView& rendered, const EdgeSkinObserva
   // keys carry the largest depth, so a class change is an edge either way).
   EdgeSkinSums s;
   const int w = rendered.width, h = rendered.height;
-  if (w > kMaxTileWidth) throw std::invalid_argument("CompareEdgeSkinTile: tile wider than " + std::to_string(kMaxTileWidth));
+  if (w > kMaxTileWidth)
+    throw std::invalid_argument("CompareEdgeSkinTile: tile wider than " + std::to_string(kMaxTileWidth));
   const std::uint32_t* keys = rendered.keys.data();
   const std::int32_t jump = static_cast<std::int32_t>(depth_edge_mm * kKeyStepsPerMm);
   std::int32_t cls[2][kMaxTileWidth + 1], dep[2][kMaxTileWidth + 1];
@@ -161,8 +162,8 @@ void EdgeSkinObjective::SetObservations(std::vector<Camera> tile_cameras,
     const size_t n = static_cast<size_t>(o.width) * o.height;
     const bool depth_ok = o.depth.width == 0 || (o.depth.width == o.width && o.depth.height == o.height);
     if (k.width != o.width || k.height != o.height || o.skin.size() != n || o.edge_distance.size() != n || !depth_ok) {
-      throw std::invalid_argument("view " + std::to_string(j) + ": observation tile " + std::to_string(o.width) +
-                                  "x" + std::to_string(o.height) + " does not match the tile camera " +
+      throw std::invalid_argument("view " + std::to_string(j) + ": observation tile " + std::to_string(o.width) + "x" +
+                                  std::to_string(o.height) + " does not match the tile camera " +
                                   std::to_string(k.width) + "x" + std::to_string(k.height));
     }
   }
@@ -196,7 +197,8 @@ void EdgeSkinObjective::EvaluateTerms(std::span<const double> params, std::span<
         const EdgeSkinSums& s = sums_[static_cast<size_t>(i) * views + v];
         t.skin += 1.0 - 2.0 * s.skin_and / (s.skin_and + s.skin_or + eps);
         t.edge += static_cast<double>(s.edge_distance) / kEdgeDistanceSteps / (s.rendered_edges + eps);
-        if (observations_[v].depth.width > 0) t.depth += DepthTerm(depth_sums_[static_cast<size_t>(i) * views + v], eps);
+        if (observations_[v].depth.width > 0)
+          t.depth += DepthTerm(depth_sums_[static_cast<size_t>(i) * views + v], eps);
       }
       if (penalty_) t.penalty = penalty_(params.subspan(static_cast<size_t>(i) * dim, dim));
       t.total = t.skin + options_.lambda * t.edge + options_.depth_weight * t.depth + options_.lambda_k * t.penalty;

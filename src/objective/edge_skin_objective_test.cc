@@ -22,7 +22,8 @@ Camera TileCamera(int side) {
 
 // The observation a rendering would give: skin where a skin label is, edges where the
 // rendered classes change (the objective's own rule), their distance transform.
-EdgeSkinObservationTile ObservationOf(const CompositeDecoder& decoder, std::span<const double> params, const Camera& cam) {
+EdgeSkinObservationTile ObservationOf(const CompositeDecoder& decoder, std::span<const double> params,
+                                      const Camera& cam) {
   std::vector<Primitive> prims(decoder.num_primitives());
   decoder.Decode(params, prims);
   const RenderedImages r = RenderImages(prims, cam);
@@ -40,8 +41,8 @@ EdgeSkinObservationTile ObservationOf(const CompositeDecoder& decoder, std::span
 
 TEST(EdgeSkinObjective, TruthScoresZeroAndOffsetsScoreMore) {
   auto hand = std::make_shared<HandDecoder>(HandModel());
-  auto decoder = std::make_shared<CompositeDecoder>(std::vector<std::shared_ptr<const Decoder>>{
-      hand, std::make_shared<ObjectDecoder>(ObjectShape::kEllipsoid)});
+  auto decoder = std::make_shared<CompositeDecoder>(
+      std::vector<std::shared_ptr<const Decoder>>{hand, std::make_shared<ObjectDecoder>(ObjectShape::kEllipsoid)});
   const auto h = HandModel::OpenPalmPose({0, 0, 400});
   std::vector<double> truth(h.begin(), h.end());
   truth.insert(truth.end(), {20, 0, 360, 1, 0, 0, 0, 25, 30, 20});  // an ellipsoid in front of the palm
@@ -121,7 +122,8 @@ EdgeSkinSums ReferenceSums(const TileView& t, const EdgeSkinObservationTile& o, 
       for (auto [nx, ny] : {std::pair{x + 1, y}, std::pair{x, y + 1}}) {
         if (nx >= t.width || ny >= t.height) continue;
         if (cls(nx, ny) != cls(x, y)) edge = true;
-        if (cls(x, y) != 0 && cls(nx, ny) == cls(x, y) && std::abs(depth(x, y) - depth(nx, ny)) > depth_edge_mm + 0.01f) {
+        if (cls(x, y) != 0 && cls(nx, ny) == cls(x, y) &&
+            std::abs(depth(x, y) - depth(nx, ny)) > depth_edge_mm + 0.01f) {
           edge = true;
         }
       }

@@ -16,9 +16,8 @@ std::string FitVerdictOptions::Validate() const {
   return {};
 }
 
-FitQuality MeasureFit(const RenderedImages& rendered, const Image<float>& depth_mm,
-                      const Image<std::uint8_t>& skin, std::span<const std::uint8_t, 256> label_part,
-                      int parts, double clamp_mm) {
+FitQuality MeasureFit(const RenderedImages& rendered, const Image<float>& depth_mm, const Image<std::uint8_t>& skin,
+                      std::span<const std::uint8_t, 256> label_part, int parts, double clamp_mm) {
   const int w = rendered.labels.width(), h = rendered.labels.height();
   if (rendered.depth_mm.width() != w || rendered.depth_mm.height() != h || depth_mm.width() != w ||
       depth_mm.height() != h || skin.width() != w || skin.height() != h) {

@@ -34,7 +34,7 @@ struct Scene {
 
 TEST(FitQuality, CountsExplainedConfirmedAndTheResidual) {
   Scene s;
-  s.Render(4, 16, 4, 16, 510);  // covers the hand exactly, 10 mm behind
+  s.Render(4, 16, 4, 16, 510);   // covers the hand exactly, 10 mm behind
   s.Render(16, 18, 4, 16, 510);  // and two columns of background
   const FitQuality q = s.Measure();
   EXPECT_EQ(q.observed_pixels, 144);

@@ -64,14 +64,12 @@ TEST(AdjacentFingerPenalty, ZeroInOrderAndTheSumOfInversionsOtherwise) {
   // Absolute angles index 0, middle 0.1, ring 0.3, little 0.6 rad: three inversions,
   // 0.1 + 0.2 + 0.3.
   const double absolute[kNumDigits] = {0, 0.0, 0.1, 0.3, 0.6};
-  for (int d = 1; d < kNumDigits; ++d)
-    params[DigitParam(d)] = absolute[d] - spec.digits[d].rest_abduction_rad;
+  for (int d = 1; d < kNumDigits; ++d) params[DigitParam(d)] = absolute[d] - spec.digits[d].rest_abduction_rad;
   EXPECT_NEAR(AdjacentFingerPenalty(model, params), 0.6, 1e-12);
   // Only pairs count, not the order of non-neighbours: index 0.2, middle 0.1, ring 0.15,
   // little 0.05 has one inversion (middle, ring) of 0.05.
   const double one[kNumDigits] = {0, 0.2, 0.1, 0.15, 0.05};
-  for (int d = 1; d < kNumDigits; ++d)
-    params[DigitParam(d)] = one[d] - spec.digits[d].rest_abduction_rad;
+  for (int d = 1; d < kNumDigits; ++d) params[DigitParam(d)] = one[d] - spec.digits[d].rest_abduction_rad;
   EXPECT_NEAR(AdjacentFingerPenalty(model, params), 0.05, 1e-12);
   // The thumb is excluded, and flexion does not enter.
   const double before = AdjacentFingerPenalty(model, params);
@@ -90,8 +88,7 @@ TEST(AdjacentFingerPenalty, MatchesTheDefinitionOnRandomPosesOfBothSides) {
       double reference = 0;
       for (int d = 1; d + 1 < kNumDigits; ++d) {
         const double a = model.scaled_spec().digits[d].rest_abduction_rad + params[DigitParam(d)];
-        const double b =
-            model.scaled_spec().digits[d + 1].rest_abduction_rad + params[DigitParam(d + 1)];
+        const double b = model.scaled_spec().digits[d + 1].rest_abduction_rad + params[DigitParam(d + 1)];
         reference += std::max(0.0, b - a);
       }
       EXPECT_NEAR(AdjacentFingerPenalty(model, params), reference, 1e-12);

@@ -24,8 +24,7 @@ Scene MakeScene(const HandDecoder& decoder, int n, int tile) {
   for (int v = 0; v < 2; ++v) {
     Camera cam;
     if (v == 1) {  // a second camera 400 mm to the side, looking at the hand
-      cam.cam_from_world = Eigen::AngleAxisd(-0.5, Eigen::Vector3d::UnitY()) *
-                           Eigen::Translation3d(-400, 0, 0);
+      cam.cam_from_world = Eigen::AngleAxisd(-0.5, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(-400, 0, 0);
     }
     double box[4];
     EXPECT_TRUE(ProjectedBox(prims, cam, box));

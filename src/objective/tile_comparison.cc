@@ -38,8 +38,7 @@ RowSums CompareRow(const std::uint32_t* __restrict keys, const std::int32_t* __r
 
 }  // namespace
 
-ObservationTile ObservationTile::FromImages(const Image<float>& depth_mm,
-                                            const Image<std::uint8_t>& skin) {
+ObservationTile ObservationTile::FromImages(const Image<float>& depth_mm, const Image<std::uint8_t>& skin) {
   if (depth_mm.width() != skin.width() || depth_mm.height() != skin.height()) {
     throw std::invalid_argument("observation depth and skin images differ in size");
   }
@@ -53,9 +52,9 @@ ObservationTile ObservationTile::FromImages(const Image<float>& depth_mm,
   t.depth_unknown.resize(s.size());
   for (size_t i = 0; i < d.size(); ++i) {
     const float z = d[i];
-    t.depth[i] = std::isfinite(z) && z > 0 ? static_cast<std::int32_t>(
-                                                 std::lround(std::min(z, kMaxKeyDepthMm) * kKeyStepsPerMm))
-                                           : 0;
+    t.depth[i] = std::isfinite(z) && z > 0
+                     ? static_cast<std::int32_t>(std::lround(std::min(z, kMaxKeyDepthMm) * kKeyStepsPerMm))
+                     : 0;
     t.skin[i] = s[i] != 0;
     t.depth_unknown[i] = t.depth[i] == 0 && s[i] >= kHandMaskSeen;
   }
@@ -78,8 +77,7 @@ TileSums& TileSums::operator+=(const TileSums& o) {
   return *this;
 }
 
-TileSums CompareTile(const TileView& rendered, const ObservationTile& observed,
-                     const TileComparisonOptions& options) {
+TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, const TileComparisonOptions& options) {
   if (rendered.width != observed.width || rendered.height != observed.height) {
     throw std::invalid_argument("rendered tile and observation tile differ in size");
   }
@@ -90,9 +88,8 @@ TileSums CompareTile(const TileView& rendered, const ObservationTile& observed,
   for (int y = 0; y < rendered.height; ++y) {
     const size_t offset = static_cast<size_t>(y) * rendered.width;
     const RowSums r = CompareRow(rendered.keys.data() + offset, observed.depth.data() + offset,
-                                 observed.skin.data() + offset, observed.depth_unknown.data() + offset,
-                                 rendered.width, match, clamp,
-                                 options.skin_without_depth_unknown ? 1 : 0);
+                                 observed.skin.data() + offset, observed.depth_unknown.data() + offset, rendered.width,
+                                 match, clamp, options.skin_without_depth_unknown ? 1 : 0);
     diff += r.diff;
     sums.skin_or_matched += r.or_;
     sums.skin_and_matched += r.and_;

@@ -24,8 +24,8 @@ ObservationTile MakeObservation(int w, int h, std::vector<float> depth, std::vec
 TEST(CompareTile, HandMadeTileGivesKnownSums) {
   // 4 pixels: [hand at 500 vs obs 505 skin] [hand at 500 vs obs 600 skin]
   //           [background vs obs 700, no skin] [hand at 800 vs missing obs, no skin]
-  const std::vector<std::uint32_t> keys = {PackDepthLabel(500, 3), PackDepthLabel(500, 3),
-                                           kBackgroundKey, PackDepthLabel(800, 5)};
+  const std::vector<std::uint32_t> keys = {PackDepthLabel(500, 3), PackDepthLabel(500, 3), kBackgroundKey,
+                                           PackDepthLabel(800, 5)};
   const ObservationTile obs = MakeObservation(2, 2, {505, 600, 700, 0}, {1, 1, 0, 0});
   const TileSums s = CompareTile({2, 2, keys}, obs, {});
   // min(|diff|, 40): 5 + 40 + 40 (obs only) + 40 (render only)
@@ -57,8 +57,7 @@ TEST(CompareTile, MatchesAScalarReferenceOnRandomTiles) {
     std::vector<int> skin(w * h);
     for (int i = 0; i < w * h; ++i) {
       const double z = rng.Uniform(400, 600);
-      keys[i] = rng.Uniform() < 0.3 ? kBackgroundKey
-                                    : PackDepthLabel(float(z), rng.Uniform() < 0.9 ? 7 : 0x85);
+      keys[i] = rng.Uniform() < 0.3 ? kBackgroundKey : PackDepthLabel(float(z), rng.Uniform() < 0.9 ? 7 : 0x85);
       depth[i] = rng.Uniform() < 0.2 ? 0.0f : float(z + rng.Normal(0, 20));
       skin[i] = static_cast<int>(rng.UniformInt(3));  // 0 none, 1 the dilation's rim, 2 seen
     }
@@ -105,8 +104,7 @@ TEST(CompareTile, SkinWithoutDepthIsUnknownNotBackground) {
 
 TEST(CompareTile, RejectsMismatchedSizesAndBadOptions) {
   const std::vector<std::uint32_t> keys(4, kBackgroundKey);
-  EXPECT_THROW(CompareTile({2, 2, keys}, MakeObservation(1, 1, {0}, {0}), {}),
-               std::invalid_argument);
+  EXPECT_THROW(CompareTile({2, 2, keys}, MakeObservation(1, 1, {0}, {0}), {}), std::invalid_argument);
   EXPECT_FALSE((TileComparisonOptions{10, 5}.Validate().empty()));
   EXPECT_FALSE((TileComparisonOptions{-1, 40}.Validate().empty()));
   EXPECT_FALSE((TileComparisonOptions{std::nan(""), 40}.Validate().empty()));

@@ -1,8 +1,7 @@
 #include "mbtrack/observe/edge_cues.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace mbtrack {
 

@@ -1,13 +1,12 @@
 #include "mbtrack/observe/hand_segmentation.h"
 
-#include "mbtrack/observe/skin_detector.h"
-
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <vector>
+
+#include "mbtrack/observe/skin_detector.h"
 
 namespace mbtrack {
 namespace {
@@ -42,17 +41,17 @@ std::string HandSegmentationOptions::Validate() const {
   return {};
 }
 
-HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin,
-                             const Camera& camera, std::span<const Eigen::Vector3d> previous_palms_mm,
-                             const HandSegmentationOptions& options, std::span<const WristPlane> previous_wrists) {
+HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin, const Camera& camera,
+                             std::span<const Eigen::Vector3d> previous_palms_mm, const HandSegmentationOptions& options,
+                             std::span<const WristPlane> previous_wrists) {
   if (!previous_wrists.empty() && previous_wrists.size() != previous_palms_mm.size()) {
     throw std::invalid_argument("SegmentHand: one wrist plane per previous palm");
   }
   const int w = depth_mm.width(), h = depth_mm.height();
   if (w != camera.intrinsics.width || h != camera.intrinsics.height) {
     throw std::invalid_argument("depth image is " + std::to_string(w) + "x" + std::to_string(h) +
-                                " but the camera is " + std::to_string(camera.intrinsics.width) +
-                                "x" + std::to_string(camera.intrinsics.height));
+                                " but the camera is " + std::to_string(camera.intrinsics.width) + "x" +
+                                std::to_string(camera.intrinsics.height));
   }
   if (skin && (skin->width() != w || skin->height() != h)) {
     throw std::invalid_argument("skin mask and depth image differ in size");
@@ -81,7 +80,8 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
         break;
       }
       const Eigen::Vector2d uv = camera.ProjectCam(p);
-      const double r = std::max(camera.intrinsics.fx, camera.intrinsics.fy) * options.radius_mm / (p.z() - options.radius_mm);
+      const double r =
+          std::max(camera.intrinsics.fx, camera.intrinsics.fy) * options.radius_mm / (p.z() - options.radius_mm);
       x0 = std::min(x0, static_cast<int>(std::floor(uv.x() - r)) - dilation);
       y0 = std::min(y0, static_cast<int>(std::floor(uv.y() - r)) - dilation);
       x1 = std::max(x1, static_cast<int>(std::ceil(uv.x() + r)) + dilation + 1);

@@ -1,12 +1,10 @@
 #include "mbtrack/observe/hand_selection.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace mbtrack {
@@ -106,21 +104,19 @@ struct Frame {
   const Camera& camera;
   const HandSelectionOptions& options;
   int w, h;
-  int box[4];  // u0, v0, u1, v1 considered (the init box, else the image)
+  int box[4];               // u0, v0, u1, v1 considered (the init box, else the image)
   std::vector<int> labels;  // component per pixel, -1 = none
   std::vector<int> sizes;   // pixels per component
 
-  double PixelArea(float z) const {
-    return static_cast<double>(z) * z / (camera.intrinsics.fx * camera.intrinsics.fy);
-  }
+  double PixelArea(float z) const { return static_cast<double>(z) * z / (camera.intrinsics.fx * camera.intrinsics.fy); }
   double Jump(float z) const { return options.depth_jump_mm * std::max(1.0, z / 750.0); }
 };
 
 // The analysis of one region (a component, or its hand part).
 struct RegionPixels {
-  std::vector<int> index;  // pixel indices
+  std::vector<int> index;               // pixel indices
   std::vector<Eigen::Vector3f> points;  // their 3D points (camera frame, mm), once analysed
-  double area = 0;         // image-plane area, mm^2 (before analysis: of every pixel)
+  double area = 0;                      // image-plane area, mm^2 (before analysis: of every pixel)
   Moments m;
   bool has_wrist = false;
   Eigen::Vector3d wrist_mm = Eigen::Vector3d::Zero();  // where the cut went (surface points' mean)
@@ -284,9 +280,9 @@ bool CutAtWrist(const Frame& f, int component, RegionPixels* r, double* region_l
   double cost[2];
   for (int e = 0; e < 2; ++e) {
     const double continuation = edge_end[e] > 0 ? cont_end[e] / edge_end[e] : 0;
-    cost[e] = n_end[e] > 0 ? z_end[e] / n_end[e] + 300.0 * std::min(1.0, 10 * border_end[e] / n_end[e]) +
-                                 400.0 * continuation
-                           : 1e300;
+    cost[e] = n_end[e] > 0
+                  ? z_end[e] / n_end[e] + 300.0 * std::min(1.0, 10 * border_end[e] / n_end[e]) + 400.0 * continuation
+                  : 1e300;
   }
   const int hand_end = cost[0] <= cost[1] ? 0 : 1;
   // Extent across the axis per bin of s, the distance from the hand's end.
@@ -316,11 +312,13 @@ bool CutAtWrist(const Frame& f, int component, RegionPixels* r, double* region_l
     std::vector<double> grown(bins), closed(bins);
     for (int b = 0; b < bins; ++b) {
       grown[b] = 0;
-      for (int d = std::max(0, b - kHalf); d <= std::min(bins - 1, b + kHalf); ++d) grown[b] = std::max(grown[b], width[d]);
+      for (int d = std::max(0, b - kHalf); d <= std::min(bins - 1, b + kHalf); ++d)
+        grown[b] = std::max(grown[b], width[d]);
     }
     for (int b = 0; b < bins; ++b) {
       closed[b] = 1e300;
-      for (int d = std::max(0, b - kHalf); d <= std::min(bins - 1, b + kHalf); ++d) closed[b] = std::min(closed[b], grown[d]);
+      for (int d = std::max(0, b - kHalf); d <= std::min(bins - 1, b + kHalf); ++d)
+        closed[b] = std::min(closed[b], grown[d]);
     }
     width = std::move(closed);
   }
@@ -453,8 +451,8 @@ HandCandidate Describe(const Frame& f, const RegionPixels& r, int component, dou
     // With the wrist known the palm centre is half a palm from it, towards the hand: closer than
     // the inscribed circle, which slides into closed fingers or a remnant of forearm.
     const Eigen::Vector3d dir = (c.centroid_mm - r.wrist_mm).normalized();
-    c.palm_mm = r.wrist_mm + f.options.wrist_to_palm_mm * dir +
-                f.options.palm_depth_offset_mm * r.wrist_mm.normalized();
+    c.palm_mm =
+        r.wrist_mm + f.options.wrist_to_palm_mm * dir + f.options.palm_depth_offset_mm * r.wrist_mm.normalized();
   }
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(closed, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -542,9 +540,8 @@ std::string HandCandidate::Describe() const {
   std::snprintf(buf, sizeof buf,
                 "score %.3f cut %d pixels %d z %.0f len %.0f width %.0f area %.0f palm_r %.0f thick %.1f solid %.2f "
                 "fingers %d behind %.2f occluded %.2f border %.3f region_len %.0f",
-                score, forearm_cut ? 1 : 0, pixels, median_depth_mm, length_mm, width_mm, area_mm2,
-                palm_radius_mm, thickness_mm, solidity, fingers, behind_fraction, occluder_fraction, border_fraction,
-                region_length_mm);
+                score, forearm_cut ? 1 : 0, pixels, median_depth_mm, length_mm, width_mm, area_mm2, palm_radius_mm,
+                thickness_mm, solidity, fingers, behind_fraction, occluder_fraction, border_fraction, region_length_mm);
   return buf;
 }
 

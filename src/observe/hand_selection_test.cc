@@ -34,7 +34,8 @@ struct Scene {
     }
   }
   void Flat(double z0, const std::function<bool(double, double)>& inside, bool is_skin) {
-    Draw(z0, inside, [z0](double, double) { return z0; }, is_skin);
+    Draw(
+        z0, inside, [z0](double, double) { return z0; }, is_skin);
   }
 };
 
@@ -47,36 +48,51 @@ bool InBox(double x, double y, double x0, double y0, double x1, double y1) {
 // wrist, 80 at the elbow, 250 mm long) going down and back when `forearm`.
 void DrawHand(Scene* s, double cx, double cy, double z, bool forearm) {
   const double top = cy - 48, bottom = cy + 48;
-  s->Flat(z, [=](double x, double y) { return InBox(x, y, cx - 42, top, cx + 42, bottom); }, true);
+  s->Flat(
+      z, [=](double x, double y) { return InBox(x, y, cx - 42, top, cx + 42, bottom); }, true);
   const double finger_x[4] = {-31, -11, 9, 29}, finger_len[4] = {70, 85, 80, 62};
   for (int f = 0; f < 4; ++f) {
-    s->Flat(z, [=](double x, double y) {
-      return InBox(x, y, cx + finger_x[f] - 8.5, top - finger_len[f], cx + finger_x[f] + 8.5, top + 1);
-    }, true);
+    s->Flat(
+        z,
+        [=](double x, double y) {
+          return InBox(x, y, cx + finger_x[f] - 8.5, top - finger_len[f], cx + finger_x[f] + 8.5, top + 1);
+        },
+        true);
   }
-  s->Flat(z, [=](double x, double y) { return InBox(x, y, cx + 42, cy - 5, cx + 95, cy + 13); }, true);  // thumb
+  s->Flat(
+      z, [=](double x, double y) { return InBox(x, y, cx + 42, cy - 5, cx + 95, cy + 13); }, true);  // thumb
   if (forearm) {
     const double back = std::tan(35 * 3.14159265 / 180);  // mm of depth per mm down
-    s->Draw(z, [=](double x, double y) {
-      if (y < bottom - 2 || y > bottom + 250 * std::cos(0.61)) return false;
-      const double half = 29 + 11 * (y - bottom) / 205;
-      return std::abs(x - cx) <= half;
-    }, [=](double, double y) { return z + std::max(0.0, y - bottom) * back; }, true);
+    s->Draw(
+        z,
+        [=](double x, double y) {
+          if (y < bottom - 2 || y > bottom + 250 * std::cos(0.61)) return false;
+          const double half = 29 + 11 * (y - bottom) / 205;
+          return std::abs(x - cx) <= half;
+        },
+        [=](double, double y) { return z + std::max(0.0, y - bottom) * back; }, true);
   }
 }
 
 // A face (ellipse 150 x 200 mm, an ellipsoidal bump 90 mm deep), a neck and a torso (clothes).
 void DrawPerson(Scene* s, double fx, double fy, double fz) {
-  s->Draw(fz, [=](double x, double y) {
-    const double a = (x - fx) / 75, b = (y - fy) / 100;
-    return a * a + b * b <= 1;
-  }, [=](double x, double y) {
-    const double a = (x - fx) / 75, b = (y - fy) / 100;
-    return fz + 90 - 90 * std::sqrt(std::max(0.0, 1 - a * a - b * b));
-  }, true);
-  s->Flat(fz + 50, [=](double x, double y) { return InBox(x, y, fx - 55, fy + 60, fx + 55, fy + 190); }, true);
-  s->Flat(fz + 70, [=](double x, double y) { return InBox(x, y, fx - 190, fy + 180, fx + 190, fy + 900); }, false);
-  s->Flat(fz + 1200, [](double, double) { return true; }, false);  // the wall
+  s->Draw(
+      fz,
+      [=](double x, double y) {
+        const double a = (x - fx) / 75, b = (y - fy) / 100;
+        return a * a + b * b <= 1;
+      },
+      [=](double x, double y) {
+        const double a = (x - fx) / 75, b = (y - fy) / 100;
+        return fz + 90 - 90 * std::sqrt(std::max(0.0, 1 - a * a - b * b));
+      },
+      true);
+  s->Flat(
+      fz + 50, [=](double x, double y) { return InBox(x, y, fx - 55, fy + 60, fx + 55, fy + 190); }, true);
+  s->Flat(
+      fz + 70, [=](double x, double y) { return InBox(x, y, fx - 190, fy + 180, fx + 190, fy + 900); }, false);
+  s->Flat(
+      fz + 1200, [](double, double) { return true; }, false);  // the wall
 }
 
 TEST(HandSelection, ChoosesTheHandInFrontOfTheFaceAndCutsTheForearm) {

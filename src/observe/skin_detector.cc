@@ -1,9 +1,8 @@
 #include "mbtrack/observe/skin_detector.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <vector>
 
@@ -134,8 +133,7 @@ Image<std::uint8_t> DilateDisc(const Image<std::uint8_t>& mask, int radius_px) {
   const cv::Mat binary = View(mask) != 0;  // 0/255
   cv::Mat dilated;
   if (radius_px > 0) {
-    const cv::Mat disc = cv::getStructuringElement(
-        cv::MORPH_ELLIPSE, cv::Size(2 * radius_px + 1, 2 * radius_px + 1));
+    const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius_px + 1, 2 * radius_px + 1));
     cv::dilate(binary, dilated, disc);
   } else {
     dilated = binary;
@@ -145,8 +143,7 @@ Image<std::uint8_t> DilateDisc(const Image<std::uint8_t>& mask, int radius_px) {
   return out;
 }
 
-Image<std::uint8_t> DetectSkin(const SkinModel& model, const Image<Rgb8>& rgb,
-                               const SkinDetectorOptions& o) {
+Image<std::uint8_t> DetectSkin(const SkinModel& model, const Image<Rgb8>& rgb, const SkinDetectorOptions& o) {
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   // The levels and one labelling stand for SkinProbability, HysteresisThreshold and
   // KeepLargestBlobs (identical masks, a third of the time: bench/skin_benchmark.cc).

@@ -112,9 +112,9 @@ void SkinModel::Levels(std::span<const Rgb8> in, int min_luma, double t_min, dou
 
 void SkinHistograms::Add(const Image<Rgb8>& image, const Image<std::uint8_t>& mask) {
   if (image.width() != mask.width() || image.height() != mask.height()) {
-    throw std::invalid_argument("image is " + std::to_string(image.width()) + "x" +
-                                std::to_string(image.height()) + " but its mask is " +
-                                std::to_string(mask.width()) + "x" + std::to_string(mask.height()));
+    throw std::invalid_argument("image is " + std::to_string(image.width()) + "x" + std::to_string(image.height()) +
+                                " but its mask is " + std::to_string(mask.width()) + "x" +
+                                std::to_string(mask.height()));
   }
   const auto px = image.pixels();
   const auto m = mask.pixels();
@@ -152,12 +152,12 @@ std::string SkinTrainOptions::Validate() const {
   return {};
 }
 
-SkinModel TrainSkinModel(std::span<const Image<Rgb8>> images,
-                         std::span<const Image<std::uint8_t>> masks, const SkinTrainOptions& o) {
+SkinModel TrainSkinModel(std::span<const Image<Rgb8>> images, std::span<const Image<std::uint8_t>> masks,
+                         const SkinTrainOptions& o) {
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (images.size() != masks.size()) {
-    throw std::invalid_argument("need one mask per image, got " + std::to_string(images.size()) +
-                                " images and " + std::to_string(masks.size()) + " masks");
+    throw std::invalid_argument("need one mask per image, got " + std::to_string(images.size()) + " images and " +
+                                std::to_string(masks.size()) + " masks");
   }
   SkinHistograms h = SkinHistograms::Empty(o.bins);
   for (size_t i = 0; i < images.size(); ++i) {

@@ -14,8 +14,7 @@ Rgb8 Scaled(const Rgb8& c, double k) {
 }
 
 // Typical skin tones from light to dark (Fitzpatrick types I-VI, sRGB of lit skin).
-const Rgb8 kSkinTones[] = {{241, 194, 167}, {224, 172, 138}, {198, 134, 99},
-                           {141, 85, 54},   {92, 58, 40}};
+const Rgb8 kSkinTones[] = {{241, 194, 167}, {224, 172, 138}, {198, 134, 99}, {141, 85, 54}, {92, 58, 40}};
 
 TEST(SkinModel, ChrominanceIsIntensityNormalised) {
   const auto grey = Chrominance({100, 100, 100});
@@ -52,9 +51,8 @@ TEST(SkinModel, DefaultModelAcceptsSkinTonesUnderShadingAndRejectsSceneColours) 
       EXPECT_GT(m.Probability(c), 0.5) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
     }
   }
-  const Rgb8 non_skin[] = {{128, 128, 128}, {110, 120, 140}, {90, 90, 95},  {240, 240, 235},
-                           {200, 40, 40},   {60, 140, 60},   {40, 60, 160}, {220, 200, 60},
-                           {230, 140, 40},  {20, 20, 20}};
+  const Rgb8 non_skin[] = {{128, 128, 128}, {110, 120, 140}, {90, 90, 95},   {240, 240, 235}, {200, 40, 40},
+                           {60, 140, 60},   {40, 60, 160},   {220, 200, 60}, {230, 140, 40},  {20, 20, 20}};
   for (const Rgb8& c : non_skin) {
     EXPECT_LT(m.Probability(c), 0.15) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
   }
@@ -88,12 +86,9 @@ TEST(SkinModel, BadInputIsRejected) {
   Image<Rgb8> img(4, 4);
   Image<std::uint8_t> small(3, 4, 1), none(4, 4, 0), all(4, 4, 1);
   const Image<Rgb8> images[] = {img};
-  EXPECT_THROW(TrainSkinModel(images, std::span<const Image<std::uint8_t>>(&small, 1), {}),
-               std::invalid_argument);
-  EXPECT_THROW(TrainSkinModel(images, std::span<const Image<std::uint8_t>>(&none, 1), {}),
-               std::invalid_argument);
-  EXPECT_THROW(TrainSkinModel(images, std::span<const Image<std::uint8_t>>(&all, 1), {}),
-               std::invalid_argument);
+  EXPECT_THROW(TrainSkinModel(images, std::span<const Image<std::uint8_t>>(&small, 1), {}), std::invalid_argument);
+  EXPECT_THROW(TrainSkinModel(images, std::span<const Image<std::uint8_t>>(&none, 1), {}), std::invalid_argument);
+  EXPECT_THROW(TrainSkinModel(images, std::span<const Image<std::uint8_t>>(&all, 1), {}), std::invalid_argument);
   EXPECT_THROW(TrainSkinModel(images, {}, {}), std::invalid_argument);
   SkinTrainOptions bad;
   bad.bins = 1;

@@ -40,8 +40,7 @@ void BuildTrial(std::span<const double> population, int n, int i, double f, cons
   const int r2 = DrawIndexExcept(rng, n, {i, r1});
   const int r3 = DrawIndexExcept(rng, n, {i, r1, r2});
   const size_t forced = rng->UniformInt(d);
-  const std::span<const double> target = Candidate(population, i, d),
-                                base = Candidate(population, r1, d),
+  const std::span<const double> target = Candidate(population, i, d), base = Candidate(population, r1, d),
                                 a = Candidate(population, r2, d), b = Candidate(population, r3, d);
   for (size_t j = 0; j < d; ++j) {
     const bool take_mutant = rng->Uniform() < options.cr || j == forced;
@@ -100,10 +99,9 @@ OptimizeSummary MinimizeDifferentialEvolution(BatchObjective& objective, const B
   }
 
   Rng rng(options.seed);
-  std::vector<double> population = options.initial_population.empty()
-                                       ? UniformPopulation(bounds, n, &rng)
-                                       : options.initial_population;  // (n x d)
-  std::vector<double> scores(n);                                      // (n)
+  std::vector<double> population =
+      options.initial_population.empty() ? UniformPopulation(bounds, n, &rng) : options.initial_population;  // (n x d)
+  std::vector<double> scores(n);                                                                             // (n)
   objective.Evaluate(population, scores);
   SanitizeScores(scores);
 
@@ -142,9 +140,8 @@ OptimizeSummary MinimizeDifferentialEvolution(BatchObjective& objective, const B
   std::vector<double> trials(static_cast<size_t>(batch) * d);
   std::vector<double> trial_scores(batch);
   for (int generation = 1; generation < options.generations; ++generation) {
-    const double f = options.dither > 0.0
-                         ? rng.Uniform(options.f - options.dither, options.f + options.dither)
-                         : options.f;
+    const double f =
+        options.dither > 0.0 ? rng.Uniform(options.f - options.dither, options.f + options.dither) : options.f;
     if (options.variant == DeVariant::kSerial) {
       for (int i = 0; i < n; ++i) {
         BuildTrial(population, n, i, f, bounds, options, &rng, trials);

@@ -18,8 +18,7 @@ namespace {
 // Scores each candidate with `fn` and records the batch sizes it was asked for.
 class CountingObjective : public BatchObjective {
  public:
-  CountingObjective(int dim, std::function<double(std::span<const double>)> fn)
-      : dim_(dim), fn_(std::move(fn)) {}
+  CountingObjective(int dim, std::function<double(std::span<const double>)> fn) : dim_(dim), fn_(std::move(fn)) {}
   int dim() const override { return dim_; }
   void Evaluate(std::span<const double> params, std::span<double> scores) override {
     batch_sizes.push_back(static_cast<int>(scores.size()));
@@ -59,18 +58,14 @@ TEST(DeOptionsTest, InvalidOptionsGiveClearMessages) {
     return options.Validate();
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(message([](DeOptions& o) { o.population = -1; }),
-            "de: population must be at least 4 (got -1)");
-  EXPECT_EQ(message([](DeOptions& o) { o.population = 3; }),
-            "de: population must be at least 4 (got 3)");
-  EXPECT_EQ(message([](DeOptions& o) { o.generations = 0; }),
-            "de: generations must be at least 1 (got 0)");
+  EXPECT_EQ(message([](DeOptions& o) { o.population = -1; }), "de: population must be at least 4 (got -1)");
+  EXPECT_EQ(message([](DeOptions& o) { o.population = 3; }), "de: population must be at least 4 (got 3)");
+  EXPECT_EQ(message([](DeOptions& o) { o.generations = 0; }), "de: generations must be at least 1 (got 0)");
   EXPECT_EQ(message([](DeOptions& o) { o.cr = 1.5; }), "de: cr must be in [0, 1] (got 1.500000)");
   EXPECT_EQ(message([](DeOptions& o) { o.cr = -0.1; }), "de: cr must be in [0, 1] (got -0.100000)");
   EXPECT_EQ(message([&](DeOptions& o) { o.cr = nan; }), "de: cr must be in [0, 1] (got nan)");
   EXPECT_EQ(message([&](DeOptions& o) { o.f = nan; }), "de: f must be finite (got nan)");
-  EXPECT_EQ(message([](DeOptions& o) { o.dither = -1.0; }),
-            "de: dither must be finite and >= 0 (got -1.000000)");
+  EXPECT_EQ(message([](DeOptions& o) { o.dither = -1.0; }), "de: dither must be finite and >= 0 (got -1.000000)");
 }
 
 TEST(DeTest, InvalidProblemThrowsWithMessage) {
@@ -89,16 +84,13 @@ TEST(DeTest, InvalidProblemThrowsWithMessage) {
             "bounds: dimension 1 has an invalid range [2.000000, 1.000000]");
   EXPECT_EQ(error(Bounds{{0.0, std::nan("")}, {1.0, 1.0}}, good),
             "bounds: dimension 1 has an invalid range [nan, 1.000000]");
-  EXPECT_EQ(error(Bounds::Uniform(3, -1.0, 1.0), good),
-            "objective has dimension 2 but bounds have 3");
+  EXPECT_EQ(error(Bounds::Uniform(3, -1.0, 1.0), good), "objective has dimension 2 but bounds have 3");
   DeOptions bad = good;
   bad.population = -5;
-  EXPECT_EQ(error(Bounds::Uniform(2, -1.0, 1.0), bad),
-            "de: population must be at least 4 (got -5)");
+  EXPECT_EQ(error(Bounds::Uniform(2, -1.0, 1.0), bad), "de: population must be at least 4 (got -5)");
   bad = good;
   bad.initial_population = {0.0, 0.0};
-  EXPECT_EQ(error(Bounds::Uniform(2, -1.0, 1.0), bad),
-            "de: initial_population has 2 values, expected 8 x 2");
+  EXPECT_EQ(error(Bounds::Uniform(2, -1.0, 1.0), bad), "de: initial_population has 2 values, expected 8 x 2");
   bad.initial_population.assign(16, 0.0);
   bad.initial_population[5] = 3.0;
   EXPECT_EQ(error(Bounds::Uniform(2, -1.0, 1.0), bad),
@@ -125,8 +117,8 @@ TEST_P(DeConvergenceTest, ReachesNearTheOptimumForSeveralSeeds) {
   TestFunctionObjective objective(c.function, dim);
   std::vector<double> finals;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    const OptimizeSummary summary = MinimizeDifferentialEvolution(
-        objective, StandardBounds(c.function, dim), Options(c.variant, 40, 300, seed));
+    const OptimizeSummary summary =
+        MinimizeDifferentialEvolution(objective, StandardBounds(c.function, dim), Options(c.variant, 40, 300, seed));
     EXPECT_LT(summary.best_score, c.worst_tolerance)
         << TestFunctionName(c.function) << " seed " << seed << ": " << summary.OneLine();
     finals.push_back(summary.best_score);
@@ -135,26 +127,25 @@ TEST_P(DeConvergenceTest, ReachesNearTheOptimumForSeveralSeeds) {
   EXPECT_LT(finals[finals.size() / 2], c.median_tolerance) << TestFunctionName(c.function);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Functions, DeConvergenceTest,
-    ::testing::Values(ConvergenceCase{TestFunction::kSphere, DeVariant::kSerial, 1e-12, 1e-12},
-                      ConvergenceCase{TestFunction::kSphere, DeVariant::kParallel, 1e-12, 1e-12},
-                      ConvergenceCase{TestFunction::kRosenbrock, DeVariant::kSerial, 1e-3, 4.5},
-                      ConvergenceCase{TestFunction::kRosenbrock, DeVariant::kParallel, 1e-3, 4.5},
-                      ConvergenceCase{TestFunction::kRastrigin, DeVariant::kSerial, 1.5, 3.0},
-                      ConvergenceCase{TestFunction::kRastrigin, DeVariant::kParallel, 1.5, 3.0},
-                      ConvergenceCase{TestFunction::kAckley, DeVariant::kSerial, 1e-5, 1e-5},
-                      ConvergenceCase{TestFunction::kAckley, DeVariant::kParallel, 1e-5, 1e-5}),
-    [](const ::testing::TestParamInfo<ConvergenceCase>& param) {
-      return std::string(TestFunctionName(param.param.function)) +
-             (param.param.variant == DeVariant::kSerial ? "_serial" : "_parallel");
-    });
+INSTANTIATE_TEST_SUITE_P(Functions, DeConvergenceTest,
+                         ::testing::Values(ConvergenceCase{TestFunction::kSphere, DeVariant::kSerial, 1e-12, 1e-12},
+                                           ConvergenceCase{TestFunction::kSphere, DeVariant::kParallel, 1e-12, 1e-12},
+                                           ConvergenceCase{TestFunction::kRosenbrock, DeVariant::kSerial, 1e-3, 4.5},
+                                           ConvergenceCase{TestFunction::kRosenbrock, DeVariant::kParallel, 1e-3, 4.5},
+                                           ConvergenceCase{TestFunction::kRastrigin, DeVariant::kSerial, 1.5, 3.0},
+                                           ConvergenceCase{TestFunction::kRastrigin, DeVariant::kParallel, 1.5, 3.0},
+                                           ConvergenceCase{TestFunction::kAckley, DeVariant::kSerial, 1e-5, 1e-5},
+                                           ConvergenceCase{TestFunction::kAckley, DeVariant::kParallel, 1e-5, 1e-5}),
+                         [](const ::testing::TestParamInfo<ConvergenceCase>& param) {
+                           return std::string(TestFunctionName(param.param.function)) +
+                                  (param.param.variant == DeVariant::kSerial ? "_serial" : "_parallel");
+                         });
 
 TEST(DeTest, SummaryAndEvaluationCounts) {
   for (DeVariant variant : {DeVariant::kSerial, DeVariant::kParallel}) {
     CountingObjective objective(3, [](std::span<const double> x) { return x[0] * x[0]; });
-    const OptimizeSummary summary = MinimizeDifferentialEvolution(
-        objective, Bounds::Uniform(3, -1.0, 1.0), Options(variant, 10, 7, 3));
+    const OptimizeSummary summary =
+        MinimizeDifferentialEvolution(objective, Bounds::Uniform(3, -1.0, 1.0), Options(variant, 10, 7, 3));
     EXPECT_EQ(summary.evaluations, 70);
     EXPECT_EQ(summary.generations, 7);
     ASSERT_EQ(summary.best_per_generation.size(), 7u);
@@ -173,8 +164,7 @@ TEST(DeTest, SummaryAndEvaluationCounts) {
                                             }()
                                           : std::vector<int>(7, 10);
     EXPECT_EQ(objective.batch_sizes, expected);
-    EXPECT_NE(summary.OneLine().find("after 70 evaluations (7 generations"), std::string::npos)
-        << summary.OneLine();
+    EXPECT_NE(summary.OneLine().find("after 70 evaluations (7 generations"), std::string::npos) << summary.OneLine();
   }
 }
 
@@ -189,8 +179,8 @@ TEST(DeTest, SameSeedSameLogAnyThreadCount) {
       log.push_back(report.best_score);
       log.insert(log.end(), report.positions.begin(), report.positions.end());
     };
-    const OptimizeSummary summary = MinimizeDifferentialEvolution(
-        objective, StandardBounds(TestFunction::kRastrigin, dim), options);
+    const OptimizeSummary summary =
+        MinimizeDifferentialEvolution(objective, StandardBounds(TestFunction::kRastrigin, dim), options);
     log.insert(log.end(), summary.best.begin(), summary.best.end());
     return log;
   };
@@ -224,11 +214,9 @@ TEST(DeTest, InitialPopulationIsUsedAndItsBestKept) {
   for (int j = 0; j < dim; ++j) options.initial_population[2 * dim + j] = 0.0;  // the optimum
   std::vector<double> first_positions;
   options.on_generation = [&](const GenerationReport& report) {
-    if (report.generation == 0)
-      first_positions.assign(report.positions.begin(), report.positions.end());
+    if (report.generation == 0) first_positions.assign(report.positions.begin(), report.positions.end());
   };
-  const OptimizeSummary summary =
-      MinimizeDifferentialEvolution(objective, Bounds::Uniform(dim, -1.0, 1.0), options);
+  const OptimizeSummary summary = MinimizeDifferentialEvolution(objective, Bounds::Uniform(dim, -1.0, 1.0), options);
   EXPECT_EQ(first_positions, options.initial_population);
   EXPECT_EQ(summary.best_per_generation[0], 0.0);
   EXPECT_EQ(summary.best_score, 0.0);
@@ -238,19 +226,16 @@ TEST(DeTest, InitialPopulationIsUsedAndItsBestKept) {
 TEST(DeTest, EveryBoundPolicyStaysInTheBox) {
   // The unconstrained minimum (3, 3) lies outside the box, so mutation keeps pushing out.
   const Bounds bounds{{-1.0, 0.0}, {1.0, 2.0}};
-  for (DeBoundPolicy policy :
-       {DeBoundPolicy::kClamp, DeBoundPolicy::kReflect, DeBoundPolicy::kResample}) {
-    CountingObjective objective(2, [](std::span<const double> x) {
-      return (x[0] - 3.0) * (x[0] - 3.0) + (x[1] - 3.0) * (x[1] - 3.0);
-    });
+  for (DeBoundPolicy policy : {DeBoundPolicy::kClamp, DeBoundPolicy::kReflect, DeBoundPolicy::kResample}) {
+    CountingObjective objective(
+        2, [](std::span<const double> x) { return (x[0] - 3.0) * (x[0] - 3.0) + (x[1] - 3.0) * (x[1] - 3.0); });
     DeOptions options = Options(DeVariant::kParallel, 16, 60, 2);
     options.bound_policy = policy;
     bool inside = true;
     options.on_generation = [&](const GenerationReport& report) {
       for (size_t k = 0; k < report.positions.size(); ++k) {
         const int j = static_cast<int>(k % 2);
-        inside = inside && report.positions[k] >= bounds.lower[j] &&
-                 report.positions[k] <= bounds.upper[j];
+        inside = inside && report.positions[k] >= bounds.lower[j] && report.positions[k] <= bounds.upper[j];
       }
     };
     const OptimizeSummary summary = MinimizeDifferentialEvolution(objective, bounds, options);
@@ -268,8 +253,8 @@ TEST(DeTest, NanScoresNeverWin) {
   CountingObjective objective(2, [](std::span<const double> x) {
     return x[0] < 0.5 ? std::numeric_limits<double>::quiet_NaN() : x[0] * x[0] + x[1] * x[1];
   });
-  const OptimizeSummary summary = MinimizeDifferentialEvolution(
-      objective, Bounds::Uniform(2, -1.0, 1.0), Options(DeVariant::kSerial, 12, 40, 4));
+  const OptimizeSummary summary =
+      MinimizeDifferentialEvolution(objective, Bounds::Uniform(2, -1.0, 1.0), Options(DeVariant::kSerial, 12, 40, 4));
   EXPECT_GE(summary.best[0], 0.5);
   EXPECT_NEAR(summary.best_score, 0.25, 0.01);
 }

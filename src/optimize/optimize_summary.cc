@@ -14,9 +14,8 @@ std::string Format(const char* format, double value) {
 }  // namespace
 
 std::string OptimizeSummary::OneLine() const {
-  return method + ": best " + Format("%.6g", best_score) + " after " + std::to_string(evaluations) +
-         " evaluations (" + std::to_string(generations) + " generations, " +
-         Format("%.3f", seconds) + " s)";
+  return method + ": best " + Format("%.6g", best_score) + " after " + std::to_string(evaluations) + " evaluations (" +
+         std::to_string(generations) + " generations, " + Format("%.3f", seconds) + " s)";
 }
 
 std::string OptimizeSummary::FullReport() const {

@@ -17,14 +17,12 @@ namespace {
 void CheckAgainstProblem(const PsoOptions& options, const Bounds& bounds) {
   for (int dim : options.randomize_dims) {
     if (dim >= bounds.dim()) {
-      throw std::invalid_argument("pso: randomize_dims holds " + std::to_string(dim) +
-                                  ", but the problem has " + std::to_string(bounds.dim()) +
-                                  " dimensions");
+      throw std::invalid_argument("pso: randomize_dims holds " + std::to_string(dim) + ", but the problem has " +
+                                  std::to_string(bounds.dim()) + " dimensions");
     }
   }
   if (!options.initial_population.empty()) {
-    const std::string message =
-        ValidatePopulation(options.initial_population, options.particles, bounds);
+    const std::string message = ValidatePopulation(options.initial_population, options.particles, bounds);
     if (!message.empty()) throw std::invalid_argument("pso: initial_" + message);
   }
 }
@@ -39,19 +37,16 @@ std::string PsoOptions::Validate() const {
     return "pso: generations must be at least 1 (got " + std::to_string(generations) + ")";
   }
   if (!(c1 >= 0.0) || !(c2 >= 0.0) || !std::isfinite(c1) || !std::isfinite(c2)) {
-    return "pso: c1 and c2 must be finite and >= 0 (got " + std::to_string(c1) + ", " +
-           std::to_string(c2) + ")";
+    return "pso: c1 and c2 must be finite and >= 0 (got " + std::to_string(c1) + ", " + std::to_string(c2) + ")";
   }
   if (!(c1 + c2 > 4.0)) {
-    return "pso: c1 + c2 must exceed 4 for the constriction factor (got " +
-           std::to_string(c1 + c2) + ")";
+    return "pso: c1 + c2 must exceed 4 for the constriction factor (got " + std::to_string(c1 + c2) + ")";
   }
   if (randomize_every < 0) {
     return "pso: randomize_every must be >= 0 (got " + std::to_string(randomize_every) + ")";
   }
   if (!(randomize_fraction >= 0.0 && randomize_fraction <= 1.0)) {
-    return "pso: randomize_fraction must be in [0, 1] (got " + std::to_string(randomize_fraction) +
-           ")";
+    return "pso: randomize_fraction must be in [0, 1] (got " + std::to_string(randomize_fraction) + ")";
   }
   for (int dim : randomize_dims) {
     if (dim < 0) return "pso: randomize_dims must be >= 0 (got " + std::to_string(dim) + ")";
@@ -64,8 +59,7 @@ double ConstrictionFactor(double c1, double c2) {
   return 2.0 / std::abs(2.0 - psi - std::sqrt(psi * psi - 4.0 * psi));
 }
 
-OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& bounds,
-                                      const PsoOptions& options) {
+OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& bounds, const PsoOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CheckProblem(objective, bounds);
   if (std::string message = options.Validate(); !message.empty()) {
@@ -77,11 +71,10 @@ OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& b
   const double w = ConstrictionFactor(options.c1, options.c2);
 
   Rng rng(options.seed);
-  std::vector<double> x = options.initial_population.empty()
-                              ? UniformPopulation(bounds, n, &rng)
-                              : options.initial_population;  // positions (n x d)
-  std::vector<double> v(x.size(), 0.0);                      // velocities (n x d)
-  std::vector<double> scores(n);                             // scores of x (n)
+  std::vector<double> x = options.initial_population.empty() ? UniformPopulation(bounds, n, &rng)
+                                                             : options.initial_population;  // positions (n x d)
+  std::vector<double> v(x.size(), 0.0);                                                     // velocities (n x d)
+  std::vector<double> scores(n);                                                            // scores of x (n)
   objective.Evaluate(x, scores);
   SanitizeScores(scores);
   std::vector<double> p = x;              // personal best positions (n x d)
@@ -95,11 +88,8 @@ OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& b
   auto end_generation = [&](int generation) {
     summary.best_per_generation.push_back(p_scores[g]);
     if (options.on_generation) {
-      options.on_generation({.generation = generation,
-                             .best_score = p_scores[g],
-                             .positions = x,
-                             .scores = scores,
-                             .velocities = v});
+      options.on_generation(
+          {.generation = generation, .best_score = p_scores[g], .positions = x, .scores = scores, .velocities = v});
     }
   };
   end_generation(0);
@@ -113,8 +103,7 @@ OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& b
       const std::span<const double> own_best = Candidate(p, i, d);
       for (size_t j = 0; j < d; ++j) {
         const double r1 = rng.Uniform(), r2 = rng.Uniform();
-        vi[j] = w * (vi[j] + options.c1 * r1 * (own_best[j] - xi[j]) +
-                     options.c2 * r2 * (swarm_best[j] - xi[j]));
+        vi[j] = w * (vi[j] + options.c1 * r1 * (own_best[j] - xi[j]) + options.c2 * r2 * (swarm_best[j] - xi[j]));
         const double moved = xi[j] + vi[j];
         const double lo = bounds.lower[j], hi = bounds.upper[j];
         if (moved >= lo && moved <= hi) {

@@ -19,8 +19,7 @@ namespace {
 // Scores each candidate with `fn` and records the batch sizes it was asked for.
 class CountingObjective : public BatchObjective {
  public:
-  CountingObjective(int dim, std::function<double(std::span<const double>)> fn)
-      : dim_(dim), fn_(std::move(fn)) {}
+  CountingObjective(int dim, std::function<double(std::span<const double>)> fn) : dim_(dim), fn_(std::move(fn)) {}
   int dim() const override { return dim_; }
   void Evaluate(std::span<const double> params, std::span<double> scores) override {
     batch_sizes.push_back(static_cast<int>(scores.size()));
@@ -68,22 +67,15 @@ TEST(PsoOptionsTest, InvalidOptionsGiveClearMessages) {
     return options.Validate();
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(message([](PsoOptions& o) { o.particles = -3; }),
-            "pso: particles must be at least 1 (got -3)");
-  EXPECT_EQ(message([](PsoOptions& o) { o.generations = 0; }),
-            "pso: generations must be at least 1 (got 0)");
+  EXPECT_EQ(message([](PsoOptions& o) { o.particles = -3; }), "pso: particles must be at least 1 (got -3)");
+  EXPECT_EQ(message([](PsoOptions& o) { o.generations = 0; }), "pso: generations must be at least 1 (got 0)");
   EXPECT_EQ(message([](PsoOptions& o) { o.c1 = 2.0, o.c2 = 2.0; }),
             "pso: c1 + c2 must exceed 4 for the constriction factor (got 4.000000)");
-  EXPECT_EQ(message([&](PsoOptions& o) { o.c1 = nan; }),
-            "pso: c1 and c2 must be finite and >= 0 (got nan, 1.300000)");
-  EXPECT_EQ(message([](PsoOptions& o) { o.randomize_every = -1; }),
-            "pso: randomize_every must be >= 0 (got -1)");
+  EXPECT_EQ(message([&](PsoOptions& o) { o.c1 = nan; }), "pso: c1 and c2 must be finite and >= 0 (got nan, 1.300000)");
+  EXPECT_EQ(message([](PsoOptions& o) { o.randomize_every = -1; }), "pso: randomize_every must be >= 0 (got -1)");
   EXPECT_EQ(message([](PsoOptions& o) { o.randomize_fraction = 1.5; }),
             "pso: randomize_fraction must be in [0, 1] (got 1.500000)");
-  EXPECT_EQ(message([](PsoOptions& o) {
-              o.randomize_dims = {2, -1};
-            }),
-            "pso: randomize_dims must be >= 0 (got -1)");
+  EXPECT_EQ(message([](PsoOptions& o) { o.randomize_dims = {2, -1}; }), "pso: randomize_dims must be >= 0 (got -1)");
 }
 
 TEST(PsoTest, InvalidProblemThrowsWithMessage) {
@@ -132,8 +124,7 @@ TEST_P(PsoConvergenceTest, ReachesNearTheOptimumForSeveralSeeds) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     PsoOptions options = Options(40, 300, seed);
     options.bound_policy = c.policy;
-    const OptimizeSummary summary =
-        MinimizeParticleSwarm(objective, StandardBounds(c.function, dim), options);
+    const OptimizeSummary summary = MinimizeParticleSwarm(objective, StandardBounds(c.function, dim), options);
     EXPECT_LT(summary.best_score, c.worst_tolerance)
         << TestFunctionName(c.function) << " seed " << seed << ": " << summary.OneLine();
     finals.push_back(summary.best_score);
@@ -144,19 +135,17 @@ TEST_P(PsoConvergenceTest, ReachesNearTheOptimumForSeveralSeeds) {
 
 INSTANTIATE_TEST_SUITE_P(
     Functions, PsoConvergenceTest,
-    ::testing::Values(
-        ConvergenceCase{TestFunction::kSphere, PsoBoundPolicy::kNearestPoint, 1e-12, 1e-12},
-        ConvergenceCase{TestFunction::kSphere, PsoBoundPolicy::kZeroVelocity, 1e-12, 1e-12},
-        ConvergenceCase{TestFunction::kRosenbrock, PsoBoundPolicy::kNearestPoint, 1.0, 5.0},
-        ConvergenceCase{TestFunction::kRosenbrock, PsoBoundPolicy::kZeroVelocity, 1.0, 5.0},
-        ConvergenceCase{TestFunction::kRastrigin, PsoBoundPolicy::kNearestPoint, 1.5, 2.0},
-        ConvergenceCase{TestFunction::kRastrigin, PsoBoundPolicy::kZeroVelocity, 1.5, 2.0},
-        ConvergenceCase{TestFunction::kAckley, PsoBoundPolicy::kNearestPoint, 1e-6, 1e-6},
-        ConvergenceCase{TestFunction::kAckley, PsoBoundPolicy::kZeroVelocity, 1e-6, 1e-6}),
+    ::testing::Values(ConvergenceCase{TestFunction::kSphere, PsoBoundPolicy::kNearestPoint, 1e-12, 1e-12},
+                      ConvergenceCase{TestFunction::kSphere, PsoBoundPolicy::kZeroVelocity, 1e-12, 1e-12},
+                      ConvergenceCase{TestFunction::kRosenbrock, PsoBoundPolicy::kNearestPoint, 1.0, 5.0},
+                      ConvergenceCase{TestFunction::kRosenbrock, PsoBoundPolicy::kZeroVelocity, 1.0, 5.0},
+                      ConvergenceCase{TestFunction::kRastrigin, PsoBoundPolicy::kNearestPoint, 1.5, 2.0},
+                      ConvergenceCase{TestFunction::kRastrigin, PsoBoundPolicy::kZeroVelocity, 1.5, 2.0},
+                      ConvergenceCase{TestFunction::kAckley, PsoBoundPolicy::kNearestPoint, 1e-6, 1e-6},
+                      ConvergenceCase{TestFunction::kAckley, PsoBoundPolicy::kZeroVelocity, 1e-6, 1e-6}),
     [](const ::testing::TestParamInfo<ConvergenceCase>& param) {
       return std::string(TestFunctionName(param.param.function)) +
-             (param.param.policy == PsoBoundPolicy::kNearestPoint ? "_nearest_point"
-                                                                  : "_zero_velocity");
+             (param.param.policy == PsoBoundPolicy::kNearestPoint ? "_nearest_point" : "_zero_velocity");
     });
 
 TEST(PsoTest, OneGenerationFollowsTheUpdateEquations) {
@@ -319,8 +308,7 @@ TEST(PsoTest, InitialPopulationKeepsParticleZeroExactly) {
   const std::vector<double> previous_solution = {0.0, 0.0, 0.0, 0.0};
   Rng rng(4);
   PsoOptions options = Options(n, 5, 4);
-  options.initial_population =
-      PerturbedPopulation(previous_solution, std::vector<double>(dim, 0.3), n, box, &rng);
+  options.initial_population = PerturbedPopulation(previous_solution, std::vector<double>(dim, 0.3), n, box, &rng);
   std::vector<double> start;
   options.on_generation = [&](const GenerationReport& report) {
     if (report.generation == 0) start.assign(report.positions.begin(), report.positions.end());
@@ -334,15 +322,13 @@ TEST(PsoTest, InitialPopulationKeepsParticleZeroExactly) {
 
 TEST(PsoTest, SummaryAndEvaluationCounts) {
   CountingObjective objective(3, [](std::span<const double> x) { return std::abs(x[2]); });
-  const OptimizeSummary summary =
-      MinimizeParticleSwarm(objective, Bounds::Uniform(3, -1.0, 1.0), Options(12, 9, 1));
+  const OptimizeSummary summary = MinimizeParticleSwarm(objective, Bounds::Uniform(3, -1.0, 1.0), Options(12, 9, 1));
   EXPECT_EQ(objective.batch_sizes, std::vector<int>(9, 12));  // one batch per generation
   EXPECT_EQ(summary.evaluations, 108);
   EXPECT_EQ(summary.generations, 9);
   EXPECT_EQ(summary.method, "pso");
   ASSERT_EQ(summary.best_per_generation.size(), 9u);
-  EXPECT_TRUE(
-      std::is_sorted(summary.best_per_generation.rbegin(), summary.best_per_generation.rend()));
+  EXPECT_TRUE(std::is_sorted(summary.best_per_generation.rbegin(), summary.best_per_generation.rend()));
   EXPECT_EQ(summary.best_per_generation.back(), summary.best_score);
   EXPECT_EQ(summary.best_score, std::abs(summary.best[2]));
   const std::string report = summary.FullReport();
@@ -377,8 +363,7 @@ TEST(PsoTest, NanScoresNeverWin) {
   CountingObjective objective(2, [](std::span<const double> x) {
     return x[0] < 0.5 ? std::numeric_limits<double>::quiet_NaN() : x[0] * x[0] + x[1] * x[1];
   });
-  const OptimizeSummary summary =
-      MinimizeParticleSwarm(objective, Bounds::Uniform(2, -1.0, 1.0), Options(16, 40, 4));
+  const OptimizeSummary summary = MinimizeParticleSwarm(objective, Bounds::Uniform(2, -1.0, 1.0), Options(16, 40, 4));
   EXPECT_GE(summary.best[0], 0.5);
   EXPECT_NEAR(summary.best_score, 0.25, 0.01);
 }

@@ -47,12 +47,9 @@ TEST(PopulationTest, PerturbedPopulationRejectsBadInput) {
   Rng rng(3);
   const std::vector<double> center = {0.0, 0.0}, spread = {0.1, 0.1};
   EXPECT_THROW(PerturbedPopulation(center, spread, 0, bounds, &rng), std::invalid_argument);
-  EXPECT_THROW(PerturbedPopulation(std::vector<double>{0.0}, spread, 4, bounds, &rng),
-               std::invalid_argument);
-  EXPECT_THROW(PerturbedPopulation(center, std::vector<double>{0.1, -0.1}, 4, bounds, &rng),
-               std::invalid_argument);
-  EXPECT_THROW(PerturbedPopulation(std::vector<double>{0.0, 2.0}, spread, 4, bounds, &rng),
-               std::invalid_argument);
+  EXPECT_THROW(PerturbedPopulation(std::vector<double>{0.0}, spread, 4, bounds, &rng), std::invalid_argument);
+  EXPECT_THROW(PerturbedPopulation(center, std::vector<double>{0.1, -0.1}, 4, bounds, &rng), std::invalid_argument);
+  EXPECT_THROW(PerturbedPopulation(std::vector<double>{0.0, 2.0}, spread, 4, bounds, &rng), std::invalid_argument);
 }
 
 TEST(PopulationTest, ValidatePopulationNamesTheOffender) {

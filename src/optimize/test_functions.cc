@@ -38,8 +38,7 @@ double Ackley(std::span<const double> x) {
     cosines += std::cos(kTwoPi * v);
   }
   const double d = static_cast<double>(x.size());
-  return -20.0 * std::exp(-0.2 * std::sqrt(squares / d)) - std::exp(cosines / d) + 20.0 +
-         std::numbers::e;
+  return -20.0 * std::exp(-0.2 * std::sqrt(squares / d)) - std::exp(cosines / d) + 20.0 + std::numbers::e;
 }
 
 }  // namespace
@@ -59,8 +58,8 @@ std::string_view TestFunctionName(TestFunction function) {
 }
 
 std::optional<TestFunction> ParseTestFunction(std::string_view name) {
-  for (TestFunction function : {TestFunction::kSphere, TestFunction::kRosenbrock,
-                                TestFunction::kRastrigin, TestFunction::kAckley}) {
+  for (TestFunction function :
+       {TestFunction::kSphere, TestFunction::kRosenbrock, TestFunction::kRastrigin, TestFunction::kAckley}) {
     if (name == TestFunctionName(function)) return function;
   }
   return std::nullopt;
@@ -101,17 +100,15 @@ TestFunctionObjective::TestFunctionObjective(TestFunction function, int dim, Thr
     : function_(function), dim_(dim), team_(team) {
   const int min_dim = function == TestFunction::kRosenbrock ? 2 : 1;
   if (dim < min_dim) {
-    throw std::invalid_argument(std::string(TestFunctionName(function)) +
-                                ": dimension must be at least " + std::to_string(min_dim) +
-                                " (got " + std::to_string(dim) + ")");
+    throw std::invalid_argument(std::string(TestFunctionName(function)) + ": dimension must be at least " +
+                                std::to_string(min_dim) + " (got " + std::to_string(dim) + ")");
   }
 }
 
 void TestFunctionObjective::Evaluate(std::span<const double> params, std::span<double> scores) {
   if (params.size() != scores.size() * dim_) {
-    throw std::invalid_argument("TestFunctionObjective: " + std::to_string(params.size()) +
-                                " parameters for " + std::to_string(scores.size()) +
-                                " candidates of dimension " + std::to_string(dim_));
+    throw std::invalid_argument("TestFunctionObjective: " + std::to_string(params.size()) + " parameters for " +
+                                std::to_string(scores.size()) + " candidates of dimension " + std::to_string(dim_));
   }
   auto score_range = [&](int begin, int end, int /*slot*/) {
     for (int i = begin; i < end; ++i) {

@@ -8,8 +8,8 @@
 namespace mbtrack {
 namespace {
 
-constexpr TestFunction kAll[] = {TestFunction::kSphere, TestFunction::kRosenbrock,
-                                 TestFunction::kRastrigin, TestFunction::kAckley};
+constexpr TestFunction kAll[] = {TestFunction::kSphere, TestFunction::kRosenbrock, TestFunction::kRastrigin,
+                                 TestFunction::kAckley};
 
 TEST(TestFunctionsTest, ZeroAtTheKnownMinimizerPositiveElsewhere) {
   for (TestFunction function : kAll) {
@@ -31,8 +31,7 @@ TEST(TestFunctionsTest, ReferenceValues) {
   // Integers are minima of the cosine term: 20 + 1 + 4 - 10 - 10.
   EXPECT_NEAR(EvaluateTestFunction(TestFunction::kRastrigin, x), 5.0, 1e-12);
   // -20 exp(-0.2 sqrt(2.5)) - exp(1) + 20 + e
-  EXPECT_NEAR(EvaluateTestFunction(TestFunction::kAckley, x),
-              -20.0 * std::exp(-0.2 * std::sqrt(2.5)) + 20.0, 1e-12);
+  EXPECT_NEAR(EvaluateTestFunction(TestFunction::kAckley, x), -20.0 * std::exp(-0.2 * std::sqrt(2.5)) + 20.0, 1e-12);
 }
 
 TEST(TestFunctionsTest, NamesBoundsAndErrors) {

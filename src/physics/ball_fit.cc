@@ -45,8 +45,7 @@ int StartWindow(const std::vector<double>& times) {
 
 // Least-squares y(τ) = c0 + c1 τ (+ c2 τ² when `quadratic`), τ = t - t_first, over the first n
 // samples. With too few samples for residuals the standard errors stay infinite.
-StartFit FitStart(const std::vector<double>& times, int n, const std::function<double(int)>& y,
-                  bool quadratic) {
+StartFit FitStart(const std::vector<double>& times, int n, const std::function<double(int)>& y, bool quadratic) {
   const int k = quadratic ? 3 : 2;
   StartFit fit;
   fit.value = y(0);
@@ -85,9 +84,9 @@ int StageRefineSimulations(const BallFitOptions& o, bool two_d) {
 int DeGenerationsPerRestart(const BallFitOptions& o, bool two_d) {
   const int share = o.de.generations / o.restarts;
   const int stage_refines = StageRefineSimulations(o, two_d) > 0 ? o.horizon_stages - 1 : 0;
-  const int reserved = (o.refine_simulations * (1 + o.depth_hops) +
-                        o.stage_refine_simulations * stage_refines + o.de.population - 1) /
-                       o.de.population;
+  const int reserved =
+      (o.refine_simulations * (1 + o.depth_hops) + o.stage_refine_simulations * stage_refines + o.de.population - 1) /
+      o.de.population;
   return share - std::min(reserved, share / 2);
 }
 
@@ -128,14 +127,13 @@ std::string BallFitOptions::Validate() const {
   // + stages) of them.
   if (horizon_stages < 1 || horizon_stages * (horizon_stages + 1) / 2 > de_generations) {
     return "horizon_stages must be >= 1 with stages (stages + 1) / 2 <= the DE generations of "
-           "a restart (" + std::to_string(de_generations) + "), got " +
-           std::to_string(horizon_stages);
+           "a restart (" +
+           std::to_string(de_generations) + "), got " + std::to_string(horizon_stages);
   }
   if (!(std::isfinite(velocity_margin_m_s) && velocity_margin_m_s >= 0)) {
     return "velocity_margin_m_s must be >= 0";
   }
-  if (!scene_box_lo_m.allFinite() || !scene_box_hi_m.allFinite() ||
-      (scene_box_hi_m - scene_box_lo_m).minCoeff() <= 0) {
+  if (!scene_box_lo_m.allFinite() || !scene_box_hi_m.allFinite() || (scene_box_hi_m - scene_box_lo_m).minCoeff() <= 0) {
     return "scene box must be finite with lo < hi on every axis";
   }
   if (!(std::isfinite(max_position_margin_m) && max_position_margin_m >= position_margin_m)) {
@@ -168,9 +166,8 @@ std::string BallFitOptions::Validate() const {
     if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi)) {
       return "magnus_per_mass_range must be finite with lo <= hi";
     }
-  } else if (!(std::isfinite(air_density_kg_m3) && air_density_kg_m3 >= 0 &&
-               std::isfinite(max_lift_slope) && min_lift_slope >= 0 &&
-               min_lift_slope <= max_lift_slope)) {
+  } else if (!(std::isfinite(air_density_kg_m3) && air_density_kg_m3 >= 0 && std::isfinite(max_lift_slope) &&
+               min_lift_slope >= 0 && min_lift_slope <= max_lift_slope)) {
     return "Magnus prior needs air_density_kg_m3 >= 0 and 0 <= min_lift_slope <= max_lift_slope";
   }
   if (!(std::isfinite(prior_noise) && prior_noise > 0)) return "prior_noise must be positive";
@@ -187,8 +184,7 @@ std::string BallFitOptions::Validate() const {
       return "a prior needs a finite mean and a positive sigma";
     }
   }
-  if (!(min_inertia_ratio > 0 && max_inertia_ratio >= min_inertia_ratio &&
-        std::isfinite(max_inertia_ratio))) {
+  if (!(min_inertia_ratio > 0 && max_inertia_ratio >= min_inertia_ratio && std::isfinite(max_inertia_ratio))) {
     return "inertia ratio range must satisfy 0 < min <= max";
   }
   return {};
@@ -223,8 +219,8 @@ void ApplyTableTennisPresets(BallFitOptions* o) {
   o->start_before_first_bounce = true;
 }
 
-BallFitObjective::BallFitObjective(const BallObservations3d& observations,
-                                   const BallFitOptions& options, ThreadTeam* team)
+BallFitObjective::BallFitObjective(const BallObservations3d& observations, const BallFitOptions& options,
+                                   ThreadTeam* team)
     : team_(team) {
   ThrowIfInvalid(options.Validate(), "ball fit options");
   ThrowIfInvalid(observations.Validate(), "3D observations");
@@ -238,17 +234,19 @@ BallFitObjective::BallFitObjective(const BallObservations3d& observations,
   int n = StartWindow(times_);
   if (options.start_before_first_bounce) {
     // A bounce inside the window bends the ballistic fit: end the window before it.
-    const std::vector<BallObservedBounce> bounces =
-        FindObservedBounces(options.world, observations);
+    const std::vector<BallObservedBounce> bounces = FindObservedBounces(options.world, observations);
     if (!bounces.empty() && bounces[0].index < n) n = std::max(bounces[0].index, 3);
   }
   const double g = options.world.gravity_m_s2;
   Vector3d lo, hi;
   for (int a = 0; a < 3; ++a) {
-    const StartFit fit = FitStart(times_, n, [&](int i) {
-      const double tau = times_[i] - times_[0];
-      return observations.positions_m[i][a] + (a == 2 ? 0.5 * g * tau * tau : 0.0);
-    }, false);
+    const StartFit fit = FitStart(
+        times_, n,
+        [&](int i) {
+          const double tau = times_[i] - times_[0];
+          return observations.positions_m[i][a] + (a == 2 ? 0.5 * g * tau * tau : 0.0);
+        },
+        false);
     const double position_margin = std::max(kStartSigmas * fit.value_sigma, options.position_margin_m);
     const double velocity_margin = std::max(kStartSigmas * fit.rate_sigma, options.velocity_margin_m_s);
     lo[a] = fit.value - std::min(position_margin, options.max_position_margin_m);
@@ -271,8 +269,7 @@ BallFitObjective::BallFitObjective(const BallObservations3d& observations,
 }
 
 BallFitObjective::BallFitObjective(std::span<const BallObservations2d> observations,
-                                   std::span<const BallCamera> cameras,
-                                   const BallFitOptions& options, ThreadTeam* team)
+                                   std::span<const BallCamera> cameras, const BallFitOptions& options, ThreadTeam* team)
     : two_d_(true), cameras_(cameras.begin(), cameras.end()), team_(team) {
   ThrowIfInvalid(options.Validate(), "ball fit options");
   if (observations.empty()) throw std::invalid_argument("2D fit needs at least one camera's observations");
@@ -295,8 +292,8 @@ BallFitObjective::BallFitObjective(std::span<const BallObservations2d> observati
   for (const BallObservations2d& obs : observations) {
     for (size_t i = 0; i < obs.times_s.size(); ++i) {
       const auto it = std::lower_bound(times_.begin(), times_.end(), obs.times_s[i]);
-      targets_.push_back({static_cast<int>(it - times_.begin()), obs.camera,
-                          Vector3d(obs.pixels[i].x(), obs.pixels[i].y(), 0.0)});
+      targets_.push_back(
+          {static_cast<int>(it - times_.begin()), obs.camera, Vector3d(obs.pixels[i].x(), obs.pixels[i].y(), 0.0)});
     }
   }
   // The position is searched as (u, v, depth) on the earliest camera, the velocity as the image
@@ -306,11 +303,10 @@ BallFitObjective::BallFitObjective(std::span<const BallObservations2d> observati
   const int n = StartWindow(earliest->times_s);
   Vector3d lo, hi;
   for (int a = 0; a < 2; ++a) {
-    const StartFit fit =
-        FitStart(earliest->times_s, n, [&](int i) { return earliest->pixels[i][a]; }, true);
+    const StartFit fit = FitStart(
+        earliest->times_s, n, [&](int i) { return earliest->pixels[i][a]; }, true);
     const double margin = std::max(kStartSigmas * fit.value_sigma, options.pixel_margin);
-    const double rate_margin =
-        std::max(kStartSigmas * fit.rate_sigma, options.pixel_velocity_margin_px_s);
+    const double rate_margin = std::max(kStartSigmas * fit.rate_sigma, options.pixel_velocity_margin_px_s);
     lo[a] = fit.value - std::min(margin, options.max_pixel_margin);
     hi[a] = fit.value + std::min(margin, options.max_pixel_margin);
     velocity_lo_[a] = fit.rate - std::min(rate_margin, options.max_pixel_speed_px_s);
@@ -323,8 +319,7 @@ BallFitObjective::BallFitObjective(std::span<const BallObservations2d> observati
   const Vector3d ray = world_from_ray_cam_.linear() * cam.Unproject(uv.x(), uv.y(), 1.0);
   double near = options.min_depth_m;
   double far = options.max_depth_m;
-  const Vector3d box_lo =
-      options.scene_box_lo_m.cwiseMax(Vector3d(-1e9, -1e9, options.world.ContactZ()));
+  const Vector3d box_lo = options.scene_box_lo_m.cwiseMax(Vector3d(-1e9, -1e9, options.world.ContactZ()));
   for (int a = 0; a < 3; ++a) {
     if (std::abs(ray[a]) < 1e-12) {
       if (centre[a] < box_lo[a] || centre[a] > options.scene_box_hi_m[a]) far = -1.0;
@@ -346,16 +341,14 @@ BallFitObjective::BallFitObjective(std::span<const BallObservations2d> observati
   Setup(options, lo, hi);
 }
 
-void BallFitObjective::Setup(const BallFitOptions& options, const Vector3d& position_lo,
-                             const Vector3d& position_hi) {
+void BallFitObjective::Setup(const BallFitOptions& options, const Vector3d& position_lo, const Vector3d& position_hi) {
   world_ = options.world;
   mass_kg_ = options.mass_kg;
   const double span = times_.back() - times_.front();
   if (!(span <= options.max_span_s)) {
     char msg[160];
-    std::snprintf(msg, sizeof msg,
-                  "the observations span %.4g s, more than max_span_s = %.4g s: not one throw",
-                  span, options.max_span_s);
+    std::snprintf(msg, sizeof msg, "the observations span %.4g s, more than max_span_s = %.4g s: not one throw", span,
+                  options.max_span_s);
     throw std::invalid_argument(msg);
   }
   prior_noise_ = options.prior_noise;
@@ -403,8 +396,7 @@ void BallFitObjective::SetHorizon(double end_s) {
   active_times_ = static_cast<int>(std::upper_bound(times_.begin(), times_.end(), end_s) - times_.begin());
   active_times_ = std::max(active_times_, 1);
   active_targets_ = 0;
-  while (active_targets_ < static_cast<int>(targets_.size()) &&
-         targets_[active_targets_].time_index < active_times_) {
+  while (active_targets_ < static_cast<int>(targets_.size()) && targets_[active_targets_].time_index < active_times_) {
     ++active_targets_;
   }
 }
@@ -471,18 +463,15 @@ double BallFitObjective::Objective(const BallParams& params) const {
   return Score(params, positions);
 }
 
-double BallFitObjective::Score(const BallParams& params,
-                               std::span<Eigen::Vector3d> positions) const {
+double BallFitObjective::Score(const BallParams& params, std::span<Eigen::Vector3d> positions) const {
   const double data = DataScore(params, positions);
   if (!std::isfinite(data)) return std::numeric_limits<double>::max();  // Worse than any throw.
   if (num_priors() == 0) return data;
   return data + prior_noise_ * PriorSquares(params) / (2.0 * active_targets_);
 }
 
-double BallFitObjective::DataScore(const BallParams& params,
-                                   std::span<Eigen::Vector3d> positions) const {
-  SimulateBallPositions(world_, params, std::span(times_).first(active_times_),
-                        positions.first(active_times_));
+double BallFitObjective::DataScore(const BallParams& params, std::span<Eigen::Vector3d> positions) const {
+  SimulateBallPositions(world_, params, std::span(times_).first(active_times_), positions.first(active_times_));
   double sum = 0.0;
   for (const Target& target : std::span(targets_).first(active_targets_)) {
     const Vector3d& p = positions[target.time_index];
@@ -501,11 +490,9 @@ double BallFitObjective::DataScore(const BallParams& params,
   return sum / static_cast<double>(active_targets_);
 }
 
-void BallFitObjective::TargetResiduals(const BallParams& params,
-                                       std::span<Eigen::Vector3d> positions,
+void BallFitObjective::TargetResiduals(const BallParams& params, std::span<Eigen::Vector3d> positions,
                                        std::span<double> residuals) const {
-  SimulateBallPositions(world_, params, std::span(times_).first(active_times_),
-                        positions.first(active_times_));
+  SimulateBallPositions(world_, params, std::span(times_).first(active_times_), positions.first(active_times_));
   double* r = residuals.data();
   for (const Target& target : std::span(targets_).first(active_targets_)) {
     const Vector3d& p = positions[target.time_index];
@@ -530,9 +517,7 @@ void BallFitObjective::TargetResiduals(const BallParams& params,
   PriorResiduals(params, r);
 }
 
-int BallFitObjective::num_residuals() const {
-  return active_targets_ * (two_d_ ? 2 : 3) + num_priors();
-}
+int BallFitObjective::num_residuals() const { return active_targets_ * (two_d_ ? 2 : 3) + num_priors(); }
 
 bool BallFitObjective::Expired() {
   if (!expired_ && deadline_ && std::chrono::steady_clock::now() >= *deadline_) expired_ = true;
@@ -602,8 +587,8 @@ double BallFitObjective::MeanError(const BallParams& params) const {
 std::string BallFitResult::OneLine() const {
   char line[200];
   std::snprintf(line, sizeof line, "ball fit: %.4g %s mean error, %d bounces, %lld simulations in %.3f s",
-                mean_observation_error, error_unit.c_str(), bounces,
-                static_cast<long long>(summary.evaluations), fit_seconds);
+                mean_observation_error, error_unit.c_str(), bounces, static_cast<long long>(summary.evaluations),
+                fit_seconds);
   return line;
 }
 
@@ -630,8 +615,7 @@ double LossOf(std::span<const double> r, int k, int priors, double prior_noise, 
 // returns the simulations used. Works in coordinates scaled by the box, with forward-difference
 // Jacobians (one batch of dim() simulations, so threads share it). The distance loss is
 // minimized by reweighting each observation's residuals by 1 / its distance.
-std::int64_t Refine(BallFitObjective& objective, std::int64_t budget, BallFitLoss loss,
-                    std::vector<double>* x) {
+std::int64_t Refine(BallFitObjective& objective, std::int64_t budget, BallFitLoss loss, std::vector<double>* x) {
   const int d = objective.dim();
   const int m = objective.num_residuals();
   const int k = objective.residuals_per_observation();
@@ -710,8 +694,8 @@ std::int64_t Refine(BallFitObjective& objective, std::int64_t budget, BallFitLos
 
 // One restart: DE through the horizon stages from `seed`, then the refinement, within `budget`
 // simulations. The objective's horizon is left at all observations.
-OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& options,
-                           std::uint64_t seed, std::int64_t budget) {
+OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& options, std::uint64_t seed,
+                           std::int64_t budget) {
   OptimizeSummary total;
   const std::vector<double>& times = objective.times();
   std::vector<double> population;  // Handed from stage to stage (population x dim).
@@ -732,15 +716,12 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
   for (int stage = 0; stage < stages; ++stage) {
     const bool last = stage + 1 == stages;
     objective.SetHorizon(last ? std::numeric_limits<double>::infinity()
-                              : times.front() + (times.back() - times.front()) *
-                                                    std::ldexp(1.0, stage + 1 - stages));
+                              : times.front() + (times.back() - times.front()) * std::ldexp(1.0, stage + 1 - stages));
     DeOptions de = options.de;
     // Stage k gets a share k + 1 of the generations: a longer horizon has more to fit.
     const int total_weight = stages * (stages + 1) / 2;
     const int done = generations * (stage * (stage + 1) / 2) / total_weight;
-    de.generations = last ? generations - done
-                          : generations * ((stage + 1) * (stage + 2) / 2) /
-                                    total_weight - done;
+    de.generations = last ? generations - done : generations * ((stage + 1) * (stage + 2) / 2) / total_weight - done;
     de.seed = seed + static_cast<std::uint64_t>(stage);
     de.initial_population = population;
     std::vector<int> order;  // Of the last generation, best first.
@@ -750,8 +731,7 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
         population.assign(report.positions.begin(), report.positions.end());
         order.resize(report.scores.size());
         for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-        std::stable_sort(order.begin(), order.end(),
-                         [&](int a, int b) { return report.scores[a] < report.scores[b]; });
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return report.scores[a] < report.scores[b]; });
       }
     };
     OptimizeSummary summary = MinimizeDifferentialEvolution(objective, objective.bounds(), de);
@@ -772,8 +752,7 @@ OptimizeSummary RunRestart(BallFitObjective& objective, const BallFitOptions& op
     total.best_score = summary.best_score;
     total.evaluations += summary.evaluations;
     total.generations += summary.generations;
-    total.best_per_generation.insert(total.best_per_generation.end(),
-                                     summary.best_per_generation.begin(),
+    total.best_per_generation.insert(total.best_per_generation.end(), summary.best_per_generation.begin(),
                                      summary.best_per_generation.end());
   }
   objective.SetHorizon(std::numeric_limits<double>::infinity());
@@ -813,8 +792,7 @@ template <typename MakeObjective>
 BallFitResult RunFit(const BallFitOptions& options, MakeObjective make_objective) {
   const auto start = std::chrono::steady_clock::now();
   const int restarts = options.restarts;
-  const std::int64_t budget =
-      static_cast<std::int64_t>(options.de.population) * options.de.generations / restarts;
+  const std::int64_t budget = static_cast<std::int64_t>(options.de.population) * options.de.generations / restarts;
   ThreadTeam team(options.threads);
   std::atomic<bool> timed_out{false};
   auto make = [&](ThreadTeam* t) {
@@ -858,8 +836,7 @@ BallFitResult RunFit(const BallFitOptions& options, MakeObjective make_objective
   if (restarts > 1) total.method += ", best of " + std::to_string(restarts) + " restarts";
   BallFitObjective& objective = *first;
   result.params = objective.Decode(total.best);
-  result.fit_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   total.seconds = result.fit_seconds;
   result.mean_observation_error = objective.MeanError(result.params);
   result.objective = objective.Objective(result.params);
@@ -876,13 +853,12 @@ BallFitResult RunFit(const BallFitOptions& options, MakeObjective make_objective
 
 BallFitResult FitBall3d(const BallObservations3d& observations, const BallFitOptions& options) {
   ThrowIfInvalid(options.Validate(), "ball fit options");
-  return RunFit(options, [&](ThreadTeam* team) {
-    return std::make_unique<BallFitObjective>(observations, options, team);
-  });
+  return RunFit(options,
+                [&](ThreadTeam* team) { return std::make_unique<BallFitObjective>(observations, options, team); });
 }
 
-BallFitResult FitBall2d(std::span<const BallObservations2d> observations,
-                        std::span<const BallCamera> cameras, const BallFitOptions& options) {
+BallFitResult FitBall2d(std::span<const BallObservations2d> observations, std::span<const BallCamera> cameras,
+                        const BallFitOptions& options) {
   ThrowIfInvalid(options.Validate(), "ball fit options");
   return RunFit(options, [&](ThreadTeam* team) {
     return std::make_unique<BallFitObjective>(observations, cameras, options, team);

@@ -86,9 +86,8 @@ TEST(BallFitObjective, TwoDimensionalDecodingRoundTrips) {
   const BallScene& s = scene.truth.scene;
   const double r = scene.world.radius_m;
   const Eigen::Vector3d& spin = scene.truth.initial.angular_velocity_rad_s;
-  x.insert(x.end(), {spin.x(), spin.y(), spin.z(), s.restitution, s.friction,
-                     s.linear_damping_per_s, s.angular_damping_per_s, s.magnus_kg / s.mass_kg,
-                     s.inertia_kg_m2 / (s.mass_kg * r * r)});
+  x.insert(x.end(), {spin.x(), spin.y(), spin.z(), s.restitution, s.friction, s.linear_damping_per_s,
+                     s.angular_damping_per_s, s.magnus_kg / s.mass_kg, s.inertia_kg_m2 / (s.mass_kg * r * r)});
   const BallParams decoded = objective.Decode(x);
   EXPECT_LT((decoded.initial.position_m - scene.truth.initial.position_m).norm(), 1e-12);
   EXPECT_LT((decoded.initial.velocity_m_s - scene.truth.initial.velocity_m_s).norm(), 1e-12);
@@ -104,9 +103,7 @@ TEST(BallFit, RecoversAThrowInAKnownWorldFrom3d) {
   EXPECT_LE(fit.summary.evaluations, 40 * 150);
   EXPECT_EQ(fit.error_unit, "m");
   EXPECT_LT(fit.mean_observation_error, 0.005);
-  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params,
-                                scene.truth_trajectory.times_s),
-            0.005);
+  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params, scene.truth_trajectory.times_s), 0.005);
 }
 
 TEST(BallFit, RecoversSceneAndThrowFromClean3d) {
@@ -115,9 +112,7 @@ TEST(BallFit, RecoversSceneAndThrowFromClean3d) {
   options.threads = 1;
   const BallFitResult fit = FitBall3d(scene.observations3d, options);
   EXPECT_LT(fit.mean_observation_error, 0.01);
-  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params,
-                                scene.truth_trajectory.times_s),
-            0.01);
+  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params, scene.truth_trajectory.times_s), 0.01);
   EXPECT_NEAR(fit.params.scene.restitution, scene.truth.scene.restitution, 0.05);
 }
 
@@ -129,9 +124,7 @@ TEST(BallFit, RecoversThe3dThrowFromOneCameraInAKnownWorld) {
   const BallFitResult fit = FitBall2d(cam0, scene.cameras, options);
   EXPECT_EQ(fit.error_unit, "px");
   EXPECT_LT(fit.mean_observation_error, 0.5);
-  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params,
-                                scene.truth_trajectory.times_s),
-            0.02);
+  EXPECT_LT(MeanTrajectoryError(scene.world, scene.truth, fit.params, scene.truth_trajectory.times_s), 0.02);
 }
 
 TEST(BallFit, SameSeedSameRunForAnyThreadCount) {
@@ -264,16 +257,15 @@ TEST(BallFit, BadInputIsRejectedWithAMessage) {
 
 // A table-tennis throw recorded like SpinDOE (144 Hz, 3D, table below the frame's z = 0): fast,
 // strong spin, one bounce, `duration_s` long.
-BallObservations3d RealLikeThrow(const BallParams& truth, const BallWorld& world, double duration_s,
-                                 double noise_m, std::uint64_t seed) {
+BallObservations3d RealLikeThrow(const BallParams& truth, const BallWorld& world, double duration_s, double noise_m,
+                                 std::uint64_t seed) {
   const std::vector<double> times = UniformTimes(0.0, duration_s, 1.0 / 144);
   std::vector<Eigen::Vector3d> x(times.size());
   SimulateBallPositions(world, truth, times, x);
   Rng rng(seed);
   BallObservations3d obs;
   obs.times_s = times;
-  for (Eigen::Vector3d& v : x)
-    v += noise_m * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+  for (Eigen::Vector3d& v : x) v += noise_m * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
   obs.positions_m = x;
   return obs;
 }
@@ -308,10 +300,8 @@ TEST(BallFit, ThePhysicallySignedMagnusTermFindsTheSpinDirection) {
     const BallFitResult fit = FitBall3d(obs, o);
     EXPECT_LT(fit.params.scene.magnus_kg, 0.0);
     const Eigen::Vector3d e = ObservableSpin(fit.params.initial);
-    const Eigen::Vector3d m =
-        ObservableSpin({truth.initial.position_m, fit.params.initial.velocity_m_s, spin});
-    EXPECT_GT(e.dot(m) / (e.norm() * m.norm()), 0.95)
-        << spin.transpose() << " vs " << e.transpose();
+    const Eigen::Vector3d m = ObservableSpin({truth.initial.position_m, fit.params.initial.velocity_m_s, spin});
+    EXPECT_GT(e.dot(m) / (e.norm() * m.norm()), 0.95) << spin.transpose() << " vs " << e.transpose();
     // The flight shows K |ω⊥|; the bounce separates the two for spin about a horizontal axis
     // (side-spin about the vertical does not change the contact velocity).
     if (std::abs(spin.z()) < 100) {

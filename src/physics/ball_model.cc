@@ -30,8 +30,7 @@ std::string BallWorld::Validate() const {
   if (!Finite(table_z_m)) return Describe("table_z_m", table_z_m, "finite");
   for (int a = 0; a < 2; ++a) {
     // Infinite edges are allowed (an unbounded table), NaN and empty ranges are not.
-    if (std::isnan(table_min_xy_m[a]) || std::isnan(table_max_xy_m[a]) ||
-        !(table_min_xy_m[a] < table_max_xy_m[a])) {
+    if (std::isnan(table_min_xy_m[a]) || std::isnan(table_max_xy_m[a]) || !(table_min_xy_m[a] < table_max_xy_m[a])) {
       return std::string("table extent must satisfy min < max in ") + (a == 0 ? "x" : "y");
     }
   }

@@ -25,8 +25,7 @@ std::string ValidateSeries(const std::vector<double>& times, size_t values, Fini
       return s.str();
     }
     if (i > 0 && times[i] <= times[i - 1]) {
-      s << "time must increase strictly, but row " << i + 1 << " has t = " << times[i]
-        << " after t = " << times[i - 1];
+      s << "time must increase strictly, but row " << i + 1 << " has t = " << times[i] << " after t = " << times[i - 1];
       return s.str();
     }
   }
@@ -43,8 +42,7 @@ std::string BallCamera::Validate() const {
 }
 
 std::string BallObservations3d::Validate() const {
-  return ValidateSeries(times_s, positions_m.size(),
-                        [&](size_t i) { return positions_m[i].allFinite(); });
+  return ValidateSeries(times_s, positions_m.size(), [&](size_t i) { return positions_m[i].allFinite(); });
 }
 
 std::string BallObservations2d::Validate() const {

@@ -35,8 +35,7 @@ class Flight {
 
   // Advances (x, u) by dt from `s`; w(t) = w exp(-d_a t) is exact. On the table (`rolling`) the
   // normal force cancels the vertical acceleration.
-  void Rk4(const Segment& s, double dt, bool rolling, Vector3d* x1, Vector3d* u1,
-           Vector3d* w1) const {
+  void Rk4(const Segment& s, double dt, bool rolling, Vector3d* x1, Vector3d* u1, Vector3d* w1) const {
     double half_decay = half_step_decay_;
     double decay = step_decay_;
     if (dt != step_) {  // Only sub-steps at events and samples pay for the exponentials.
@@ -78,8 +77,7 @@ template <typename T>
 T Hermite(const T& p0, const T& d0, const T& p1, const T& d1, double s) {
   const double s2 = s * s;
   const double s3 = s2 * s;
-  return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * d0 + (-2 * s3 + 3 * s2) * p1 +
-         (s3 - s2) * d1;
+  return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * d0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * d1;
 }
 
 // First s in (0, 1] where the Hermite height over a step goes below `floor`, or -1 when it stays
@@ -128,8 +126,8 @@ double FirstCrossing(double z0, double dz0, double z1, double dz1, double floor)
 // dt, x1, u1, rolling)` is called for each sample i inside the segment [segment.t, segment.t +
 // dt] whose end state is (x1, u1); `bounce(bounce)` at each bounce.
 template <typename SampleFn, typename BounceFn>
-int Integrate(const BallWorld& world, const BallParams& params, std::span<const double> times,
-              SampleFn&& sample, BounceFn&& bounce) {
+int Integrate(const BallWorld& world, const BallParams& params, std::span<const double> times, SampleFn&& sample,
+              BounceFn&& bounce) {
   const int n = static_cast<int>(times.size());
   if (n == 0) return 0;
   if (!params.initial.position_m.allFinite() || !params.initial.velocity_m_s.allFinite() ||
@@ -235,16 +233,14 @@ int Integrate(const BallWorld& world, const BallParams& params, std::span<const 
   return bounces;
 }
 
-Vector3d HermitePosition(const Segment& s, double dt, double t, const Vector3d& x1,
-                         const Vector3d& u1) {
+Vector3d HermitePosition(const Segment& s, double dt, double t, const Vector3d& x1, const Vector3d& u1) {
   if (dt <= 0.0) return s.x;
   return Hermite<Vector3d>(s.x, dt * s.u, x1, dt * u1, (t - s.t) / dt);
 }
 
 }  // namespace
 
-int SimulateBallPositions(const BallWorld& world, const BallParams& params,
-                          std::span<const double> times_s,
+int SimulateBallPositions(const BallWorld& world, const BallParams& params, std::span<const double> times_s,
                           std::span<Eigen::Vector3d> positions_m) {
   assert(times_s.size() == positions_m.size());
   return Integrate(
@@ -263,8 +259,7 @@ BallTrajectory SimulateBallTrajectory(const BallWorld& world, const BallParams& 
   const Flight flight(world, params);
   Integrate(
       world, params, times_s,
-      [&](int i, const Segment& s, double dt, const Vector3d& x1, const Vector3d& u1,
-          bool rolling) {
+      [&](int i, const Segment& s, double dt, const Vector3d& x1, const Vector3d& u1, bool rolling) {
         BallState& state = out.states[i];
         const double tau = std::max(0.0, times_s[i] - s.t);
         Vector3d x, u, w;

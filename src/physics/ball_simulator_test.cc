@@ -38,8 +38,8 @@ TEST(BallSimulator, NoDragFlightIsTheParabola) {
   ASSERT_TRUE(traj.bounces.empty());
   for (size_t i = 0; i < times.size(); ++i) {
     const double t = times[i] - p.start_time_s;
-    const Vector3d expected = p.initial.position_m + p.initial.velocity_m_s * t +
-                              0.5 * t * t * Vector3d(0, 0, -world.gravity_m_s2);
+    const Vector3d expected =
+        p.initial.position_m + p.initial.velocity_m_s * t + 0.5 * t * t * Vector3d(0, 0, -world.gravity_m_s2);
     EXPECT_LT((traj.states[i].position_m - expected).norm(), 1e-12) << "t = " << t;
   }
 }
@@ -58,9 +58,8 @@ TEST(BallSimulator, LinearDampingMatchesTheClosedForm) {
   for (size_t i = 0; i < times.size(); ++i) {
     const double t = times[i];
     // x(t) = x0 + (u0 - g/d)(1 - e^{-dt})/d + g t/d.
-    const Vector3d expected = p.initial.position_m +
-                              (p.initial.velocity_m_s - g / d) * (1 - std::exp(-d * t)) / d +
-                              g * t / d;
+    const Vector3d expected =
+        p.initial.position_m + (p.initial.velocity_m_s - g / d) * (1 - std::exp(-d * t)) / d + g * t / d;
     EXPECT_LT((x[i] - expected).norm(), 1e-8) << "t = " << t;
   }
 }
@@ -191,9 +190,8 @@ TEST(BallBounce, EnergyBookkeeping) {
     const double effective_mass = 1 / (1 / m + r * r / scene.inertia_kg_m2);
     const Eigen::Vector2d slip(s.velocity_m_s.x() - r * s.angular_velocity_rad_s.y(),
                                s.velocity_m_s.y() + r * s.angular_velocity_rad_s.x());
-    const double lost =
-        0.5 * m * (1 - scene.restitution * scene.restitution) * std::pow(s.velocity_m_s.z(), 2) +
-        0.5 * effective_mass * (1 - scene.friction * scene.friction) * slip.squaredNorm();
+    const double lost = 0.5 * m * (1 - scene.restitution * scene.restitution) * std::pow(s.velocity_m_s.z(), 2) +
+                        0.5 * effective_mass * (1 - scene.friction * scene.friction) * slip.squaredNorm();
     const double before = KineticEnergy(scene, s);
     EXPECT_NEAR(before - KineticEnergy(scene, after), lost, 1e-12 * before) << trial;
     EXPECT_LE(KineticEnergy(scene, after), before * (1 + 1e-12));
@@ -244,8 +242,7 @@ TEST(BallSimulator, MagnusForceCurvesAlongVelocityCrossSpin) {
   EXPECT_GT(spun[1].z(), plain[1].z() + 0.01);
   // Without damping the Magnus force, perpendicular to the velocity, does no work.
   const BallTrajectory traj = SimulateBallTrajectory(world, p, times);
-  EXPECT_NEAR(TotalEnergy(world, p.scene, traj.states[1]),
-              TotalEnergy(world, p.scene, traj.states[0]), 1e-9);
+  EXPECT_NEAR(TotalEnergy(world, p.scene, traj.states[1]), TotalEnergy(world, p.scene, traj.states[0]), 1e-9);
 }
 
 TEST(BallSimulator, SlowBouncesEndOnTheTable) {

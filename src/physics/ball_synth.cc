@@ -26,8 +26,7 @@ std::string BallSynthOptions::Validate() const {
   if (occlusion_s) {
     const auto [t0, t1] = *occlusion_s;
     if (!(std::isfinite(t0) && std::isfinite(t1) && t0 < t1)) {
-      return "occlusion window must be T0,T1 with T0 < T1, got " + std::to_string(t0) + "," +
-             std::to_string(t1);
+      return "occlusion window must be T0,T1 with T0 < T1, got " + std::to_string(t0) + "," + std::to_string(t1);
     }
   }
   return {};
@@ -47,8 +46,7 @@ BallScene RandomBallScene(const BallWorld& world, Rng* rng) {
 
 BallState RandomBallThrow(const BallWorld& world, Rng* rng) {
   BallState s;
-  s.position_m = {rng->Uniform(-0.9, -0.6), rng->Uniform(-0.25, 0.25),
-                  world.radius_m + rng->Uniform(0.2, 0.5)};
+  s.position_m = {rng->Uniform(-0.9, -0.6), rng->Uniform(-0.25, 0.25), world.radius_m + rng->Uniform(0.2, 0.5)};
   s.velocity_m_s = {rng->Uniform(0.8, 2.0), rng->Uniform(-0.3, 0.3), rng->Uniform(-0.5, 1.5)};
   for (int a = 0; a < 3; ++a) s.angular_velocity_rad_s[a] = rng->Uniform(-150, 150);
   return s;
@@ -87,9 +85,8 @@ bool Occluded(const std::optional<std::pair<double, double>>& window, double t) 
   return window && t >= window->first && t <= window->second;
 }
 
-BallObservations3d Observe3d(const BallWorld& world, const BallParams& params,
-                             std::span<const double> times_s, double noise_m,
-                             const std::optional<std::pair<double, double>>& occlusion, Rng* rng) {
+BallObservations3d Observe3d(const BallWorld& world, const BallParams& params, std::span<const double> times_s,
+                             double noise_m, const std::optional<std::pair<double, double>>& occlusion, Rng* rng) {
   std::vector<Vector3d> positions(times_s.size());
   SimulateBallPositions(world, params, times_s, positions);
   BallObservations3d obs;
@@ -103,9 +100,8 @@ BallObservations3d Observe3d(const BallWorld& world, const BallParams& params,
   return obs;
 }
 
-BallObservations2d Observe2d(const BallWorld& world, const BallParams& params,
-                             std::span<const BallCamera> cameras, int index, double start_s,
-                             double end_s, double noise_px,
+BallObservations2d Observe2d(const BallWorld& world, const BallParams& params, std::span<const BallCamera> cameras,
+                             int index, double start_s, double end_s, double noise_px,
                              const std::optional<std::pair<double, double>>& occlusion, Rng* rng) {
   const BallCamera& cam = cameras[index];
   std::vector<double> times;
@@ -133,8 +129,7 @@ BallObservations2d Observe2d(const BallWorld& world, const BallParams& params,
   return obs;
 }
 
-BallSynthScene ObserveBallScene(const BallWorld& world, const BallParams& truth,
-                                const BallSynthOptions& options) {
+BallSynthScene ObserveBallScene(const BallWorld& world, const BallParams& truth, const BallSynthOptions& options) {
   if (auto msg = options.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   BallSynthScene scene;
   scene.world = world;
@@ -155,11 +150,10 @@ BallSynthScene ObserveBallScene(const BallWorld& world, const BallParams& truth,
   }
   scene.observations3d = Observe3d(world, truth, frame_times, options.noise_m, options.occlusion_s, &rng);
   for (int c = 0; c < static_cast<int>(scene.cameras.size()); ++c) {
-    scene.observations2d.push_back(Observe2d(world, truth, scene.cameras, c, start, end,
-                                             options.noise_px, options.occlusion_s, &rng));
+    scene.observations2d.push_back(
+        Observe2d(world, truth, scene.cameras, c, start, end, options.noise_px, options.occlusion_s, &rng));
   }
-  scene.truth_trajectory =
-      SimulateBallTrajectory(world, truth, UniformTimes(start, end, 1.0 / options.truth_rate_hz));
+  scene.truth_trajectory = SimulateBallTrajectory(world, truth, UniformTimes(start, end, 1.0 / options.truth_rate_hz));
   return scene;
 }
 
@@ -175,8 +169,8 @@ BallSynthScene SynthesizeBallScene(const BallSynthOptions& options) {
     truth.initial = RandomBallThrow(world, &rng);
     if (SimulateBallPositions(world, truth, check, positions) > 0) break;
     if (draw + 1 == kMaxThrowDraws) {
-      throw std::invalid_argument("no bouncing throw found in " +
-                                  std::to_string(options.duration_s) + " s; use a longer duration");
+      throw std::invalid_argument("no bouncing throw found in " + std::to_string(options.duration_s) +
+                                  " s; use a longer duration");
     }
   }
   return ObserveBallScene(world, truth, options);

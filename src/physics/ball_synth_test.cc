@@ -33,8 +33,7 @@ TEST(BallSynth, NoiseHasTheRequestedSpread) {
   double sum2 = 0;
   const size_t n = clean.observations3d.times_s.size();
   for (size_t i = 0; i < n; ++i) {
-    sum2 += (noisy.observations3d.positions_m[i] - clean.observations3d.positions_m[i])
-                .squaredNorm();
+    sum2 += (noisy.observations3d.positions_m[i] - clean.observations3d.positions_m[i]).squaredNorm();
   }
   EXPECT_NEAR(std::sqrt(sum2 / (3.0 * n)), 0.05, 0.005);
 }

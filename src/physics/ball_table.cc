@@ -31,8 +31,7 @@ Line FitLine(const std::vector<double>& tau, const std::vector<double>& h) {
 
 }  // namespace
 
-std::vector<BallObservedBounce> FindObservedBounces(const BallWorld& world,
-                                                    const BallObservations3d& obs,
+std::vector<BallObservedBounce> FindObservedBounces(const BallWorld& world, const BallObservations3d& obs,
                                                     const BallBounceSearch& search) {
   std::vector<BallObservedBounce> found;
   const int n = static_cast<int>(obs.times_s.size());
@@ -54,8 +53,7 @@ std::vector<BallObservedBounce> FindObservedBounces(const BallWorld& world,
       ta.push_back(tau);
       ha.push_back(obs.positions_m[k].z() + 0.5 * g * tau * tau);
     }
-    if (static_cast<int>(tb.size()) < search.min_samples ||
-        static_cast<int>(ta.size()) < search.min_samples) {
+    if (static_cast<int>(tb.size()) < search.min_samples || static_cast<int>(ta.size()) < search.min_samples) {
       continue;
     }
     const Line before = FitLine(tb, hb);
@@ -83,8 +81,7 @@ std::vector<BallObservedBounce> FindObservedBounces(const BallWorld& world,
   return found;
 }
 
-std::optional<double> EstimateTableZ(const BallWorld& world,
-                                     const std::vector<BallObservedBounce>& bounces) {
+std::optional<double> EstimateTableZ(const BallWorld& world, const std::vector<BallObservedBounce>& bounces) {
   if (bounces.empty()) return std::nullopt;
   double lowest = bounces[0].contact_m.z();
   for (const BallObservedBounce& b : bounces) lowest = std::min(lowest, b.contact_m.z());
@@ -102,8 +99,7 @@ std::optional<double> EstimateTableZ(const BallWorld& world,
 
 namespace mbtrack {
 
-int FindNonTableImpact(const BallWorld& world, const BallObservations3d& obs,
-                       const BallImpactSearch& search) {
+int FindNonTableImpact(const BallWorld& world, const BallObservations3d& obs, const BallImpactSearch& search) {
   const int n = static_cast<int>(obs.times_s.size());
   const int w = search.window;
   // Horizontal velocity of samples [a, b) by least squares.
@@ -130,15 +126,13 @@ int FindNonTableImpact(const BallWorld& world, const BallObservations3d& obs,
     // Windows across a table bounce see its friction, not an impact.
     bool across_bounce = false;
     for (const BallObservedBounce& b : bounces) {
-      across_bounce =
-          across_bounce || (b.time_s >= obs.times_s[i - w] && b.time_s <= obs.times_s[i + w]);
+      across_bounce = across_bounce || (b.time_s >= obs.times_s[i - w] && b.time_s <= obs.times_s[i + w]);
     }
     if (across_bounce) continue;
     const Eigen::Vector2d before = velocity(i - w, i);
     const Eigen::Vector2d after = velocity(i + 1, i + 1 + w);
     const double change = (after - before).norm();
-    const double threshold =
-        std::max(search.min_change_m_s, search.relative_change * before.norm());
+    const double threshold = std::max(search.min_change_m_s, search.relative_change * before.norm());
     // An impact lasts: the next window moves like the first after it, not like before.
     const Eigen::Vector2d later = velocity(i + 1 + w, i + 1 + 2 * w);
     if (change > threshold && (later - before).norm() > threshold) return i;

@@ -51,8 +51,7 @@ TEST(BallTable, AThrowThatMissesAFiniteTableFallsPastIt) {
   EXPECT_TRUE(tr.bounces.empty());
   for (size_t i = 0; i < times.size(); ++i) {
     const double t = times[i];
-    EXPECT_NEAR(tr.states[i].position_m.z(),
-                world.ContactZ() + 0.5 - 0.5 * world.gravity_m_s2 * t * t, 1e-9);
+    EXPECT_NEAR(tr.states[i].position_m.z(), world.ContactZ() + 0.5 - 0.5 * world.gravity_m_s2 * t * t, 1e-9);
   }
   // The same throw slower lands on the table and bounces; unbounded, the fast one bounces too.
   const BallParams slow = VacuumThrow({0.5, 0, world.ContactZ() + 0.5}, {1, 0, 0});

@@ -25,8 +25,7 @@ py::array CheckedArray(const py::handle& handle, const char* name, int ndim, con
   // A C-contiguous layout is what the images are; a strided view (a crop, a channel slice) would
   // need a hidden copy, so the caller makes it with np.ascontiguousarray.
   if (!(a.flags() & py::array::c_style)) {
-    throw py::value_error(std::string(name) +
-                          " must be C-contiguous (use np.ascontiguousarray), got strides " +
+    throw py::value_error(std::string(name) + " must be C-contiguous (use np.ascontiguousarray), got strides " +
                           std::string(py::str(a.attr("strides"))));
   }
   return a;
@@ -71,9 +70,7 @@ nlohmann::json ToJson(const py::handle& object) {
   return nlohmann::json::parse(text);
 }
 
-py::object FromJson(const nlohmann::json& json) {
-  return py::module_::import("json").attr("loads")(json.dump());
-}
+py::object FromJson(const nlohmann::json& json) { return py::module_::import("json").attr("loads")(json.dump()); }
 
 Camera CameraFromPython(const py::object& camera) {
   if (py::isinstance<py::str>(camera)) {
@@ -88,8 +85,8 @@ Camera CameraFromPython(const py::object& camera) {
 
 py::dict CameraToDict(const Camera& camera, double depth_scale_mm) {
   const Intrinsics& k = camera.intrinsics;
-  py::dict d("width"_a = k.width, "height"_a = k.height, "fx"_a = k.fx, "fy"_a = k.fy, "cx"_a = k.cx,
-             "cy"_a = k.cy, "depth_scale_mm"_a = depth_scale_mm);
+  py::dict d("width"_a = k.width, "height"_a = k.height, "fx"_a = k.fx, "fy"_a = k.fy, "cx"_a = k.cx, "cy"_a = k.cy,
+             "depth_scale_mm"_a = depth_scale_mm);
   if (!camera.cam_from_world.matrix().isIdentity(0)) {
     py::list rows;
     for (int r = 0; r < 4; ++r) {

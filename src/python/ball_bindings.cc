@@ -20,8 +20,9 @@ py::dict Fit(const py::array_t<double, py::array::c_style | py::array::forcecast
              double table_z_m, double time_limit_s) {
   if (times_s.ndim() != 1) throw py::value_error("times_s must have shape (n,)");
   if (positions_m.ndim() != 2 || positions_m.shape(1) != 3 || positions_m.shape(0) != times_s.shape(0)) {
-    throw py::value_error("positions_m must have shape (n, 3) for n = len(times_s) = " +
-                          std::to_string(times_s.shape(0)) + ", got " + std::string(py::str(positions_m.attr("shape"))));
+    throw py::value_error(
+        "positions_m must have shape (n, 3) for n = len(times_s) = " + std::to_string(times_s.shape(0)) + ", got " +
+        std::string(py::str(positions_m.attr("shape"))));
   }
   BallObservations3d obs;
   const py::ssize_t n = times_s.shape(0);
@@ -68,9 +69,9 @@ py::tuple ReadObservations(const std::string& path, const std::string& format) {
 }  // namespace
 
 void BindBall(py::module_& ball) {
-  ball.def("fit", &Fit, "times_s"_a, "positions_m"_a, py::kw_only(), "seed"_a = 1, "threads"_a = 0,
-           "population"_a = 36, "generations"_a = 600, "restarts"_a = 2, "radius_m"_a = 0.02,
-           "mass_kg"_a = 0.0027, "table_z_m"_a = 0.0, "time_limit_s"_a = 10.0,
+  ball.def("fit", &Fit, "times_s"_a, "positions_m"_a, py::kw_only(), "seed"_a = 1, "threads"_a = 0, "population"_a = 36,
+           "generations"_a = 600, "restarts"_a = 2, "radius_m"_a = 0.02, "mass_kg"_a = 0.0027, "table_z_m"_a = 0.0,
+           "time_limit_s"_a = 10.0,
            "Fits a throw (scene properties and initial state, docs/ball.md) to 3D ball centres: "
            "times_s float[n] strictly increasing, positions_m float[n, 3] in the table frame (m). "
            "The defaults are `mbtrack ball fit`'s for a t,x,y,z CSV (unbounded table at z = "

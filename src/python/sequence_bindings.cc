@@ -56,8 +56,8 @@ void BindSequence(py::module_& m) {
       .def("__getitem__", &ReadFrame, "i"_a, "Frame i as (depth, color); negative i counts from the end.")
       .def("__repr__", [](const SequenceReader& r) {
         return "<mbtrack.Sequence " + std::to_string(r.num_frames()) + " frames " +
-               std::to_string(r.camera().intrinsics.width) + "x" +
-               std::to_string(r.camera().intrinsics.height) + (r.has_color() ? " depth+color>" : " depth>");
+               std::to_string(r.camera().intrinsics.width) + "x" + std::to_string(r.camera().intrinsics.height) +
+               (r.has_color() ? " depth+color>" : " depth>");
       });
 
   m.def(

@@ -26,8 +26,8 @@ struct PyHand {
   std::string status;
 };
 
-PyHandTracker MakeTracker(const py::object& camera, int hands, const std::string& side, std::uint64_t seed,
-                          int threads, const std::string& view, const py::object& hand_spec, bool depth_only) {
+PyHandTracker MakeTracker(const py::object& camera, int hands, const std::string& side, std::uint64_t seed, int threads,
+                          const std::string& view, const py::object& hand_spec, bool depth_only) {
   FrameTrackerOptions o;
   o.hands = hands;
   o.side = side;
@@ -72,18 +72,22 @@ py::list Hands(const py::object& self) {
 
 void BindTracker(py::module_& m) {
   py::class_<PyHand>(m, "Hand", "One hand's pose in a frame (a view into its TrackResult).")
-      .def_property_readonly("side", [](const PyHand& h) { return std::string(SideName(h.record->side)); },
-                             "'left' or 'right'.")
-      .def_property_readonly("status", [](const PyHand& h) { return h.status; },
-                             "'tracking', 'reinitialized' or 'lost' (a pose not to be trusted).")
+      .def_property_readonly(
+          "side", [](const PyHand& h) { return std::string(SideName(h.record->side)); }, "'left' or 'right'.")
+      .def_property_readonly(
+          "status", [](const PyHand& h) { return h.status; },
+          "'tracking', 'reinitialized' or 'lost' (a pose not to be trusted).")
       .def_property_readonly(
           "keypoints_mm",
-          [](const PyHand& h) { return ViewArray<double>({kHandKeypoints, 3}, h.record->keypoints_mm[0].data(), h.owner); },
+          [](const PyHand& h) {
+            return ViewArray<double>({kHandKeypoints, 3}, h.record->keypoints_mm[0].data(), h.owner);
+          },
           "np.float64[21, 3]: the 21 keypoints in the camera frame, mm (README: the hand model).")
       .def_property_readonly(
           "params",
           [](const PyHand& h) {
-            return ViewArray<double>({static_cast<py::ssize_t>(h.record->params.size())}, h.record->params.data(), h.owner);
+            return ViewArray<double>({static_cast<py::ssize_t>(h.record->params.size())}, h.record->params.data(),
+                                     h.owner);
           },
           "np.float64[27]: the pose parameters (mm, quaternion w x y z, radians).")
       .def_property_readonly(
@@ -100,13 +104,16 @@ void BindTracker(py::module_& m) {
       });
 
   py::class_<FrameOutcome>(m, "TrackResult", "One frame's outcome of HandTracker.track.")
-      .def_property_readonly("frame", [](const FrameOutcome& r) { return r.record.frame; }, "The frame index.")
-      .def_property_readonly("status", [](const FrameOutcome& r) { return r.record.status; },
-                             "'tracking', 'reinitialized', 'lost', 'no_hand' or 'no_depth'.")
-      .def_property_readonly("has_pose", [](const FrameOutcome& r) { return !r.record.hands.empty(); },
-                             "Whether any hand has a pose (a lost one included).")
-      .def_property_readonly("objective", [](const FrameOutcome& r) { return r.objective; },
-                             "E of the search (lower is better).")
+      .def_property_readonly(
+          "frame", [](const FrameOutcome& r) { return r.record.frame; }, "The frame index.")
+      .def_property_readonly(
+          "status", [](const FrameOutcome& r) { return r.record.status; },
+          "'tracking', 'reinitialized', 'lost', 'no_hand' or 'no_depth'.")
+      .def_property_readonly(
+          "has_pose", [](const FrameOutcome& r) { return !r.record.hands.empty(); },
+          "Whether any hand has a pose (a lost one included).")
+      .def_property_readonly(
+          "objective", [](const FrameOutcome& r) { return r.objective; }, "E of the search (lower is better).")
       .def_property_readonly("keypoints_mm", &Keypoints,
                              "np.float64[21 * n, 3]: the keypoints of the n hands with a pose "
                              "(left first), camera frame, mm; None without a pose.")
@@ -140,8 +147,7 @@ void BindTracker(py::module_& m) {
            "it runs. Raises TypeError for a wrong dtype, ValueError for a wrong shape or "
            "non-contiguous array.")
       .def(
-          "set_pose",
-          [](PyHandTracker& t, const std::vector<double>& params) { t.tracker.SetPose(params); },
+          "set_pose", [](PyHandTracker& t, const std::vector<double>& params) { t.tracker.SetPose(params); },
           "params"_a, "Sets the pose to track from (27 parameters, or 54 for two hands: left, right).")
       .def_property_readonly("hands", [](const PyHandTracker& t) { return t.hands; });
 }

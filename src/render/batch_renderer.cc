@@ -13,8 +13,8 @@ int MaxTilePixels(std::span<const Camera> views) {
   for (const Camera& v : views) {
     const Intrinsics& k = v.intrinsics;
     if (k.width < 1 || k.height < 1 || k.width > 4096 || k.height > 4096) {
-      throw std::invalid_argument("tile size must be in [1, 4096], got " +
-                                  std::to_string(k.width) + "x" + std::to_string(k.height));
+      throw std::invalid_argument("tile size must be in [1, 4096], got " + std::to_string(k.width) + "x" +
+                                  std::to_string(k.height));
     }
     max_pixels = std::max(max_pixels, k.width * k.height);
   }
@@ -26,8 +26,7 @@ int MaxTilePixels(std::span<const Camera> views) {
 BatchRenderer::BatchRenderer(std::shared_ptr<const Decoder> decoder, ThreadTeam* team)
     : decoder_(std::move(decoder)), team_(team), scratch_(team->num_threads()) {}
 
-void BatchRenderer::Render(std::span<const double> params, std::span<const Camera> views,
-                           const TileSink& sink) {
+void BatchRenderer::Render(std::span<const double> params, std::span<const Camera> views, const TileSink& sink) {
   const int d = decoder_->num_params();
   if (params.size() % d != 0) {
     throw std::invalid_argument("BatchRenderer: params size " + std::to_string(params.size()) +

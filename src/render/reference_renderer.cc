@@ -24,8 +24,7 @@ double IntersectUnitSphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
 
 // Smallest t > 0 on the unit truncated cone's lateral surface (0 <= z <= 1) or, if capped, on
 // its end disks.
-double IntersectUnitCone(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double taper,
-                         bool capped) {
+double IntersectUnitCone(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double taper, bool capped) {
   const double k = taper - 1;
   // (ox + t dx)^2 + (oy + t dy)^2 - (1 + k (oz + t dz))^2 = 0
   const double e = 1 + k * o.z(), f = k * d.z();
@@ -75,8 +74,7 @@ double IntersectUnitBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
 
 ReferenceRendering RenderReference(std::span<const Primitive> primitives, const Camera& camera) {
   const Intrinsics& k = camera.intrinsics;
-  ReferenceRendering out{Image<double>(k.width, k.height, 0.0),
-                         Image<std::uint8_t>(k.width, k.height, 0)};
+  ReferenceRendering out{Image<double>(k.width, k.height, 0.0), Image<std::uint8_t>(k.width, k.height, 0)};
   for (const Primitive& prim : primitives) {
     if (!EntirelyInFront(prim, camera)) continue;
     const Eigen::Affine3d unit_from_cam = (camera.cam_from_world * prim.world_from_unit).inverse();

@@ -42,9 +42,7 @@ Affine SignedDot(const Eigen::Vector3d& w, const AffineField& f, const Eigen::Ve
   return {float(ws.dot(f.du)), float(ws.dot(f.dv)), float(ws.dot(f.c))};
 }
 
-Affine Component(const AffineField& f, int i) {
-  return {float(f.du[i]), float(f.dv[i]), float(f.c[i])};
-}
+Affine Component(const AffineField& f, int i) { return {float(f.du[i]), float(f.dv[i]), float(f.c[i])}; }
 
 AffineField Cross(const Eigen::Vector3d& w, const AffineField& f) {
   return {w.cross(f.c), w.cross(f.du), w.cross(f.dv)};
@@ -57,8 +55,7 @@ struct Extent {
   double u0, u1, v0, v1;
 };
 
-Extent ProjectedEllipsoidExtent(const Eigen::Matrix3d& linear, const Eigen::Vector3d& centre,
-                                const Intrinsics& k) {
+Extent ProjectedEllipsoidExtent(const Eigen::Matrix3d& linear, const Eigen::Vector3d& centre, const Intrinsics& k) {
   // Only five entries of the dual conic K (L L^T - c c^T) K^T are needed; K is upper triangular.
   auto m = [&](int i, int j) { return linear.row(i).dot(linear.row(j)) - centre[i] * centre[j]; };
   const double m00 = m(0, 0), m11 = m(1, 1), m22 = m(2, 2), m02 = m(0, 2), m12 = m(1, 2);
@@ -79,8 +76,7 @@ Extent ProjectedEllipsoidExtent(const Eigen::Matrix3d& linear, const Eigen::Vect
 }
 
 Extent Union(const Extent& a, const Extent& b) {
-  return {std::min(a.u0, b.u0), std::max(a.u1, b.u1), std::min(a.v0, b.v0),
-          std::max(a.v1, b.v1)};
+  return {std::min(a.u0, b.u0), std::max(a.u1, b.u1), std::min(a.v0, b.v0), std::max(a.v1, b.v1)};
 }
 
 // Key of a hit at depth t, or background. Selects, not branches, so loops vectorise.
@@ -140,8 +136,7 @@ constexpr int kLanes = 8;  // pixels per chunk: one AVX2 register of floats
 // to end inside the row; pixels it repeats get the same key again, which min() ignores.
 // Returns the number of pixel tests.
 template <typename KeyFn>
-inline int DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, int lo, int hi,
-                     const KeyFn& key) {
+inline int DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, int lo, int hi, const KeyFn& key) {
   if (tile_width < kLanes) {
     for (int i = lo; i <= hi; ++i) tile_row[x0 + i] = std::min(tile_row[x0 + i], key(float(i)));
     return hi - lo + 1;
@@ -225,8 +220,7 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
     int spans[4];
     const int num_spans = RowSpans(d2, d1, d0, n, spans);
     for (int span = 0; span < num_spans; ++span) {
-      tests += DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[2 * span],
-                        spans[2 * span + 1], key);
+      tests += DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[2 * span], spans[2 * span + 1], key);
     }
   }
   return tests;
@@ -234,8 +228,7 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
 
 MBTRACK_SIMD_CLONES
 int RasterizeCone(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
-  return p.capped ? RasterizeConeRows<true>(p, tile_width, keys)
-                  : RasterizeConeRows<false>(p, tile_width, keys);
+  return p.capped ? RasterizeConeRows<true>(p, tile_width, keys) : RasterizeConeRows<false>(p, tile_width, keys);
 }
 
 MBTRACK_SIMD_CLONES
@@ -287,8 +280,7 @@ double MinDepth(const Primitive& primitive, const Eigen::Affine3d& cam_from_unit
 }
 
 // Exact extent of the projection (the primitive must be entirely in front of the camera).
-Extent ExtentInFront(const Primitive& primitive, const Eigen::Affine3d& cam_from_unit,
-                     const Camera& camera) {
+Extent ExtentInFront(const Primitive& primitive, const Eigen::Affine3d& cam_from_unit, const Camera& camera) {
   const Intrinsics& k = camera.intrinsics;
   const Eigen::Matrix3d& lc = cam_from_unit.linear();
   const Eigen::Vector3d& pc = cam_from_unit.translation();
@@ -350,8 +342,7 @@ bool ProjectedBox(std::span<const Primitive> primitives, const Camera& camera, d
   return any;
 }
 
-bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera,
-                      PreparedPrimitive* out) {
+bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, PreparedPrimitive* out) {
   const Intrinsics& k = tile_camera.intrinsics;
   const Eigen::Affine3d cam_from_unit = tile_camera.cam_from_world * primitive.world_from_unit;
   if (MinDepth(primitive, cam_from_unit) < kNearPlaneMm) return false;

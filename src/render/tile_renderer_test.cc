@@ -90,29 +90,32 @@ TEST(TileRenderer, MatchesTheReferenceOnRandomPosesAndCameras) {
     const Side side = trial % 2 ? Side::kLeft : Side::kRight;
     HandDecoder decoder{HandModel(HandSpec::Default(), side)};
     const double z = rng.Uniform(300, 2500);
-    const auto params =
-        RandomHandPose(rng, {rng.Uniform(-0.3, 0.3) * z, rng.Uniform(-0.3, 0.3) * z, z});
+    const auto params = RandomHandPose(rng, {rng.Uniform(-0.3, 0.3) * z, rng.Uniform(-0.3, 0.3) * z, z});
     std::vector<Primitive> prims(kHandPrimitives);
     decoder.Decode(params, prims);
     if (trial % 3 == 0) {  // add an object near the hand
       const ObjectShape shape = static_cast<ObjectShape>(trial / 3 % 3);
       ObjectDecoder object(shape);
       const Eigen::Quaterniond q = RandomRotation(rng);
-      std::vector<double> op = {params[0] + rng.Uniform(-60, 60), params[1] + rng.Uniform(-60, 60),
-                                params[2] + rng.Uniform(-60, 60), q.w(), q.x(), q.y(), q.z()};
+      std::vector<double> op = {params[0] + rng.Uniform(-60, 60),
+                                params[1] + rng.Uniform(-60, 60),
+                                params[2] + rng.Uniform(-60, 60),
+                                q.w(),
+                                q.x(),
+                                q.y(),
+                                q.z()};
       for (int i = 0; i < object.num_shape_params(); ++i) op.push_back(rng.Uniform(15, 60));
       Primitive extra;
       object.Decode(op, {&extra, 1});
       prims.push_back(extra);
     }
     Camera camera;
-    camera.intrinsics = {640, 480, rng.Uniform(450, 1100), rng.Uniform(450, 1100),
-                         rng.Uniform(300, 340), rng.Uniform(220, 260)};
+    camera.intrinsics = {
+        640, 480, rng.Uniform(450, 1100), rng.Uniform(450, 1100), rng.Uniform(300, 340), rng.Uniform(220, 260)};
     double box[4];
     ASSERT_TRUE(ProjectedBox(prims, camera, box));
     const int tile = std::vector<int>{24, 48, 64, 96}[trial % 4];
-    const Camera tile_camera =
-        ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    const Camera tile_camera = ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
     const auto keys = Render(prims, tile_camera);
     const ReferenceRendering ref = RenderReference(prims, tile_camera);
     for (int y = 0; y < tile; ++y) {
@@ -137,8 +140,7 @@ TEST(TileRenderer, MatchesTheReferenceOnRandomPosesAndCameras) {
   RecordProperty("label_agreement", std::to_string(agreement));
   RecordProperty("max_depth_error_mm", std::to_string(max_depth_err));
   std::printf("label agreement %.6f (%lld of %lld differ), max depth error %.4f mm\n", agreement,
-              static_cast<long long>(label_mismatch), static_cast<long long>(pixels),
-              max_depth_err);
+              static_cast<long long>(label_mismatch), static_cast<long long>(pixels), max_depth_err);
 }
 
 // Compares with the reference pixel by pixel; accumulates label mismatches and depth errors.
@@ -163,21 +165,14 @@ struct ReferenceComparison {
       }
     }
   }
-  double agreement() const {
-    return 1.0 - double(label_mismatch) / std::max<std::int64_t>(pixels, 1);
-  }
+  double agreement() const { return 1.0 - double(label_mismatch) / std::max<std::int64_t>(pixels, 1); }
 };
 
 // A camera with a random orientation and position that sees `p_in_world` at `p_in_cam`.
-Camera RandomExtrinsics(Rng& rng, const Eigen::Vector3d& p_in_world,
-                        const Eigen::Vector3d& p_in_cam) {
+Camera RandomExtrinsics(Rng& rng, const Eigen::Vector3d& p_in_world, const Eigen::Vector3d& p_in_cam) {
   Camera camera;
-  camera.intrinsics = {640,
-                       480,
-                       rng.Uniform(450, 1100),
-                       rng.Uniform(450, 1100),
-                       rng.Uniform(300, 340),
-                       rng.Uniform(220, 260)};
+  camera.intrinsics = {
+      640, 480, rng.Uniform(450, 1100), rng.Uniform(450, 1100), rng.Uniform(300, 340), rng.Uniform(220, 260)};
   const Eigen::Quaterniond q = RandomRotation(rng);
   camera.cam_from_world = Eigen::Translation3d(p_in_cam) * q * Eigen::Translation3d(-p_in_world);
   return camera;
@@ -193,19 +188,17 @@ TEST(TileRenderer, MatchesTheReferenceWithRandomExtrinsicsAndNearTheNearPlane) {
   for (int trial = 0; trial < 48; ++trial) {
     const bool close = trial % 2 == 1;
     HandDecoder decoder{HandModel(HandSpec::Default(), trial % 4 < 2 ? Side::kRight : Side::kLeft)};
-    const Eigen::Vector3d palm_in_world(rng.Uniform(-800, 800), rng.Uniform(-800, 800),
-                                        rng.Uniform(-800, 800));
+    const Eigen::Vector3d palm_in_world(rng.Uniform(-800, 800), rng.Uniform(-800, 800), rng.Uniform(-800, 800));
     const auto params = RandomHandPose(rng, palm_in_world);
     std::vector<Primitive> prims(kHandPrimitives);
     decoder.Decode(params, prims);
     const double z = close ? rng.Uniform(45, 90) : rng.Uniform(300, 2000);
-    const Camera camera = RandomExtrinsics(
-        rng, palm_in_world, {rng.Uniform(-0.2, 0.2) * z, rng.Uniform(-0.2, 0.2) * z, z});
+    const Camera camera =
+        RandomExtrinsics(rng, palm_in_world, {rng.Uniform(-0.2, 0.2) * z, rng.Uniform(-0.2, 0.2) * z, z});
     // Both renderers draw only primitives entirely in front of the near plane (the tile
     // renderer skips the others by design); count those within 5 mm of it.
     Camera shifted = camera;
-    shifted.cam_from_world =
-        Eigen::Translation3d(0, 0, -(5 - kNearPlaneMm)) * camera.cam_from_world;
+    shifted.cam_from_world = Eigen::Translation3d(0, 0, -(5 - kNearPlaneMm)) * camera.cam_from_world;
     std::vector<Primitive> kept;
     for (const Primitive& p : prims) {
       if (!EntirelyInFront(p, camera)) continue;
@@ -215,13 +208,11 @@ TEST(TileRenderer, MatchesTheReferenceWithRandomExtrinsicsAndNearTheNearPlane) {
     double box[4];
     if (kept.empty() || !ProjectedBox(kept, camera, box)) continue;
     const int tile = std::vector<int>{32, 48, 64, 96}[trial / 2 % 4];
-    const Camera tile_camera =
-        ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    const Camera tile_camera = ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
     (close ? near : far).Add(kept, tile_camera);
   }
-  std::printf("random extrinsics: label agreement %.6f (%lld of %lld), max depth error %.5f mm\n",
-              far.agreement(), static_cast<long long>(far.label_mismatch),
-              static_cast<long long>(far.pixels), far.max_depth_err);
+  std::printf("random extrinsics: label agreement %.6f (%lld of %lld), max depth error %.5f mm\n", far.agreement(),
+              static_cast<long long>(far.label_mismatch), static_cast<long long>(far.pixels), far.max_depth_err);
   std::printf(
       "near plane (%d primitives within 5 mm): label agreement %.6f (%lld of %lld), max depth "
       "error %.5f mm\n",

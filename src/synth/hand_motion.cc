@@ -53,9 +53,7 @@ FingerAngles Mix(const FingerAngles& a, const FingerAngles& b, double w) {
 }
 
 // 0 -> 1 -> 0 with period `period_s`, smooth (raised cosine).
-double Pulse(double t, double period_s, double phase) {
-  return 0.5 - 0.5 * std::cos(2 * kPi * (t / period_s + phase));
-}
+double Pulse(double t, double period_s, double phase) { return 0.5 - 0.5 * std::cos(2 * kPi * (t / period_s + phase)); }
 
 // Random per-sequence choices, drawn once so motions differ between seeds.
 struct MotionDraw {
@@ -156,7 +154,7 @@ constexpr FingerAngles kInterlace = {20, 5, 10, 10, 15, 50, 35, 15, 4, 50, 35, 1
 constexpr FingerAngles kPoint = {20, 30, 40, 30, 0, 0, 5, 5, 0, 80, 100, 60, 0, 80, 100, 60, 0, 80, 100, 60};
 
 struct HandPose {
-  Eigen::Vector3d palm_mm = Eigen::Vector3d::Zero();  // palm centre, from the pair centre
+  Eigen::Vector3d palm_mm = Eigen::Vector3d::Zero();             // palm centre, from the pair centre
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // stage_from_hand
   FingerAngles fingers = kRelaxed;
 };
@@ -221,8 +219,7 @@ struct PairDraw {
 
 // Motion m at time t (s) of a cycle lasting period_s: every motion starts and ends with the
 // hands side by side (NaturalPose), so cycles and motions chain smoothly.
-PairPose EvaluatePair(HandMotion m, double t, double period_s, const PairDraw& d,
-                      const HandModel& right_model) {
+PairPose EvaluatePair(HandMotion m, double t, double period_s, const PairDraw& d, const HandModel& right_model) {
   PairPose p;
   for (int h = 0; h < 2; ++h) p.hands[h] = NaturalPose(h);
   const double a = d.amplitude;
@@ -236,8 +233,8 @@ PairPose EvaluatePair(HandMotion m, double t, double period_s, const PairDraw& d
         HandPose& hp = p.hands[h];
         hp.palm_mm = {side * kPairHalfSpacingMm * (1 - 2 * u), -side * 10 * a * sine(0.3, 0),
                       h == d.front ? -35.0 : 35.0};
-        hp.rotation = Eigen::Quaterniond(Ry(side * 10 * u * kDeg) * Rz(-side * 8 * a * sine(0.4, 1) * kDeg)) *
-                      hp.rotation;
+        hp.rotation =
+            Eigen::Quaterniond(Ry(side * 10 * u * kDeg) * Rz(-side * 8 * a * sine(0.4, 1) * kDeg)) * hp.rotation;
         hp.fingers = Mix(kRelaxed, kSpread, 0.4 + 0.3 * sine(0.5, 2 + h));
       }
       break;
@@ -298,8 +295,8 @@ PairPose EvaluatePair(HandMotion m, double t, double period_s, const PairDraw& d
       const Eigen::Vector3d along_x = left_target.rotation * Eigen::Vector3d::UnitX();
       const Eigen::Vector3d along_y = left_target.rotation * Eigen::Vector3d::UnitY();
       const double circle = 2 * kPi * t / (0.5 * period_s);
-      const Eigen::Vector3d tip = left_target.palm_mm + 8 * palmar +
-                                  12 * g * (std::cos(circle) * along_x + std::sin(circle) * along_y);
+      const Eigen::Vector3d tip =
+          left_target.palm_mm + 8 * palmar + 12 * g * (std::cos(circle) * along_x + std::sin(circle) * along_y);
       const Eigen::Vector3d into = -palmar;  // the index points into the palm
       // The right hand's rotation: palm down, turned so the index (not the hand axis) points at d.
       std::array<double, kHandParams> at_origin{};
@@ -326,9 +323,7 @@ PairPose EvaluatePair(HandMotion m, double t, double period_s, const PairDraw& d
 }
 
 // Default cycle of each two-hand motion, seconds.
-double PairPeriodS(HandMotion m) {
-  return m == HandMotion::kCrossing ? 3.4 : m == HandMotion::kOneInFront ? 3.6 : 4.0;
-}
+double PairPeriodS(HandMotion m) { return m == HandMotion::kCrossing ? 3.4 : m == HandMotion::kOneInFront ? 3.6 : 4.0; }
 
 using PairParams = std::array<std::array<double, kHandParams>, 2>;
 
@@ -376,17 +371,15 @@ std::vector<std::vector<double>> SynthesizePair(const SynthOptions& o) {
   draw.front = static_cast<int>(rng.UniformInt(2));
   for (double& p : draw.phase) p = rng.Uniform();
   const double duration_s = o.frames / o.fps;
-  static constexpr HandMotion kPairMotions[] = {HandMotion::kCrossing, HandMotion::kOneInFront,
-                                                HandMotion::kClasping, HandMotion::kInterleaved,
-                                                HandMotion::kPalmTouch};
-  const std::vector<Segment> segments =
-      o.motion == HandMotion::kInteraction
-          ? Schedule(duration_s, kPairMotions, rng)
-          : std::vector<Segment>{{o.motion, 0.0, PairPeriodS(o.motion) / draw.speed}};
+  static constexpr HandMotion kPairMotions[] = {HandMotion::kCrossing, HandMotion::kOneInFront, HandMotion::kClasping,
+                                                HandMotion::kInterleaved, HandMotion::kPalmTouch};
+  const std::vector<Segment> segments = o.motion == HandMotion::kInteraction
+                                            ? Schedule(duration_s, kPairMotions, rng)
+                                            : std::vector<Segment>{{o.motion, 0.0, PairPeriodS(o.motion) / draw.speed}};
   std::array<double, 6> drift_phase;
   for (double& p : drift_phase) p = rng.Uniform();
-  const Eigen::Matrix3d tilt = Rx(rng.Uniform(-8, 8) * kDeg) * Ry(rng.Uniform(-12, 12) * kDeg) *
-                               Rz(rng.Uniform(-5, 5) * kDeg);
+  const Eigen::Matrix3d tilt =
+      Rx(rng.Uniform(-8, 8) * kDeg) * Ry(rng.Uniform(-12, 12) * kDeg) * Rz(rng.Uniform(-5, 5) * kDeg);
 
   const std::array<HandModel, 2> models = {HandModel(HandSpec::Default(), Side::kLeft),
                                            HandModel(HandSpec::Default(), Side::kRight)};
@@ -463,17 +456,28 @@ Eigen::Isometry3d synth_internal::StageFromCam(const SynthOptions& o) {
 
 const char* HandMotionName(HandMotion motion) {
   switch (motion) {
-    case HandMotion::kWaving: return "waving";
-    case HandMotion::kPalmRotation: return "palm_rotation";
-    case HandMotion::kFingers: return "fingers";
-    case HandMotion::kGrasp: return "grasp";
-    case HandMotion::kEveryday: return "everyday";
-    case HandMotion::kCrossing: return "crossing";
-    case HandMotion::kOneInFront: return "one_in_front";
-    case HandMotion::kClasping: return "clasping";
-    case HandMotion::kInterleaved: return "interleaved_fingers";
-    case HandMotion::kPalmTouch: return "palm_touch";
-    case HandMotion::kInteraction: return "interaction";
+    case HandMotion::kWaving:
+      return "waving";
+    case HandMotion::kPalmRotation:
+      return "palm_rotation";
+    case HandMotion::kFingers:
+      return "fingers";
+    case HandMotion::kGrasp:
+      return "grasp";
+    case HandMotion::kEveryday:
+      return "everyday";
+    case HandMotion::kCrossing:
+      return "crossing";
+    case HandMotion::kOneInFront:
+      return "one_in_front";
+    case HandMotion::kClasping:
+      return "clasping";
+    case HandMotion::kInterleaved:
+      return "interleaved_fingers";
+    case HandMotion::kPalmTouch:
+      return "palm_touch";
+    case HandMotion::kInteraction:
+      return "interaction";
   }
   return "?";
 }
@@ -501,16 +505,15 @@ std::vector<std::vector<double>> SynthesizeMotion(const SynthOptions& o) {
   draw.amplitude = rng.Uniform(0.85, 1.15);
   draw.speed = rng.Uniform(0.85, 1.15);
   const double duration_s = o.frames / o.fps;
-  static constexpr HandMotion kOneHandMotions[] = {HandMotion::kWaving, HandMotion::kPalmRotation,
-                                                   HandMotion::kFingers, HandMotion::kGrasp};
-  const std::vector<Segment> segments = o.motion == HandMotion::kEveryday
-                                            ? Schedule(duration_s, kOneHandMotions, rng)
-                                            : std::vector<Segment>{{o.motion, 0.0, 0.0}};
+  static constexpr HandMotion kOneHandMotions[] = {HandMotion::kWaving, HandMotion::kPalmRotation, HandMotion::kFingers,
+                                                   HandMotion::kGrasp};
+  const std::vector<Segment> segments = o.motion == HandMotion::kEveryday ? Schedule(duration_s, kOneHandMotions, rng)
+                                                                          : std::vector<Segment>{{o.motion, 0.0, 0.0}};
   // A slow drift of the whole hand and a per-sequence tilt, so no two seeds look alike.
   std::array<double, 6> drift_phase;
   for (double& p : drift_phase) p = rng.Uniform();
-  const Eigen::Matrix3d tilt = Rx(rng.Uniform(-10, 10) * kDeg) * Ry(rng.Uniform(-15, 15) * kDeg) *
-                               Rz(rng.Uniform(-10, 10) * kDeg);
+  const Eigen::Matrix3d tilt =
+      Rx(rng.Uniform(-10, 10) * kDeg) * Ry(rng.Uniform(-15, 15) * kDeg) * Rz(rng.Uniform(-10, 10) * kDeg);
 
   const HandModel model(HandSpec::Default(), o.side);
   const auto open = HandModel::OpenPalmPose(Eigen::Vector3d::Zero(), o.side);
@@ -540,8 +543,7 @@ std::vector<std::vector<double>> SynthesizeMotion(const SynthOptions& o) {
     c.flexion += 5 * sine(0.09, 3);
     c.deviation += 4 * sine(0.06, 4);
 
-    const Eigen::Matrix3d r =
-        base * Ry(c.pronation * kDeg) * Rx(c.flexion * kDeg) * Rz(c.deviation * kDeg);
+    const Eigen::Matrix3d r = base * Ry(c.pronation * kDeg) * Rx(c.flexion * kDeg) * Rz(c.deviation * kDeg);
     const Eigen::Vector3d palm = rest_wrist + c.offset_mm - r * wrist_in_hand;
     const Eigen::Vector3d palm_in_cam = cam_from_stage * palm;
     const Eigen::Quaterniond q(cam_from_stage.linear() * r);

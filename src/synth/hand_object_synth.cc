@@ -1,22 +1,20 @@
 #include "mbtrack/synth/hand_object_synth.h"
 
-#include "mbtrack/model/penetration.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <stdexcept>
-
-#include <nlohmann/json.hpp>
 
 #include "mbtrack/core/random.h"
 #include "mbtrack/io/file_output.h"
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/model/composite_decoder.h"
+#include "mbtrack/model/penetration.h"
 #include "mbtrack/render/tile_renderer.h"
 
 namespace mbtrack {
@@ -84,13 +82,16 @@ double PalmClearance(const HandModel& model, const HandKinematics& k, ObjectShap
   constexpr int n = 10;
   for (int i = 0; i <= n; ++i) {
     const double x = palm.half_width_mm * (2.0 * i / n - 1.0);
-    const double zx = palm.half_thickness_mm * std::sqrt(std::max(0.0, 1 - (x / palm.half_width_mm) * (x / palm.half_width_mm)));
+    const double zx =
+        palm.half_thickness_mm * std::sqrt(std::max(0.0, 1 - (x / palm.half_width_mm) * (x / palm.half_width_mm)));
     for (int j = 0; j <= n; ++j) {
       const double y0 = -palm.half_length_mm - palm.bottom_cap_mm, y1 = palm.half_length_mm + palm.top_cap_mm;
       const double y = y0 + (y1 - y0) * j / n;
       double f = 1.0;
-      if (y > palm.half_length_mm) f = std::sqrt(std::max(0.0, 1 - std::pow((y - palm.half_length_mm) / palm.top_cap_mm, 2)));
-      if (y < -palm.half_length_mm) f = std::sqrt(std::max(0.0, 1 - std::pow((-y - palm.half_length_mm) / palm.bottom_cap_mm, 2)));
+      if (y > palm.half_length_mm)
+        f = std::sqrt(std::max(0.0, 1 - std::pow((y - palm.half_length_mm) / palm.top_cap_mm, 2)));
+      if (y < -palm.half_length_mm)
+        f = std::sqrt(std::max(0.0, 1 - std::pow((-y - palm.half_length_mm) / palm.bottom_cap_mm, 2)));
       worst = std::min(worst, SignedDistance(shape, size, object_from_hand * Eigen::Vector3d(x * f, y, zx * f)));
     }
   }
@@ -206,8 +207,8 @@ double RingAzimuthDeg(int view) {
 
 // Shade (lo..hi) of a pixel by the angle between the surface normal (from the depth image, over
 // neighbours of the same label) and the viewing ray.
-double Shade(const Image<float>& depth, const Image<std::uint8_t>& labels, const Camera& cam, int x, int y,
-             double lo, double hi) {
+double Shade(const Image<float>& depth, const Image<std::uint8_t>& labels, const Camera& cam, int x, int y, double lo,
+             double hi) {
   const std::uint8_t l = labels(x, y);
   const auto point = [&](int u, int v) { return cam.Unproject(u, v, depth(u, v)); };
   const auto same = [&](int u, int v) {
@@ -341,7 +342,8 @@ HandObjectScene SynthesizeHandObjectScene(const HandObjectSynthOptions& o) {
     // In the hand: turn about the palm normal in the middle third.
     const double u = (t - duration / 3) / (duration / 3);
     const double turn = u > 0 && u < 1 ? turn_deg * kDeg * std::pow(std::sin(kPi * u), 2) : 0.0;
-    const Eigen::Matrix3d r_ho = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix() * hand_from_object0;
+    const Eigen::Matrix3d r_ho =
+        Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix() * hand_from_object0;
 
     // Rigid motion of the grasp.
     Eigen::Vector3d w = Eigen::Vector3d::Zero();
@@ -506,12 +508,21 @@ HandObjectSynthSummary WriteHandObjectSequence(const std::string& dir, const Han
       {"world_frame", "camera-like: x right, y down, z forward, mm"},
       {"rig", {{"layout", "ring"}, {"radius_mm", o.ring_radius_mm}, {"ring_elevation_deg", o.ring_elevation_deg}}},
       {"hands", {SideName(o.side)}},
-      {"objects", {{{"name", ObjectShapeName(o.shape)}, {"type", ObjectShapeName(o.shape)}, {"label", kSynthObjectLabel},
-                    {"size_mm", size}}}},
-      {"label_ids", {{"0", "background"}, {std::to_string(hand_label), std::string(SideName(o.side)) + " hand"},
-                     {std::to_string(kSynthObjectLabel), ObjectShapeName(o.shape)}}},
-      {"colors", {{"hand", {212, 158, 128}}, {"hand_shade", {0.72, 1.0}}, {"object", {70, 95, 190}},
-                  {"object_shade", {0.5, 1.0}}, {"background", {25, 25, 28}}}},
+      {"objects",
+       {{{"name", ObjectShapeName(o.shape)},
+         {"type", ObjectShapeName(o.shape)},
+         {"label", kSynthObjectLabel},
+         {"size_mm", size}}}},
+      {"label_ids",
+       {{"0", "background"},
+        {std::to_string(hand_label), std::string(SideName(o.side)) + " hand"},
+        {std::to_string(kSynthObjectLabel), ObjectShapeName(o.shape)}}},
+      {"colors",
+       {{"hand", {212, 158, 128}},
+        {"hand_shade", {0.72, 1.0}},
+        {"object", {70, 95, 190}},
+        {"object_shade", {0.5, 1.0}},
+        {"background", {25, 25, 28}}}},
       {"max_penetration_mm", summary.max_penetration_mm},
       {"occluded_view_fraction", summary.occluded_view_fraction},
   };

@@ -118,7 +118,8 @@ TEST(HandObjectSynth, NoInterpenetrationAndBoundedMotion) {
     }
     // Fingers are flexed around the object: the mean finger flexion is clearly above the open pose.
     double flexion = 0;
-    for (int d = 1; d < kNumDigits; ++d) flexion += s.hand_params[0][DigitParam(d) + 1] + s.hand_params[0][DigitParam(d) + 2];
+    for (int d = 1; d < kNumDigits; ++d)
+      flexion += s.hand_params[0][DigitParam(d) + 1] + s.hand_params[0][DigitParam(d) + 2];
     EXPECT_GT(flexion / 8, 0.3) << ObjectShapeName(shape);
   }
 }

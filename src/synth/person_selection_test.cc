@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <vector>
 
-#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/hand_selection.h"
 #include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 
 namespace mbtrack {
 namespace {
@@ -68,7 +68,8 @@ TEST(PersonSelection, HandChosenFaceRejectedForearmCut) {
     EXPECT_GT(s.precision, 0.8) << "seed " << seed << ": " << c[0].Describe();
     EXPECT_LT(s.palm_error_mm, 40) << "seed " << seed << ": " << c[0].Describe();
     for (const HandCandidate& other : c) {
-      EXPECT_NE(Judge(other, f, synth.params(0)).majority, SceneEntity::kHead) << "seed " << seed << ": " << other.Describe();
+      EXPECT_NE(Judge(other, f, synth.params(0)).majority, SceneEntity::kHead)
+          << "seed " << seed << ": " << other.Describe();
     }
     errors.push_back(s.palm_error_mm);
     cut += s.cut;

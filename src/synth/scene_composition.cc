@@ -39,9 +39,8 @@ Primitive MakeEllipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& ra
 // A truncated cone from a to b with an elliptic cross-section: half-width `half_width` along
 // `width_dir` (made orthogonal to b - a), `thickness` times that across, both scaled by `taper`
 // at b.
-Primitive MakeEllipticCone(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double half_width,
-                           double thickness, double taper, const Eigen::Vector3d& width_dir,
-                           std::uint8_t label, bool capped) {
+Primitive MakeEllipticCone(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double half_width, double thickness,
+                           double taper, const Eigen::Vector3d& width_dir, std::uint8_t label, bool capped) {
   const Eigen::Vector3d axis = b - a;
   const Eigen::Vector3d along = axis.normalized();
   Eigen::Vector3d e1 = width_dir - width_dir.dot(along) * along;
@@ -87,13 +86,20 @@ SceneEntity EntityOfLabel(std::uint8_t label) {
   switch (label) {
     case kForearmLabel:
     case kForearmLabel + 1:
-    case kForearmLabel + 2: return SceneEntity::kForearm;
-    case kHeadLabel: return SceneEntity::kHead;
-    case kNeckLabel: return SceneEntity::kNeck;
-    case kSleeveLabel: return SceneEntity::kSleeve;
-    case kHairLabel: return SceneEntity::kHair;
-    case kTorsoLabel: return SceneEntity::kTorso;
-    default: return SceneEntity::kNothing;
+    case kForearmLabel + 2:
+      return SceneEntity::kForearm;
+    case kHeadLabel:
+      return SceneEntity::kHead;
+    case kNeckLabel:
+      return SceneEntity::kNeck;
+    case kSleeveLabel:
+      return SceneEntity::kSleeve;
+    case kHairLabel:
+      return SceneEntity::kHair;
+    case kTorsoLabel:
+      return SceneEntity::kTorso;
+    default:
+      return SceneEntity::kNothing;
   }
 }
 
@@ -102,8 +108,7 @@ bool IsSkinEntity(SceneEntity e) {
          e == SceneEntity::kHead || e == SceneEntity::kNeck;
 }
 
-double LambertAt(const Image<float>& depth, const Image<std::uint8_t>& entity, const Camera& camera,
-                 int x, int y) {
+double LambertAt(const Image<float>& depth, const Image<std::uint8_t>& entity, const Camera& camera, int x, int y) {
   const int w = depth.width(), h = depth.height();
   const float z = depth(x, y);
   const std::uint8_t e = entity(x, y);
@@ -144,11 +149,11 @@ PersonLayout DrawPerson(const SynthOptions& o, std::span<const HandModel> models
   if (hands == 2) {
     head = palms_mean + Eigen::Vector3d(rng.Uniform(-50, 50), -rng.Uniform(50, 260), radii.z() + rng.Uniform(150, 400));
   } else if (person.beside_face) {  // waving beside the face, the face front -40 to +80 mm from the palm
-    head = palm[0] + Eigen::Vector3d(side[0] * rng.Uniform(190, 280), rng.Uniform(-60, 40),
-                                     radii.z() + rng.Uniform(-40, 80));
+    head = palm[0] +
+           Eigen::Vector3d(side[0] * rng.Uniform(190, 280), rng.Uniform(-60, 40), radii.z() + rng.Uniform(-40, 80));
   } else {  // in front of the body, the face 150-400 mm behind the hand
-    head = palm[0] + Eigen::Vector3d(side[0] * rng.Uniform(-40, 220), -rng.Uniform(-20, 320),
-                                     radii.z() + rng.Uniform(150, 400));
+    head = palm[0] +
+           Eigen::Vector3d(side[0] * rng.Uniform(-40, 220), -rng.Uniform(-20, 320), radii.z() + rng.Uniform(150, 400));
   }
   // Keep the face in view (of the (0, 0) view): its centre at least 70 px inside the image.
   const Intrinsics& k = o.intrinsics;
@@ -162,7 +167,8 @@ PersonLayout DrawPerson(const SynthOptions& o, std::span<const HandModel> models
   person.forearm_length_mm = rng.Uniform(240, 270);
   person.wrist_half_width_mm = rng.Uniform(28, 33);
   person.elbow_half_width_mm = rng.Uniform(38, 44);
-  static const Rgb8 kClothes[] = {{38, 48, 92}, {112, 112, 118}, {42, 82, 56}, {32, 32, 36}, {218, 220, 224}, {58, 92, 158}};
+  static const Rgb8 kClothes[] = {{38, 48, 92}, {112, 112, 118}, {42, 82, 56},
+                                  {32, 32, 36}, {218, 220, 224}, {58, 92, 158}};
   static const Rgb8 kHair[] = {{28, 24, 22}, {58, 40, 30}, {128, 126, 124}};
   person.clothing = kClothes[rng.UniformInt(std::size(kClothes))];
   person.hair = kHair[rng.UniformInt(std::size(kHair))];
@@ -193,8 +199,8 @@ PersonLayout DrawPerson(const SynthOptions& o, std::span<const HandModel> models
   const Eigen::Vector3d torso_top(head.x(), shoulder_y + 70, torso_z);
   statics->push_back(MakeEllipsoid(torso_top, {torso_half_width, 75, torso_half_depth}, kTorsoLabel));
   statics->push_back(MakeEllipticCone(torso_top, torso_top + Eigen::Vector3d(0, 1000, 0), torso_half_width,
-                                      torso_half_depth / torso_half_width, 1.0, Eigen::Vector3d::UnitX(),
-                                      kTorsoLabel, true));
+                                      torso_half_depth / torso_half_width, 1.0, Eigen::Vector3d::UnitX(), kTorsoLabel,
+                                      true));
   // Arms hanging at the body's sides: sleeve, then a skin forearm. With one hand shown, the
   // other arm; with no hand shown, both.
   std::vector<double> hanging;  // +1: on the body's +x side
@@ -207,12 +213,12 @@ PersonLayout DrawPerson(const SynthOptions& o, std::span<const HandModel> models
     const Eigen::Vector3d shoulder(head.x() + hs * (torso_half_width - 45), shoulder_y + 35, torso_z);
     const Eigen::Vector3d elbow = shoulder + Eigen::Vector3d(hs * 25, 300, 10);
     const double r = person.elbow_half_width_mm;
-    statics->push_back(MakeEllipticCone(shoulder, elbow, 50, 1.0, (r + 3) / 50, Eigen::Vector3d::UnitX(),
-                                        kSleeveLabel, false));
+    statics->push_back(
+        MakeEllipticCone(shoulder, elbow, 50, 1.0, (r + 3) / 50, Eigen::Vector3d::UnitX(), kSleeveLabel, false));
     statics->push_back(MakeEllipsoid(elbow, Eigen::Vector3d::Constant(r + 3), kSleeveLabel));
-    statics->push_back(MakeEllipticCone(elbow, elbow + Eigen::Vector3d(hs * 10, person.forearm_length_mm, -20),
-                                        r, kForearmThickness, person.wrist_half_width_mm / r,
-                                        Eigen::Vector3d::UnitX(), kForearmLabel + 2, true));
+    statics->push_back(MakeEllipticCone(elbow, elbow + Eigen::Vector3d(hs * 10, person.forearm_length_mm, -20), r,
+                                        kForearmThickness, person.wrist_half_width_mm / r, Eigen::Vector3d::UnitX(),
+                                        kForearmLabel + 2, true));
   }
   // To the camera frame.
   const Eigen::Isometry3d cam_from_stage = stage_from_cam.inverse();
@@ -266,9 +272,12 @@ Rgb8 SkinToneColor(SkinTone tone) {
 
 const char* SynthSceneName(SynthScene scene) {
   switch (scene) {
-    case SynthScene::kWallAndDesk: return "wall_desk";
-    case SynthScene::kNone: return "none";
-    case SynthScene::kPerson: return "person";
+    case SynthScene::kWallAndDesk:
+      return "wall_desk";
+    case SynthScene::kNone:
+      return "none";
+    case SynthScene::kPerson:
+      return "person";
   }
   return "?";
 }

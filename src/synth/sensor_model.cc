@@ -17,9 +17,8 @@ namespace {
 // cheap enough for per-channel colour noise; depth noise uses Rng::Normal.
 double QuickNormal(Rng& rng) {
   const std::uint64_t r = rng.NextU64();
-  const double sum = static_cast<double>((r & 0xFFFF) + ((r >> 16) & 0xFFFF) + ((r >> 32) & 0xFFFF) +
-                                         (r >> 48)) /
-                     65536.0;
+  const double sum =
+      static_cast<double>((r & 0xFFFF) + ((r >> 16) & 0xFFFF) + ((r >> 32) & 0xFFFF) + (r >> 48)) / 65536.0;
   return (sum - 2.0) * std::sqrt(3.0);
 }
 
@@ -41,9 +40,9 @@ void MarkGrazingLosses(const Image<float>& clean, const Camera& camera, double a
       const int xl = same(x - 1, y, z) ? x - 1 : x, xr = same(x + 1, y, z) ? x + 1 : x;
       const int yu = same(x, y - 1, z) ? y - 1 : y, yd = same(x, y + 1, z) ? y + 1 : y;
       if (xl == xr || yu == yd) continue;  // a silhouette: the band's business
-      const Eigen::Vector3d n = (camera.Unproject(xr, y, clean(xr, y)) - camera.Unproject(xl, y, clean(xl, y)))
-                                    .cross(camera.Unproject(x, yd, clean(x, yd)) -
-                                           camera.Unproject(x, yu, clean(x, yu)));
+      const Eigen::Vector3d n =
+          (camera.Unproject(xr, y, clean(xr, y)) - camera.Unproject(xl, y, clean(xl, y)))
+              .cross(camera.Unproject(x, yd, clean(x, yd)) - camera.Unproject(x, yu, clean(x, yu)));
       const Eigen::Vector3d ray((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0);
       const double nn = n.norm();
       if (nn <= 0) continue;
@@ -208,9 +207,12 @@ void SynthOptions::ApplySensorPreset(SensorPreset preset) {
 
 const char* SensorPresetName(SensorPreset preset) {
   switch (preset) {
-    case SensorPreset::kDefault: return "default";
-    case SensorPreset::kKinect1: return "kinect1";
-    case SensorPreset::kClean: return "clean";
+    case SensorPreset::kDefault:
+      return "default";
+    case SensorPreset::kKinect1:
+      return "kinect1";
+    case SensorPreset::kClean:
+      return "clean";
   }
   return "?";
 }

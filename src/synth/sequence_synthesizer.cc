@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "mbtrack/core/parallel.h"
@@ -18,8 +19,6 @@
 #include "mbtrack/objective/hand_priors.h"
 #include "mbtrack/render/tile_renderer.h"
 #include "synth_internal.h"
-
-#include <opencv2/imgcodecs.hpp>
 
 namespace mbtrack {
 using namespace synth_internal;
@@ -128,8 +127,7 @@ SequenceSynthesizer::SequenceSynthesizer(const SynthOptions& o) : options_(o) {
         if (o.scene == SynthScene::kWallAndDesk && origin.y() < kDeskBelowMm && dir.y() > 0) {
           const double s = (kDeskBelowMm - origin.y()) / dir.y();
           const Eigen::Vector3d p = origin + s * dir;
-          if ((depth == 0 || s < depth) && std::abs(p.x()) < 900 && p.z() > o.distance_mm - 100 &&
-              p.z() < wall_z) {
+          if ((depth == 0 || s < depth) && std::abs(p.x()) < 900 && p.z() > o.distance_mm - 100 && p.z() < wall_z) {
             depth = s;
             const double tex = 0.95 + 0.08 * ValueNoise(p.x() / 300, p.z() / 8, salt + 2);
             color = Scaled({82, 84, 90}, tex);

@@ -1,15 +1,14 @@
 #include "mbtrack/synth/sequence_synthesizer.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
-#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <span>
-
-#include <unistd.h>
+#include <vector>
 
 #include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/sequence.h"
@@ -150,8 +149,8 @@ TEST(Synth, GroundTruthKeypointsProjectOntoTheRenderedHand) {
 
 TEST(Synth, MotionsAreSmoothAtRealisticSpeedsAndWithinBounds) {
   const Bounds bounds = HandModel::ParamBounds();
-  for (HandMotion m : {HandMotion::kWaving, HandMotion::kPalmRotation, HandMotion::kFingers,
-                       HandMotion::kGrasp, HandMotion::kEveryday}) {
+  for (HandMotion m : {HandMotion::kWaving, HandMotion::kPalmRotation, HandMotion::kFingers, HandMotion::kGrasp,
+                       HandMotion::kEveryday}) {
     for (double distance : {500.0, 2500.0}) {
       SynthOptions o = Small(300);
       o.motion = m;
@@ -419,8 +418,8 @@ TEST(SynthPerson, FaceTorsoAndForearmAroundTheHand) {
         const auto e = static_cast<SceneEntity>(f.scene_labels(x, y));
         ++count[static_cast<int>(e)];
         ASSERT_EQ(f.hand_mask(x, y) != 0, e == SceneEntity::kHand) << x << "," << y;
-        if (e == SceneEntity::kForearm && (f.hand_mask(x - 1, y) || f.hand_mask(x + 1, y) ||
-                                           f.hand_mask(x, y - 1) || f.hand_mask(x, y + 1))) {
+        if (e == SceneEntity::kForearm &&
+            (f.hand_mask(x - 1, y) || f.hand_mask(x + 1, y) || f.hand_mask(x, y - 1) || f.hand_mask(x, y + 1))) {
           ++forearm_touching_hand;
         }
         const bool skin = model.Probability(f.rgb(x, y)) > 0.5;
@@ -555,8 +554,7 @@ TEST(Synth, InvalidOptionsAreNamed) {
   // Hand counts and motions that do not go together.
   EXPECT_NE(message([](SynthOptions& o) { o.hands = 3; }).find("--hands must be 1 or 2"), std::string::npos);
   EXPECT_NE(message([](SynthOptions& o) { o.motion = HandMotion::kClasping; }).find("--hands 2"), std::string::npos);
-  EXPECT_NE(message([](SynthOptions& o) { o.hands = 2; }).find("--motion everyday moves one hand"),
-            std::string::npos);
+  EXPECT_NE(message([](SynthOptions& o) { o.hands = 2; }).find("--motion everyday moves one hand"), std::string::npos);
   SynthOptions two;
   two.hands = 2;
   two.motion = DefaultMotion(2);
@@ -570,9 +568,8 @@ TEST(Synth, InvalidOptionsAreNamed) {
 // ---------------------------------------------------------------------------------------------
 // Two hands.
 
-constexpr HandMotion kPairMotions[] = {HandMotion::kCrossing, HandMotion::kOneInFront, HandMotion::kClasping,
-                                       HandMotion::kInterleaved, HandMotion::kPalmTouch,
-                                       HandMotion::kInteraction};
+constexpr HandMotion kPairMotions[] = {HandMotion::kCrossing,    HandMotion::kOneInFront, HandMotion::kClasping,
+                                       HandMotion::kInterleaved, HandMotion::kPalmTouch,  HandMotion::kInteraction};
 
 SynthOptions SmallPair(int frames, HandMotion motion) {
   SynthOptions o = Small(frames);
@@ -592,7 +589,8 @@ std::array<HandKinematics, 2> PairKinematics(std::span<const double> p) {
 double MinGapMm(const std::array<HandKinematics, 2>& k) {
   double gap = 1e300;
   for (const Sphere& a : k[0].collision_spheres)
-    for (const Sphere& b : k[1].collision_spheres) gap = std::min(gap, (a.centre - b.centre).norm() - a.radius - b.radius);
+    for (const Sphere& b : k[1].collision_spheres)
+      gap = std::min(gap, (a.centre - b.centre).norm() - a.radius - b.radius);
   return gap;
 }
 
@@ -640,10 +638,10 @@ TEST(SynthTwoHands, StartSideBySideFacingTheCamera) {
   const HandModel left(HandSpec::Default(), Side::kLeft), right(HandSpec::Default(), Side::kRight);
   const auto kl = left.Keypoints(std::span(p).subspan(0, kHandParams));
   const auto kr = right.Keypoints(std::span(p).subspan(kHandParams, kHandParams));
-  EXPECT_GT(p[0], 60.0);                // left palm on the image's right
-  EXPECT_LT(p[kHandParams], -60.0);     // right palm on the left
-  EXPECT_LT(kl[4].x(), kl[0].x());      // left thumb tip inwards (-x)
-  EXPECT_GT(kr[4].x(), kr[0].x());      // right thumb tip inwards (+x)
+  EXPECT_GT(p[0], 60.0);                   // left palm on the image's right
+  EXPECT_LT(p[kHandParams], -60.0);        // right palm on the left
+  EXPECT_LT(kl[4].x(), kl[0].x());         // left thumb tip inwards (-x)
+  EXPECT_GT(kr[4].x(), kr[0].x());         // right thumb tip inwards (+x)
   EXPECT_LT(kl[12].y(), kl[0].y() - 100);  // fingers up
   EXPECT_LT(kr[12].y(), kr[0].y() - 100);
 }

@@ -26,7 +26,7 @@ constexpr double kDeg = kPi / 180.0;
 constexpr double kWallBehindMm = 700.0;
 constexpr double kDeskBelowMm = 300.0;
 constexpr double kDepthEdgeMm = 30.0;  // a jump this large between neighbours is a silhouette
-constexpr int kArmPrimitives = 3;          // forearm, elbow, upper arm
+constexpr int kArmPrimitives = 3;      // forearm, elbow, upper arm
 
 // Motion choreography (hand_motion.cc).
 
@@ -68,8 +68,7 @@ SceneEntity EntityOfLabel(std::uint8_t label);
 bool IsSkinEntity(SceneEntity e);
 // Lambert shading 0..1 at (x, y) from the depth of neighbours with the same entity and a
 // depth within 15 mm (central differences where possible); 0.8 when there are none.
-double LambertAt(const Image<float>& depth, const Image<std::uint8_t>& entity, const Camera& camera,
-                 int x, int y);
+double LambertAt(const Image<float>& depth, const Image<std::uint8_t>& entity, const Camera& camera, int x, int y);
 // Draws the person of a kPerson scene around the hands of the first frame (stage frame = the
 // camera frame of the (0, 0) view; y down, z away from the camera) and returns it in the camera
 // frame, with its static primitives. Its own random stream: the hands' motion is that of the
@@ -87,11 +86,11 @@ int MakeArms(const PersonLayout& person, std::span<const HandModel> models, std:
 /// computed from the clean scene (projector shadows, silhouette band, grazing angles, holes),
 /// then random dropouts, quantisation and the working range. Noise and dropouts draw from `rng`,
 /// the effects added after the first release from `extra_rng`.
-void ApplyDepthSensor(const SynthOptions& o, const Camera& camera, const Image<float>& clean, Rng& rng,
-                      Rng& extra_rng, SynthScratch* scratch, Image<float>* depth_mm);
+void ApplyDepthSensor(const SynthOptions& o, const Camera& camera, const Image<float>& clean, Rng& rng, Rng& extra_rng,
+                      SynthScratch* scratch, Image<float>* depth_mm);
 /// The colour sensor on the rendered colour image: skin label flips (flipped hand pixels take
 /// the background's colour, flipped others a skin colour of `tone`), then colour noise.
-void ApplyColorSensor(const SynthOptions& o, const Image<Rgb8>& background_rgb,
-                      const Image<std::uint8_t>& hand_mask, const Rgb8& tone, Rng& rng, Image<Rgb8>* rgb);
+void ApplyColorSensor(const SynthOptions& o, const Image<Rgb8>& background_rgb, const Image<std::uint8_t>& hand_mask,
+                      const Rgb8& tone, Rng& rng, Image<Rgb8>* rgb);
 
 }  // namespace mbtrack::synth_internal

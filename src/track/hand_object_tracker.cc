@@ -31,9 +31,7 @@ constexpr int kScreenSearch = 100;
 constexpr int kRefineSearch = 102;
 constexpr int kObjectSearch = 103;
 constexpr int kJointSearch = 104;
-double MsSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
+double MsSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 Image<Rgb8> Crop(const Image<Rgb8>& image, int x0, int y0, int w, int h) {
   Image<Rgb8> out(w, h);
@@ -54,9 +52,12 @@ std::shared_ptr<const CompositeDecoder> MakeDecoder(const HandModel& hand, const
 
 const char* HandObjectCuesName(HandObjectCues cues) {
   switch (cues) {
-    case HandObjectCues::kColor: return "color";
-    case HandObjectCues::kDepth: return "depth";
-    case HandObjectCues::kBoth: return "both";
+    case HandObjectCues::kColor:
+      return "color";
+    case HandObjectCues::kDepth:
+      return "depth";
+    case HandObjectCues::kBoth:
+      return "both";
   }
   return "?";
 }
@@ -147,7 +148,8 @@ void HandObjectTracker::SetPose(std::span<const double> params) {
   }
   pose_.assign(params.begin(), params.end());
   for (int i = 0; i < num_params(); ++i) {
-    if (!std::isfinite(pose_[i])) throw std::invalid_argument("SetPose: parameter " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(pose_[i]))
+      throw std::invalid_argument("SetPose: parameter " + std::to_string(i) + " is not finite");
     pose_[i] = std::clamp(pose_[i], bounds_.lower[i], bounds_.upper[i]);
   }
 }
@@ -221,9 +223,9 @@ void HandObjectTracker::CheckImages(const std::vector<Image<Rgb8>>& colour,
       throw std::invalid_argument("Track: view " + std::to_string(v) + " depth image does not match its camera");
     }
     if (colour[v].width() != k.width || colour[v].height() != k.height) {
-      throw std::invalid_argument("Track: view " + std::to_string(v) + " image is " + std::to_string(colour[v].width()) +
-                                  "x" + std::to_string(colour[v].height()) + ", its camera " +
-                                  std::to_string(k.width) + "x" + std::to_string(k.height));
+      throw std::invalid_argument("Track: view " + std::to_string(v) + " image is " +
+                                  std::to_string(colour[v].width()) + "x" + std::to_string(colour[v].height()) +
+                                  ", its camera " + std::to_string(k.width) + "x" + std::to_string(k.height));
     }
   }
 }
@@ -295,7 +297,8 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
 
   t0 = Clock::now();
   const std::int64_t before = objective_->evaluations();
-  result.params = Search(*objective_, bounds_, pose_, Spreads(), options_.generations, kTrackSearch, &result.terms.total);
+  result.params =
+      Search(*objective_, bounds_, pose_, Spreads(), options_.generations, kTrackSearch, &result.terms.total);
   result.evaluations = objective_->evaluations() - before;
   Finish(&result);
   result.search_ms = MsSince(t0);
@@ -325,7 +328,8 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
       for (int x = 0; x < skin.width(); ++x) {
         if (!skin(x, y)) continue;
         sx += x, sy += y, n += 1;
-        x0 = std::min<double>(x0, x), y0 = std::min<double>(y0, y), x1 = std::max<double>(x1, x), y1 = std::max<double>(y1, y);
+        x0 = std::min<double>(x0, x), y0 = std::min<double>(y0, y), x1 = std::max<double>(x1, x),
+        y1 = std::max<double>(y1, y);
       }
     }
     if (n < kMinSkinPixels) continue;
@@ -377,13 +381,13 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
   for (int s = 0; s < (side_view > 0 ? 2 : 1); ++s) {
     const int v = s == 0 ? 0 : side_view;
     const Eigen::Quaterniond frame(cameras_[v].cam_from_world.linear().transpose());
-    ScreenHandStarts(*hand_objective_, hand_bounds, init, none, 0, hand_.side(), palm, options_.seed, kScreenSearch + s, 0,
-                     &starts, frame);
+    ScreenHandStarts(*hand_objective_, hand_bounds, init, none, 0, hand_.side(), palm, options_.seed, kScreenSearch + s,
+                     0, &starts, frame);
   }
   const bool free_hand[1] = {true};
   const HandStart hand = RefineHandStarts(
-      std::move(starts), [this](int) -> BatchObjective& { return *hand_objective_; }, hand_bounds, init,
-      options_.seed, kRefineSearch, free_hand);
+      std::move(starts), [this](int) -> BatchObjective& { return *hand_objective_; }, hand_bounds, init, options_.seed,
+      kRefineSearch, free_hand);
   std::vector<double> params = hand.params;
 
   // 3. The object: searched from a uniform population around the palm with the hand held,
@@ -396,7 +400,8 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
       bounds.lower[kHandParams + i] = centre[i] - kObjectSearchRadiusMm;
       bounds.upper[kHandParams + i] = centre[i] + kObjectSearchRadiusMm;
     }
-    for (int i = kHandParams + 7; i < num_params(); ++i) bounds.upper[i] = std::min(bounds.upper[i], kObjectSearchMaxSizeMm);
+    for (int i = kHandParams + 7; i < num_params(); ++i)
+      bounds.upper[i] = std::min(bounds.upper[i], kObjectSearchMaxSizeMm);
     std::vector<double> joint = params;
     joint.resize(num_params());
     for (int v = 0; v < views; ++v) {

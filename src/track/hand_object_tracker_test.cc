@@ -12,8 +12,8 @@ namespace {
 // A camera on a ring around `target` (azimuth about the world's -y "up" axis, elevation above).
 Camera RingCamera(const Eigen::Vector3d& target, double azimuth_deg, double elevation_deg, double radius_mm) {
   const double az = azimuth_deg * M_PI / 180, el = elevation_deg * M_PI / 180;
-  const Eigen::Vector3d eye = target + radius_mm * Eigen::Vector3d(std::sin(az) * std::cos(el), -std::sin(el),
-                                                                   -std::cos(az) * std::cos(el));
+  const Eigen::Vector3d eye =
+      target + radius_mm * Eigen::Vector3d(std::sin(az) * std::cos(el), -std::sin(el), -std::cos(az) * std::cos(el));
   const Eigen::Vector3d z = (target - eye).normalized();
   const Eigen::Vector3d x = Eigen::Vector3d(0, 1, 0).cross(z).normalized() * -1.0;
   const Eigen::Vector3d y = z.cross(x);
@@ -101,8 +101,8 @@ TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
   const double error = MeanKeypointError(tracker.hand_model(), r.params, s.truth);
   EXPECT_LT(error, 0.5 * start_error) << "start " << start_error;
   ASSERT_TRUE(r.object.has_value());
-  EXPECT_LT((r.object->world_from_object.translation() - Eigen::Vector3d(s.truth[kHandParams], s.truth[kHandParams + 1],
-                                                                         s.truth[kHandParams + 2]))
+  EXPECT_LT((r.object->world_from_object.translation() -
+             Eigen::Vector3d(s.truth[kHandParams], s.truth[kHandParams + 1], s.truth[kHandParams + 2]))
                 .norm(),
             6.0);
   EXPECT_EQ(r.evaluations, 32 * 20);

@@ -1,11 +1,10 @@
 #include "mbtrack/track/hand_search.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numbers>
-
-#include <algorithm>
 
 #include "mbtrack/model/hand_model.h"
 #include "mbtrack/optimize/population.h"
@@ -67,16 +66,16 @@ Eigen::Quaterniond InitialOrientation(int k, int count) {
   const int half = (count + 1) / 2;
   const bool back = k >= half;
   const double roll = 2 * std::numbers::pi * (k % half) / half;
-  Eigen::Quaterniond q = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()) *
-                         Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX());
+  Eigen::Quaterniond q =
+      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX());
   if (back) q = q * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitY());
   return q;
 }
 
 std::vector<double> SearchHands(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
                                 std::span<const double> center, std::span<const double> spread, int generations,
-                                std::uint64_t population_seed, std::uint64_t pso_seed,
-                                std::span<const bool> free_hands, double* score) {
+                                std::uint64_t population_seed, std::uint64_t pso_seed, std::span<const bool> free_hands,
+                                double* score) {
   Rng rng(population_seed);
   std::vector<double> population = PerturbedPopulation(center, spread, options.particles, bounds, &rng);
   const OptimizeSummary summary = MinimizeParticleSwarm(
@@ -121,10 +120,9 @@ void ScreenHandStarts(BatchObjective& objective, const Bounds& bounds, const Han
   }
 }
 
-HandStart RefineHandStarts(std::vector<HandStart> starts,
-                           const std::function<BatchObjective&(int model)>& objective_of,
-                           const Bounds& bounds, const HandTrackerOptions& options, std::uint64_t seed,
-                           int search, std::span<const bool> free_hands) {
+HandStart RefineHandStarts(std::vector<HandStart> starts, const std::function<BatchObjective&(int model)>& objective_of,
+                           const Bounds& bounds, const HandTrackerOptions& options, std::uint64_t seed, int search,
+                           std::span<const bool> free_hands) {
   std::stable_sort(starts.begin(), starts.end(),
                    [](const HandStart& a, const HandStart& b) { return a.score < b.score; });
   starts.resize(std::min<size_t>(starts.size(), options.init_refine));
@@ -139,9 +137,8 @@ HandStart RefineHandStarts(std::vector<HandStart> starts,
     HandStart st;
     st.model = starts[i].model;
     const int k = static_cast<int>(i);
-    st.params = SearchHands(objective_of(st.model), bounds, options, starts[i].params, spread,
-                            options.init_generations, SearchSeed(seed, search, k),
-                            SearchSeed(seed, search, 500 + k), free_hands, &st.score);
+    st.params = SearchHands(objective_of(st.model), bounds, options, starts[i].params, spread, options.init_generations,
+                            SearchSeed(seed, search, k), SearchSeed(seed, search, 500 + k), free_hands, &st.score);
     if (st.score < best.score) best = std::move(st);
   }
   return best;

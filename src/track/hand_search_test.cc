@@ -47,7 +47,7 @@ TEST(ReinitSchedule, BacksOffWhileTheTrackedPoseKeepsWinning) {
     s.Record(false);
   }
   ASSERT_EQ(n, 4);
-  EXPECT_EQ(due_at[0], 2);            // the third doubtful frame
+  EXPECT_EQ(due_at[0], 2);              // the third doubtful frame
   EXPECT_EQ(due_at[1], due_at[0] + 6);  // then 6, 12, 24 frames later
   EXPECT_EQ(due_at[2], due_at[1] + 12);
   EXPECT_EQ(due_at[3], due_at[2] + 24);

@@ -35,10 +35,9 @@ SizeScore ScoreSize(const HandSpec& base, Side side, const HandSize& size, std::
     objective.SetObservations({f.tile_camera}, {f.observation});
     double e = 0;
     // The same seeds for every size: the sizes' totals differ by the size, not by the draws.
-    const std::vector<double> best =
-        SearchHands(objective, bounds, tracker, f.params, spread, options.generations,
-                    SearchSeed(seed, static_cast<std::int64_t>(k), 1), SearchSeed(seed, static_cast<std::int64_t>(k), 2),
-                    free_hand, &e);
+    const std::vector<double> best = SearchHands(objective, bounds, tracker, f.params, spread, options.generations,
+                                                 SearchSeed(seed, static_cast<std::int64_t>(k), 1),
+                                                 SearchSeed(seed, static_cast<std::int64_t>(k), 2), free_hand, &e);
     score.objective += e;
     auto& p = score.params.emplace_back();
     std::copy(best.begin(), best.end(), p.begin());

@@ -66,8 +66,7 @@ std::string HandTrackerOptions::Validate() const {
   return segmentation.Validate();
 }
 
-HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options,
-                         int num_threads)
+HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads)
     : camera_(camera), options_(options), team_(num_threads) {
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   reinit_ = ReinitSchedule(options_.reinit_after);
@@ -151,8 +150,8 @@ HandTracker::Params HandTracker::Optimize(SideModel& m, std::span<const double> 
   const bool free_hand[1] = {true};
   const std::vector<double> best =
       SearchHands(*m.objective, HandModel::ParamBounds(), options_, center, HandSpreads(options_, 1, spread_scale),
-                  generations, SearchSeed(options_.seed, frame_, search + kPopulationStream), SearchSeed(options_.seed, frame_, search),
-                  free_hand, best_score);
+                  generations, SearchSeed(options_.seed, frame_, search + kPopulationStream),
+                  SearchSeed(options_.seed, frame_, search), free_hand, best_score);
   Params p;
   std::copy(best.begin(), best.end(), p.begin());
   return p;
@@ -176,8 +175,8 @@ void HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* resul
   }
   const bool free_hand[1] = {true};
   const HandStart best = RefineHandStarts(
-      std::move(starts), [this](int model) -> BatchObjective& { return *models_[model].objective; }, bounds,
-      options_, seed, kStartSearch, free_hand);
+      std::move(starts), [this](int model) -> BatchObjective& { return *models_[model].objective; }, bounds, options_,
+      seed, kStartSearch, free_hand);
   std::copy(best.params.begin(), best.params.end(), result->params.begin());
   result->objective = best.score;
   *model_index = best.model;
@@ -272,9 +271,8 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     }
   }
   result.quality = Measure(active(), result.params);
-  const FitVerdict verdict = result.objective > options_.lost_objective
-                                 ? FitVerdict::kBad
-                                 : JudgeFit(result.quality, options_.verdict);
+  const FitVerdict verdict =
+      result.objective > options_.lost_objective ? FitVerdict::kBad : JudgeFit(result.quality, options_.verdict);
   // A suspect fit is trusted once a fresh start has failed to explain the frame better.
   if (verdict == FitVerdict::kGood) {
     suspect_checked_ = false;
@@ -288,8 +286,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
   result.evaluations = Evaluations() - evaluations_before;
   // The size is estimated on verified fits of the decided side only (a model of the wrong size
   // may leave a suspect fit that a fresh start cannot beat).
-  if (options_.calibrate_size && !size_estimate_ && result.verified &&
-      (side_decided_ || !options_.side_auto)) {
+  if (options_.calibrate_size && !size_estimate_ && result.verified && (side_decided_ || !options_.side_auto)) {
     CalibrateSize(&result);
   }
   result.side = model().side();

@@ -36,8 +36,7 @@ std::array<double, kHandParams> MotionPose(int frame) {
   return p;
 }
 
-HandFrame RenderFrame(const HandModel& model, const Camera& camera,
-                      const std::array<double, kHandParams>& params) {
+HandFrame RenderFrame(const HandModel& model, const Camera& camera, const std::array<double, kHandParams>& params) {
   std::vector<Primitive> prims(kHandPrimitives);
   HandDecoder(model).Decode(params, prims);
   RenderedImages img = RenderImages(prims, camera);
@@ -70,8 +69,7 @@ TEST(HandTracker, TracksASyntheticSequenceFromGroundTruth) {
     ++n;
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("mean keypoint error %.2f mm over %d frames, %.1f frames/s (incl. rendering)\n",
-              sum / n, n, n / secs);
+  std::printf("mean keypoint error %.2f mm over %d frames, %.1f frames/s (incl. rendering)\n", sum / n, n, n / secs);
   EXPECT_LT(sum / n, 8.0);
 }
 
@@ -100,8 +98,8 @@ TEST(HandTracker, RecoversFromAWrongFit) {
     error = MeanKeypointError(r, model, truth);
     if (recovered_at < 0 && r.status == TrackStatus::kInitialized) recovered_at = f;
     if (recovered_at < 0) {
-      EXPECT_EQ(r.status, TrackStatus::kLost) << "frame " << f << ": a wrong fit reported as tracked, "
-                                              << error << " mm";
+      EXPECT_EQ(r.status, TrackStatus::kLost)
+          << "frame " << f << ": a wrong fit reported as tracked, " << error << " mm";
     }
   }
   std::printf("re-initialized at frame %d, final error %.1f mm\n", recovered_at, error);
@@ -256,8 +254,7 @@ TEST(HandTracker, ResampledObservationLinesUpWithTheTileCamera) {
   HandDecoder(model).Decode(pose, prims);
   double box[4];
   ASSERT_TRUE(ProjectedBox(prims, camera, box));
-  const Roi roi{std::round(0.5 * (box[0] + box[2])) - 30.5, std::round(0.5 * (box[1] + box[3])) - 30.5,
-                60, 60};
+  const Roi roi{std::round(0.5 * (box[0] + box[2])) - 30.5, std::round(0.5 * (box[1] + box[3])) - 30.5, 60, 60};
   const Camera tile_camera = ZoomToRoi(camera, roi, 60, 60);
   const HandFrame tile = RenderFrame(model, tile_camera, pose);
   const Image<float> resampled = ResampleNearest(full.depth_mm, roi, 60, 60);

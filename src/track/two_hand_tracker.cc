@@ -24,7 +24,7 @@ constexpr int kExplainedMarginPx = 7;
 // 1 + the side assignment tried; a search's population is drawn from stream
 // kPopulationStream + its number, its PSO from the number itself.
 constexpr int kTrackSearch = 0;
-constexpr int kStartSearch = 1000;   // + 0: the nearer hand, + kSecondHand, + kJointRefine
+constexpr int kStartSearch = 1000;  // + 0: the nearer hand, + kSecondHand, + kJointRefine
 constexpr int kSecondHand = 100;
 constexpr int kJointRefine = 200;
 constexpr int kRecoverSearch = 3000;  // the lost hand, + kSecondHand: the other alone, + kJointRefine
@@ -34,9 +34,7 @@ constexpr int kPopulationStream = 100000;
 // and behind every view of the camera frame (|x| <= 5000 mm is the position bound).
 constexpr double kParkedPalmMm[3] = {4900, 0, 200};
 
-std::span<const double> Hand(std::span<const double> p, int hand) {
-  return p.subspan(hand * kHandParams, kHandParams);
-}
+std::span<const double> Hand(std::span<const double> p, int hand) { return p.subspan(hand * kHandParams, kHandParams); }
 
 // The palm centre lies behind the visible surface by about the palm's half-thickness.
 Eigen::Vector3d PalmBehind(const Eigen::Vector3d& surface_mm, const HandModel& model) {
@@ -45,8 +43,8 @@ Eigen::Vector3d PalmBehind(const Eigen::Vector3d& surface_mm, const HandModel& m
 
 // Centroids (camera frame) of the hand pixels with depth inside `box`, left and right of
 // column `split_u`; false if a side has no such pixel.
-bool SplitCentroids(const HandSegmentation& seg, const Camera& camera, const double box[4],
-                    double split_u, Eigen::Vector3d out[2]) {
+bool SplitCentroids(const HandSegmentation& seg, const Camera& camera, const double box[4], double split_u,
+                    Eigen::Vector3d out[2]) {
   Eigen::Vector3d sum[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   int count[2] = {0, 0};
   for (int y = static_cast<int>(box[1]); y <= static_cast<int>(box[3]); ++y) {
@@ -166,10 +164,9 @@ TwoHandTracker::Params TwoHandTracker::Search(const Params& center, const Bounds
   for (int h = 0; h < 2; ++h) {
     if (!free_hands[h]) std::fill_n(spread.begin() + h * kHandParams, kHandParams, 0.0);
   }
-  const std::vector<double> best =
-      SearchHands(*objective_, bounds, options_.search, center, spread, generations,
-                  SearchSeed(options_.search.seed, frame_, kPopulationStream + search),
-                  SearchSeed(options_.search.seed, frame_, search), free_hands, score);
+  const std::vector<double> best = SearchHands(*objective_, bounds, options_.search, center, spread, generations,
+                                               SearchSeed(options_.search.seed, frame_, kPopulationStream + search),
+                                               SearchSeed(options_.search.seed, frame_, search), free_hands, score);
   Params p;
   std::copy(best.begin(), best.end(), p.begin());
   return p;
@@ -185,8 +182,8 @@ TwoHandTracker::Params TwoHandTracker::InitializeHand(int hand, const Params& ot
   ScreenHandStarts(*objective_, bounds, options_.search, others, hand, models_[hand].side(), centre, seed, 0, 0,
                    &starts);
   const HandStart best = RefineHandStarts(
-      std::move(starts), [this](int) -> BatchObjective& { return *objective_; }, bounds, options_.search, seed,
-      1, free_hands);
+      std::move(starts), [this](int) -> BatchObjective& { return *objective_; }, bounds, options_.search, seed, 1,
+      free_hands);
   *score = best.score;
   Params p;
   std::copy(best.params.begin(), best.params.end(), p.begin());
@@ -222,7 +219,8 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
   // While tracking, the assignment the hands already have is the prior (continuity).
   int prior = options_.view == CameraView::kFacing ? 0 : 1;
   if (tracked) {
-    const double left_u = (*tracked)[0] / (*tracked)[2], right_u = (*tracked)[kHandParams] / (*tracked)[kHandParams + 2];
+    const double left_u = (*tracked)[0] / (*tracked)[2],
+                 right_u = (*tracked)[kHandParams] / (*tracked)[kHandParams + 2];
     prior = right_u < left_u ? 0 : 1;
   }
   double best_score = std::numeric_limits<double>::infinity(), best_ranked = best_score;
@@ -360,25 +358,27 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
     RecoverHand(poses_[0] ? 1 : 0, seg, &result);
   } else {
     Params previous_params;
-    for (int h = 0; h < 2; ++h) std::copy(poses_[h]->begin(), poses_[h]->end(), previous_params.begin() + h * kHandParams);
+    for (int h = 0; h < 2; ++h)
+      std::copy(poses_[h]->begin(), poses_[h]->end(), previous_params.begin() + h * kHandParams);
     const bool both[2] = {true, true};
     double box[4];
     if (!HandsBox(previous_params, 0, 2, box)) std::copy(seg.box, seg.box + 4, box);
     SetObservation(seg, box);
-    const Params p = Search(previous_params, decoder_->ParamBounds(), 1.0, options_.search.generations, kTrackSearch, both,
-                            &result.objective);
+    const Params p = Search(previous_params, decoder_->ParamBounds(), 1.0, options_.search.generations, kTrackSearch,
+                            both, &result.objective);
     for (int h = 0; h < 2; ++h) {
       result.hands[h].status = TrackStatus::kTracked;
       std::copy_n(p.begin() + h * kHandParams, kHandParams, result.hands[h].params.begin());
     }
   }
   Params best;
-  for (int h = 0; h < 2; ++h) std::copy(result.hands[h].params.begin(), result.hands[h].params.end(), best.begin() + h * kHandParams);
+  for (int h = 0; h < 2; ++h)
+    std::copy(result.hands[h].params.begin(), result.hands[h].params.end(), best.begin() + h * kHandParams);
   Verify(best, &result);
   // Both hands tracked but the frame stays doubtful (a finger or a hand wrong): compare
   // with a fresh start of both, and keep the better explanation.
-  const bool tracked_both = result.hands[0].status == TrackStatus::kTracked &&
-                            result.hands[1].status == TrackStatus::kTracked;
+  const bool tracked_both =
+      result.hands[0].status == TrackStatus::kTracked && result.hands[1].status == TrackStatus::kTracked;
   const bool doubtful =
       JudgeFit(result.quality, options_.search.verdict) != FitVerdict::kGood || trend_.Jumped(result.objective);
   if (tracked_both && doubtful && reinit_.Due()) {

@@ -107,8 +107,7 @@ TEST(TwoHandTracker, TracksCrossingHandsFromGroundTruth) {
     EXPECT_EQ(r.evaluations, 64 * 45);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("two hands: mean keypoint error %.2f mm, %.1f frames/s (incl. rendering)\n", sum / n,
-              24 / secs);
+  std::printf("two hands: mean keypoint error %.2f mm, %.1f frames/s (incl. rendering)\n", sum / n, 24 / secs);
   EXPECT_LT(sum / n, 10.0);
 }
 

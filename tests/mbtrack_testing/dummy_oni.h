@@ -46,12 +46,11 @@ inline std::uint32_t U32(const std::vector<char>& b, size_t at) {
   return v;
 }
 // A general-property record of exactly `total` bytes (the name padded with NULs to fit).
-inline std::vector<char> GeneralRecord(std::uint32_t node, const std::string& name,
-                                       const void* data, std::uint32_t size, size_t total) {
+inline std::vector<char> GeneralRecord(std::uint32_t node, const std::string& name, const void* data,
+                                       std::uint32_t size, size_t total) {
   const auto name_len = static_cast<std::uint32_t>(total - kRecordHeaderSize - 4 - 4 - size);
   std::vector<char> r(total, '\0');
-  const std::uint32_t header[5] = {kRecordMagic, kGeneralProperty, node,
-                                   static_cast<std::uint32_t>(total), 0};
+  const std::uint32_t header[5] = {kRecordMagic, kGeneralProperty, node, static_cast<std::uint32_t>(total), 0};
   std::memcpy(r.data(), header, sizeof header);  // the undo position (8 bytes) stays 0
   std::memcpy(r.data() + kRecordHeaderSize, &name_len, 4);
   std::memcpy(r.data() + kRecordHeaderSize + 4, name.data(), name.size());
@@ -80,10 +79,8 @@ inline std::string MakePlayable(const std::string& path, int streams, double hfo
         const char cropping[12] = {};  // XnCropping: off
         const double fov[2] = {hfov, vfov};
         constexpr size_t kCroppingRecord = kRecordHeaderSize + 4 + 11 + 4 + sizeof cropping;
-        const std::vector<char> c =
-            GeneralRecord(node, "xnCropping", cropping, sizeof cropping, kCroppingRecord);
-        const std::vector<char> f =
-            GeneralRecord(node, "xnFOV", fov, sizeof fov, both - kCroppingRecord);
+        const std::vector<char> c = GeneralRecord(node, "xnCropping", cropping, sizeof cropping, kCroppingRecord);
+        const std::vector<char> f = GeneralRecord(node, "xnFOV", fov, sizeof fov, both - kCroppingRecord);
         std::memcpy(b.data() + pos, c.data(), c.size());
         std::memcpy(b.data() + pos + c.size(), f.data(), f.size());
         size = both;  // past both new records
@@ -93,8 +90,7 @@ inline std::string MakePlayable(const std::string& path, int streams, double hfo
     pos += size;
   }
   if (patched != streams)
-    return path + ": patched " + std::to_string(patched) + " of " + std::to_string(streams) +
-           " streams";
+    return path + ": patched " + std::to_string(patched) + " of " + std::to_string(streams) + " streams";
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(b.data(), static_cast<std::streamsize>(b.size()));
   return out ? std::string() : path + ": cannot rewrite";
@@ -105,18 +101,16 @@ inline std::string MakePlayable(const std::string& path, int streams, double hfo
 /// Records the DummyDevice into `path`; returns an error message, or empty on success.
 inline std::string RecordDummyOni(const std::string& path, const DummyOniOptions& o) {
   using namespace openni;
-  if (OpenNI::initialize() != STATUS_OK)
-    return std::string("OpenNI2: ") + OpenNI::getExtendedError();
+  if (OpenNI::initialize() != STATUS_OK) return std::string("OpenNI2: ") + OpenNI::getExtendedError();
   std::string error;
   {
     Device device;
     VideoStream depth, color;
     Recorder recorder;
     if (device.open("Dummy") != STATUS_OK || depth.create(device, SENSOR_DEPTH) != STATUS_OK ||
-        (o.color && color.create(device, SENSOR_COLOR) != STATUS_OK) ||
-        recorder.create(path.c_str()) != STATUS_OK || recorder.attach(depth) != STATUS_OK ||
-        (o.color && recorder.attach(color, false) != STATUS_OK) || depth.start() != STATUS_OK ||
-        (o.color && color.start() != STATUS_OK) || recorder.start() != STATUS_OK) {
+        (o.color && color.create(device, SENSOR_COLOR) != STATUS_OK) || recorder.create(path.c_str()) != STATUS_OK ||
+        recorder.attach(depth) != STATUS_OK || (o.color && recorder.attach(color, false) != STATUS_OK) ||
+        depth.start() != STATUS_OK || (o.color && color.start() != STATUS_OK) || recorder.start() != STATUS_OK) {
       error = std::string("DummyDevice: ") + OpenNI::getExtendedError();
     } else {
       for (int i = 0; i < o.frames; ++i) {

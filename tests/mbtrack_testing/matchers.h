@@ -9,12 +9,11 @@ namespace mbtrack::testing {
 
 /// Asserts |a - b|_inf <= tol, printing both on failure.
 template <typename A, typename B>
-::testing::AssertionResult NearInf(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b,
-                                   double tol) {
+::testing::AssertionResult NearInf(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b, double tol) {
   const double err = (a - b).cwiseAbs().maxCoeff();
   if (err <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "max |a - b| = " << err << " > " << tol << "\na = "
-                                       << a.transpose() << "\nb = " << b.transpose();
+  return ::testing::AssertionFailure() << "max |a - b| = " << err << " > " << tol << "\na = " << a.transpose()
+                                       << "\nb = " << b.transpose();
 }
 
 }  // namespace mbtrack::testing

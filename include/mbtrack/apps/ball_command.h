@@ -25,9 +25,9 @@ struct BallSynthCommandOptions {
   double duration_s = 4.0;
   double fps = 100.0;
   bool synchronized = false;
-  std::string occlude;        // "T0,T1" seconds, or empty.
-  bool images = false;        // Also render DIR/images/cam<k>/<frame>.png.
-  double exposure_s = 0.0;    // Motion blur of the rendered frames.
+  std::string occlude;      // "T0,T1" seconds, or empty.
+  bool images = false;      // Also render DIR/images/cam<k>/<frame>.png.
+  double exposure_s = 0.0;  // Motion blur of the rendered frames.
 };
 void RunBallSynth(const BallSynthCommandOptions& options, std::ostream& out);
 
@@ -54,7 +54,7 @@ void RunBallPlot(const BallPlotCommandOptions& options, std::ostream& out);
 
 /// `ball detect`: ball detections of an image folder to the observation CSVs.
 struct BallDetectCommandOptions {
-  std::string images;   // DIR with cam<k>/<frame>.png.
+  std::string images;  // DIR with cam<k>/<frame>.png.
   std::string cameras;
   std::string out_dir;
   int hue_lo = 170;
@@ -65,7 +65,6 @@ struct BallDetectCommandOptions {
   double min_fill = 0.65;
 };
 void RunBallDetect(const BallDetectCommandOptions& options, std::ostream& out);
-
 
 /// Parses "T0,T1" (seconds, T0 < T1); throws std::invalid_argument naming the value.
 std::pair<double, double> ParseTimeWindow(const std::string& text);

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "mbtrack/synth/sequence_synthesizer.h"
 #include "mbtrack/observe/skin_detector.h"
+#include "mbtrack/synth/sequence_synthesizer.h"
 
 namespace CLI {
 class App;
@@ -18,12 +18,12 @@ namespace mbtrack {
 struct SynthCommandOptions {
   std::string out_dir;
   SynthOptions synth;
-  std::string motion;         // empty = DefaultMotion(synth.hands)
-  std::string view;          // "AZ,EL" in degrees; empty = 0,0
+  std::string motion;  // empty = DefaultMotion(synth.hands)
+  std::string view;    // "AZ,EL" in degrees; empty = 0,0
   std::string side = "right";
   std::string skin_tone = "medium";
   std::string scene = "wall_desk";  // or "none", "person"
-  bool clean = false;        // SynthOptions::DisableSensorEffects (= sensor "clean")
+  bool clean = false;               // SynthOptions::DisableSensorEffects (= sensor "clean")
   std::string sensor = "default";   // SensorPreset: "default", "kinect1" or "clean"
   /// Set when --depth-noise-mm / --dropout-pct were given: they then override the preset's.
   bool depth_noise_given = false;

@@ -19,8 +19,8 @@ struct DemoOutputs {
   std::string sequence_dir, poses, overlay, report;
   std::string overlay_codec;  // h264, mpeg4 or png (io/overlay.h)
   std::vector<std::string> gallery;
-  std::string accuracy;   // the evaluation report
-  std::string tracking;   // frames and rates of the tracking run
+  std::string accuracy;  // the evaluation report
+  std::string tracking;  // frames and rates of the tracking run
 };
 
 DemoOutputs RunDemo(const DemoOptions& options);

@@ -16,12 +16,12 @@ namespace mbtrack {
 struct HandObjectTrackOptions {
   std::string input_dir;
   std::string poses_path;
-  std::string overlay_dir;      // optional: one folder of PNGs per view
-  std::string views;            // e.g. "0,3,5"; empty = all
-  std::string object;           // ellipsoid | cuboid | cylinder | auto | none; empty = the ground
-                                // truth's type when there is one, else auto
-  std::string hand_spec_path;   // optional hand dimensions
-  std::string skin_model_path;  // optional skin colour model
+  std::string overlay_dir;       // optional: one folder of PNGs per view
+  std::string views;             // e.g. "0,3,5"; empty = all
+  std::string object;            // ellipsoid | cuboid | cylinder | auto | none; empty = the ground
+                                 // truth's type when there is one, else auto
+  std::string hand_spec_path;    // optional hand dimensions
+  std::string skin_model_path;   // optional skin colour model
   bool init_groundtruth = true;  // false: found from the first multiframe (HandObjectTracker::Initialize)
   Side side = Side::kRight;      // of the hand when not starting from the ground truth
   int threads = 0;
@@ -32,16 +32,16 @@ struct HandObjectTrackOptions {
 struct HandObjectTrackSummary {
   int frames = 0;
   int views = 0;
-  int lost = 0;  // frames of the kept run whose fit the verdict rejects (status "lost")
+  int lost = 0;             // frames of the kept run whose fit the verdict rejects (status "lost")
   std::string object_type;  // the kept type ("none" for the hand alone)
   /// Per type tried: the mean objective over the frames, and the share of frames it explained
   /// best (attachment A's Table 3); one entry without --object auto.
   std::map<std::string, double> mean_objective;
   std::map<std::string, double> frames_best_pct;
-  double cues_seconds = 0;   // per kept type's run
+  double cues_seconds = 0;  // per kept type's run
   double search_seconds = 0;
   double seconds_per_frame = 0;  // tracking (cues + search) of the kept type's run
-  std::string keypoint_fit;  // when the start fitted the hand to keypoints: "mean X mm, max Y mm"
+  std::string keypoint_fit;      // when the start fitted the hand to keypoints: "mean X mm, max Y mm"
 };
 
 /// Tracks the folder and writes one record per frame. Throws std::invalid_argument /

@@ -5,8 +5,8 @@
 //   DIR/<name>/<overlay>     with --overlay NAME
 // All written atomically (io/file_output.h), so a sequence is finished exactly when its report
 // exists. While a sequence is tracked its folder is locked (flock on DIR/<name>/.mbtrack.lock),
-// so a second run given the same sequence leaves it alone. A sequence that fails (a missing folder, a corrupt camera) is reported and the others
-// go on. With --resume, a sequence whose report records the same settings is skipped; one
+// so a second run given the same sequence leaves it alone. A sequence that fails (a missing folder, a corrupt camera)
+// is reported and the others go on. With --resume, a sequence whose report records the same settings is skipped; one
 // recorded with other settings fails (its outputs are not overwritten silently).
 #pragma once
 

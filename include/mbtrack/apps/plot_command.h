@@ -10,15 +10,15 @@ namespace mbtrack {
 
 struct PlotCommandOptions {
   std::string tsv_path;
-  std::string out_path;            // PNG
-  std::string x;                   // column of the x axis (numeric)
-  std::string y;                   // column of the y axis (numeric; rows with "-" are skipped)
+  std::string out_path;             // PNG
+  std::string x;                    // column of the x axis (numeric)
+  std::string y;                    // column of the y axis (numeric; rows with "-" are skipped)
   std::vector<std::string> series;  // columns whose values name a curve (one curve per value combination)
   std::vector<std::string> panels;  // columns whose values make one panel each
   std::vector<std::string> where;   // "column=value" filters, all must hold
   std::string title;
-  std::string x_label, y_label;    // default: the column names
-  int columns = 2;                 // panels per row
+  std::string x_label, y_label;  // default: the column names
+  int columns = 2;               // panels per row
 };
 
 /// Reads the table, draws the figure, returns a one-line summary. Throws std::runtime_error

@@ -39,7 +39,6 @@ struct RecordSummary {
 /// or a sequence folder as input, std::runtime_error naming the input or folder when the camera
 /// cannot be opened, the folder exists and is not empty, no frame arrives or a file cannot be
 /// written. `progress(frames)` is called after every frame when set.
-RecordSummary RunRecord(const RecordOptions& options,
-                        const std::function<void(int)>& progress = nullptr);
+RecordSummary RunRecord(const RecordOptions& options, const std::function<void(int)>& progress = nullptr);
 
 }  // namespace mbtrack

@@ -19,15 +19,15 @@ struct RenderOptions {
 std::string RunRender(const RenderOptions& options);
 
 struct BenchRenderOptions {
-  int tile = 64;           // tile side, pixels (16..256)
-  int batch = 64;          // hypotheses per batch (1..4096)
-  int threads = 2;         // 0 = all cores
-  int views = 1;           // cameras per hypothesis
-  double seconds = 2.0;    // measuring time
-  int batches = 0;         // if > 0: run exactly this many batches instead (instruction counts)
+  int tile = 64;         // tile side, pixels (16..256)
+  int batch = 64;        // hypotheses per batch (1..4096)
+  int threads = 2;       // 0 = all cores
+  int views = 1;         // cameras per hypothesis
+  double seconds = 2.0;  // measuring time
+  int batches = 0;       // if > 0: run exactly this many batches instead (instruction counts)
   double distance_mm = 600;
   std::uint64_t seed = 1;
-  int hands = 1;           // 2: attachment C's joint two-hand hypotheses
+  int hands = 1;  // 2: attachment C's joint two-hand hypotheses
 
   std::string Validate() const;
 };

@@ -17,16 +17,16 @@ namespace mbtrack {
 
 struct SelectionBenchOptions {
   int scenes = 100;
-  std::uint64_t seed = 1;        // scenes use seeds seed .. seed + scenes - 1
-  int hands = 1;                 // 2: both hands must be among the two best candidates
+  std::uint64_t seed = 1;          // scenes use seeds seed .. seed + scenes - 1
+  int hands = 1;                   // 2: both hands must be among the two best candidates
   std::string sensor = "kinect1";  // SensorPreset name
-  bool depth_only = false;       // no skin mask: regions from depth alone
+  bool depth_only = false;         // no skin mask: regions from depth alone
   /// Scenes without a hand (`synth --no-hands`): counts the scenes where anything is accepted;
   /// the report ends with `no_hand_false_accept_pct: X`.
   bool no_hands = false;
   /// Sequence folders (mbtrack layout with groundtruth.jsonl): their first frame is scored too.
   std::vector<std::string> real_dirs;
-  bool verbose = false;          // a line per scene, not only per failure
+  bool verbose = false;  // a line per scene, not only per failure
   /// When set: writes DIR/scene_SEED.png per missed scene (colour, the best candidate's mask
   /// tinted green, the others blue, the true hand's outline red).
   std::string dump_dir;

@@ -28,8 +28,8 @@ struct TrackOptions {
   std::string view = "facing";     // two hands: facing or egocentric (the sides' convention)
   int hands = 1;                   // 1 or 2 (left and right, tracked jointly)
   double collision_weight = TwoHandTrackerOptions{}.collision_weight;  // two hands: interpenetration weight
-  std::string skin_model_path;     // optional skin colour model (default: the built-in prior)
-  bool depth_only = false;         // ignore colour even when the sequence has it
+  std::string skin_model_path;  // optional skin colour model (default: the built-in prior)
+  bool depth_only = false;      // ignore colour even when the sequence has it
   SkinDetectorOptions skin;
   TrackInit init = TrackInit::kAuto;
   int threads = 0;
@@ -47,13 +47,13 @@ struct TrackSummary {
   /// Frames whose files could not be read (corrupt, truncated, wrong size): each is written as
   /// a record with status "unreadable" and skipped; one message per frame, naming the file.
   std::vector<std::string> unreadable_frames;
-  double estimation_seconds = 0;  // inside the tracker only
-  double total_seconds = 0;       // reading, tracking, writing
-  double skin_seconds = 0;          // skin detection (part of estimation)
-  double segmentation_seconds = 0;  // hand segmentation (part of estimation)
-  double search_seconds = 0;        // PSO searches (part of estimation)
+  double estimation_seconds = 0;      // inside the tracker only
+  double total_seconds = 0;           // reading, tracking, writing
+  double skin_seconds = 0;            // skin detection (part of estimation)
+  double segmentation_seconds = 0;    // hand segmentation (part of estimation)
+  double search_seconds = 0;          // PSO searches (part of estimation)
   std::optional<HandSize> hand_size;  // estimated by --calibrate-size (one hand)
-  std::string overlay_codec;        // with an overlay: OverlayWriter::codec()
+  std::string overlay_codec;          // with an overlay: OverlayWriter::codec()
   double frames_per_second() const { return frames / std::max(estimation_seconds, 1e-9); }
   double end_to_end_frames_per_second() const { return frames / std::max(total_seconds, 1e-9); }
 };
@@ -64,7 +64,6 @@ struct TrackSummary {
 /// its stream or Ctrl-C, which ends the run like the end of a sequence (poses committed).
 /// `progress(done, total)` is called after every frame when set and the total is known (not
 /// for a live camera without max_frames).
-TrackSummary RunTrack(const TrackOptions& options,
-                      const std::function<void(int, int)>& progress = nullptr);
+TrackSummary RunTrack(const TrackOptions& options, const std::function<void(int, int)>& progress = nullptr);
 
 }  // namespace mbtrack

@@ -32,9 +32,7 @@ struct Camera {
   /// Projects a point in camera coordinates (z > 0) to pixel coordinates.
   Eigen::Vector2d ProjectCam(const Eigen::Vector3d& p_in_cam) const;
   /// Projects a world point to pixel coordinates (z must be > 0 in the camera).
-  Eigen::Vector2d Project(const Eigen::Vector3d& p_in_world) const {
-    return ProjectCam(cam_from_world * p_in_world);
-  }
+  Eigen::Vector2d Project(const Eigen::Vector3d& p_in_world) const { return ProjectCam(cam_from_world * p_in_world); }
   /// Back-projects pixel (u, v) at camera depth z (mm) to camera coordinates.
   Eigen::Vector3d Unproject(double u, double v, double z) const;
 };

@@ -9,8 +9,8 @@
 // threshold, so a tracker that gives up does not look better; the mean errors are over the
 // frames with a pose, and the report gives that share (pose coverage) next to them.
 // Hand models place the wrist and the thumb CMC differently, so the report also gives the mean
-// over keypoints 2-20, the figure to compare across models (e.g. against captured meshes). Ground-truth frames without a hand are skipped; estimates of frames the
-// ground truth lacks are ignored (and counted).
+// over keypoints 2-20, the figure to compare across models (e.g. against captured meshes). Ground-truth frames without
+// a hand are skipped; estimates of frames the ground truth lacks are ignored (and counted).
 #pragma once
 
 #include <array>
@@ -31,12 +31,12 @@ inline constexpr std::array<double, 3> kMaxErrorThresholdsMm = {20.0, 40.0, 80.0
 /// Errors of one hand (one side, or the only hand of one-hand records).
 struct HandEvaluation {
   Side side = Side::kRight;
-  int frames = 0;   // ground-truth frames showing this hand
-  int tracked = 0;  // of them, frames with a trustworthy estimate of it
+  int frames = 0;                                         // ground-truth frames showing this hand
+  int tracked = 0;                                        // of them, frames with a trustworthy estimate of it
   std::array<double, kHandKeypoints> keypoint_mean_mm{};  // over tracked frames
-  double mean_mm = 0;          // over all 21 keypoints
-  double phalanx_mean_mm = 0;  // over keypoints 1-20 (the paper's metric)
-  double keypoints_2_20_mean_mm = 0;  // over keypoints 2-20 (comparable across hand models)
+  double mean_mm = 0;                                     // over all 21 keypoints
+  double phalanx_mean_mm = 0;                             // over keypoints 1-20 (the paper's metric)
+  double keypoints_2_20_mean_mm = 0;                      // over keypoints 2-20 (comparable across hand models)
   double coverage_pct() const { return frames > 0 ? 100.0 * tracked / frames : 0.0; }
 };
 
@@ -49,12 +49,12 @@ struct FrameError {
 };
 
 struct EvaluationSummary {
-  bool two_hands = false;       // the ground truth uses the two-hand form
+  bool two_hands = false;  // the ground truth uses the two-hand form
   std::vector<HandEvaluation> hands;
   std::vector<FrameError> frames;  // ground-truth frames with a hand, in frame order
   int frames_failed = 0;
   int groundtruth_frames_without_hand = 0;
-  int extra_estimates = 0;      // estimates of frames the ground truth lacks
+  int extra_estimates = 0;            // estimates of frames the ground truth lacks
   double mean_keypoint_error_mm = 0;  // over every tracked keypoint of every hand (NaN if none)
   double phalanx_mean_mm = 0;         // the same over keypoints 1-20
   double keypoints_2_20_mean_mm = 0;  // the same over keypoints 2-20
@@ -73,7 +73,6 @@ struct EvaluationSummary {
 /// When both records of a frame hold one hand they are compared whatever their sides; otherwise
 /// hands are matched by side. Throws std::invalid_argument if the ground truth has no frame
 /// with a hand.
-EvaluationSummary Evaluate(const std::vector<PoseRecord>& estimates,
-                           const std::vector<PoseRecord>& groundtruth);
+EvaluationSummary Evaluate(const std::vector<PoseRecord>& estimates, const std::vector<PoseRecord>& groundtruth);
 
 }  // namespace mbtrack

@@ -16,8 +16,8 @@ struct BallExperimentsOptions {
   std::string out_dir = "out/ball";
   int repetitions = 5;
   std::uint64_t seed = 1;
-  int threads = 0;           // Fits run in parallel, one thread each.
-  int generations = 600;     // Per fit (population 36).
+  int threads = 0;        // Fits run in parallel, one thread each.
+  int generations = 600;  // Per fit (population 36).
   /// When set, the real-data experiments instead (RunBallRealExperiments): the folder with
   /// tt3d/ and spindoe/ (e.g. ../shared/realdata/ball).
   std::string real;

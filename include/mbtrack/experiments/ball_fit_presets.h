@@ -14,22 +14,22 @@ namespace mbtrack {
 
 /// `ball fit`: the physical explanation of 3D or 2D observations.
 struct BallFitCommandOptions {
-  std::string observations;     // 3D CSV, or
-  std::string observations2d;   // 2D CSV of camera `camera` in `cameras`.
+  std::string observations;    // 3D CSV, or
+  std::string observations2d;  // 2D CSV of camera `camera` in `cameras`.
   std::string cameras;
   int camera = 0;
-  std::string out;              // FIT.json.
-  std::string scene;            // Optional throw JSON whose scene properties are known.
+  std::string out;    // FIT.json.
+  std::string scene;  // Optional throw JSON whose scene properties are known.
   int threads = 0;
   std::uint64_t seed = 1;
-  int population = 36;             // 36 x 600 = paper D's budget of 21,600 simulations.
+  int population = 36;  // 36 x 600 = paper D's budget of 21,600 simulations.
   int generations = 600;
   std::string variant = "serial";  // "serial" (paper D) or "parallel".
   int stages = 4;
   int refine_simulations = 600;
   int restarts = 2;
-  int depth_hops = 2;             // 2D only.
-  std::string loss = "squared";   // Refinement loss: "squared" or "distance".
+  int depth_hops = 2;            // 2D only.
+  std::string loss = "squared";  // Refinement loss: "squared" or "distance".
   double radius_m = 0.02;
   double mass_kg = 0.0027;
   double trajectory_rate_hz = 200.0;  // Sampling of the fitted trajectory in FIT.json.
@@ -67,8 +67,7 @@ std::vector<double> ParseNumbers(const std::string& text, size_t count, const st
 
 // Real recordings end where the ball hits something that is not the table (a net, a
 // catcher): the observations from there on are left out, with a warning.
-BallObservations3d UntilNonTableImpact(const BallObservations3d& obs, const BallWorld& world,
-                                       const std::string& path,
+BallObservations3d UntilNonTableImpact(const BallObservations3d& obs, const BallWorld& world, const std::string& path,
                                        std::vector<std::string>* warnings);
 
 // The table of a 3D fit and where its height came from.
@@ -79,8 +78,7 @@ struct TableChoice {
 
 // Sets the world's table and the real presets (spin bound, priors) for 3D observations read
 // from `path` in `format`, as RunBallFit documents. Throws for "auto" without a bounce.
-TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format,
-                           const BallObservations3d& obs, const std::string& path,
-                           BallFitOptions* fo);
+TableChoice ConfigureFit3d(const BallFitCommandOptions& o, BallFileFormat format, const BallObservations3d& obs,
+                           const std::string& path, BallFitOptions* fo);
 
 }  // namespace mbtrack

@@ -29,23 +29,21 @@ const char* SpinKind(double top_spin);
 BallState StateAt(const BallWorld& world, const BallParams& params, double t);
 
 // The fitted or true trajectory over [start, end] at `rate_hz` (end included).
-BallTrajectory Sampled(const BallWorld& world, const BallParams& params, double end_s,
-                       double rate_hz);
+BallTrajectory Sampled(const BallWorld& world, const BallParams& params, double end_s, double rate_hz);
 
-PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<double> y,
-                  unsigned char r, unsigned char g, unsigned char b, bool line);
+PlotSeries Series(const std::string& label, std::vector<double> x, std::vector<double> y, unsigned char r,
+                  unsigned char g, unsigned char b, bool line);
 
 // Panels x(t), y(t), z(t) and the top view of observed points, fitted and true trajectories.
-PlotFigure TrajectoryFigure(const std::string& title, const BallObservations3d* observed,
-                            const BallTrajectory& fitted, const BallTrajectory* truth);
+PlotFigure TrajectoryFigure(const std::string& title, const BallObservations3d* observed, const BallTrajectory& fitted,
+                            const BallTrajectory* truth);
 
 // The image-plane panel and u(t), v(t) of one camera: 2D observations vs projections.
-PlotFigure CameraFigure(const std::string& title, const BallCamera& cam,
-                        const BallObservations2d& observed, const BallTrajectory& fitted,
-                        const BallTrajectory* truth);
+PlotFigure CameraFigure(const std::string& title, const BallCamera& cam, const BallObservations2d& observed,
+                        const BallTrajectory& fitted, const BallTrajectory* truth);
 
 // Mean distance between a trajectory's positions and a throw simulated at the same times.
-double TrajectoryError(const BallWorld& world, const BallParams& params,
-                       const BallTrajectory& reference, double from_s, double to_s);
+double TrajectoryError(const BallWorld& world, const BallParams& params, const BallTrajectory& reference, double from_s,
+                       double to_s);
 
 }  // namespace mbtrack::ball_reports

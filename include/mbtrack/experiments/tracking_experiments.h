@@ -13,9 +13,9 @@ struct TrackingExperimentOptions {
   std::string experiment = "all";  // all | budget | distance | noise | viewpoint | init | baseline | collision
   int hands = 1;                   // 1: paper B's experiments; 2: paper C's
   std::string out_dir = "out/tracking";
-  int frames = 60;       // frames per synthetic sequence
-  int repetitions = 3;   // sequences (seeds) per configuration
-  int threads = 0;       // 0 = all cores
+  int frames = 60;      // frames per synthetic sequence
+  int repetitions = 3;  // sequences (seeds) per configuration
+  int threads = 0;      // 0 = all cores
   bool depth_only = false;
 
   std::string Validate() const;

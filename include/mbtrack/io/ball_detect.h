@@ -66,8 +66,7 @@ struct BallFolderDetections {
 
 /// Runs DetectBall on DIR/cam<k>/*.png for every camera. Throws std::runtime_error naming the
 /// folder or file if a camera folder is missing or an image cannot be read.
-BallFolderDetections DetectBallInFolder(const std::string& dir,
-                                        std::span<const BallCamera> cameras,
+BallFolderDetections DetectBallInFolder(const std::string& dir, std::span<const BallCamera> cameras,
                                         const BallDetectOptions& options);
 
 /// What a synthetic frame shows besides the ball.

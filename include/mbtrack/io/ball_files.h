@@ -46,8 +46,7 @@ BallFileFormat DetectBallFileFormat(const std::string& path);
 /// Reads 3D observations in `format`. Time must not go back (an error naming the line); rows
 /// that repeat a time are merged into their mean and a warning naming their lines is appended
 /// to `warnings` (when not null). At least 2 distinct times.
-BallObservations3d ReadBallObservations3d(const std::string& path,
-                                          BallFileFormat format = BallFileFormat::kCsv,
+BallObservations3d ReadBallObservations3d(const std::string& path, BallFileFormat format = BallFileFormat::kCsv,
                                           std::vector<std::string>* warnings = nullptr);
 /// Writes a `t,x,y,z` CSV.
 void WriteBallObservations3d(const std::string& path, const BallObservations3d& observations);

@@ -32,8 +32,7 @@ void WriteTextFile(const std::string& path, const std::string& text);
 
 /// PNG bytes of an encoded image, written atomically: `encoded` as produced by cv::imencode.
 inline void WritePngBytes(const std::string& path, const std::vector<std::uint8_t>& encoded) {
-  WriteFileAtomically(
-      path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+  WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 /// A file written piece by piece (e.g. one JSON line per tracked frame) that appears under its

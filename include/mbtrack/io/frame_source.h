@@ -26,8 +26,7 @@ FrameInputKind ClassifyFrameInput(const std::string& input);
 /// folder): the source has moved past it. what() names the file.
 class UnreadableFrameError : public std::runtime_error {
  public:
-  UnreadableFrameError(int index, const std::string& what)
-      : std::runtime_error(what), index_(index) {}
+  UnreadableFrameError(int index, const std::string& what) : std::runtime_error(what), index_(index) {}
   /// The index the frame would have had (SequenceFrame::index).
   int index() const { return index_; }
 

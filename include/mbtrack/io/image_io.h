@@ -36,7 +36,6 @@ std::vector<Rgb> LabelPalette(const std::vector<LabelInfo>& labels);
 void WriteGreyPng(const std::string& path, const Image<std::uint8_t>& image);
 
 /// Writes labels as a colour PNG using `palette` (indexed by label).
-void WriteLabelPng(const std::string& path, const Image<std::uint8_t>& labels,
-                   const std::vector<Rgb>& palette);
+void WriteLabelPng(const std::string& path, const Image<std::uint8_t>& labels, const std::vector<Rgb>& palette);
 
 }  // namespace mbtrack

@@ -14,9 +14,9 @@
 namespace mbtrack {
 
 struct ManifestEntry {
-  int line = 0;       // 1-based line of the manifest
-  std::string path;   // the folder, resolved against the manifest's folder
-  std::string name;   // its last path component: the name of its output folder
+  int line = 0;      // 1-based line of the manifest
+  std::string path;  // the folder, resolved against the manifest's folder
+  std::string name;  // its last path component: the name of its output folder
 };
 
 /// Reads a manifest. Throws std::runtime_error naming the file (and line) for a missing or

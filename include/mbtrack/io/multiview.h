@@ -54,7 +54,7 @@ std::vector<int> ParseViewList(const std::string& text, int num_views);
 
 /// The images of one frame, one per selected view in the reader's view order.
 struct MultiViewFrame {
-  int index = 0;                     // frame number (file name)
+  int index = 0;  // frame number (file name)
   std::vector<Image<Rgb8>> color;
   std::vector<Image<float>> depth_mm;  // empty when the folder has no depth; 0 = no depth
 };

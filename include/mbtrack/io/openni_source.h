@@ -46,12 +46,12 @@ std::pair<double, double> NominalFieldOfView();
 /// OpenNI depth pixels (16-bit, `stride_bytes` per row) to millimetres: value * mm_per_unit
 /// (1 for DEPTH_1_MM, 0.1 for DEPTH_100_UM), 0 stays 0 (no measurement); `mirrored` flips each
 /// row back. `out` is resized to width x height.
-void DepthPixelsToMillimetres(const std::uint16_t* pixels, int width, int height, int stride_bytes,
-                              double mm_per_unit, bool mirrored, Image<float>* out);
+void DepthPixelsToMillimetres(const std::uint16_t* pixels, int width, int height, int stride_bytes, double mm_per_unit,
+                              bool mirrored, Image<float>* out);
 
 /// OpenNI RGB888 pixels (`stride_bytes` per row) to an Image<Rgb8>; `mirrored` flips each row.
-void Rgb888PixelsToImage(const std::uint8_t* pixels, int width, int height, int stride_bytes,
-                         bool mirrored, Image<Rgb8>* out);
+void Rgb888PixelsToImage(const std::uint8_t* pixels, int width, int height, int stride_bytes, bool mirrored,
+                         Image<Rgb8>* out);
 
 /// True when mbtrack was built with OpenNI2.
 bool OpenNiAvailable();
@@ -76,8 +76,7 @@ class OpenNiSource : public FrameSource {
   /// the input and OpenNI2's own message, e.g. "openni: no device found (is the camera plugged
   /// in?)", "rec.oni: no such file", "rec.oni: cannot open: ..."; std::invalid_argument for
   /// bad options.
-  static std::unique_ptr<OpenNiSource> Open(const std::string& input,
-                                            const OpenNiOptions& options = {});
+  static std::unique_ptr<OpenNiSource> Open(const std::string& input, const OpenNiOptions& options = {});
   ~OpenNiSource() override;
 
   const Camera& camera() const override;

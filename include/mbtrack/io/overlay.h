@@ -31,8 +31,7 @@ class OverlayWriter {
  public:
   /// `path` ending in .mp4 or .avi: a video at `fps`; anything else: a folder of
   /// overlay_000000.png files (created). Throws when no encoder opens the video.
-  OverlayWriter(const std::string& path, const Camera& camera, std::vector<Rgb> palette,
-                double fps = 30.0);
+  OverlayWriter(const std::string& path, const Camera& camera, std::vector<Rgb> palette, double fps = 30.0);
   ~OverlayWriter();
   OverlayWriter(const OverlayWriter&) = delete;
   OverlayWriter& operator=(const OverlayWriter&) = delete;

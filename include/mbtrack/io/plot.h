@@ -9,12 +9,12 @@ namespace mbtrack {
 
 /// One curve or point set of a plot panel.
 struct PlotSeries {
-  std::string label;           // In the legend; empty = not listed.
-  std::vector<double> x;       // (n)
-  std::vector<double> y;       // (n)
-  std::vector<double> y_error; // Empty, or (n) half-heights of error bars.
+  std::string label;            // In the legend; empty = not listed.
+  std::vector<double> x;        // (n)
+  std::vector<double> y;        // (n)
+  std::vector<double> y_error;  // Empty, or (n) half-heights of error bars.
   unsigned char r = 0, g = 0, b = 0;
-  bool line = true;            // Connect the points; else draw markers.
+  bool line = true;  // Connect the points; else draw markers.
 };
 
 /// One panel: axes with titles and its series.

@@ -43,7 +43,7 @@ namespace mbtrack {
 struct HandPoseRecord {
   Side side = Side::kRight;
   std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
-  std::vector<double> params;  // kHandParams values, or empty when not known
+  std::vector<double> params;                                // kHandParams values, or empty when not known
   /// This hand's status in the two-hand form (empty: as the record's).
   std::string status;
   /// The tracker's fit verdict inputs ("fit": {"explained", "confirmed"}): the share of the

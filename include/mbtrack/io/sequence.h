@@ -78,15 +78,13 @@ class SequenceReader {
 /// Writes DIR/camera.json (creating DIR and DIR/depth; DIR/color appears with the first colour
 /// frame). Only the intrinsics are
 /// written: sequences are in the depth camera's frame. Throws std::runtime_error on failure.
-void WriteSequenceCamera(const std::string& dir, const Intrinsics& intrinsics,
-                         double depth_scale_mm = 1.0);
+void WriteSequenceCamera(const std::string& dir, const Intrinsics& intrinsics, double depth_scale_mm = 1.0);
 
 /// Writes frame.depth_mm (and frame.rgb when not empty) under DIR in the mbtrack layout; depth
 /// is divided by depth_scale_mm and rounded (0 stays 0; clamped to 65535). Throws
 /// std::runtime_error naming the file on failure. Safe to call from several threads for
 /// different frames.
-void WriteSequenceFrame(const std::string& dir, const SequenceFrame& frame,
-                        double depth_scale_mm = 1.0);
+void WriteSequenceFrame(const std::string& dir, const SequenceFrame& frame, double depth_scale_mm = 1.0);
 
 /// 8-bit colour PNG (RGB or RGBA, alpha ignored). Throws std::runtime_error naming the file if it
 /// is missing, corrupt, grey or not 8-bit.

@@ -75,8 +75,7 @@ class HandModel {
 
   /// A natural open hand, palm facing a camera looking down +z from the origin, with the palm
   /// centre at `position_mm`, fingers pointing to -y in the camera (up in the image).
-  static std::array<double, kHandParams> OpenPalmPose(const Eigen::Vector3d& position_mm,
-                                                      Side side = Side::kRight);
+  static std::array<double, kHandParams> OpenPalmPose(const Eigen::Vector3d& position_mm, Side side = Side::kRight);
   /// Bounds: kHandAngleBoundsDeg for the angles, wide limits for position and quaternion.
   static Bounds ParamBounds();
   static std::vector<std::string> ParamNames();

@@ -49,8 +49,7 @@ struct KeypointFit {
 
 /// Fits `model` (its side and size as they are) to keypoints in the world frame (mm).
 /// Throws std::invalid_argument if the options are invalid or a keypoint is not finite.
-KeypointFit FitHandToKeypoints(const HandModel& model,
-                               const std::array<Eigen::Vector3d, kHandKeypoints>& keypoints_mm,
+KeypointFit FitHandToKeypoints(const HandModel& model, const std::array<Eigen::Vector3d, kHandKeypoints>& keypoints_mm,
                                const KeypointFitOptions& options = {});
 
 }  // namespace mbtrack

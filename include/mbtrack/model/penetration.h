@@ -13,11 +13,10 @@
 // of a single finger, and measures fingers entering each other or the palm.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <span>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "mbtrack/model/hand_model.h"
 #include "mbtrack/model/object_model.h"

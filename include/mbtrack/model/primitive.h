@@ -26,9 +26,9 @@ inline constexpr int kMaxLabel = 254;
 /// One renderable primitive instance.
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::kEllipsoid;
-  bool capped = false;        // kCone only.
-  std::uint8_t label = 1;     // 1..kMaxLabel.
-  double taper = 1.0;         // kCone only: end radius at z = 1 over radius at z = 0, > 0.
+  bool capped = false;     // kCone only.
+  std::uint8_t label = 1;  // 1..kMaxLabel.
+  double taper = 1.0;      // kCone only: end radius at z = 1 over radius at z = 0, > 0.
   Eigen::Affine3d world_from_unit = Eigen::Affine3d::Identity();
 };
 

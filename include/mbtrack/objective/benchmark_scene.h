@@ -18,14 +18,14 @@
 namespace mbtrack {
 
 struct HandBenchmarkScene {
-  std::shared_ptr<const Decoder> decoder;      // one hand, or the two-hand composite
-  std::vector<Camera> tile_cameras;            // one per view
-  std::vector<ObservationTile> observations;   // one per view
-  std::vector<std::vector<double>> batches;    // each batch x 27 per hand, pre-drawn
+  std::shared_ptr<const Decoder> decoder;     // one hand, or the two-hand composite
+  std::vector<Camera> tile_cameras;           // one per view
+  std::vector<ObservationTile> observations;  // one per view
+  std::vector<std::vector<double>> batches;   // each batch x 27 per hand, pre-drawn
 };
 
 /// Throws std::invalid_argument for sizes out of range or hands other than 1 and 2.
-HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double distance_mm,
-                                          std::uint64_t seed, int num_batches = 8, int hands = 1);
+HandBenchmarkScene MakeHandBenchmarkScene(int tile, int batch, int views, double distance_mm, std::uint64_t seed,
+                                          int num_batches = 8, int hands = 1);
 
 }  // namespace mbtrack

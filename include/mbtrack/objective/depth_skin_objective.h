@@ -49,8 +49,8 @@ class DepthSkinObjective final : public BatchObjective {
 
   /// `penalty` may be empty (no penalty); it is called from the team's threads. `team` must
   /// outlive the objective.
-  DepthSkinObjective(const std::shared_ptr<const Decoder>& decoder, ThreadTeam* team,
-                     DepthSkinObjectiveOptions options, Penalty penalty);
+  DepthSkinObjective(const std::shared_ptr<const Decoder>& decoder, ThreadTeam* team, DepthSkinObjectiveOptions options,
+                     Penalty penalty);
 
   /// One tile camera and one observation tile (same size) per view.
   void SetObservations(std::vector<Camera> tile_cameras, std::vector<ObservationTile> observations);
@@ -68,7 +68,7 @@ class DepthSkinObjective final : public BatchObjective {
   DepthSkinObjectiveOptions options_;
   Penalty penalty_;
   int dim_;
-  std::vector<TileSums> sums_;      // n x views scratch, kept between calls
+  std::vector<TileSums> sums_;  // n x views scratch, kept between calls
   std::vector<DepthSkinTerms> terms_;
   std::int64_t evaluations_ = 0;
 };

@@ -44,7 +44,7 @@ inline constexpr int kEdgeDistanceSteps = 64;
 struct EdgeSkinObservationTile {
   int width = 0;
   int height = 0;
-  std::vector<std::uint8_t> skin;    // o_s: 1 = skin
+  std::vector<std::uint8_t> skin;           // o_s: 1 = skin
   std::vector<std::int32_t> edge_distance;  // o_d, 1/kEdgeDistanceSteps reference-window pixels
   /// Depth and skin for the depth term; empty (width 0) when the view's depth is not used.
   ObservationTile depth;
@@ -76,8 +76,8 @@ struct EdgeSkinObjectiveOptions {
   double lambda = 0.02;   // weight of the edge term
   double lambda_k = 0.1;  // weight of the penalty (mm of penetration)
   double depth_edge_mm = 20.0;
-  double depth_weight = 0.05;    // per mm, for views with a depth observation
-  TileComparisonOptions depth;   // d_m, d_M of the depth term
+  double depth_weight = 0.05;   // per mm, for views with a depth observation
+  TileComparisonOptions depth;  // d_m, d_M of the depth term
   double epsilon = 1e-6;
 
   /// Empty when valid, else a message naming the option.

@@ -27,10 +27,10 @@ struct PartFit {
 
 struct FitQuality {
   std::vector<PartFit> parts;
-  int observed_pixels = 0;     // observed hand pixels with depth
-  int explained_pixels = 0;    // of them, covered by a part whose depth agrees within d_M
-  int observed_skin = 0;       // observed hand pixels (with or without depth)
-  int unexplained_skin = 0;    // of them, covered by no part
+  int observed_pixels = 0;   // observed hand pixels with depth
+  int explained_pixels = 0;  // of them, covered by a part whose depth agrees within d_M
+  int observed_skin = 0;     // observed hand pixels (with or without depth)
+  int unexplained_skin = 0;  // of them, covered by no part
   /// Observed hand pixels with depth left unexplained whose 8 neighbours are all unexplained
   /// too (the unexplained set eroded by 3 x 3): a finger or a palm the model misses, without
   /// the slivers along the edges that any model of another hand's shape leaves.
@@ -61,7 +61,7 @@ struct FitVerdictOptions {
   /// tracker compares it with a fresh start before trusting it (a real hand whose wrist the
   /// model does not cover stays suspect, and the comparison keeps it).
   double max_unexplained_core = 0.01;
-  double min_precision = 0.70;   // of each visible part's pixels
+  double min_precision = 0.70;  // of each visible part's pixels
   /// Fewer visible pixels than this: the part is hidden and judged by the unexplained skin.
   int min_visible_pixels = 12;
   double max_unexplained_skin = 0.3;
@@ -78,9 +78,8 @@ struct FitVerdictOptions {
 /// with the observation: `depth_mm` (o_d, 0 = none) and `skin` (o_s, nonzero = hand), all the
 /// same size. `label_part` maps each label to 1 + its part index (0 = not a part, e.g. an
 /// object); `parts` is the number of parts. Throws std::invalid_argument on mismatched sizes.
-FitQuality MeasureFit(const RenderedImages& rendered, const Image<float>& depth_mm,
-                      const Image<std::uint8_t>& skin, std::span<const std::uint8_t, 256> label_part,
-                      int parts, double clamp_mm);
+FitQuality MeasureFit(const RenderedImages& rendered, const Image<float>& depth_mm, const Image<std::uint8_t>& skin,
+                      std::span<const std::uint8_t, 256> label_part, int parts, double clamp_mm);
 
 /// Whether part `part` fits: visible and confirmed (precision), or hidden while the skin is
 /// explained by the others.

@@ -16,8 +16,7 @@ namespace mbtrack {
 class HypothesisEvaluator {
  public:
   /// `team` must outlive the evaluator.
-  HypothesisEvaluator(std::shared_ptr<const Decoder> decoder, ThreadTeam* team,
-                      TileComparisonOptions options = {});
+  HypothesisEvaluator(std::shared_ptr<const Decoder> decoder, ThreadTeam* team, TileComparisonOptions options = {});
 
   /// One tile camera and one observation tile (same size) per view. Throws
   /// std::invalid_argument on mismatched sizes or invalid options.

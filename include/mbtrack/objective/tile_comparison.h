@@ -7,8 +7,9 @@
 // with r_m = rendered hand pixel whose depth matches the observation within d_m, or whose
 // observation is missing. A pixel where the hand was seen (skin, not only the mask's dilation)
 // but the sensor gave no depth is unknown, not background: it adds nothing to the depth sum
-// (Kinect-style sensors lose depth along silhouettes, at grazing angles and in holes on the hand). Depths are compared in the renderer's fixed point (2^-10 mm), so the
-// sums are exact integers: identical for any vectorisation, thread count or order.
+// (Kinect-style sensors lose depth along silhouettes, at grazing angles and in holes on the hand). Depths are compared
+// in the renderer's fixed point (2^-10 mm), so the sums are exact integers: identical for any vectorisation, thread
+// count or order.
 #pragma once
 
 #include <cstdint>
@@ -24,8 +25,8 @@ namespace mbtrack {
 struct ObservationTile {
   int width = 0;
   int height = 0;
-  std::vector<std::int32_t> depth;  // o_d in key fixed point (mm * kKeyStepsPerMm), 0 = none
-  std::vector<std::int32_t> skin;   // o_s: 1 = skin, 0 = not
+  std::vector<std::int32_t> depth;          // o_d in key fixed point (mm * kKeyStepsPerMm), 0 = none
+  std::vector<std::int32_t> skin;           // o_s: 1 = skin, 0 = not
   std::vector<std::int32_t> depth_unknown;  // 1 = the hand was seen here but has no depth
 
   /// From depth in mm (0 = missing) and a hand mask of the same size: nonzero = o_s;
@@ -47,7 +48,7 @@ struct TileComparisonOptions {
 
 /// Sums over one tile (or, added up, over several views).
 struct TileSums {
-  double depth_diff_mm = 0;     // sum min(|o_d - r_d|, d_M), mm
+  double depth_diff_mm = 0;           // sum min(|o_d - r_d|, d_M), mm
   std::int64_t skin_or_matched = 0;   // sum (o_s OR r_m)
   std::int64_t skin_and_matched = 0;  // sum (o_s AND r_m)
   std::int64_t rendered_skin = 0;     // pixels showing a skin (hand) label
@@ -57,8 +58,7 @@ struct TileSums {
 };
 
 /// Compares a rendered tile with an observation tile of the same size.
-TileSums CompareTile(const TileView& rendered, const ObservationTile& observed,
-                     const TileComparisonOptions& options);
+TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, const TileComparisonOptions& options);
 
 /// The first term of Eq. 2: clamped depth differences normalised by the union area, mm.
 double DepthTerm(const TileSums& s, double epsilon = 1e-6);

@@ -11,7 +11,7 @@
 namespace mbtrack {
 
 struct EdgeCueOptions {
-  double canny_low = 40;    // hysteresis thresholds of Canny on the grey image (L2 gradient)
+  double canny_low = 40;  // hysteresis thresholds of Canny on the grey image (L2 gradient)
   double canny_high = 100;
   double blur_sigma_px = 1.0;  // Gaussian smoothing before Canny (0 = none)
 

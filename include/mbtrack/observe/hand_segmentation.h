@@ -9,13 +9,12 @@
 // pair for all hands (two hands are explained jointly).
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mbtrack/core/camera.h"
 #include "mbtrack/core/image.h"
@@ -29,11 +28,11 @@ inline constexpr std::uint8_t kHandMaskRim = 1;
 inline constexpr std::uint8_t kHandMaskSeen = 2;
 
 struct HandSegmentationOptions {
-  double depth_window_mm = 250.0;  // keep depth within this of the reference depth
-  double radius_mm = 250.0;        // with a previous position: 3D radius around it
-  int min_pixels = 30;             // fewer hand pixels than this = no hand in view
-  int max_regions = 1;             // regions (hands) kept: 2 for two hands
-  int dilation_radius_px = 5;      // of the skin mask (0 = none)
+  double depth_window_mm = 250.0;   // keep depth within this of the reference depth
+  double radius_mm = 250.0;         // with a previous position: 3D radius around it
+  int min_pixels = 30;              // fewer hand pixels than this = no hand in view
+  int max_regions = 1;              // regions (hands) kept: 2 for two hands
+  int dilation_radius_px = 5;       // of the skin mask (0 = none)
   double forearm_margin_mm = 25.0;  // with wrist planes: kept up to this beyond the wrist
   /// How the hand is chosen on a frame without a previous position (with or without skin).
   HandSelectionOptions selection;
@@ -42,13 +41,13 @@ struct HandSegmentationOptions {
 };
 
 struct HandSegmentation {
-  Image<float> depth_mm;          // o_d: depth on hand pixels, 0 elsewhere
-  Image<std::uint8_t> mask;       // o_s: kHandMaskSeen / kHandMaskRim on hand pixels, 0 elsewhere
-  int pixels = 0;                 // number of hand pixels
-  int valid_depth_pixels = 0;     // pixels with any depth in the frame
-  double median_depth_mm = 0;     // of the hand pixels
+  Image<float> depth_mm;       // o_d: depth on hand pixels, 0 elsewhere
+  Image<std::uint8_t> mask;    // o_s: kHandMaskSeen / kHandMaskRim on hand pixels, 0 elsewhere
+  int pixels = 0;              // number of hand pixels
+  int valid_depth_pixels = 0;  // pixels with any depth in the frame
+  double median_depth_mm = 0;  // of the hand pixels
   Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();  // of the hand's 3D points, camera frame
-  double box[4] = {0, 0, 0, 0};   // pixel box u0, v0, u1, v1 of the hand pixels
+  double box[4] = {0, 0, 0, 0};                           // pixel box u0, v0, u1, v1 of the hand pixels
 
   bool found(const HandSegmentationOptions& o) const { return pixels >= o.min_pixels; }
 };
@@ -69,17 +68,16 @@ struct WristPlane {
 /// nearest previous palm (or the chosen regions' depth). `previous_wrists`, when given (one per
 /// previous palm), cuts each tracked hand's forearm at its wrist plane. Throws
 /// std::invalid_argument on mismatched sizes.
-HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin,
-                             const Camera& camera, std::span<const Eigen::Vector3d> previous_palms_mm,
-                             const HandSegmentationOptions& options,
+HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin, const Camera& camera,
+                             std::span<const Eigen::Vector3d> previous_palms_mm, const HandSegmentationOptions& options,
                              std::span<const WristPlane> previous_wrists = {});
 
 /// A connected region of a segmentation's mask.
 struct MaskRegion {
   int pixels = 0;
-  double box[4] = {0, 0, 0, 0};  // u0, v0, u1, v1
+  double box[4] = {0, 0, 0, 0};                           // u0, v0, u1, v1
   Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();  // of its pixels with depth
-  int with_depth = 0;            // pixels with depth
+  int with_depth = 0;                                     // pixels with depth
 };
 /// The `count` largest 8-connected regions of seg.mask, largest first.
 std::vector<MaskRegion> LargestRegions(const HandSegmentation& seg, const Camera& camera, int count);
@@ -87,8 +85,7 @@ std::vector<MaskRegion> LargestRegions(const HandSegmentation& seg, const Camera
 /// Nearest-neighbour resampling of the part `roi` of `image` into width x height pixels (the
 /// tile grid of ZoomToRoi); pixels outside the image get `outside`.
 template <typename T>
-Image<T> ResampleNearest(const Image<T>& image, const Roi& roi, int width, int height,
-                         T outside = T{}) {
+Image<T> ResampleNearest(const Image<T>& image, const Roi& roi, int width, int height, T outside = T{}) {
   Image<T> out(width, height, outside);
   const double sx = roi.width / width, sy = roi.height / height;
   for (int j = 0; j < height; ++j) {

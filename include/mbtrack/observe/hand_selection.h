@@ -16,13 +16,12 @@
 // Thread safety: SelectHandCandidates is a pure function (no shared state; thread-local scratch).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mbtrack/core/camera.h"
 #include "mbtrack/core/image.h"
@@ -67,8 +66,8 @@ struct HandSelectionOptions {
 
 /// One candidate region: the hand part's pixels and what made its score.
 struct HandCandidate {
-  Image<std::uint8_t> mask;  // 1 on the hand part's pixels (full frame; forearm cut away)
-  double box[4] = {0, 0, 0, 0};  // pixel box u0, v0, u1, v1 of the mask (as HandSegmentation)
+  Image<std::uint8_t> mask;                               // 1 on the hand part's pixels (full frame; forearm cut away)
+  double box[4] = {0, 0, 0, 0};                           // pixel box u0, v0, u1, v1 of the mask (as HandSegmentation)
   Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();  // of the hand part's 3D points
   /// Palm centre estimate (camera frame): after a forearm cut, wrist_to_palm_mm from the wrist
   /// towards the hand part's centroid; else the centre of the hand part's largest inscribed
@@ -78,13 +77,13 @@ struct HandCandidate {
   /// Where the forearm was cut (the mean of the surface points along the cut), when it was.
   bool has_wrist = false;
   Eigen::Vector3d wrist_mm = Eigen::Vector3d::Zero();
-  int pixels = 0;          // of the hand part
-  double score = 0;        // 0..1, higher = more hand-like
+  int pixels = 0;    // of the hand part
+  double score = 0;  // 0..1, higher = more hand-like
   bool forearm_cut = false;
 
   // Features (for reports and tuning; all of the hand part unless said otherwise).
-  int region_pixels = 0;         // of the whole connected region, before the cut
-  double region_length_mm = 0;   // of the whole region along its principal axis
+  int region_pixels = 0;        // of the whole connected region, before the cut
+  double region_length_mm = 0;  // of the whole region along its principal axis
   double median_depth_mm = 0;
   double length_mm = 0;          // along the principal axis (1 %-99 % of the area)
   double width_mm = 0;           // mean width: area / length

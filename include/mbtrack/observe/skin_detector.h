@@ -53,8 +53,7 @@ Image<std::uint8_t> DilateDisc(const Image<std::uint8_t>& mask, int radius_px);
 
 /// The whole chain: probability, hysteresis, optionally the largest blob(s) and the dilation.
 /// Throws std::invalid_argument for invalid options.
-Image<std::uint8_t> DetectSkin(const SkinModel& model, const Image<Rgb8>& rgb,
-                               const SkinDetectorOptions& options);
+Image<std::uint8_t> DetectSkin(const SkinModel& model, const Image<Rgb8>& rgb, const SkinDetectorOptions& options);
 
 /// Agreement of a detected mask with a true one (nonzero = skin).
 struct MaskAgreement {

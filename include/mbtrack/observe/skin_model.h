@@ -74,9 +74,7 @@ class SkinModel {
   /// levels in one pass, without the float image. out.size() must be in.size().
   void Levels(std::span<const Rgb8> in, int min_luma, double t_min, double t_max, std::span<std::uint8_t> out) const;
   /// The table entry of bin (cb_bin, cr_bin).
-  float ProbabilityOfBin(int cb_bin, int cr_bin) const {
-    return posterior_[cb_bin * histograms_.bins + cr_bin];
-  }
+  float ProbabilityOfBin(int cb_bin, int cr_bin) const { return posterior_[cb_bin * histograms_.bins + cr_bin]; }
 
  private:
   SkinHistograms histograms_;
@@ -102,8 +100,8 @@ struct SkinTrainOptions {
 /// Trains a model from colour images and binary masks (nonzero = skin), pairwise of equal size.
 /// Throws std::invalid_argument for invalid options, unequal counts or sizes, or no skin or no
 /// non-skin pixel at all.
-SkinModel TrainSkinModel(std::span<const Image<Rgb8>> images,
-                         std::span<const Image<std::uint8_t>> masks, const SkinTrainOptions& options);
+SkinModel TrainSkinModel(std::span<const Image<Rgb8>> images, std::span<const Image<std::uint8_t>> masks,
+                         const SkinTrainOptions& options);
 
 /// Histograms (densities summing to 1 each) built from published chrominance statistics, for
 /// use without training images. Skin: a Gaussian-like density whose 2-sigma contour is the

@@ -72,7 +72,6 @@ double ConstrictionFactor(double c1, double c2);
 /// Rng(options.seed), so the result depends only on the seed and the scores, not on how many
 /// threads the objective uses. NaN scores count as +infinity; a best changes only on strict
 /// improvement. Throws std::invalid_argument on invalid options, bounds, or initial population.
-OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& bounds,
-                                      const PsoOptions& options);
+OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& bounds, const PsoOptions& options);
 
 }  // namespace mbtrack

@@ -26,9 +26,8 @@ std::vector<double> UniformPopulation(const Bounds& bounds, int n, Rng* rng);
 /// center[j] + spread[j] * N(0, 1) in each dimension j, clamped into the bounds.
 /// Returns n x bounds.dim() row-major. Throws std::invalid_argument if n < 1, the sizes differ
 /// from bounds.dim(), a spread is negative or not finite, or `center` lies outside the bounds.
-std::vector<double> PerturbedPopulation(std::span<const double> center,
-                                        std::span<const double> spread, int n, const Bounds& bounds,
-                                        Rng* rng);
+std::vector<double> PerturbedPopulation(std::span<const double> center, std::span<const double> spread, int n,
+                                        const Bounds& bounds, Rng* rng);
 
 /// Empty when `population` holds n x bounds.dim() finite values inside the bounds, else a
 /// message naming the first offending candidate and dimension.

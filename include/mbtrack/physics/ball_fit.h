@@ -36,11 +36,11 @@ namespace mbtrack {
 
 /// Indices of the full parameter vector of a fit.
 enum BallFitIndex : int {
-  kFitPosition = 0,      // 3: table frame (m), or (u px, v px, depth m) for 2D fits.
-  kFitVelocity = 3,      // 3: m/s, or (u' px/s, v' px/s, depth' m/s) for 2D fits.
-  kFitSpin = 6,          // 3: rad/s.
-  kFitRestitution = 9,   // β.
-  kFitFriction = 10,     // α.
+  kFitPosition = 0,     // 3: table frame (m), or (u px, v px, depth m) for 2D fits.
+  kFitVelocity = 3,     // 3: m/s, or (u' px/s, v' px/s, depth' m/s) for 2D fits.
+  kFitSpin = 6,         // 3: rad/s.
+  kFitRestitution = 9,  // β.
+  kFitFriction = 10,    // α.
   kFitLinearDamping = 11,
   kFitAngularDamping = 12,
   kFitMagnusPerMass = 13,  // K / m (1/rad).
@@ -115,7 +115,7 @@ struct BallFitOptions {
   /// almost explains.
   int depth_hops = 2;
   double depth_hop = 0.1;
-  int threads = 0;           // <= 0: all hardware threads.
+  int threads = 0;  // <= 0: all hardware threads.
   /// > 0: a fit stops simulating after this many seconds and returns the best throw found so
   /// far (BallFitResult::timed_out). A safety net for inputs far from a throw of seconds; the
   /// budget (simulations) is what normally ends a fit, so results stay deterministic unless
@@ -124,7 +124,7 @@ struct BallFitOptions {
   /// Observations spanning longer than this (s) are rejected: not one throw (and each
   /// simulation would integrate all of it).
   double max_span_s = 60.0;
-  double mass_kg = 0.0027;   // Fixed: not observable.
+  double mass_kg = 0.0027;  // Fixed: not observable.
   /// Known scene properties (the paper's "given physical world", Sec. 4.3-4.4): only the
   /// initial state is searched.
   std::optional<BallScene> known_scene;
@@ -144,13 +144,13 @@ struct BallFitOptions {
   double max_pixel_margin = 200.0;
   double pixel_velocity_margin_px_s = 100.0;
   double max_pixel_speed_px_s = 5000.0;
-  double min_depth_m = 0.3;         // 2D: depth range along the first observation's ray,
-  double max_depth_m = 10.0;        // further cut to where the ray is inside the scene box.
+  double min_depth_m = 0.3;   // 2D: depth range along the first observation's ray,
+  double max_depth_m = 10.0;  // further cut to where the ray is inside the scene box.
   /// 2D: where a throw can start (table frame, m; z at least the ball radius).
   Eigen::Vector3d scene_box_lo_m{-3.0, -3.0, 0.0};
   Eigen::Vector3d scene_box_hi_m{3.0, 3.0, 2.0};
-  double max_speed_m_s = 10.0;      // Per component (2D: of the depth rate).
-  double max_spin_rad_s = 300.0;    // Per component.
+  double max_speed_m_s = 10.0;    // Per component (2D: of the depth rate).
+  double max_spin_rad_s = 300.0;  // Per component.
   double min_restitution = 0.3;
   double max_restitution = 1.0;
   double max_linear_damping_per_s = 2.0;
@@ -171,7 +171,7 @@ struct BallFitOptions {
   /// physical range the 24 synthetic 3D scenes' worst fit went from 1.60 to 2.03 cm,
   /// docs/ball.md); real recordings use the physical range (ApplyTableTennisPresets resets it).
   std::optional<std::pair<double, double>> magnus_per_mass_range = std::make_pair(-0.02, 0.02);
-  double min_inertia_ratio = 0.3;     // 0.4 solid sphere, 0.667 thin shell.
+  double min_inertia_ratio = 0.3;  // 0.4 solid sphere, 0.667 thin shell.
   double max_inertia_ratio = 0.8;
 
   /// Gaussian priors on scene properties (empty: none, the paper's pure data fit). A property
@@ -218,13 +218,11 @@ std::pair<double, double> BallMagnusPerMassRange(const BallFitOptions& options);
 class BallFitObjective final : public BatchObjective {
  public:
   /// Fit to 3D observations. Throws std::invalid_argument on invalid options or observations.
-  BallFitObjective(const BallObservations3d& observations, const BallFitOptions& options,
-                   ThreadTeam* team);
+  BallFitObjective(const BallObservations3d& observations, const BallFitOptions& options, ThreadTeam* team);
   /// Fit to 2D observations in one or more of `cameras` (observations[i].camera indexes them).
   /// Throws std::invalid_argument on invalid input or an unknown camera index.
-  BallFitObjective(std::span<const BallObservations2d> observations,
-                   std::span<const BallCamera> cameras, const BallFitOptions& options,
-                   ThreadTeam* team);
+  BallFitObjective(std::span<const BallObservations2d> observations, std::span<const BallCamera> cameras,
+                   const BallFitOptions& options, ThreadTeam* team);
 
   int dim() const override { return static_cast<int>(free_.size()); }
   void Evaluate(std::span<const double> params, std::span<double> scores) override;
@@ -258,9 +256,7 @@ class BallFitObjective final : public BatchObjective {
   /// 3 (3D observations) or 2 (pixels).
   int residuals_per_observation() const { return two_d_ ? 2 : 3; }
   /// Prior residuals at the end of Residuals' rows (BallFitOptions::priors).
-  int num_priors() const {
-    return static_cast<int>(priors_.size()) + (along_flight_spin_sigma_ > 0 ? 1 : 0);
-  }
+  int num_priors() const { return static_cast<int>(priors_.size()) + (along_flight_spin_sigma_ > 0 ? 1 : 0); }
   double prior_noise() const { return prior_noise_; }
   /// Residuals (simulated minus observed, m or px) of a batch: params n x dim(), residuals
   /// n x num_residuals(), both row-major; run on the ThreadTeam like Evaluate.
@@ -270,11 +266,10 @@ class BallFitObjective final : public BatchObjective {
   // One observation: which sample time, and the observed 3D point or pixel.
   struct Target {
     int time_index = 0;
-    int camera = -1;              // -1 for a 3D observation.
-    Eigen::Vector3d value;        // Position (m), or (u, v, 0) in pixels.
+    int camera = -1;        // -1 for a 3D observation.
+    Eigen::Vector3d value;  // Position (m), or (u, v, 0) in pixels.
   };
-  void Setup(const BallFitOptions& options, const Eigen::Vector3d& position_lo,
-             const Eigen::Vector3d& position_hi);
+  void Setup(const BallFitOptions& options, const Eigen::Vector3d& position_lo, const Eigen::Vector3d& position_hi);
   double Score(const BallParams& params, std::span<Eigen::Vector3d> positions) const;
   double DataScore(const BallParams& params, std::span<Eigen::Vector3d> positions) const;
   // Sum of z² over the priors, and their residuals prior_noise z (one each).
@@ -297,14 +292,14 @@ class BallFitObjective final : public BatchObjective {
   double mass_kg_ = 0.0;
   bool two_d_ = false;
   std::vector<BallCamera> cameras_;
-  int ray_camera_ = -1;                   // 2D: the camera whose ray carries the position.
+  int ray_camera_ = -1;  // 2D: the camera whose ray carries the position.
   Eigen::Isometry3d world_from_ray_cam_ = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d velocity_lo_;           // Search box of the initial velocity.
+  Eigen::Vector3d velocity_lo_;  // Search box of the initial velocity.
   Eigen::Vector3d velocity_hi_;
-  std::vector<double> times_;             // (num_times)
-  std::vector<Target> targets_;           // (num_observations)
-  std::vector<int> free_;                 // Search index -> full index.
-  std::vector<double> full_defaults_;     // (kBallFitDim): values of the fixed dimensions.
+  std::vector<double> times_;          // (num_times)
+  std::vector<Target> targets_;        // (num_observations)
+  std::vector<int> free_;              // Search index -> full index.
+  std::vector<double> full_defaults_;  // (kBallFitDim): values of the fixed dimensions.
   Bounds bounds_;
   ThreadTeam* team_;
   std::vector<std::vector<Eigen::Vector3d>> scratch_;  // Per thread slot: (num_times).
@@ -317,12 +312,12 @@ struct BallFitResult {
   /// concatenated (each stage scores its own horizon, so the curve jumps between stages).
   OptimizeSummary summary;
   double mean_observation_error = 0.0;  // In `error_unit`.
-  std::string error_unit;                // "m" or "px".
+  std::string error_unit;               // "m" or "px".
   double fit_seconds = 0.0;
-  int bounces = 0;                       // Of the fitted throw, up to the last observation.
-  int restart = 0;                       // Which restart won.
-  double objective = 0.0;                // MeanError plus the priors' penalty.
-  bool timed_out = false;                // Stopped at BallFitOptions::time_limit_s.
+  int bounces = 0;         // Of the fitted throw, up to the last observation.
+  int restart = 0;         // Which restart won.
+  double objective = 0.0;  // MeanError plus the priors' penalty.
+  bool timed_out = false;  // Stopped at BallFitOptions::time_limit_s.
 
   /// E.g. "ball fit: 0.0123 m mean error, 3 bounces, 21600 simulations in 0.91 s".
   std::string OneLine() const;
@@ -333,8 +328,8 @@ BallFitResult FitBall3d(const BallObservations3d& observations, const BallFitOpt
 
 /// Fits a throw to 2D observations in calibrated cameras. Throws std::invalid_argument on
 /// invalid input or an unknown camera index.
-BallFitResult FitBall2d(std::span<const BallObservations2d> observations,
-                        std::span<const BallCamera> cameras, const BallFitOptions& options);
+BallFitResult FitBall2d(std::span<const BallObservations2d> observations, std::span<const BallCamera> cameras,
+                        const BallFitOptions& options);
 
 /// Mean distance (m) between two throws sampled at the `times_s` (ascending) where both have
 /// started: the paper's trajectory error.

@@ -41,17 +41,14 @@ struct BallWorld {
   double table_z_m = 0.0;
   /// The table's extent (m, table frame): a ball whose centre is outside [min, max] in x or y
   /// does not bounce on the plane (it misses the table). Unbounded by default.
-  Eigen::Vector2d table_min_xy_m{-std::numeric_limits<double>::infinity(),
-                                 -std::numeric_limits<double>::infinity()};
-  Eigen::Vector2d table_max_xy_m{std::numeric_limits<double>::infinity(),
-                                 std::numeric_limits<double>::infinity()};
+  Eigen::Vector2d table_min_xy_m{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  Eigen::Vector2d table_max_xy_m{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
 
   /// Height of the ball's centre when it touches the table.
   double ContactZ() const { return table_z_m + radius_m; }
   /// True when a ball centred at (x, y) is above the table (edges included).
   bool OverTable(double x, double y) const {
-    return x >= table_min_xy_m.x() && x <= table_max_xy_m.x() && y >= table_min_xy_m.y() &&
-           y <= table_max_xy_m.y();
+    return x >= table_min_xy_m.x() && x <= table_max_xy_m.x() && y >= table_min_xy_m.y() && y <= table_max_xy_m.y();
   }
   /// True when the table has finite edges.
   bool TableBounded() const { return table_min_xy_m.allFinite() || table_max_xy_m.allFinite(); }
@@ -64,11 +61,11 @@ struct BallWorld {
 struct BallScene {
   double mass_kg = 0.0027;
   double inertia_kg_m2 = 2.0 / 3.0 * 0.0027 * 0.02 * 0.02;  // Thin spherical shell.
-  double restitution = 0.9;             // β in [0, 1].
-  double friction = 0.0;                // α in [-1, 1].
-  double linear_damping_per_s = 0.3;    // d_l >= 0.
-  double angular_damping_per_s = 0.3;   // d_a >= 0.
-  double magnus_kg = -1.0e-5;           // K: Magnus force = K (u × ω) in newtons.
+  double restitution = 0.9;                                 // β in [0, 1].
+  double friction = 0.0;                                    // α in [-1, 1].
+  double linear_damping_per_s = 0.3;                        // d_l >= 0.
+  double angular_damping_per_s = 0.3;                       // d_a >= 0.
+  double magnus_kg = -1.0e-5;                               // K: Magnus force = K (u × ω) in newtons.
 
   /// Empty when valid, else a message naming the field.
   std::string Validate() const;

@@ -30,7 +30,7 @@ struct BallCamera {
 
 /// Ball centres in the table frame, one per time (strictly increasing).
 struct BallObservations3d {
-  std::vector<double> times_s;              // (n)
+  std::vector<double> times_s;               // (n)
   std::vector<Eigen::Vector3d> positions_m;  // (n)
 
   /// Empty when valid (>= 2 samples, finite values, strictly increasing times), else a message
@@ -40,9 +40,9 @@ struct BallObservations3d {
 
 /// Ball centres in the image of one camera, one per time (strictly increasing).
 struct BallObservations2d {
-  int camera = 0;                        // Index into the camera list.
-  std::vector<double> times_s;           // (n)
-  std::vector<Eigen::Vector2d> pixels;   // (n) (u, v)
+  int camera = 0;                       // Index into the camera list.
+  std::vector<double> times_s;          // (n)
+  std::vector<Eigen::Vector2d> pixels;  // (n) (u, v)
 
   /// Empty when valid (>= 2 samples, finite values, strictly increasing times), else a message.
   std::string Validate() const;

@@ -31,8 +31,8 @@ struct BallBounce {
 /// Simulates the throw and writes the ball's centre at each time of `times_s` (ascending, none
 /// before params.start_time_s) into `positions_m` (same size). Returns the number of bounces up
 /// to the last sample. Allocates nothing. A start below the table is lifted onto it.
-int SimulateBallPositions(const BallWorld& world, const BallParams& params,
-                          std::span<const double> times_s, std::span<Eigen::Vector3d> positions_m);
+int SimulateBallPositions(const BallWorld& world, const BallParams& params, std::span<const double> times_s,
+                          std::span<Eigen::Vector3d> positions_m);
 
 /// Full states at sample times and every bounce: for outputs, plots and tests.
 struct BallTrajectory {

@@ -38,10 +38,10 @@ struct BallSynthOptions {
 struct BallSynthScene {
   BallWorld world;
   BallParams truth;
-  std::vector<BallCamera> cameras;          // The rig (cam0 is the side view).
-  BallObservations3d observations3d;        // At cam0's frame times.
+  std::vector<BallCamera> cameras;                 // The rig (cam0 is the side view).
+  BallObservations3d observations3d;               // At cam0's frame times.
   std::vector<BallObservations2d> observations2d;  // One per camera, in-image samples only.
-  BallTrajectory truth_trajectory;          // At truth_rate_hz over [0, duration].
+  BallTrajectory truth_trajectory;                 // At truth_rate_hz over [0, duration].
 };
 
 /// Random scene properties of a table-tennis-like ball: β in [0.75, 0.95], α in [-0.3, 0.6],
@@ -65,15 +65,13 @@ Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
 bool Occluded(const std::optional<std::pair<double, double>>& window, double t);
 
 /// Positions of `params` at `times_s` plus N(0, noise_m²) on each axis, skipping occluded times.
-BallObservations3d Observe3d(const BallWorld& world, const BallParams& params,
-                             std::span<const double> times_s, double noise_m,
-                             const std::optional<std::pair<double, double>>& occlusion, Rng* rng);
+BallObservations3d Observe3d(const BallWorld& world, const BallParams& params, std::span<const double> times_s,
+                             double noise_m, const std::optional<std::pair<double, double>>& occlusion, Rng* rng);
 
 /// Projections into `cameras[index]` of `params` at its frames within [start, end] plus
 /// N(0, noise_px²) noise, skipping occluded times, samples behind the camera or outside its image.
-BallObservations2d Observe2d(const BallWorld& world, const BallParams& params,
-                             std::span<const BallCamera> cameras, int index, double start_s,
-                             double end_s, double noise_px,
+BallObservations2d Observe2d(const BallWorld& world, const BallParams& params, std::span<const BallCamera> cameras,
+                             int index, double start_s, double end_s, double noise_px,
                              const std::optional<std::pair<double, double>>& occlusion, Rng* rng);
 
 /// Draws scene properties and a throw with at least one bounce from options.seed and observes it
@@ -82,7 +80,6 @@ BallSynthScene SynthesizeBallScene(const BallSynthOptions& options);
 
 /// Observes a given throw like SynthesizeBallScene (same cameras, rates, noise and occlusion),
 /// with noise drawn from options.seed.
-BallSynthScene ObserveBallScene(const BallWorld& world, const BallParams& truth,
-                                const BallSynthOptions& options);
+BallSynthScene ObserveBallScene(const BallWorld& world, const BallParams& truth, const BallSynthOptions& options);
 
 }  // namespace mbtrack

@@ -21,8 +21,8 @@ namespace mbtrack {
 
 /// A bounce seen in 3D observations.
 struct BallObservedBounce {
-  int index = 0;        // The observation nearest to it (the height minimum).
-  double time_s = 0.0;  // Where the two arcs meet.
+  int index = 0;                                        // The observation nearest to it (the height minimum).
+  double time_s = 0.0;                                  // Where the two arcs meet.
   Eigen::Vector3d contact_m = Eigen::Vector3d::Zero();  // Ball centre at that time.
   double speed_in_m_s = 0.0;                            // Vertical speed before (> 0, falling).
   double speed_out_m_s = 0.0;                           // Vertical speed after (> 0, rising).
@@ -36,15 +36,13 @@ struct BallBounceSearch {
 };
 
 /// Bounces in the observations, in time order. `world` gives gravity.
-std::vector<BallObservedBounce> FindObservedBounces(const BallWorld& world,
-                                                    const BallObservations3d& observations,
+std::vector<BallObservedBounce> FindObservedBounces(const BallWorld& world, const BallObservations3d& observations,
                                                     const BallBounceSearch& search = {});
 
 /// The table plane's height implied by `bounces`: the median contact height minus the radius,
 /// over the bounces within 5 cm of the lowest (a bounce higher up is on something else, e.g. a
 /// racket). Empty without bounces.
-std::optional<double> EstimateTableZ(const BallWorld& world,
-                                     const std::vector<BallObservedBounce>& bounces);
+std::optional<double> EstimateTableZ(const BallWorld& world, const std::vector<BallObservedBounce>& bounces);
 
 }  // namespace mbtrack
 

@@ -40,8 +40,7 @@ class BatchRenderer {
 
   /// Renders into `out`: for hypothesis i and view j, the tile at offset
   /// (i * v + j) * max_tile_pixels, where max_tile_pixels is the largest view's pixel count.
-  void RenderToBuffer(std::span<const double> params, std::span<const Camera> views,
-                      std::vector<std::uint32_t>* out);
+  void RenderToBuffer(std::span<const double> params, std::span<const Camera> views, std::vector<std::uint32_t>* out);
 
   /// Pixel-primitive tests performed by the last Render (work measure for benchmarks).
   std::int64_t last_pixel_tests() const { return last_pixel_tests_; }

@@ -52,8 +52,7 @@ struct PreparedPrimitive {
 
 /// Sets up `primitive` for `tile_camera` (whose intrinsics size is the tile). Returns false
 /// when it covers no pixel or is not entirely in front of the camera.
-bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera,
-                      PreparedPrimitive* out);
+bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, PreparedPrimitive* out);
 
 /// Draws a prepared primitive into `keys` (tile_width x tile_height, row-major), keeping the
 /// nearer of old and new at each pixel. Returns the number of pixel tests.

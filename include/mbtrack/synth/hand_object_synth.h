@@ -49,7 +49,7 @@ struct HandObjectSynthOptions {
   /// ObjectDecoder's shape parameters (mm); empty = the shape's default: cuboid edges
   /// {60, 80, 100}, ellipsoid radii {30, 40, 55}, cylinder {35 radius, 120 height}.
   std::vector<double> size_mm;
-  int views = 8;   // 1 to 16
+  int views = 8;     // 1 to 16
   int frames = 100;  // at 30 fps
   std::uint64_t seed = 1;
   double ring_radius_mm = 600;
@@ -66,7 +66,6 @@ struct HandObjectSynthOptions {
   std::string Validate() const;
 };
 
-
 /// The synthesized motion and cameras, before any rendering.
 struct HandObjectScene {
   CameraRig rig;
@@ -82,8 +81,8 @@ HandObjectScene SynthesizeHandObjectScene(const HandObjectSynthOptions& options)
 
 /// The deepest intrusion (mm, 0 when none) of the hand into the object by the rule above:
 /// spheres sampled along every digit segment and points on the palm's palmar surface.
-double HandObjectPenetrationMm(const HandModel& model, std::span<const double> hand_params,
-                               ObjectShape shape, std::span<const double> object_params);
+double HandObjectPenetrationMm(const HandModel& model, std::span<const double> hand_params, ObjectShape shape,
+                               std::span<const double> object_params);
 
 /// What WriteHandObjectSequence did.
 struct HandObjectSynthSummary {

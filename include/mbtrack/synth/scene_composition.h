@@ -3,11 +3,10 @@
 // person scene shows, and the hands' skin tone.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mbtrack/observe/skin_model.h"
 
@@ -40,9 +39,9 @@ enum class SceneEntity : std::uint8_t {
   kSleeve = 11,     // elbow and upper arm, clothing
   kHead = 12,       // face and head, skin
   kHair = 13,
-  kNeck = 14,       // skin
-  kTorso = 15,      // clothing
-  kWall = 16,       // behind the person (and the wall/desk of the other scenes)
+  kNeck = 14,   // skin
+  kTorso = 15,  // clothing
+  kWall = 16,   // behind the person (and the wall/desk of the other scenes)
 };
 
 /// The person of a kPerson scene, drawn per seed (camera frame, mm). Plain data for tests and
@@ -51,7 +50,7 @@ struct PersonLayout {
   /// The hand is beside the face at a similar depth (else in front of the body, the face
   /// 150-400 mm behind it). Two hands are always in front of the body.
   bool beside_face = false;
-  Eigen::Vector3d head_mm = Eigen::Vector3d::Zero();     // centre of the head ellipsoid
+  Eigen::Vector3d head_mm = Eigen::Vector3d::Zero();  // centre of the head ellipsoid
   Eigen::Vector3d head_radii_mm = Eigen::Vector3d::Zero();
   /// Per hand: unit direction from the wrist to its elbow, and the forearm's length (mm) and
   /// half-widths at the wrist and the elbow (its cross-section is 0.72 as thick as wide).

@@ -57,12 +57,12 @@ struct SynthOptions {
   SkinTone skin_tone = SkinTone::kMedium;
 
   // The sensor.
-  double depth_noise_mm = 0.0;      // Gaussian sigma, before quantisation
-  double skin_flip_pct = 0.0;       // percentage of pixels whose skin label is flipped
-  double disparity_step_px = 0.125; // 0 = no quantisation
-  double baseline_mm = 75.0;        // camera to IR projector, along +x
+  double depth_noise_mm = 0.0;       // Gaussian sigma, before quantisation
+  double skin_flip_pct = 0.0;        // percentage of pixels whose skin label is flipped
+  double disparity_step_px = 0.125;  // 0 = no quantisation
+  double baseline_mm = 75.0;         // camera to IR projector, along +x
   bool projector_shadows = true;
-  int silhouette_band_px = 1;       // missing depth within this of a > 30 mm depth edge
+  int silhouette_band_px = 1;  // missing depth within this of a > 30 mm depth edge
   /// Each pixel of the silhouette band loses its depth with this probability (1: all of them).
   double silhouette_drop_probability = 1.0;
   /// 0 = off. Else depth is lost where the angle between the surface normal and the viewing
@@ -71,10 +71,10 @@ struct SynthOptions {
   double grazing_angle_deg = 0.0;
   /// Mean number of holes per frame (Poisson): discs of radius 1 to 4 px without depth.
   double holes_per_frame = 0.0;
-  double dropout_pct = 0.2;         // random single-pixel dropouts
-  double min_range_mm = 300.0;      // nearer or farther than these: no depth
+  double dropout_pct = 0.2;     // random single-pixel dropouts
+  double min_range_mm = 300.0;  // nearer or farther than these: no depth
   double max_range_mm = 8000.0;
-  double color_noise = 3.0;         // sigma of the colour noise, 8-bit levels
+  double color_noise = 3.0;  // sigma of the colour noise, 8-bit levels
   /// Depth PNG units in mm (camera.json's depth_scale_mm).
   double depth_scale_mm = 1.0;
 
@@ -96,12 +96,12 @@ struct SynthOptions {
 
 /// One synthesized frame.
 struct SynthFrame {
-  Image<float> depth_mm;            // as the sensor reports it (0 = none)
+  Image<float> depth_mm;  // as the sensor reports it (0 = none)
   Image<Rgb8> rgb;
   /// Where a hand is visible (before any sensor effect): 1 for the one hand; for two hands 1 for
   /// the left, 2 for the right. The mask PNGs are binary (WriteMaskPng: 0/255).
   Image<std::uint8_t> hand_mask;
-  Image<float> clean_depth_mm;      // rendered scene depth, no sensor effects
+  Image<float> clean_depth_mm;  // rendered scene depth, no sensor effects
   /// Person scenes: the SceneEntity of every pixel (before any sensor effect); empty otherwise.
   Image<std::uint8_t> scene_labels;
 };

@@ -85,7 +85,7 @@ struct ViewCues {
 };
 
 struct HandObjectTrackResult {
-  std::vector<double> params;  // hand (27) then object (7 + sizes), world frame
+  std::vector<double> params;                                // hand (27) then object (7 + sizes), world frame
   std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // world frame
   std::optional<ObjectGeometry> object;
   EdgeSkinTerms terms;  // of the solution
@@ -118,7 +118,8 @@ class HandObjectTracker {
   /// best refined (track/hand_search.h); then the object searched from a uniform population
   /// around the palm with the hand held, and everything refined jointly. Throws
   /// std::runtime_error when fewer than two views show skin.
-  HandObjectTrackResult Initialize(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm = {});
+  HandObjectTrackResult Initialize(const std::vector<Image<Rgb8>>& colour,
+                                   const std::vector<Image<float>>& depth_mm = {});
 
   /// Processes one multiframe: one colour image per camera, each of its camera's size, and with
   /// depth cues one depth image (mm, 0 = none) per camera too. Throws std::invalid_argument on

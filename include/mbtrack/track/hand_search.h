@@ -3,13 +3,12 @@
 // multi-start search of single-frame initialization (orientations screened, the best refined).
 #pragma once
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <span>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "mbtrack/core/bounds.h"
 #include "mbtrack/model/hand_model.h"
@@ -47,8 +46,8 @@ Eigen::Quaterniond InitialOrientation(int k, int count);
 /// must be frozen by `bounds` (FreezeHand).
 std::vector<double> SearchHands(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
                                 std::span<const double> center, std::span<const double> spread, int generations,
-                                std::uint64_t population_seed, std::uint64_t pso_seed,
-                                std::span<const bool> free_hands, double* score);
+                                std::uint64_t population_seed, std::uint64_t pso_seed, std::span<const bool> free_hands,
+                                double* score);
 
 /// A candidate start of single-frame initialization.
 struct HandStart {
@@ -70,10 +69,9 @@ void ScreenHandStarts(BatchObjective& objective, const Bounds& bounds, const Han
 
 /// Refinement stage: the options.init_refine lowest-score starts (ties in order), each searched
 /// for options.init_generations by the objective `objective_of(start.model)`; the best result.
-HandStart RefineHandStarts(std::vector<HandStart> starts,
-                           const std::function<BatchObjective&(int model)>& objective_of,
-                           const Bounds& bounds, const HandTrackerOptions& options, std::uint64_t seed,
-                           int search, std::span<const bool> free_hands);
+HandStart RefineHandStarts(std::vector<HandStart> starts, const std::function<BatchObjective&(int model)>& objective_of,
+                           const Bounds& bounds, const HandTrackerOptions& options, std::uint64_t seed, int search,
+                           std::span<const bool> free_hands);
 
 /// When to compare a doubtful fit with a fresh start: after `after` consecutive doubtful
 /// frames, then (while the fresh starts keep losing) after 2x, 4x, ... that many more, up to 64;

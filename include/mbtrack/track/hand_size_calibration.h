@@ -5,8 +5,8 @@
 // pose, the same seeds for every candidate) and keeps the size whose refits explain the frames
 // best (lowest total E), one factor at a time over a grid (the global scale, then the palm's
 // width, then the fingers' length), in rounds until the size stops changing; after the first
-// round the scale moves with the palm's width and the fingers' length held in millimetres. Depth makes all three observable: a bigger hand farther away
-// covers the same pixels, but not at the same depths.
+// round the scale moves with the palm's width and the fingers' length held in millimetres. Depth makes all three
+// observable: a bigger hand farther away covers the same pixels, but not at the same depths.
 #pragma once
 
 #include <array>

@@ -51,11 +51,11 @@ const char* TrackStatusName(TrackStatus status);
 struct HandTrackerOptions {
   int particles = 64;
   int generations = 25;
-  double c1 = 2.8;             // PSO cognitive component
-  double c2 = 1.3;             // PSO social component (c1 + c2 > 4)
-  int randomize_every = 3;     // partial randomization of the finger angles (0 = off)
-  int tile = 64;               // side of the zoomed observation tile, pixels
-  double roi_margin = 0.2;     // ROI = previous hand box enlarged by this fraction per side
+  double c1 = 2.8;          // PSO cognitive component
+  double c2 = 1.3;          // PSO social component (c1 + c2 > 4)
+  int randomize_every = 3;  // partial randomization of the finger angles (0 = off)
+  int tile = 64;            // side of the zoomed observation tile, pixels
+  double roi_margin = 0.2;  // ROI = previous hand box enlarged by this fraction per side
   std::uint64_t seed = 1;
   /// Standard deviations of the per-frame perturbations: position (mm), quaternion components,
   /// finger angles (rad). Tuned for 30 fps everyday motion.
@@ -100,10 +100,10 @@ struct HandTrackResult {
   std::array<double, kHandParams> params{};
   std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
   double objective = 0;
-  FitQuality quality;     // of the reported pose against this frame's observation
+  FitQuality quality;  // of the reported pose against this frame's observation
   /// The verdict on it: good, or suspect but better than a fresh start (objective/fit_quality.h).
   bool verified = false;
-  Side side = Side::kRight;  // of the model the pose belongs to (side_auto may change it)
+  Side side = Side::kRight;      // of the model the pose belongs to (side_auto may change it)
   bool size_calibrated = false;  // this frame estimated the hand's size (calibrate_size)
   std::int64_t evaluations = 0;
   double segmentation_ms = 0;  // time spent isolating the hand
@@ -115,8 +115,7 @@ class HandTracker {
  public:
   /// Throws std::invalid_argument for invalid options or camera. With options.side_auto the
   /// model's side is only the first guess.
-  HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options,
-              int num_threads = 0);
+  HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads = 0);
   ~HandTracker();
 
   /// Sets the pose to track from (e.g. ground truth of the first frame).

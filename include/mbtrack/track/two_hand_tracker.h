@@ -99,8 +99,8 @@ class TwoHandTracker {
  public:
   /// `left` and `right` must be models of those sides. Throws std::invalid_argument for invalid
   /// options, camera or sides.
-  TwoHandTracker(const Camera& camera, HandModel left, HandModel right,
-                 const TwoHandTrackerOptions& options, int num_threads = 0);
+  TwoHandTracker(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
+                 int num_threads = 0);
   ~TwoHandTracker();
 
   /// Sets both poses (54 parameters: left then right), e.g. ground truth of the first frame.
@@ -118,8 +118,8 @@ class TwoHandTracker {
 
  private:
   using Params = std::array<double, kTwoHandParams>;
-  Params Search(const Params& center, const Bounds& bounds, double spread_scale, int generations,
-                int search, std::span<const bool> free_hands, double* score);
+  Params Search(const Params& center, const Bounds& bounds, double spread_scale, int generations, int search,
+                std::span<const bool> free_hands, double* score);
   void SetObservation(const HandSegmentation& seg, const double box[4]);
   /// Pixel box of hands first_hand .. first_hand + hands - 1 of `p`; false if none is in front.
   bool HandsBox(const Params& p, int first_hand, int hands, double box[4]) const;
@@ -129,8 +129,7 @@ class TwoHandTracker {
   void InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result, const Params* tracked = nullptr,
                       bool swap = true);
   void RecoverHand(int hand, const HandSegmentation& seg, TwoHandTrackResult* result);
-  Params InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre, int search_base,
-                        double* score);
+  Params InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre, int search_base, double* score);
   void Verify(const Params& p, TwoHandTrackResult* result);
 
   Camera camera_;

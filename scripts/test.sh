@@ -5,7 +5,9 @@
 # consumer test: a sanitized library needs a sanitized consumer; skip them all with
 # MBTRACK_SKIP_SANITIZERS=1), then, when clang is installed, every parser's fuzzer for 20 s
 # (scripts/fuzz.sh; 10 targets: about 3.5 min plus the first clang build into build-fuzz/; skip
-# with MBTRACK_SKIP_FUZZ=1).
+# with MBTRACK_SKIP_FUZZ=1), and, when clang-format and clang-tidy are installed, the static
+# checks (scripts/lint.sh: formatting and .clang-tidy's checks, about 5 min on 2 cores; skip with
+# MBTRACK_SKIP_LINT=1).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install_deps.sh"
@@ -27,6 +29,9 @@ if [ -f "$build/python_interpreter.txt" ]; then
     "$root/tests/python"
 else
   echo "test.sh: skipping the Python tests: the module was not built (needs pybind11-dev and python3-dev)"
+fi
+if [ "${MBTRACK_SKIP_LINT:-0}" != 1 ] && command -v clang-format >/dev/null && command -v clang-tidy >/dev/null; then
+  MBTRACK_BUILD_DIR="$build" "$root/scripts/lint.sh"
 fi
 if [ "${MBTRACK_SKIP_SANITIZERS:-0}" != 1 ]; then
   asan="$root/build-asan"

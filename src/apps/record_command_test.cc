@@ -1,7 +1,6 @@
 #include "mbtrack/apps/record_command.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,29 +13,13 @@
 #include "mbtrack_testing/openni_leaks.h"
 #endif
 
+#include "mbtrack_testing/temp_dir.h"
+
 namespace mbtrack {
 namespace {
 
 namespace fs = std::filesystem;
-
-// This test process's files, under one folder removed when the process ends.
-const fs::path& TestDir() {
-  static const struct Dir {
-    fs::path path = fs::temp_directory_path() / ("mbtrack_record_" + std::to_string(getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } dir;
-  return dir.path;
-}
-
-std::string TempPath(const std::string& name) {
-  const fs::path p = TestDir() / name;
-  fs::remove_all(p);
-  return p.string();
-}
+using testing::TempPath;
 
 std::string MessageOf(const std::function<void()>& fn) {
   try {

@@ -1,38 +1,19 @@
 #include "mbtrack/io/frame_source.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
 
 #include "mbtrack/io/openni_source.h"
+#include "mbtrack_testing/temp_dir.h"
 
 namespace mbtrack {
 namespace {
 
 namespace fs = std::filesystem;
-
-// This test process's files, under one folder removed when the process ends.
-const fs::path& TestDir() {
-  static const struct Dir {
-    fs::path path = fs::temp_directory_path() / ("mbtrack_source_" + std::to_string(getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } dir;
-  return dir.path;
-}
-
-std::string FreshDir(const std::string& name) {
-  const fs::path p = TestDir() / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
+using testing::FreshDir;
 
 // A 4x3 sequence of `frames` depth + colour frames numbered from `first`.
 std::string WriteSmallSequence(const std::string& name, int first, int frames) {

@@ -1,7 +1,6 @@
 #include "mbtrack/io/openni_source.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -15,29 +14,13 @@
 #include "mbtrack_testing/openni_leaks.h"
 #endif
 
+#include "mbtrack_testing/temp_dir.h"
+
 namespace mbtrack {
 namespace {
 
 namespace fs = std::filesystem;
-
-// This test process's files, under one folder removed when the process ends.
-const fs::path& TestDir() {
-  static const struct Dir {
-    fs::path path = fs::temp_directory_path() / ("mbtrack_openni_" + std::to_string(getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } dir;
-  return dir.path;
-}
-
-std::string TempPath(const std::string& name) {
-  const fs::path p = TestDir() / name;
-  fs::remove_all(p);
-  return p.string();
-}
+using testing::TempPath;
 
 // Expects `fn` to throw std::runtime_error whose message contains `part`.
 template <typename Fn>

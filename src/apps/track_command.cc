@@ -234,7 +234,9 @@ void RegisterTrackCommands(CLI::App* app) {
       std::make_shared<std::string>(TileComparisonOptions{}.skin_without_depth_unknown ? "unknown" : "background");
   CLI::App* track =
       app->add_subcommand("track", "Track one hand, or two interacting hands, through a depth (+ colour) sequence");
-  track->add_option("--input", o->input_dir, "Sequence folder (depth + colour, NYU, or multi-view with cameras.json)");
+  track->add_option("--input", o->input_dir,
+                    "Sequence folder (depth + colour, NYU, or multi-view with cameras.json), FILE.oni, openni: (the "
+                    "first camera) or openni:URI");
   track->add_option("--out", o->poses_path, "Output poses, JSON lines (with --manifest: the output folder)")
       ->required();
   track->add_option("--format", o->format, "mbtrack | nyu");

@@ -13,22 +13,15 @@
 #include "mbtrack_testing/openni_leaks.h"
 #endif
 
+#include "mbtrack_testing/errors.h"
 #include "mbtrack_testing/temp_dir.h"
 
 namespace mbtrack {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::MessageOf;
 using testing::TempPath;
-
-std::string MessageOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
 
 TEST(RecordOptions, ValidateNamesTheOption) {
   RecordOptions o;

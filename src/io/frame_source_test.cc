@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "mbtrack/io/openni_source.h"
+#include "mbtrack_testing/errors.h"
 #include "mbtrack_testing/temp_dir.h"
 
 namespace mbtrack {
@@ -14,6 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::FreshDir;
+using testing::MessageOf;
 
 // A 4x3 sequence of `frames` depth + colour frames numbered from `first`.
 std::string WriteSmallSequence(const std::string& name, int first, int frames) {
@@ -27,15 +29,6 @@ std::string WriteSmallSequence(const std::string& name, int first, int frames) {
     WriteSequenceFrame(dir, f);
   }
   return dir;
-}
-
-std::string MessageOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
 }
 
 TEST(ClassifyFrameInput, CamerasRecordingsFoldersAndUnknownSchemes) {

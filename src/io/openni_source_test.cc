@@ -14,24 +14,15 @@
 #include "mbtrack_testing/openni_leaks.h"
 #endif
 
+#include "mbtrack_testing/errors.h"
 #include "mbtrack_testing/temp_dir.h"
 
 namespace mbtrack {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ExpectErrorMentions;
 using testing::TempPath;
-
-// Expects `fn` to throw std::runtime_error whose message contains `part`.
-template <typename Fn>
-void ExpectErrorMentions(Fn fn, const std::string& part) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one mentioning " << part;
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
 
 TEST(IntrinsicsFromFieldOfView, PinholeOfTheFieldOfViewWithPixelCentresAtIntegers) {
   // The Kinect v1 depth camera of core/camera.h: 640x480, f = 575.8 px.

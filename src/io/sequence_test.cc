@@ -6,10 +6,13 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "mbtrack_testing/errors.h"
+
 namespace mbtrack {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ExpectErrorMentions;
 
 // A fresh, empty folder under the system temp folder.
 std::string FreshDir(const std::string& name) {
@@ -35,17 +38,6 @@ SequenceFrame MakeFrame(int index, int width, int height, bool color) {
                        static_cast<std::uint8_t>(index)};
   }
   return f;
-}
-
-// Expects `fn` to throw std::runtime_error whose message contains `part`.
-template <typename Fn>
-void ExpectErrorMentions(Fn fn, const std::string& part) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one mentioning " << part;
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
 }
 
 TEST(Sequence, MbtrackLayoutRoundTripsDepthColourAndCamera) {

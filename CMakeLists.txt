@@ -131,11 +131,11 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/observe/skin_model.cc PROP
 mbtrack_add_layer(core DEPS Eigen3::Eigen TBB::tbb)
 mbtrack_add_layer(model DEPS mbtrack_core)
 mbtrack_add_layer(render DEPS mbtrack_model)
-mbtrack_add_layer(observe DEPS mbtrack_core OpenCV::core OpenCV::imgproc)
 mbtrack_add_layer(optimize DEPS mbtrack_core)
+mbtrack_add_layer(physics DEPS mbtrack_optimize)
+mbtrack_add_layer(observe DEPS mbtrack_core mbtrack_physics OpenCV::core OpenCV::imgproc)
 mbtrack_add_layer(objective DEPS mbtrack_render mbtrack_observe mbtrack_optimize)
 mbtrack_add_layer(track DEPS mbtrack_objective mbtrack_optimize)
-mbtrack_add_layer(physics DEPS mbtrack_optimize)
 mbtrack_add_layer(io DEPS mbtrack_track mbtrack_physics nlohmann_json::nlohmann_json
                   OpenCV::core OpenCV::imgproc
                   OpenCV::imgcodecs OpenCV::videoio)
@@ -174,7 +174,7 @@ target_link_libraries(mbtrack PRIVATE mbtrack_apps)
 
 # The CMake package (find_package(mbtrack) -> mbtrack::mbtrack, every library below the CLI) and
 # a pkg-config file; tests/consumer builds a project against the installed tree.
-set(MBTRACK_LIBRARY_LAYERS experiments synth eval io track physics objective optimize observe render model core)  # top first
+set(MBTRACK_LIBRARY_LAYERS experiments synth eval io track objective observe physics optimize render model core)  # top first
 add_library(mbtrack_umbrella INTERFACE)
 target_link_libraries(mbtrack_umbrella INTERFACE mbtrack_experiments mbtrack_eval)
 set_target_properties(mbtrack_umbrella PROPERTIES EXPORT_NAME mbtrack)

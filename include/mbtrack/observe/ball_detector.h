@@ -1,20 +1,15 @@
 // Ball detection in colour images (attachment D, Sec. 4.2): colour thresholding, filtering of
 // the connected blobs by shape (blurred and partly hidden balls are rejected so only confident
 // detections remain), the blob centroid, and multi-view triangulation of synchronous frames.
-// Also the renderer of synthetic frames that the detector is tested on.
-//
-// Image folders: DIR/cam<k>/<frame>.png (frame = 0, 1, ... as a zero-padded number); frame f of
-// camera k was taken at cameras[k].FrameTime(f).
+// Image folders of a rig: io/ball_image_folder.h; synthetic frames: synth/ball_frames.h.
 #pragma once
 
 #include <opencv2/core.hpp>
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "mbtrack/physics/ball_observations.h"
-#include "mbtrack/physics/ball_simulator.h"
 
 namespace mbtrack {
 
@@ -52,34 +47,5 @@ BallDetection DetectBall(const cv::Mat& bgr, const BallDetectOptions& options);
 /// metres. Throws std::invalid_argument for fewer than 2 views.
 Eigen::Vector3d TriangulateBall(std::span<const BallCamera> cameras, std::span<const int> views,
                                 std::span<const Eigen::Vector2d> pixels);
-
-/// Detections of a whole image folder.
-struct BallFolderDetections {
-  std::vector<BallObservations2d> per_camera;  // One per camera (possibly empty).
-  /// Frames where >= 2 cameras saw the ball, triangulated, at camera 0's frame time; only for
-  /// rigs whose cameras share frame rate and phase (synchronised, like the paper's).
-  BallObservations3d triangulated;
-  int images = 0;
-  int detections = 0;
-  int rejected_by_shape = 0;
-};
-
-/// Runs DetectBall on DIR/cam<k>/*.png for every camera. Throws std::runtime_error naming the
-/// folder or file if a camera folder is missing or an image cannot be read.
-BallFolderDetections DetectBallInFolder(const std::string& dir, std::span<const BallCamera> cameras,
-                                        const BallDetectOptions& options);
-
-/// What a synthetic frame shows besides the ball.
-struct BallRenderOptions {
-  double radius_m = 0.02;
-  /// An occluder: a grey rectangle in pixel coordinates (x0, y0, x1, y1) in every camera.
-  std::optional<cv::Rect2d> occluder_px;
-};
-
-/// Renders camera `cam`'s frame of the ball at `positions_m`: the average of one image per
-/// instant of the exposure (so fast motion blurs), each a green table background and a red ball
-/// (its projected disc, radius f r / z).
-cv::Mat RenderBallFrame(const BallCamera& cam, std::span<const Eigen::Vector3d> positions_m,
-                        const BallRenderOptions& options);
 
 }  // namespace mbtrack

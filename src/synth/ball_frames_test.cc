@@ -1,7 +1,8 @@
-#include "mbtrack/io/ball_detect.h"
+#include "mbtrack/synth/ball_frames.h"
 
 #include <gtest/gtest.h>
 
+#include "mbtrack/observe/ball_detector.h"
 #include "mbtrack/physics/ball_synth.h"
 
 namespace mbtrack {
@@ -9,7 +10,8 @@ namespace {
 
 using Eigen::Vector3d;
 
-TEST(BallDetect, FindsTheRenderedBallCentre) {
+// The detector on rendered frames: sub-pixel centres and radii over the whole default rig.
+TEST(BallFrames, DetectorFindsTheRenderedBallCentre) {
   const std::vector<BallCamera> cams = DefaultBallCameras(100);
   const BallRenderOptions render;
   for (const Vector3d& p : {Vector3d(0, 0, 0.3), Vector3d(-0.7, 0.2, 0.1), Vector3d(0.8, -0.3, 0.5)}) {
@@ -23,7 +25,7 @@ TEST(BallDetect, FindsTheRenderedBallCentre) {
   }
 }
 
-TEST(BallDetect, RejectsBlurredAndPartlyHiddenBalls) {
+TEST(BallFrames, DetectorRejectsBlurredAndPartlyHiddenBalls) {
   const BallCamera cam = DefaultBallCameras(100)[0];
   // A fast ball over a long exposure smears into a streak.
   std::vector<Vector3d> streak;
@@ -44,25 +46,6 @@ TEST(BallDetect, RejectsBlurredAndPartlyHiddenBalls) {
   BallRenderOptions none;
   none.occluder_px = cv::Rect2d(0, 0, 1280, 960);
   EXPECT_EQ(DetectBall(RenderBallFrame(cam, positions, none), {}).candidates, 0);
-}
-
-TEST(BallDetect, TriangulatesExactProjections) {
-  const std::vector<BallCamera> cams = DefaultBallCameras(100);
-  const Vector3d p(0.3, -0.2, 0.4);
-  std::vector<int> views = {0, 1, 2, 3};
-  std::vector<Eigen::Vector2d> pixels;
-  for (int k : views) pixels.push_back(cams[k].camera.Project(p));
-  EXPECT_LT((TriangulateBall(cams, views, pixels) - p).norm(), 1e-9);
-  views.resize(1);
-  pixels.resize(1);
-  EXPECT_THROW(TriangulateBall(cams, views, pixels), std::invalid_argument);
-}
-
-TEST(BallDetect, OptionsAreValidated) {
-  BallDetectOptions o;
-  EXPECT_EQ(o.Validate(), "");
-  o.min_fill = 2;
-  EXPECT_NE(o.Validate().find("min_fill"), std::string::npos);
 }
 
 }  // namespace

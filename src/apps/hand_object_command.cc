@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "mbtrack/io/hand_object_records.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
 #include "mbtrack/io/multiview.h"
@@ -154,27 +155,8 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
                                                                     : tracker.Track(frame.color, frame.depth_mm);
       run.cues_seconds += r.cues_ms / 1000;
       run.search_seconds += r.search_ms / 1000;
-      PoseRecord rec;
-      rec.frame = frame.index;
-      HandPoseRecord h;
-      h.side = hand.side();
-      h.keypoints_mm = r.keypoints_mm;
-      h.params.assign(r.params.begin(), r.params.begin() + kHandParams);
-      h.status = "tracking";
-      rec.hands.push_back(std::move(h));
-      if (r.object) {
-        ObjectPoseRecord obj;
-        obj.type = run.type;
-        obj.world_from_object = r.object->world_from_object;
-        obj.size_mm.assign(r.params.begin() + kHandParams + 7, r.params.end());
-        rec.objects.push_back(std::move(obj));
-      }
-      rec.objective = r.terms.total;
-      rec.ms = r.cues_ms + r.search_ms;
-      rec.status = r.lost ? "lost" : i == 0 && !o.init_groundtruth ? "reinitialized" : "tracking";
+      run.records.push_back(HandObjectPoseRecord(tracker, r, frame.index, i == 0 && !o.init_groundtruth));
       run.lost += r.lost;
-      rec.hands[0].status = rec.status;
-      run.records.push_back(std::move(rec));
       run.objective.push_back(r.terms.total);
       if (!o.overlay_dir.empty()) {
         std::vector<Primitive> prims(tracker.decoder().num_primitives());

@@ -3,10 +3,11 @@
 #include "bindings.h"
 
 PYBIND11_MODULE(_mbtrack, m) {
-  m.doc() = "Model-based 3D hand tracking (mbtrack): sequences, trackers, rendering, ball fits.";
+  m.doc() = "Model-based 3D hand tracking (mbtrack): sequences, trackers, hand-object tracking, rendering, ball fits.";
   mbtrack::python::BindSequence(m);
   mbtrack::python::BindTracker(m);
   mbtrack::python::BindRender(m);
+  mbtrack::python::BindHandObject(m);
   auto ball = m.def_submodule("ball", "Bouncing-ball physics: fit a throw to observations.");
   mbtrack::python::BindBall(ball);
 }

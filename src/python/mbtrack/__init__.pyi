@@ -84,6 +84,82 @@ class HandTracker:
     @property
     def hands(self) -> int: ...
 
+class MultiViewSequence:
+    """A multi-view folder; seq[i] is (colors: list of uint8[H, W, 3], depths: list of uint16[H, W] or None)."""
+    @property
+    def cameras(self) -> list[dict[str, Any]]: ...
+    @property
+    def names(self) -> list[str]: ...
+    @property
+    def views(self) -> list[int]: ...
+    @property
+    def has_depth(self) -> bool: ...
+    @property
+    def first_index(self) -> int: ...
+    @property
+    def groundtruth_path(self) -> Optional[str]: ...
+    def __len__(self) -> int: ...
+    def __getitem__(
+        self, i: int
+    ) -> tuple[list[npt.NDArray[np.uint8]], Optional[list[npt.NDArray[np.uint16]]]]: ...
+
+def read_multiview(path: str, views: Optional[list[int]] = None) -> MultiViewSequence: ...
+
+class HandObjectResult:
+    """One multiframe's outcome of HandObjectTracker (world frame, mm)."""
+    @property
+    def frame(self) -> int: ...
+    @property
+    def status(self) -> str: ...
+    @property
+    def keypoints_mm(self) -> npt.NDArray[np.float64]: ...  # (21, 3)
+    @property
+    def params(self) -> npt.NDArray[np.float64]: ...  # (27 + 7 + sizes,)
+    @property
+    def object(self) -> Optional[dict[str, Any]]: ...  # type, world_from_object (4, 4), size_mm
+    @property
+    def objective(self) -> float: ...
+    @property
+    def terms(self) -> dict[str, float]: ...
+    @property
+    def cues_ms(self) -> float: ...
+    @property
+    def search_ms(self) -> float: ...
+    def to_json(self) -> str: ...
+
+class HandObjectTracker:
+    """The multi-view hand-object tracker of `mbtrack track` on a multi-view folder."""
+    def __init__(
+        self,
+        cameras: Union[list[dict[str, Any]], str],
+        object: Optional[str] = "cuboid",
+        side: str = "right",
+        seed: int = 1,
+        threads: int = 0,
+        *,
+        cues: str = "color",
+        hand_spec: HandSpecLike = None,
+    ) -> None: ...
+    def set_pose(
+        self, hand_params: Any, world_from_object: Any = None, size_mm: Optional[list[float]] = None
+    ) -> None: ...
+    def initialize(
+        self,
+        colors: list[npt.NDArray[np.uint8]],
+        depths: Optional[list[npt.NDArray[Any]]] = None,
+        frame: Optional[int] = None,
+    ) -> HandObjectResult: ...
+    def track(
+        self,
+        colors: list[npt.NDArray[np.uint8]],
+        depths: Optional[list[npt.NDArray[Any]]] = None,
+        frame: Optional[int] = None,
+    ) -> HandObjectResult: ...
+    @property
+    def num_params(self) -> int: ...
+    @property
+    def object(self) -> Optional[str]: ...
+
 def render(
     params: Any, camera: CameraLike, side: str = "right", hand_spec: HandSpecLike = None
 ) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.uint8]]: ...

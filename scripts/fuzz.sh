@@ -4,7 +4,8 @@
 # seed corpus fuzz/corpus/<target> (copied to build-fuzz/corpus/<target>, which grows between
 # runs) and the inputs of past findings (fuzz/regressions/<target>). A crash leaves its input as
 # build-fuzz/artifacts/<target>/crash-*. Ends with the lines `fuzz_targets: N` and
-# `crashes: N`; exits 1 if anything crashed.
+# `crashes: N`; exits 1 if anything crashed. MBTRACK_FUZZ_TARGETS="a_fuzzer b_fuzzer" runs only
+# those (after building all), so long runs can be split over the cores.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-60}"
@@ -22,6 +23,7 @@ crashes=0
 for exe in "$build"/fuzz/*_fuzzer; do
   [ -x "$exe" ] || continue
   name="$(basename "$exe")"
+  if [ -n "${MBTRACK_FUZZ_TARGETS:-}" ] && [[ " $MBTRACK_FUZZ_TARGETS " != *" $name "* ]]; then continue; fi
   targets=$((targets + 1))
   corpus="$build/corpus/$name"
   artifacts="$build/artifacts/$name"

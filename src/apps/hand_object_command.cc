@@ -37,6 +37,7 @@ struct Run {
   std::vector<LabelInfo> labels;                   // of the model, for overlays
   double cues_seconds = 0, search_seconds = 0;
   int lost = 0;
+  int reinitialized = 0;  // lost fits replaced by the automatic start (frame 0's start aside)
 };
 
 }  // namespace
@@ -155,8 +156,9 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
                                                                     : tracker.Track(frame.color, frame.depth_mm);
       run.cues_seconds += r.cues_ms / 1000;
       run.search_seconds += r.search_ms / 1000;
-      run.records.push_back(HandObjectPoseRecord(tracker, r, frame.index, i == 0 && !o.init_groundtruth));
+      run.records.push_back(HandObjectPoseRecord(tracker, r, frame.index));
       run.lost += r.lost;
+      run.reinitialized += r.reinitialized && !(i == 0 && !o.init_groundtruth);  // not the automatic start
       run.objective.push_back(r.terms.total);
       if (!o.overlay_dir.empty()) {
         std::vector<Primitive> prims(tracker.decoder().num_primitives());
@@ -188,6 +190,7 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   summary.object_type = kept.type;
   summary.frames = n;
   summary.lost = kept.lost;
+  summary.reinitialized = kept.reinitialized;
   summary.cues_seconds = kept.cues_seconds;
   summary.search_seconds = kept.search_seconds;
   summary.seconds_per_frame = (kept.cues_seconds + kept.search_seconds) / std::max(n, 1);

@@ -57,8 +57,8 @@ std::string TrackSequence(const TrackCommand& c, const std::string& input, const
     h.poses_path = poses;
     h.overlay_dir = overlay;
     const HandObjectTrackSummary s = RunHandObjectTrack(h);
-    Appendf(&report, "frames: %d\nviews: %d\ncues: %s\nobject_type: %s\nlost: %d\nposes: %s\n", s.frames, s.views,
-            c.cues_name.c_str(), s.object_type.c_str(), s.lost, poses.c_str());
+    Appendf(&report, "frames: %d\nviews: %d\ncues: %s\nobject_type: %s\nlost: %d\nreinitialized: %d\nposes: %s\n",
+            s.frames, s.views, c.cues_name.c_str(), s.object_type.c_str(), s.lost, s.reinitialized, poses.c_str());
     if (!s.keypoint_fit.empty()) Appendf(&report, "start_keypoint_fit: %s\n", s.keypoint_fit.c_str());
     for (const auto& [type, e] : s.mean_objective) {
       Appendf(&report, "mean_objective_%s: %.4f\nframes_best_explained_pct_%s: %.1f\n", type.c_str(), e, type.c_str(),
@@ -292,8 +292,9 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--init-refine", o->tracker.init_refine, "Automatic start: best screened starts refined");
   track->add_option("--init-generations", o->tracker.init_generations,
                     "Automatic start: PSO generations per refined start");
-  track->add_option("--reinit-after", o->tracker.reinit_after,
-                    "Unverified frames (hand in view) before a re-initialization; 0 = never");
+  track->add_option(
+      "--reinit-after", o->tracker.reinit_after,
+      "Unverified frames (hand in view; multi-view folders: lost frames) before a re-initialization; 0 = never");
   track->add_option("--min-explained", o->tracker.verdict.min_explained,
                     "Verdict: least share of the observed hand pixels the fit must explain");
   track->add_option("--max-unexplained-core", o->tracker.verdict.max_unexplained_core,
@@ -352,6 +353,7 @@ void RegisterTrackCommands(CLI::App* app) {
     if (track->count("--generations")) h.tracker.generations = o->tracker.generations;
     if (track->count("--tile")) h.tracker.tile = o->tracker.tile;
     if (track->count("--seed")) h.tracker.seed = o->tracker.seed;
+    if (track->count("--reinit-after")) h.tracker.reinit_after = o->tracker.reinit_after;
     if (*init != "groundtruth" && *init != "auto") {
       throw std::invalid_argument("--init must be auto or groundtruth, got \"" + *init + "\"");
     }

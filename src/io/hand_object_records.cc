@@ -4,11 +4,10 @@
 
 namespace mbtrack {
 
-PoseRecord HandObjectPoseRecord(const HandObjectTracker& tracker, const HandObjectTrackResult& result, int frame,
-                                bool reinitialized) {
+PoseRecord HandObjectPoseRecord(const HandObjectTracker& tracker, const HandObjectTrackResult& result, int frame) {
   PoseRecord rec;
   rec.frame = frame;
-  rec.status = result.lost ? "lost" : reinitialized ? "reinitialized" : "tracking";
+  rec.status = result.lost ? "lost" : result.reinitialized ? "reinitialized" : "tracking";
   HandPoseRecord hand;
   hand.side = tracker.hand_model().side();
   hand.keypoints_mm = result.keypoints_mm;

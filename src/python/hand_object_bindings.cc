@@ -76,7 +76,8 @@ std::vector<Image<float>> DepthsFromPython(const py::object& depths) {
 }
 
 PyHandObjectTracker MakeTracker(const py::object& cameras, const py::object& object, const std::string& side,
-                                std::uint64_t seed, int threads, const std::string& cues, const py::object& hand_spec) {
+                                std::uint64_t seed, int threads, const std::string& cues, const py::object& hand_spec,
+                                int reinit_after) {
   std::optional<ObjectShape> shape;
   if (!object.is_none()) {
     const std::string name = object.cast<std::string>();
@@ -85,6 +86,7 @@ PyHandObjectTracker MakeTracker(const py::object& cameras, const py::object& obj
   HandObjectTrackerOptions o;
   o.seed = seed;
   o.cues = ParseHandObjectCues(cues);
+  o.reinit_after = reinit_after;
   const HandModel hand(HandSpecFromPython(hand_spec), ParseSideName(side, "side"));
   return PyHandObjectTracker{
       std::make_unique<HandObjectTracker>(CamerasFromPython(cameras), hand, shape, o, DefaultSkinModel(), threads)};
@@ -100,7 +102,7 @@ PyHandObjectResult Step(PyHandObjectTracker& t, const py::sequence& colors, cons
     py::gil_scoped_release release;
     out.result = initialize ? t.tracker->Initialize(colour, depth) : t.tracker->Track(colour, depth);
   }
-  out.record = HandObjectPoseRecord(*t.tracker, out.result, index, initialize);
+  out.record = HandObjectPoseRecord(*t.tracker, out.result, index);
   t.next_frame = index + 1;
   return out;
 }
@@ -210,7 +212,8 @@ void BindHandObject(py::module_& m) {
           "frame", [](const PyHandObjectResult& r) { return r.record.frame; }, "The frame index.")
       .def_property_readonly(
           "status", [](const PyHandObjectResult& r) { return r.record.status; },
-          "'tracking', 'reinitialized' (from initialize) or 'lost' (the verdict: not to be trusted).")
+          "'tracking', 'reinitialized' (from initialize, or a lost fit replaced by the automatic "
+          "start) or 'lost' (the verdict: not to be trusted).")
       .def_property_readonly(
           "keypoints_mm",
           [](const py::object& self) {
@@ -267,12 +270,13 @@ void BindHandObject(py::module_& m) {
                                   "interpenetration penalised, PSO 64 x 40 from the last frame), with the "
                                   "defaults of `mbtrack track` on a multi-view folder. Not thread-safe.")
       .def(py::init(&MakeTracker), "cameras"_a, "object"_a = "cuboid", "side"_a = "right", "seed"_a = 1,
-           "threads"_a = 0, py::kw_only(), "cues"_a = "color", "hand_spec"_a = py::none(),
+           "threads"_a = 0, py::kw_only(), "cues"_a = "color", "hand_spec"_a = py::none(), "reinit_after"_a = 3,
            "cameras: MultiViewSequence.cameras, a list of camera dicts, or the path of a cameras.json; "
            "object: 'ellipsoid', 'cuboid', 'cylinder', or None (the hand alone); side: 'right' or "
            "'left'; seed: the random seed (results depend on it only, not on threads); threads: 0 = "
            "all cores; cues: 'color' (the paper), 'depth' or 'both' (views with depth); hand_spec: "
-           "None, a dict like a hand-spec JSON, or its path. Raises ValueError for a bad value.")
+           "None, a dict like a hand-spec JSON, or its path; reinit_after: lost frames in a row before "
+           "the automatic start replaces a lost fit (0 = never). Raises ValueError for a bad value.")
       .def("set_pose", &SetPose, "hand_params"_a, "world_from_object"_a = py::none(), "size_mm"_a = py::none(),
            "Sets the pose to track from: the hand's 27 parameters (a record's params) and, with an object, "
            "its world_from_object (4x4, mm) and size_mm (as in groundtruth.jsonl).")

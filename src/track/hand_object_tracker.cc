@@ -86,6 +86,7 @@ std::string HandObjectTrackerOptions::Validate() const {
     if (!(s >= 0 && std::isfinite(s))) return "perturbation spreads must be finite and >= 0";
   }
   if (!(lost_skin_term > 0 && lost_skin_term <= 1)) return "lost skin term must be in (0, 1]";
+  if (reinit_after < 0) return "reinit_after must be >= 0";
   if (!(min_object_size_mm > 0 && max_object_size_mm > min_object_size_mm)) {
     return "object sizes need 0 < min < max";
   }
@@ -129,6 +130,7 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
   objective_ = std::make_unique<EdgeSkinObjective>(decoder_, &team_, objective, penalty);
   hand_decoder_ = MakeDecoder(hand_, std::nullopt, options_);
   hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, &team_, objective, penalty);
+  reinit_ = ReinitSchedule(options_.reinit_after);
 }
 
 double HandObjectTracker::Penetration(std::span<const double> params) const {
@@ -152,6 +154,7 @@ void HandObjectTracker::SetPose(std::span<const double> params) {
       throw std::invalid_argument("SetPose: parameter " + std::to_string(i) + " is not finite");
     pose_[i] = std::clamp(pose_[i], bounds_.lower[i], bounds_.upper[i]);
   }
+  reinit_.Reset();
 }
 
 std::vector<double> HandObjectTracker::Spreads() const {
@@ -296,12 +299,33 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
   result.cues_ms = MsSince(t0);
 
   t0 = Clock::now();
-  const std::int64_t before = objective_->evaluations();
+  const std::int64_t before = objective_->evaluations(), before_hand = hand_objective_->evaluations();
   result.params =
       Search(*objective_, bounds_, pose_, Spreads(), options_.generations, kTrackSearch, &result.terms.total);
   result.evaluations = objective_->evaluations() - before;
   Finish(&result);
   result.search_ms = MsSince(t0);
+  if (result.lost && reinit_.Due()) {
+    const auto t_start = Clock::now();
+    std::optional<HandObjectTrackResult> fresh;
+    try {
+      fresh = Start(colour, depth_mm);
+    } catch (const std::runtime_error&) {  // the hand's skin in fewer than two views: no start
+    }
+    // The two E come from windows around each solution (Start observes around its own).
+    if (fresh && fresh->terms.total < result.terms.total) {
+      fresh->cues_ms = result.cues_ms;
+      fresh->search_ms += result.search_ms;
+      result = std::move(*fresh);
+      result.reinitialized = true;
+      reinit_.Replaced();
+    } else {
+      result.search_ms += MsSince(t_start);
+      reinit_.Kept();
+    }
+    result.evaluations = objective_->evaluations() - before + hand_objective_->evaluations() - before_hand;
+  }
+  reinit_.Record(!result.lost);
   pose_ = result.params;
   ++frame_;
   return result;
@@ -310,6 +334,16 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
 HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8>>& colour,
                                                     const std::vector<Image<float>>& depth_mm) {
   CheckImages(colour, depth_mm);
+  HandObjectTrackResult result = Start(colour, depth_mm);
+  result.reinitialized = true;
+  reinit_.Reset();
+  pose_ = result.params;
+  ++frame_;
+  return result;
+}
+
+HandObjectTrackResult HandObjectTracker::Start(const std::vector<Image<Rgb8>>& colour,
+                                               const std::vector<Image<float>>& depth_mm) {
   HandObjectTrackResult result;
   const auto t0 = Clock::now();
   const int views = static_cast<int>(cameras_.size());
@@ -422,8 +456,6 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
   result.params = params;
   Finish(&result);
   result.search_ms = MsSince(t0);
-  pose_ = result.params;
-  ++frame_;
   return result;
 }
 

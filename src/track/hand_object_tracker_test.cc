@@ -133,6 +133,45 @@ TEST(HandObjectTracker, AutomaticStartFindsHandAndObjectFromOneMultiframe) {
   }
 }
 
+// A start 200 mm off: the windows miss the hand, the verdict says lost. With reinit_after = 1 the
+// automatic start on the same multiframe replaces it; with 0 the fit stays lost; without skin
+// in view the failed start leaves the lost fit (no exception).
+TEST(HandObjectTracker, ALostFitIsReinitialized) {
+  const Scene s = MakeScene(4);
+  std::vector<double> far = s.truth;
+  far[0] += 200;
+  far[kHandParams] += 200;
+  for (int after : {1, 0}) {
+    HandObjectTrackerOptions o = FastOptions();
+    o.reinit_after = after;
+    HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
+    std::vector<Image<Rgb8>> images;
+    for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
+    tracker.SetPose(far);
+    const HandObjectTrackResult r = tracker.Track(images);
+    if (after == 0) {
+      EXPECT_TRUE(r.lost);
+      EXPECT_FALSE(r.reinitialized);
+      continue;
+    }
+    EXPECT_TRUE(r.reinitialized);
+    EXPECT_FALSE(r.lost);
+    EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 10.0);
+    EXPECT_EQ(tracker.pose(), r.params);
+    EXPECT_GT(r.evaluations, 0);
+    // The next frame tracks from the new pose.
+    const HandObjectTrackResult next = tracker.Track(images);
+    EXPECT_FALSE(next.reinitialized);
+    EXPECT_FALSE(next.lost);
+    std::vector<Image<Rgb8>> empty(4, Image<Rgb8>(320, 240, Rgb8{25, 25, 28}));
+    for (int f = 0; f < 3; ++f) {
+      const HandObjectTrackResult gone = tracker.Track(empty);
+      EXPECT_TRUE(gone.lost);
+      EXPECT_FALSE(gone.reinitialized);
+    }
+  }
+}
+
 TEST(HandObjectTracker, DepthCuesNeedDepthAndTrack) {
   const Scene s = MakeScene(2);
   HandObjectTrackerOptions o = FastOptions();

@@ -7,6 +7,7 @@ ho_fast=(--particles 24 --generations 12 --threads 2)
 out="$("$MBTRACK" track --input "$ho" --out "$tmp/ho.jsonl" --init groundtruth "${ho_fast[@]}" \
   --overlay "$tmp/ho_overlay" 2>&1)"
 if grep -qx "object_type: cuboid" <<<"$out" && grep -qx "views: 4" <<<"$out" && grep -q "^seconds_per_frame: " <<<"$out" &&
+   grep -qx "lost: 0" <<<"$out" && grep -qx "reinitialized: 0" <<<"$out" &&
    [ -f "$tmp/ho_overlay/view3/overlay_000005.png" ]; then
   echo "ok   ho_track"; else echo "FAIL ho_track: $out"; fail=1; fi
 out="$("$MBTRACK" eval --poses "$tmp/ho.jsonl" --groundtruth "$ho/groundtruth.jsonl" 2>&1)"
@@ -29,6 +30,16 @@ expect_fail ho_views_single "multi-view" "$MBTRACK" track --input "$tmp/nonexist
 out="$("$MBTRACK" track --input "$ho" --out "$tmp/ho_init_auto.jsonl" --init auto --max-frames 2 "${ho_fast[@]}" 2>&1)"
 if grep -qx "object_type: cuboid" <<<"$out" && head -1 "$tmp/ho_init_auto.jsonl" | grep -q '"status":"reinitialized"'; then
   echo "ok   ho_init_auto"; else echo "FAIL ho_init_auto: $out"; fail=1; fi
+# A start 200 mm off the hand (the first record's wrist moved): the fit is lost, the automatic
+# start replaces it on that frame (--reinit-after 1) and the hand is tracked from there.
+far="$tmp/ho_far"
+cp -r "$ho" "$far"
+perl -i -pe 'if ($. == 1) { s/"params":\[(-?[\d.eE+-]+)/"\"params\":[" . ($1 + 200)/e }' "$far/groundtruth.jsonl"
+out="$("$MBTRACK" track --input "$far" --out "$tmp/ho_far.jsonl" --init groundtruth --reinit-after 1 "${ho_fast[@]}" 2>&1)"
+kp="$("$MBTRACK" eval --poses "$tmp/ho_far.jsonl" --groundtruth "$ho/groundtruth.jsonl" 2>&1 | awk '/^mean_keypoint_error_mm:/ {print $2}')"
+if grep -qx "reinitialized: 1" <<<"$out" && head -1 "$tmp/ho_far.jsonl" | grep -q '"status":"reinitialized"' &&
+   awk -v k="$kp" 'BEGIN {exit !(k != "" && k < 20)}'; then
+  echo "ok   ho_reinit_lost ($kp mm)"; else echo "FAIL ho_reinit_lost ($kp mm): $out"; fail=1; fi
 expect_fail ho_init_bad "auto or groundtruth" "$MBTRACK" track --input "$ho" --out "$tmp/x.jsonl" --init guess
 bad="$tmp/ho_bad"
 cp -r "$ho" "$bad"

@@ -33,6 +33,7 @@ struct HandObjectTrackSummary {
   int frames = 0;
   int views = 0;
   int lost = 0;             // frames of the kept run whose fit the verdict rejects (status "lost")
+  int reinitialized = 0;    // frames of the kept run where a lost fit was re-initialized
   std::string object_type;  // the kept type ("none" for the hand alone)
   /// Per type tried: the mean objective over the frames, and the share of frames it explained
   /// best (attachment A's Table 3); one entry without --object auto.

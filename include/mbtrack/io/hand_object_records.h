@@ -11,9 +11,9 @@ namespace mbtrack {
 
 /// The record of frame `frame` (world frame): the hand (keypoints, its 27 parameters) and, when
 /// the tracker has an object, the object (type, pose, sizes); the objective and the time. Status
-/// "lost" for a lost verdict, else "reinitialized" when the pose comes from Initialize (an
-/// automatic start), else "tracking"; the hand carries the record's status.
-PoseRecord HandObjectPoseRecord(const HandObjectTracker& tracker, const HandObjectTrackResult& result, int frame,
-                                bool reinitialized);
+/// "lost" for a lost verdict, else "reinitialized" when the pose comes from the automatic start
+/// (Initialize, or a lost fit re-initialized), else "tracking"; the hand carries the record's
+/// status.
+PoseRecord HandObjectPoseRecord(const HandObjectTracker& tracker, const HandObjectTrackResult& result, int frame);
 
 }  // namespace mbtrack

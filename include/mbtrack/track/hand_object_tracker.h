@@ -12,7 +12,11 @@
 //      it; every generation renders all particles in all views in one batch and scores Eq. 1-2
 //      (objective/edge_skin_objective.h) with W = max(self-penetration, hand-object
 //      penetration) of model/penetration.h;
-//   4. both quaternions normalised; the best particle is the frame's solution.
+//   4. both quaternions normalised; the best particle is the frame's solution;
+//   5. the verdict (the skin term): a fit lost for `reinit_after` frames in a row is compared
+//      with the automatic start on the same multiframe and the lower E kept; while it stays
+//      lost the comparison comes less and less often (track/hand_search.h, ReinitSchedule, as
+//      the one-hand tracker's).
 // All geometry is in the cameras' common world frame (mm).
 #pragma once
 
@@ -33,6 +37,7 @@
 #include "mbtrack/observe/edge_cues.h"
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/observe/skin_model.h"
+#include "mbtrack/track/hand_search.h"
 
 namespace mbtrack {
 
@@ -65,6 +70,9 @@ struct HandObjectTrackerOptions {
   /// The verdict: a solution whose skin term, averaged over the views, exceeds this (the hand
   /// model and the observed skin overlap by less than about a third) is reported lost.
   double lost_skin_term = 0.5;
+  /// Consecutive lost frames before a re-initialization (and between further ones while the fit
+  /// stays lost); 0 = never re-initialize.
+  int reinit_after = 3;
   HandObjectCues cues = HandObjectCues::kColor;
   EdgeSkinObjectiveOptions objective;  // with cues = depth, the edge weight is ignored (0)
   EdgeCueOptions edges;
@@ -90,6 +98,8 @@ struct HandObjectTrackResult {
   std::optional<ObjectGeometry> object;
   EdgeSkinTerms terms;  // of the solution
   bool lost = false;    // the verdict (lost_skin_term): not to be trusted
+  /// The pose comes from the automatic start: Initialize, or a lost fit re-initialized.
+  bool reinitialized = false;
   std::int64_t evaluations = 0;
   double cues_ms = 0;    // skin + edges + distance transforms, all views
   double search_ms = 0;  // PSO: rendering, comparison, penalties
@@ -132,6 +142,8 @@ class HandObjectTracker {
 
  private:
   std::vector<double> Spreads() const;
+  // The automatic start's search on this multiframe (Initialize without making it the pose).
+  HandObjectTrackResult Start(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm);
   // W of Eq. 1, mm: self-penetration, and with an object's parameters after the hand's, its
   // penetration by the hand (model/penetration.h). Called from the team's threads.
   double Penetration(std::span<const double> params) const;
@@ -163,6 +175,7 @@ class HandObjectTracker {
   Bounds bounds_;
   std::vector<double> pose_;
   std::int64_t frame_ = 0;
+  ReinitSchedule reinit_;
 };
 
 /// ObjectDecoder parameters (centre, quaternion w x y z, sizes) of a rigid pose and sizes.

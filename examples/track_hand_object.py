@@ -58,9 +58,9 @@ def main():
         colors, _ = seq[i]
         t0 = time.perf_counter()
         if i == 0 and args.init == "auto":
-            r = tracker.initialize(colors, frame=seq.first_index)
+            r = tracker.initialize(colors, frame=0)
         else:
-            r = tracker.track(colors, frame=seq.first_index + i)
+            r = tracker.track(colors, frame=i)
         seconds += time.perf_counter() - t0
         if out:
             out.write(r.to_json() + "\n")

@@ -99,6 +99,11 @@ py::dict CameraToDict(const Camera& camera, double depth_scale_mm) {
   return d;
 }
 
+py::object PathOrNone(const std::string& path) {
+  if (path.empty()) return py::none();
+  return py::str(path);
+}
+
 HandSpec HandSpecFromPython(const py::object& spec) {
   if (spec.is_none()) return HandSpec::Default();
   if (py::isinstance<py::str>(spec)) {

@@ -52,6 +52,8 @@ py::object FromJson(const nlohmann::json& json);
 Camera CameraFromPython(const py::object& camera);
 /// camera.json's dict of a camera (cam_from_world only when it is not the identity).
 py::dict CameraToDict(const Camera& camera, double depth_scale_mm);
+/// A path as str, or None when it is empty (an optional file of a folder).
+py::object PathOrNone(const std::string& path);
 /// A hand spec from None (the default), a dict like a hand-spec JSON, or its path.
 HandSpec HandSpecFromPython(const py::object& spec);
 

@@ -163,11 +163,13 @@ py::tuple ReadMultiFrame(const MultiViewReader& reader, py::ssize_t i) {
 }  // namespace
 
 void BindHandObject(py::module_& m) {
-  py::class_<MultiViewReader>(m, "MultiViewSequence",
-                              "A multi-view folder (cameras.json, viewK/color/, optional viewK/depth/; "
-                              "docs/hand_object.md). len(seq) multiframes; seq[i] is (colors, depths): "
-                              "one np.uint8[H, W, 3] RGB image per view, and one np.uint16[H, W] depth "
-                              "image in mm per view or None.")
+  py::class_<MultiViewReader>(
+      m, "MultiViewSequence",
+      "A multi-view folder (cameras.json, viewK/color/, optional viewK/depth/; "
+      "docs/hand_object.md). len(seq) multiframes, numbered from 0 (the frame index of the poses "
+      "files); seq[i] is (colors, depths): "
+      "one np.uint8[H, W, 3] RGB image per view, and one np.uint16[H, W] depth "
+      "image in mm per view or None.")
       .def_property_readonly(
           "cameras",
           [](const MultiViewReader& r) {
@@ -181,15 +183,7 @@ void BindHandObject(py::module_& m) {
       .def_property_readonly("views", &MultiViewReader::view_indices, "Indices of the selected views in cameras.json.")
       .def_property_readonly("has_depth", &MultiViewReader::has_depth, "Whether the views have depth.")
       .def_property_readonly(
-          "first_index", [](const MultiViewReader& r) { return r.num_frames() > 0 ? r.Read(0).index : 0; },
-          "File number of frame 0 (the frame index of the poses files).")
-      .def_property_readonly(
-          "groundtruth_path",
-          [](const MultiViewReader& r) -> py::object {
-            const std::string p = r.groundtruth_path();
-            if (p.empty()) return py::none();
-            return py::str(p);
-          },
+          "groundtruth_path", [](const MultiViewReader& r) { return PathOrNone(r.groundtruth_path()); },
           "The folder's groundtruth.jsonl, or None.")
       .def("__len__", &MultiViewReader::num_frames)
       .def("__getitem__", &ReadMultiFrame, "i"_a, "Multiframe i as (colors, depths); negative i counts from the end.")

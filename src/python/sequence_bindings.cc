@@ -45,12 +45,7 @@ void BindSequence(py::module_& m) {
       .def_property_readonly("first_index", &SequenceReader::first_index,
                              "File number of frame 0 (the frame index of the poses files).")
       .def_property_readonly(
-          "groundtruth_path",
-          [](const SequenceReader& r) -> py::object {
-            const std::string p = r.groundtruth_path();
-            if (p.empty()) return py::none();
-            return py::str(p);
-          },
+          "groundtruth_path", [](const SequenceReader& r) { return PathOrNone(r.groundtruth_path()); },
           "The folder's groundtruth.jsonl, or None.")
       .def("__len__", &SequenceReader::num_frames)
       .def("__getitem__", &ReadFrame, "i"_a, "Frame i as (depth, color); negative i counts from the end.")

@@ -57,7 +57,7 @@ def test_python_loop_matches_cli(mbtrack_cli, multiview, tmp_path):
     tracker.set_pose(hand["params"], np.array(obj["world_from_object"]), obj["size_mm"])
     assert len(cli) == len(seq)
     for i, rec in enumerate(cli):
-        r = tracker.track(seq[i][0], frame=seq.first_index + i)
+        r = tracker.track(seq[i][0], frame=i)
         assert r.frame == rec["frame"] and r.status == rec["status"]
         np.testing.assert_allclose(r.keypoints_mm, rec["hands"][0]["keypoints_mm"], atol=0.01, rtol=0)
         np.testing.assert_allclose(r.object["world_from_object"], rec["objects"][0]["world_from_object"], atol=1e-6)

@@ -19,13 +19,13 @@
 #include "mbtrack/core/parallel.h"
 #include "mbtrack/experiments/ball_fit_presets.h"
 #include "mbtrack/experiments/ball_reports.h"
-#include "mbtrack/io/ball_image_folder.h"
-#include "mbtrack/synth/ball_frames.h"
 #include "mbtrack/io/ball_files.h"
+#include "mbtrack/io/ball_image_folder.h"
 #include "mbtrack/io/plot.h"
 #include "mbtrack/physics/ball_fit.h"
 #include "mbtrack/physics/ball_synth.h"
 #include "mbtrack/physics/ball_table.h"
+#include "mbtrack/synth/ball_frames.h"
 
 namespace mbtrack {
 using namespace ball_reports;

@@ -134,13 +134,20 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   if (auto msg = fo.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (o.poses_path.empty()) throw std::invalid_argument("--out is required");
   const auto start = Clock::now();
+  if (!o.hand_spec_path.empty()) fo.spec = ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
+  if (!o.skin_model_path.empty()) fo.skin_model = ReadSkinModel(o.skin_model_path);
   // A folder, a recording or a live camera (io/frame_source.h); Ctrl-C ends a live run with
-  // the poses so far committed.
+  // the poses so far committed. The skin map depends on the frame alone: the source computes it
+  // where it reads the frame (a folder: ahead, beside the search of the previous frame).
   FrameSourceOptions source_options;
   source_options.end_live_on_interrupt = true;
+  source_options.prepare = [fo](SequenceFrame& frame) {
+    const auto t0 = Clock::now();
+    frame.skin = FrameSkinMap(fo, frame.rgb, frame.depth_mm.width(), frame.depth_mm.height());
+    frame.skin_ms = 1000 * Seconds(t0, Clock::now());
+  };
   const std::unique_ptr<FrameSource> source =
       OpenFrameSource(o.input_dir, ParseSequenceFormat(o.format), source_options);
-  if (!o.hand_spec_path.empty()) fo.spec = ParseHandSpec(ReadJsonFile(o.hand_spec_path), o.hand_spec_path);
   std::vector<double> start_pose;
   if (o.init == TrackInit::kGroundTruth) {
     const std::string gt = source->groundtruth_path();
@@ -162,7 +169,6 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
       if (o.hands == 1) break;
     }
   }
-  if (!o.skin_model_path.empty()) fo.skin_model = ReadSkinModel(o.skin_model_path);
   FrameTracker tracker(source->camera(), fo);
   if (!start_pose.empty()) tracker.SetPose(start_pose);
   PoseRecordWriter writer(o.poses_path);
@@ -195,7 +201,7 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
       continue;
     }
     const auto t0 = Clock::now();
-    FrameOutcome r = tracker.Track(frame.index, frame.depth_mm, frame.rgb);
+    FrameOutcome r = tracker.Track(frame.index, frame.depth_mm, std::move(frame.skin), frame.skin_ms);
     const double ms = 1000 * Seconds(t0, Clock::now());
     summary.skin_seconds += r.skin_ms / 1000;
     summary.estimation_seconds += ms / 1000;

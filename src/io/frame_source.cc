@@ -16,7 +16,8 @@ namespace {
 // frames come out in order, the same as without it.
 class FolderSource : public FrameSource {
  public:
-  explicit FolderSource(SequenceReader reader) : reader_(std::move(reader)) {}
+  FolderSource(SequenceReader reader, std::function<void(SequenceFrame&)> prepare)
+      : reader_(std::move(reader)), prepare_(std::move(prepare)) {}
   const Camera& camera() const override { return reader_.camera(); }
   int num_frames() const override { return reader_.num_frames(); }
   std::string groundtruth_path() const override { return reader_.groundtruth_path(); }
@@ -35,10 +36,15 @@ class FolderSource : public FrameSource {
 
  private:
   std::future<SequenceFrame> ReadAsync(int i) const {
-    return std::async(std::launch::async, [this, i] { return reader_.Read(i); });
+    return std::async(std::launch::async, [this, i] {
+      SequenceFrame frame = reader_.Read(i);
+      if (prepare_) prepare_(frame);
+      return frame;
+    });
   }
 
   SequenceReader reader_;
+  std::function<void(SequenceFrame&)> prepare_;
   int next_ = 0;
   std::future<SequenceFrame> ahead_;  // frame next_, being decoded; destroyed (waited for) first
 };
@@ -54,6 +60,25 @@ std::string SchemeOf(const std::string& input) {
   }
   return input.substr(0, colon);
 }
+
+// A camera or recording with the prepare step run in Next().
+class PreparingSource : public FrameSource {
+ public:
+  PreparingSource(std::unique_ptr<FrameSource> source, std::function<void(SequenceFrame&)> prepare)
+      : source_(std::move(source)), prepare_(std::move(prepare)) {}
+  const Camera& camera() const override { return source_->camera(); }
+  int num_frames() const override { return source_->num_frames(); }
+  std::string groundtruth_path() const override { return source_->groundtruth_path(); }
+  bool Next(SequenceFrame* frame) override {
+    if (!source_->Next(frame)) return false;
+    prepare_(*frame);
+    return true;
+  }
+
+ private:
+  std::unique_ptr<FrameSource> source_;
+  std::function<void(SequenceFrame&)> prepare_;
+};
 
 }  // namespace
 
@@ -75,7 +100,7 @@ std::unique_ptr<FrameSource> OpenFrameSource(const std::string& input, SequenceF
                                              const FrameSourceOptions& options) {
   const FrameInputKind kind = ClassifyFrameInput(input);
   if (kind == FrameInputKind::kFolder) {
-    return std::make_unique<FolderSource>(SequenceReader::Open(input, format));
+    return std::make_unique<FolderSource>(SequenceReader::Open(input, format), options.prepare);
   }
   if (format != SequenceFormat::kMbtrack) {
     // Named as io/openni_source.h names it.
@@ -84,7 +109,9 @@ std::unique_ptr<FrameSource> OpenFrameSource(const std::string& input, SequenceF
   }
   OpenNiOptions o;
   o.end_on_interrupt = options.end_live_on_interrupt;
-  return OpenNiSource::Open(input, o);
+  std::unique_ptr<FrameSource> source = OpenNiSource::Open(input, o);
+  if (!options.prepare) return source;
+  return std::make_unique<PreparingSource>(std::move(source), options.prepare);
 }
 
 }  // namespace mbtrack

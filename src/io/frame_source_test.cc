@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -62,6 +63,27 @@ TEST(OpenFrameSource, FolderReadsEveryFrameThenEnds) {
     EXPECT_EQ(f.rgb(3, 2)[2], i);
   }
   EXPECT_FALSE(s->Next(&f));
+}
+
+TEST(OpenFrameSource, FolderRunsThePrepareStepOnEveryFrame) {
+  const std::string dir = WriteSmallSequence("prepare", 0, 4);
+  FrameSourceOptions o;
+  std::atomic<int> calls = 0;
+  o.prepare = [&calls](SequenceFrame& f) {
+    ++calls;
+    f.skin = Image<std::uint8_t>(4, 3, static_cast<std::uint8_t>(f.rgb(0, 0)[2] + 1));
+    f.skin_ms = f.index;
+  };
+  const std::unique_ptr<FrameSource> s = OpenFrameSource(dir, SequenceFormat::kMbtrack, o);
+  SequenceFrame f;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(s->Next(&f));
+    EXPECT_EQ(f.index, i);
+    EXPECT_EQ(f.skin(3, 2), i + 1);  // prepared from this frame's own colour
+    EXPECT_EQ(f.skin_ms, i);
+  }
+  EXPECT_FALSE(s->Next(&f));
+  EXPECT_EQ(calls, 4);
 }
 
 TEST(OpenFrameSource, UnreadableFrameIsSkippableAndNamed) {

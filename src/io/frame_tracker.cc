@@ -156,10 +156,7 @@ std::unique_ptr<FrameTracker::Hands> MakeHands(const Camera& camera, const Frame
 }  // namespace
 
 FrameTracker::FrameTracker(const Camera& camera, const FrameTrackerOptions& options)
-    : options_(options), hands_(MakeHands(camera, options)) {
-  options_.skin.keep_largest_blob = false;
-  options_.skin.dilation_radius_px = 0;
-}
+    : options_(options), hands_(MakeHands(camera, options)) {}
 
 FrameTracker::~FrameTracker() = default;
 FrameTracker::FrameTracker(FrameTracker&&) noexcept = default;
@@ -171,22 +168,36 @@ std::vector<LabelInfo> FrameTracker::Labels() const { return hands_->Labels(); }
 
 std::optional<HandSize> FrameTracker::HandSizeEstimate() const { return hands_->HandSizeEstimate(); }
 
+Image<std::uint8_t> FrameSkinMap(const FrameTrackerOptions& options, const Image<Rgb8>& rgb, int width, int height) {
+  // Colour gives the skin map o_s; without it (or with depth_only) depth alone segments.
+  if (rgb.empty() || options.depth_only) return {};
+  if (rgb.width() != width || rgb.height() != height) {
+    throw std::invalid_argument("the colour image is " + std::to_string(rgb.width()) + "x" +
+                                std::to_string(rgb.height()) + ", the depth image " + std::to_string(width) + "x" +
+                                std::to_string(height));
+  }
+  // The raw mask: the segmentation chooses the hands among the blobs and dilates.
+  SkinDetectorOptions raw = options.skin;
+  raw.keep_largest_blob = false;
+  raw.dilation_radius_px = 0;
+  return DetectSkin(options.skin_model, rgb, raw);
+}
+
 FrameOutcome FrameTracker::Track(int frame_index, Image<float> depth_mm, const Image<Rgb8>& rgb) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  HandFrame input{std::move(depth_mm), {}};
-  // Colour gives the skin map o_s; without it (or with depth_only) depth alone segments.
-  if (!rgb.empty() && !options_.depth_only) {
-    if (rgb.width() != input.depth_mm.width() || rgb.height() != input.depth_mm.height()) {
-      throw std::invalid_argument("the colour image is " + std::to_string(rgb.width()) + "x" +
-                                  std::to_string(rgb.height()) + ", the depth image " +
-                                  std::to_string(input.depth_mm.width()) + "x" +
-                                  std::to_string(input.depth_mm.height()));
-    }
-    input.skin = DetectSkin(options_.skin_model, rgb, options_.skin);
-  }
+  Image<std::uint8_t> skin = FrameSkinMap(options_, rgb, depth_mm.width(), depth_mm.height());
   const double skin_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  FrameOutcome out = hands_->Track(frame_index, input);
+  return Track(frame_index, std::move(depth_mm), std::move(skin), skin_ms);
+}
+
+FrameOutcome FrameTracker::Track(int frame_index, Image<float> depth_mm, Image<std::uint8_t> skin, double skin_ms) {
+  if (!skin.empty() && (skin.width() != depth_mm.width() || skin.height() != depth_mm.height())) {
+    throw std::invalid_argument("the skin map is " + std::to_string(skin.width()) + "x" +
+                                std::to_string(skin.height()) + ", the depth image " +
+                                std::to_string(depth_mm.width()) + "x" + std::to_string(depth_mm.height()));
+  }
+  FrameOutcome out = hands_->Track(frame_index, HandFrame{std::move(depth_mm), std::move(skin)});
   out.skin_ms = skin_ms;
   return out;
 }

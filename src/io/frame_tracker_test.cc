@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -58,6 +59,56 @@ TEST(FrameTracker, RejectsAColourImageOfAnotherSizeAndWrongPoseSizes) {
   FrameTracker tracker(SmallCamera(), FrameTrackerOptions{});
   EXPECT_THROW(tracker.Track(0, Image<float>(160, 120, 500.0f), Image<Rgb8>(80, 60)), std::invalid_argument);
   EXPECT_THROW(tracker.SetPose(std::vector<double>(54, 0.0)), std::invalid_argument);
+}
+
+// A skin-coloured disc in front of a wall, both with depth. (The hand selection rejects a flat
+// disc, so both paths end in no_hand here; whole sequences were compared byte for byte, with
+// their poses, in docs/performance.md.)
+void SkinDiscFrame(Image<float>* depth_mm, Image<Rgb8>* rgb) {
+  *depth_mm = Image<float>(160, 120, 900.0f);
+  *rgb = Image<Rgb8>(160, 120, Rgb8{60, 90, 160});
+  for (int y = 0; y < 120; ++y) {
+    for (int x = 0; x < 160; ++x) {
+      if ((x - 80) * (x - 80) + (y - 60) * (y - 60) > 400) continue;
+      (*depth_mm)(x, y) = 600.0f;
+      (*rgb)(x, y) = Rgb8{200, 140, 110};
+    }
+  }
+}
+
+TEST(FrameTracker, ASkinMapComputedAheadTracksLikeTheColourFrame) {
+  FrameTrackerOptions o;
+  o.threads = 1;
+  Image<float> depth_mm;
+  Image<Rgb8> rgb;
+  SkinDiscFrame(&depth_mm, &rgb);
+  const Image<std::uint8_t> skin = FrameSkinMap(o, rgb, 160, 120);
+  SkinDetectorOptions raw = o.skin;
+  raw.keep_largest_blob = false;
+  raw.dilation_radius_px = 0;
+  const Image<std::uint8_t> expected = DetectSkin(o.skin_model, rgb, raw);
+  ASSERT_EQ(skin.pixels().size(), expected.pixels().size());
+  EXPECT_TRUE(std::equal(skin.pixels().begin(), skin.pixels().end(), expected.pixels().begin()));
+  EXPECT_GT(std::count(skin.pixels().begin(), skin.pixels().end(), 1), 1000);  // the disc
+
+  FrameTracker from_colour(SmallCamera(), o), from_skin(SmallCamera(), o);
+  for (int frame = 0; frame < 2; ++frame) {
+    const FrameOutcome a = from_colour.Track(frame, depth_mm, rgb);
+    const FrameOutcome b = from_skin.Track(frame, depth_mm, FrameSkinMap(o, rgb, 160, 120), 1.5);
+    EXPECT_EQ(a.record.status, b.record.status);
+    EXPECT_EQ(a.objective, b.objective);
+    ASSERT_EQ(a.record.hands.size(), b.record.hands.size());
+    for (size_t h = 0; h < a.record.hands.size(); ++h) EXPECT_EQ(a.record.hands[h].params, b.record.hands[h].params);
+    EXPECT_EQ(b.skin_ms, 1.5);
+  }
+  // Without colour, or with depth only, there is no skin map; a colour image of another size is
+  // an error naming both sizes.
+  EXPECT_TRUE(FrameSkinMap(o, Image<Rgb8>(), 160, 120).empty());
+  FrameTrackerOptions depth_only = o;
+  depth_only.depth_only = true;
+  EXPECT_TRUE(FrameSkinMap(depth_only, rgb, 160, 120).empty());
+  EXPECT_THROW(FrameSkinMap(o, rgb, 320, 240), std::invalid_argument);
+  EXPECT_THROW(from_skin.Track(2, depth_mm, Image<std::uint8_t>(80, 60, 0), 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 // like another scheme ("foo:bar") and is no existing path is an error, not a folder.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -56,6 +57,11 @@ struct FrameSourceOptions {
   /// Live streams: Ctrl-C (SIGINT) ends the stream (Next() returns false) instead of the
   /// process, so that the caller can keep what it has; a second Ctrl-C kills as usual.
   bool end_live_on_interrupt = false;
+  /// Run on every frame as it is read, before Next() returns it: a folder runs it on the
+  /// thread that decodes the next frame while the caller works on the current one, so work
+  /// that depends on the frame alone (the skin map, io/frame_tracker.h) leaves the caller's
+  /// path; a camera or recording runs it in Next(). Must be thread-safe. Empty = none.
+  std::function<void(SequenceFrame&)> prepare;
 };
 
 /// Opens `input` (see above); `format` applies to folders (kNyu with a camera is an error).

@@ -45,6 +45,14 @@ struct FrameTrackerOptions {
   std::string Validate() const;
 };
 
+/// The skin map FrameTracker::Track computes from a colour frame (empty when the frame has no
+/// colour or with depth_only): the raw mask, every blob, undilated. It depends on the frame and
+/// the options alone, not on the tracker's state, so a frame source may compute it ahead while
+/// the previous frame is tracked (io/frame_source.h, FrameSourceOptions::prepare). Thread-safe.
+/// Throws std::invalid_argument when the colour image's size differs from the depth image's
+/// (`width` x `height`).
+Image<std::uint8_t> FrameSkinMap(const FrameTrackerOptions& options, const Image<Rgb8>& rgb, int width, int height);
+
 /// One frame's outcome.
 struct FrameOutcome {
   /// The frame's record: every hand with a pose (a lost one too, for inspection, with its
@@ -74,6 +82,9 @@ class FrameTracker {
   /// unless empty, the registered colour image. Throws std::invalid_argument if a size does not
   /// match the camera.
   FrameOutcome Track(int frame_index, Image<float> depth_mm, const Image<Rgb8>& rgb);
+  /// The same with the frame's skin map already computed by FrameSkinMap (with these options),
+  /// e.g. ahead on another thread; `skin_ms` is the time it took, reported as the frame's.
+  FrameOutcome Track(int frame_index, Image<float> depth_mm, Image<std::uint8_t> skin, double skin_ms);
   /// The labels of the rendered model (for an overlay's palette).
   std::vector<LabelInfo> Labels() const;
   /// The hand's size once the tracker estimated it (one hand, tracker.calibrate_size).

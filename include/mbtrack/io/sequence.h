@@ -31,6 +31,10 @@ struct SequenceFrame {
   int index = 0;          // frame number as in the file names
   Image<float> depth_mm;  // 0 = no depth
   Image<Rgb8> rgb;        // empty when the sequence has no colour
+  /// Filled only by a frame source's prepare step (io/frame_source.h): the frame's skin map and
+  /// the milliseconds it took; empty otherwise.
+  Image<std::uint8_t> skin;
+  double skin_ms = 0;
 };
 
 /// NYU Hand Pose dataset's depth camera (Kinect 1 of the dataset).

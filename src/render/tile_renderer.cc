@@ -342,6 +342,9 @@ bool ProjectedBox(std::span<const Primitive> primitives, const Camera& camera, d
   return any;
 }
 
+// Cloned like the pixel kernels: the per-primitive set-up (double-precision 3x3 algebra, the
+// projected extents) is about a seventh of a hypothesis's time, and FMA and AVX help it too.
+MBTRACK_SIMD_CLONES
 bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, PreparedPrimitive* out) {
   const Intrinsics& k = tile_camera.intrinsics;
   const Eigen::Affine3d cam_from_unit = tile_camera.cam_from_world * primitive.world_from_unit;

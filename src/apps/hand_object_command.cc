@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -138,6 +139,7 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   const std::vector<Camera>& cameras = reader.rig().cameras;
   summary.views = static_cast<int>(cameras.size());
 
+  const auto loop_start = std::chrono::steady_clock::now();
   std::vector<Run> runs;
   for (size_t t = 0; t < types.size(); ++t) {
     Run run;
@@ -150,8 +152,15 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
       start.insert(start.end(), object_start.begin(), object_start.end());
     }
     if (o.init_groundtruth) tracker.SetPose(start);
+    // The next multiframe's PNGs are decoded on another thread while this one is tracked (as a
+    // one-camera folder's are, io/frame_source.h); a read error surfaces at its frame.
+    const auto read_async = [&reader](int i) {
+      return std::async(std::launch::async, [&reader, i] { return reader.Read(i); });
+    };
+    std::future<MultiViewFrame> ahead = read_async(0);
     for (int i = 0; i < n; ++i) {
-      const MultiViewFrame frame = reader.Read(i);
+      const MultiViewFrame frame = ahead.get();
+      if (i + 1 < n) ahead = read_async(i + 1);
       const HandObjectTrackResult r = i == 0 && !o.init_groundtruth ? tracker.Initialize(frame.color, frame.depth_mm)
                                                                     : tracker.Track(frame.color, frame.depth_mm);
       run.cues_seconds += r.cues_ms / 1000;
@@ -195,6 +204,8 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   summary.search_seconds = kept.search_seconds;
   summary.seconds_per_frame = (kept.cues_seconds + kept.search_seconds) / std::max(n, 1);
   WritePoseRecords(o.poses_path, kept.records);
+  summary.end_to_end_seconds_per_frame =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count() / std::max(n, 1);
 
   if (!o.overlay_dir.empty()) {
     // One writer per view; each multiframe read once.

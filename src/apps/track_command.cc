@@ -65,8 +65,11 @@ std::string TrackSequence(const TrackCommand& c, const std::string& input, const
               s.frames_best_pct.at(type));
     }
     const double per_frame = 1000.0 / std::max(s.frames, 1);
-    Appendf(&report, "ms_per_frame_cues: %.1f\nms_per_frame_search: %.1f\nseconds_per_frame: %.3f\n",
-            s.cues_seconds * per_frame, s.search_seconds * per_frame, s.seconds_per_frame);
+    Appendf(&report,
+            "ms_per_frame_cues: %.1f\nms_per_frame_search: %.1f\nend_to_end_seconds_per_frame: %.3f\n"
+            "seconds_per_frame: %.3f\n",
+            s.cues_seconds * per_frame, s.search_seconds * per_frame, s.end_to_end_seconds_per_frame,
+            s.seconds_per_frame);
     if (!overlay.empty()) Appendf(&report, "overlay: %s\n", overlay.c_str());
     return report;
   }

@@ -42,7 +42,9 @@ struct HandObjectTrackSummary {
   double cues_seconds = 0;  // per kept type's run
   double search_seconds = 0;
   double seconds_per_frame = 0;  // tracking (cues + search) of the kept type's run
-  std::string keypoint_fit;      // when the start fitted the hand to keypoints: "mean X mm, max Y mm"
+  /// Wall time of reading, tracking (every type tried) and writing the poses, per frame.
+  double end_to_end_seconds_per_frame = 0;
+  std::string keypoint_fit;  // when the start fitted the hand to keypoints: "mean X mm, max Y mm"
 };
 
 /// Tracks the folder and writes one record per frame. Throws std::invalid_argument /

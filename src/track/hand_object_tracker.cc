@@ -130,7 +130,7 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
   objective_ = std::make_unique<EdgeSkinObjective>(decoder_, &team_, objective, penalty);
   hand_decoder_ = MakeDecoder(hand_, std::nullopt, options_);
   hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, &team_, objective, penalty);
-  reinit_ = ReinitSchedule(options_.reinit_after);
+  loop_ = TrackingLoop<HandObjectTrackResult>(options_.reinit_after);
 }
 
 double HandObjectTracker::Penetration(std::span<const double> params) const {
@@ -148,13 +148,13 @@ void HandObjectTracker::SetPose(std::span<const double> params) {
     throw std::invalid_argument("SetPose: " + std::to_string(params.size()) + " parameters, the model has " +
                                 std::to_string(num_params()));
   }
-  pose_.assign(params.begin(), params.end());
+  std::vector<double> pose(params.begin(), params.end());
   for (int i = 0; i < num_params(); ++i) {
-    if (!std::isfinite(pose_[i]))
+    if (!std::isfinite(pose[i]))
       throw std::invalid_argument("SetPose: parameter " + std::to_string(i) + " is not finite");
-    pose_[i] = std::clamp(pose_[i], bounds_.lower[i], bounds_.upper[i]);
+    pose[i] = std::clamp(pose[i], bounds_.lower[i], bounds_.upper[i]);
   }
-  reinit_.Reset();
+  loop_.SetPose(std::move(pose));
 }
 
 std::vector<double> HandObjectTracker::Spreads() const {
@@ -233,8 +233,9 @@ void HandObjectTracker::CheckImages(const std::vector<Image<Rgb8>>& colour,
   }
 }
 
-void HandObjectTracker::Observe(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm,
-                                const std::vector<Roi>& rois, EdgeSkinObjective* objective) {
+void HandObjectTracker::ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective) {
+  const std::vector<Image<Rgb8>>& colour = *colour_;
+  const std::vector<Image<float>>& depth_mm = *depth_;
   const int views = static_cast<int>(cameras_.size());
   const bool use_depth = options_.cues != HandObjectCues::kColor;
   std::vector<Camera> tile_cameras(views);
@@ -253,9 +254,9 @@ void HandObjectTracker::Observe(const std::vector<Image<Rgb8>>& colour, const st
   objective->SetObservations(std::move(tile_cameras), std::move(tiles));
 }
 
-std::vector<double> HandObjectTracker::Search(EdgeSkinObjective& objective, const Bounds& bounds,
-                                              std::span<const double> center, std::span<const double> spread,
-                                              int generations, int search, double* score) {
+std::vector<double> HandObjectTracker::RunSwarm(EdgeSkinObjective& objective, const Bounds& bounds,
+                                                std::span<const double> center, std::span<const double> spread,
+                                                int generations, int search, double* score) {
   PsoOptions pso;
   pso.particles = options_.particles;
   pso.generations = generations;
@@ -287,46 +288,41 @@ void HandObjectTracker::Finish(HandObjectTrackResult* result) {
   }
 }
 
+void HandObjectTracker::Observe(std::span<const double> pose) {
+  std::vector<Roi> rois(cameras_.size());
+  for (size_t v = 0; v < cameras_.size(); ++v) rois[v] = RoiAround(static_cast<int>(v), pose);
+  ObserveWindows(rois, objective_.get());
+}
+
+HandObjectTrackResult HandObjectTracker::Search(std::span<const double> pose) {
+  HandObjectTrackResult result;
+  result.params =
+      RunSwarm(*objective_, bounds_, pose, Spreads(), options_.generations, kTrackSearch, &result.terms.total);
+  Finish(&result);
+  return result;
+}
+
+std::optional<HandObjectTrackResult> HandObjectTracker::Start() {
+  try {
+    return StartOrThrow();
+  } catch (const std::runtime_error&) {  // the hand's skin in fewer than two views: no start
+    return std::nullopt;
+  }
+}
+
 HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& colour,
                                                const std::vector<Image<float>>& depth_mm) {
-  if (pose_.empty()) throw std::logic_error("HandObjectTracker: SetPose or Initialize before Track");
+  if (!loop_.pose()) throw std::logic_error("HandObjectTracker: SetPose or Initialize before Track");
   CheckImages(colour, depth_mm);
-  HandObjectTrackResult result;
-  auto t0 = Clock::now();
-  std::vector<Roi> rois(cameras_.size());
-  for (size_t v = 0; v < cameras_.size(); ++v) rois[v] = RoiAround(static_cast<int>(v), pose_);
-  Observe(colour, depth_mm, rois, objective_.get());
-  result.cues_ms = MsSince(t0);
-
-  t0 = Clock::now();
-  const std::int64_t before = objective_->evaluations(), before_hand = hand_objective_->evaluations();
-  result.params =
-      Search(*objective_, bounds_, pose_, Spreads(), options_.generations, kTrackSearch, &result.terms.total);
-  result.evaluations = objective_->evaluations() - before;
-  Finish(&result);
-  result.search_ms = MsSince(t0);
-  if (result.lost && reinit_.Due()) {
-    const auto t_start = Clock::now();
-    std::optional<HandObjectTrackResult> fresh;
-    try {
-      fresh = Start(colour, depth_mm);
-    } catch (const std::runtime_error&) {  // the hand's skin in fewer than two views: no start
-    }
-    // The two E come from windows around each solution (Start observes around its own).
-    if (fresh && fresh->terms.total < result.terms.total) {
-      fresh->cues_ms = result.cues_ms;
-      fresh->search_ms += result.search_ms;
-      result = std::move(*fresh);
-      result.reinitialized = true;
-      reinit_.Replaced();
-    } else {
-      result.search_ms += MsSince(t_start);
-      reinit_.Kept();
-    }
-    result.evaluations = objective_->evaluations() - before + hand_objective_->evaluations() - before_hand;
-  }
-  reinit_.Record(!result.lost);
-  pose_ = result.params;
+  colour_ = &colour, depth_ = &depth_mm;
+  const std::int64_t before = objective_->evaluations() + hand_objective_->evaluations();
+  TrackingStep<HandObjectTrackResult> step = loop_.Track(*this);
+  HandObjectTrackResult result = std::move(step.fit);
+  result.reinitialized = step.replaced;
+  result.evaluations = objective_->evaluations() + hand_objective_->evaluations() - before;
+  result.cues_ms = step.observe_ms;
+  result.search_ms = step.search_ms;
+  colour_ = nullptr, depth_ = nullptr;
   ++frame_;
   return result;
 }
@@ -334,18 +330,22 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
 HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8>>& colour,
                                                     const std::vector<Image<float>>& depth_mm) {
   CheckImages(colour, depth_mm);
-  HandObjectTrackResult result = Start(colour, depth_mm);
+  colour_ = &colour, depth_ = &depth_mm;
+  const std::int64_t before = objective_->evaluations() + hand_objective_->evaluations();
+  const auto t0 = Clock::now();
+  HandObjectTrackResult result = StartOrThrow();
+  result.search_ms = MsSince(t0);
   result.reinitialized = true;
-  reinit_.Reset();
-  pose_ = result.params;
+  result.evaluations = objective_->evaluations() + hand_objective_->evaluations() - before;
+  loop_.SetPose(result.params);
+  colour_ = nullptr, depth_ = nullptr;
   ++frame_;
   return result;
 }
 
-HandObjectTrackResult HandObjectTracker::Start(const std::vector<Image<Rgb8>>& colour,
-                                               const std::vector<Image<float>>& depth_mm) {
+HandObjectTrackResult HandObjectTracker::StartOrThrow() {
+  const std::vector<Image<Rgb8>>& colour = *colour_;
   HandObjectTrackResult result;
-  const auto t0 = Clock::now();
   const int views = static_cast<int>(cameras_.size());
   // 1. The hand's skin blob in every view; its centroid's rays meet near the hand.
   SkinDetectorOptions blob = options_.skin;
@@ -387,7 +387,7 @@ HandObjectTrackResult HandObjectTracker::Start(const std::vector<Image<Rgb8>>& c
   for (int v = 0; v < views; ++v) {
     if (!seen[v]) rois[v] = RoiAround(v, HandModel::OpenPalmPose(palm, hand_.side()));
   }
-  Observe(colour, depth_mm, rois, hand_objective_.get());
+  ObserveWindows(rois, hand_objective_.get());
 
   // 2. The hand alone: open hands screened in orientations relative to the first view and to
   // the view most nearly orthogonal to it, the best refined.
@@ -445,17 +445,16 @@ HandObjectTrackResult HandObjectTracker::Start(const std::vector<Image<Rgb8>>& c
       for (int i = kHandParams + 7; i < num_params(); ++i) probe[i] = kObjectSearchRadiusMm;  // the searched space
       rois[v] = RoiAround(v, probe);
     }
-    Observe(colour, depth_mm, rois, objective_.get());
+    ObserveWindows(rois, objective_.get());
     double score = 0;
-    joint = Search(*objective_, bounds, {}, {}, 3 * options_.generations, kObjectSearch, &score);
-    params = Search(*objective_, bounds_, joint, Spreads(), options_.generations, kJointSearch, &score);
+    joint = RunSwarm(*objective_, bounds, {}, {}, 3 * options_.generations, kObjectSearch, &score);
+    params = RunSwarm(*objective_, bounds_, joint, Spreads(), options_.generations, kJointSearch, &score);
   }
   // 4. The final observation around the solution, as Track would have it.
   for (int v = 0; v < views; ++v) rois[v] = RoiAround(v, params);
-  Observe(colour, depth_mm, rois, objective_.get());
+  ObserveWindows(rois, objective_.get());
   result.params = params;
   Finish(&result);
-  result.search_ms = MsSince(t0);
   return result;
 }
 

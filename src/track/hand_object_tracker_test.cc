@@ -105,7 +105,7 @@ TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
              Eigen::Vector3d(s.truth[kHandParams], s.truth[kHandParams + 1], s.truth[kHandParams + 2]))
                 .norm(),
             6.0);
-  EXPECT_EQ(r.evaluations, 32 * 20);
+  EXPECT_EQ(r.evaluations, 32 * 20 + 1);  // the budget, and the solution scored for its terms
   EXPECT_LT(r.terms.skin, 4 * 0.3);
   EXPECT_NEAR(std::hypot(std::hypot(r.params[3], r.params[4]), std::hypot(r.params[5], r.params[6])), 1.0, 1e-12);
 }

@@ -38,6 +38,7 @@
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/observe/skin_model.h"
 #include "mbtrack/track/hand_search.h"
+#include "mbtrack/track/tracking_loop.h"
 
 namespace mbtrack {
 
@@ -105,9 +106,10 @@ struct HandObjectTrackResult {
   double search_ms = 0;  // PSO: rendering, comparison, penalties
 };
 
-/// Tracks a hand (and an object) through multiframes. Not thread-safe; uses `num_threads`
-/// workers internally.
-class HandObjectTracker {
+/// Tracks a hand (and an object) through multiframes: the mode's cues, search, start and
+/// verdict run by the shared TrackingLoop (track/tracking_loop.h). Not thread-safe; uses
+/// `num_threads` workers internally.
+class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
  public:
   /// `object` empty = hand only. Throws std::invalid_argument for invalid options or cameras.
   HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
@@ -121,7 +123,8 @@ class HandObjectTracker {
 
   /// The pose to track from: num_params() values (hand, then object when there is one).
   void SetPose(std::span<const double> params);
-  const std::vector<double>& pose() const { return pose_; }
+  /// Empty before SetPose or Initialize.
+  const std::optional<std::vector<double>>& pose() const { return loop_.pose(); }
   /// Finds the hand (and the object) from this multiframe alone and makes it the pose to track
   /// from: the skin blob of every view triangulated to a palm position; open hands screened in
   /// orientations relative to two roughly orthogonal cameras (hand alone, skin + edges), the
@@ -141,21 +144,30 @@ class HandObjectTracker {
   ViewCues ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm, const Roi& roi) const;
 
  private:
+  // TrackingProblem, over the multiframe in colour_ and depth_.
+  void Observe(std::span<const double> pose) override;
+  HandObjectTrackResult Search(std::span<const double> pose) override;
+  std::optional<HandObjectTrackResult> Start() override;  // empty when fewer than two views show skin
+  void Rescore(HandObjectTrackResult*) override {}        // each E is on windows around its own fit
+  double Objective(const HandObjectTrackResult& fit) const override { return fit.terms.total; }
+  std::span<const double> Params(const HandObjectTrackResult& fit) const override { return fit.params; }
+  bool Good(const HandObjectTrackResult& fit) override { return !fit.lost; }
+
   std::vector<double> Spreads() const;
-  // The automatic start's search on this multiframe (Initialize without making it the pose).
-  HandObjectTrackResult Start(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm);
+  // The automatic start's search on the current multiframe (Initialize without making it the
+  // pose). Throws std::runtime_error when fewer than two views show skin.
+  HandObjectTrackResult StartOrThrow();
   // W of Eq. 1, mm: self-penetration, and with an object's parameters after the hand's, its
   // penetration by the hand (model/penetration.h). Called from the team's threads.
   double Penetration(std::span<const double> params) const;
   void CheckImages(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm) const;
   // Sets `objective`'s observations: view v's cues over rois[v] (window and tile).
-  void Observe(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm,
-               const std::vector<Roi>& rois, EdgeSkinObjective* objective);
+  void ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective);
   // One PSO search (velocities zeroed at the bounds): from `center` perturbed by `spread`, or
   // from a uniform population when `center` is empty; quaternions normalised. `search` numbers
   // the frame's searches for their seeds.
-  std::vector<double> Search(EdgeSkinObjective& objective, const Bounds& bounds, std::span<const double> center,
-                             std::span<const double> spread, int generations, int search, double* score);
+  std::vector<double> RunSwarm(EdgeSkinObjective& objective, const Bounds& bounds, std::span<const double> center,
+                               std::span<const double> spread, int generations, int search, double* score);
   // Terms, keypoints and object of result->params against the current observations.
   void Finish(HandObjectTrackResult* result);
   // The ROI of view v around the projection of `params` (the model's primitives).
@@ -173,9 +185,11 @@ class HandObjectTracker {
   std::shared_ptr<const CompositeDecoder> hand_decoder_;  // the hand alone, for Initialize
   std::unique_ptr<EdgeSkinObjective> hand_objective_;
   Bounds bounds_;
-  std::vector<double> pose_;
+  TrackingLoop<HandObjectTrackResult> loop_;
   std::int64_t frame_ = 0;
-  ReinitSchedule reinit_;
+  // The multiframe being processed (set by Track and Initialize, for the TrackingProblem calls).
+  const std::vector<Image<Rgb8>>* colour_ = nullptr;
+  const std::vector<Image<float>>* depth_ = nullptr;
 };
 
 /// ObjectDecoder parameters (centre, quaternion w x y z, sizes) of a rigid pose and sizes.

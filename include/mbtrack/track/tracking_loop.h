@@ -1,0 +1,132 @@
+// The per-frame loop that the tracking modes share (docs/one_tracker_plan.md).
+//
+// With a pose to track from, every frame is: observe around the previous solution; search from
+// it; judge the fit; when the fit is doubtful and its ReinitSchedule says a comparison is due,
+// start afresh on the same frame, score both on the same observation and keep the lower E;
+// record the verdict. Without a pose, the frame is a start. A mode supplies what differs (its
+// cues, objective, search, start and verdict) as a TrackingProblem; the loop owns the order of
+// the steps, the schedule and the pose.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "mbtrack/track/hand_search.h"
+
+namespace mbtrack {
+
+/// What a mode supplies to TrackingLoop, over the frame it was last given (the mode sets the
+/// frame before it calls the loop). `Fit` is the mode's per-frame solution: its parameters and
+/// whatever the mode measures of them (terms, keypoints, quality).
+template <class Fit>
+class TrackingProblem {
+ public:
+  virtual ~TrackingProblem() = default;
+  /// Observes the frame around `pose`, the previous solution.
+  virtual void Observe(std::span<const double> pose) = 0;
+  /// The frame's search from `pose`, on the observation Observe made.
+  virtual Fit Search(std::span<const double> pose) = 0;
+  /// A start from the frame alone; it observes the frame in its own way and leaves that
+  /// observation current. Empty when the frame cannot give one (no hand found).
+  virtual std::optional<Fit> Start() = 0;
+  /// Scores `tracked` on the current observation (the one the last Start left), so that a
+  /// tracked fit and a fresh start are compared alike; a mode whose E are comparable across
+  /// observations may leave it as it is.
+  virtual void Rescore(Fit* tracked) = 0;
+  virtual double Objective(const Fit& fit) const = 0;
+  virtual std::span<const double> Params(const Fit& fit) const = 0;
+  /// The verdict: false for a doubtful fit. Asked after the search and again after a comparison.
+  virtual bool Good(const Fit& fit) = 0;
+};
+
+/// One frame of TrackingLoop::Track.
+template <class Fit>
+struct TrackingStep {
+  Fit fit;
+  bool good = false;
+  /// The fit is a fresh start that replaced the doubtful tracked one.
+  bool replaced = false;
+  /// A fresh start was compared with the tracked fit and lost to it.
+  bool kept = false;
+  double observe_ms = 0;  // Observe
+  double search_ms = 0;   // everything after it: search, verdicts, any fresh start and rescoring
+};
+
+/// The loop. Holds the pose to track from and the re-initialization schedule.
+template <class Fit>
+class TrackingLoop {
+ public:
+  /// `reinit_after`: doubtful frames in a row before a fresh start is compared (ReinitSchedule).
+  explicit TrackingLoop(int reinit_after = 0) : schedule_(reinit_after) {}
+
+  const std::optional<std::vector<double>>& pose() const { return pose_; }
+  /// The pose to track from; the schedule starts over.
+  void SetPose(std::vector<double> params) {
+    pose_ = std::move(params);
+    schedule_.Reset();
+  }
+  /// Nothing to track from: the next frame needs a start.
+  void Reset() {
+    pose_.reset();
+    schedule_.Reset();
+  }
+  const ReinitSchedule& schedule() const { return schedule_; }
+
+  /// A start on the problem's frame, made the pose to track from (the schedule starts over).
+  /// Empty, and the pose left as it was, when the frame cannot give one.
+  std::optional<Fit> Start(TrackingProblem<Fit>& problem) {
+    std::optional<Fit> fit = problem.Start();
+    if (fit) {
+      const std::span<const double> p = problem.Params(*fit);
+      SetPose(std::vector<double>(p.begin(), p.end()));
+    }
+    return fit;
+  }
+
+  /// One frame from the pose (std::logic_error without one). The fit becomes the next pose.
+  TrackingStep<Fit> Track(TrackingProblem<Fit>& problem) {
+    using Clock = std::chrono::steady_clock;
+    const auto ms_since = [](Clock::time_point t) {
+      return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+    };
+    if (!pose_) throw std::logic_error("TrackingLoop::Track: no pose to track from");
+    const auto t0 = Clock::now();
+    problem.Observe(*pose_);
+    const auto t1 = Clock::now();
+    TrackingStep<Fit> step{problem.Search(*pose_)};
+    step.good = problem.Good(step.fit);
+    if (!step.good && schedule_.Due()) {
+      std::optional<Fit> fresh = problem.Start();
+      if (fresh) {
+        problem.Rescore(&step.fit);
+        if (problem.Objective(*fresh) < problem.Objective(step.fit)) {
+          step.fit = std::move(*fresh);
+          step.replaced = true;
+          schedule_.Replaced();
+        } else {
+          step.kept = true;
+          schedule_.Kept();
+        }
+        step.good = problem.Good(step.fit);
+      } else {
+        schedule_.Kept();  // nothing to compare with: wait longer before the next try
+      }
+    }
+    schedule_.Record(step.good);
+    const std::span<const double> p = problem.Params(step.fit);
+    pose_.emplace(p.begin(), p.end());
+    step.observe_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    step.search_ms = ms_since(t1);
+    return step;
+  }
+
+ private:
+  ReinitSchedule schedule_;
+  std::optional<std::vector<double>> pose_;
+};
+
+}  // namespace mbtrack

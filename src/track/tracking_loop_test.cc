@@ -1,0 +1,122 @@
+#include "mbtrack/track/tracking_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace mbtrack {
+namespace {
+
+struct FakeFit {
+  std::vector<double> params;
+  double objective = 0;
+  bool rescored = false;
+};
+
+// A one-parameter problem: the search returns the pose moved by `step` with E `search_e`, a
+// start returns `start_param` with E `start_e` (none when `can_start` is false). A fit is good
+// when its E is below 1. Every call is logged.
+class FakeProblem : public TrackingProblem<FakeFit> {
+ public:
+  double step = 1, search_e = 0.5, start_e = 0.2, start_param = 100, rescore_e = -1;
+  bool can_start = true;
+  std::string log;
+
+  void Observe(std::span<const double> pose) override {
+    log += 'O';
+    log += std::to_string(static_cast<int>(pose[0]));
+    log += ' ';
+  }
+  FakeFit Search(std::span<const double> pose) override {
+    log += "S ";
+    return {{pose[0] + step}, search_e};
+  }
+  std::optional<FakeFit> Start() override {
+    log += "B ";
+    if (!can_start) return std::nullopt;
+    return FakeFit{{start_param}, start_e};
+  }
+  void Rescore(FakeFit* tracked) override {
+    log += "R ";
+    tracked->rescored = true;
+    if (rescore_e >= 0) tracked->objective = rescore_e;
+  }
+  double Objective(const FakeFit& fit) const override { return fit.objective; }
+  std::span<const double> Params(const FakeFit& fit) const override { return fit.params; }
+  bool Good(const FakeFit& fit) override { return fit.objective < 1; }
+};
+
+TEST(TrackingLoop, TracksFromThePoseAndRejectsTrackingWithoutOne) {
+  FakeProblem p;
+  TrackingLoop<FakeFit> loop(3);
+  EXPECT_THROW(loop.Track(p), std::logic_error);
+  loop.SetPose({10});
+  for (int f = 0; f < 3; ++f) {
+    const TrackingStep<FakeFit> s = loop.Track(p);
+    EXPECT_TRUE(s.good);
+    EXPECT_FALSE(s.replaced || s.kept);
+    EXPECT_EQ(s.fit.params[0], 11 + f);
+  }
+  EXPECT_EQ(p.log, "O10 S O11 S O12 S ");  // a good fit never starts afresh
+  EXPECT_EQ(*loop.pose(), std::vector<double>{13});
+}
+
+TEST(TrackingLoop, ADoubtfulFitIsComparedWhenDueAndTheLowerEKept) {
+  FakeProblem p;
+  p.search_e = 5;  // doubtful every frame
+  TrackingLoop<FakeFit> loop(2);
+  loop.SetPose({0});
+  EXPECT_FALSE(loop.Track(p).replaced);  // the first doubtful frame: not due yet
+  EXPECT_EQ(p.log, "O0 S ");
+  const TrackingStep<FakeFit> s = loop.Track(p);  // the second: compared, the start wins
+  EXPECT_EQ(p.log, "O0 S O1 S B R ");
+  EXPECT_TRUE(s.replaced);
+  EXPECT_TRUE(s.good);
+  EXPECT_EQ(*loop.pose(), std::vector<double>{100});
+  EXPECT_EQ(loop.schedule().doubtful(), 0);  // the good start restarts the count
+}
+
+TEST(TrackingLoop, TheTrackedFitIsKeptWhenItsRescoredEIsLowerAndTheWaitDoubles) {
+  FakeProblem p;
+  p.search_e = 5;
+  p.start_e = 3;
+  p.rescore_e = 2;  // on the start's observation the tracked fit explains the frame better
+  TrackingLoop<FakeFit> loop(1);
+  loop.SetPose({0});
+  std::string due;
+  for (int f = 0; f < 8; ++f) {
+    const TrackingStep<FakeFit> s = loop.Track(p);
+    due += s.kept ? 'K' : '.';
+    EXPECT_FALSE(s.replaced);
+    if (s.kept) {
+      EXPECT_TRUE(s.fit.rescored);
+      EXPECT_EQ(s.fit.objective, 2);
+      EXPECT_EQ(s.fit.params[0], f + 1);  // the tracked fit
+    }
+  }
+  EXPECT_EQ(due, "K.K...K.");  // due after 1 doubtful frame, then after waits of 2 and 4
+}
+
+TEST(TrackingLoop, NoStartCountsAsKeptAndStartLeavesThePoseWhenItFails) {
+  FakeProblem p;
+  p.search_e = 5;
+  p.can_start = false;
+  TrackingLoop<FakeFit> loop(1);
+  EXPECT_FALSE(loop.Start(p).has_value());
+  EXPECT_FALSE(loop.pose().has_value());
+  loop.SetPose({0});
+  const TrackingStep<FakeFit> s = loop.Track(p);
+  EXPECT_FALSE(s.replaced || s.kept);
+  EXPECT_FALSE(s.good);
+  EXPECT_EQ(p.log, "B O0 S B ");        // no Rescore without a start to compare with
+  EXPECT_FALSE(loop.schedule().Due());  // the next try waits longer
+  p.can_start = true;
+  ASSERT_TRUE(loop.Start(p).has_value());
+  EXPECT_EQ(*loop.pose(), std::vector<double>{100});
+  EXPECT_EQ(loop.schedule().doubtful(), 0);
+  loop.Reset();
+  EXPECT_FALSE(loop.pose().has_value());
+}
+
+}  // namespace
+}  // namespace mbtrack

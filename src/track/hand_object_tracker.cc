@@ -15,8 +15,6 @@
 namespace mbtrack {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // Automatic start: a view shows the hand with at least this many skin pixels; the object is
 // looked for within this distance of the palm centre and up to this size.
 constexpr int kMinSkinPixels = 100;
@@ -31,7 +29,6 @@ constexpr int kScreenSearch = 100;
 constexpr int kRefineSearch = 102;
 constexpr int kObjectSearch = 103;
 constexpr int kJointSearch = 104;
-double MsSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 Image<Rgb8> Crop(const Image<Rgb8>& image, int x0, int y0, int w, int h) {
   Image<Rgb8> out(w, h);
@@ -305,7 +302,8 @@ HandObjectTrackResult HandObjectTracker::Search(std::span<const double> pose) {
 std::optional<HandObjectTrackResult> HandObjectTracker::Start() {
   try {
     return StartOrThrow();
-  } catch (const std::runtime_error&) {  // the hand's skin in fewer than two views: no start
+  } catch (const std::runtime_error& e) {  // the hand's skin in fewer than two views: no start
+    start_error_ = e.what();
     return std::nullopt;
   }
 }
@@ -318,7 +316,7 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
   const std::int64_t before = objective_->evaluations() + hand_objective_->evaluations();
   TrackingStep<HandObjectTrackResult> step = loop_.Track(*this);
   HandObjectTrackResult result = std::move(step.fit);
-  result.reinitialized = step.replaced;
+  result.reinitialized = step.started;
   result.evaluations = objective_->evaluations() + hand_objective_->evaluations() - before;
   result.cues_ms = step.observe_ms;
   result.search_ms = step.search_ms;
@@ -332,13 +330,13 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
   CheckImages(colour, depth_mm);
   colour_ = &colour, depth_ = &depth_mm;
   const std::int64_t before = objective_->evaluations() + hand_objective_->evaluations();
-  const auto t0 = Clock::now();
-  HandObjectTrackResult result = StartOrThrow();
-  result.search_ms = MsSince(t0);
+  std::optional<TrackingStep<HandObjectTrackResult>> step = loop_.Start(*this);
+  colour_ = nullptr, depth_ = nullptr;
+  if (!step) throw std::runtime_error(start_error_);
+  HandObjectTrackResult result = std::move(step->fit);
+  result.search_ms = step->search_ms;
   result.reinitialized = true;
   result.evaluations = objective_->evaluations() + hand_objective_->evaluations() - before;
-  loop_.SetPose(result.params);
-  colour_ = nullptr, depth_ = nullptr;
   ++frame_;
   return result;
 }

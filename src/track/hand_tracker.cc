@@ -69,7 +69,7 @@ std::string HandTrackerOptions::Validate() const {
 HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads)
     : camera_(camera), options_(options), team_(num_threads) {
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  reinit_ = ReinitSchedule(options_.reinit_after);
+  loop_ = TrackingLoop<HandFit>(options_.reinit_after);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   camera_.cam_from_world = Eigen::Isometry3d::Identity();  // poses live in the camera frame
   const Side other = model.side() == Side::kRight ? Side::kLeft : Side::kRight;
@@ -105,14 +105,13 @@ void HandTracker::SetPose(std::span<const double> params) {
     if (!std::isfinite(v)) throw std::invalid_argument("SetPose: parameters must be finite");
   }
   NormalizeHandQuaternion(p);
-  Reset();
-  pose_ = p;
+  suspect_checked_ = false;
+  loop_.SetPose(std::vector<double>(p.begin(), p.end()));
 }
 
 void HandTracker::Reset() {
-  pose_.reset();
+  loop_.Reset();
   suspect_checked_ = false;
-  reinit_.Reset();
 }
 
 void HandTracker::SetObservation(const HandSegmentation& seg, const double box[4]) {
@@ -157,7 +156,7 @@ HandTracker::Params HandTracker::Optimize(SideModel& m, std::span<const double> 
   return p;
 }
 
-void HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* result, int* model_index) {
+HandFit HandTracker::Initialize(const HandSegmentation& seg) {
   const Bounds bounds = HandModel::ParamBounds();
   const std::uint64_t seed = SearchSeed(options_.seed, frame_, kStartSearch);
   std::vector<HandStart> starts;
@@ -177,9 +176,11 @@ void HandTracker::Initialize(const HandSegmentation& seg, HandTrackResult* resul
   const HandStart best = RefineHandStarts(
       std::move(starts), [this](int model) -> BatchObjective& { return *models_[model].objective; }, bounds, options_,
       seed, kStartSearch, free_hand);
-  std::copy(best.params.begin(), best.params.end(), result->params.begin());
-  result->objective = best.score;
-  *model_index = best.model;
+  HandFit fit;
+  std::copy(best.params.begin(), best.params.end(), fit.params.begin());
+  fit.objective = best.score;
+  fit.model = best.model;
+  return fit;
 }
 
 void HandTracker::CalibrateSize(HandTrackResult* result) {
@@ -205,80 +206,82 @@ void HandTracker::CalibrateSize(HandTrackResult* result) {
   size_estimate_ = estimate;
 }
 
+void HandTracker::Observe(std::span<const double> pose) {
+  // Zoom on the previous solution (the motion between frames stays inside the margin).
+  std::vector<Primitive> prims(kHandPrimitives);
+  active().decoder->Decode(pose, prims);
+  double box[4];
+  if (!ProjectedBox(prims, camera_, box)) std::copy(seg_.box, seg_.box + 4, box);
+  SetObservation(seg_, box);
+}
+
+HandFit HandTracker::Search(std::span<const double> pose) {
+  HandFit fit;
+  fit.model = active_;
+  fit.params = Optimize(models_[active_], pose, 1.0, options_.generations, kTrackSearch, &fit.objective);
+  return fit;
+}
+
+std::optional<HandFit> HandTracker::Start() {
+  if (!seg_without_prior_) {
+    const Image<std::uint8_t>* skin = frame_image_->skin.empty() ? nullptr : &frame_image_->skin;
+    seg_ = SegmentHand(frame_image_->depth_mm, skin, camera_, {}, options_.segmentation);
+    seg_without_prior_ = true;
+  }
+  if (!seg_.found(options_.segmentation)) return std::nullopt;
+  SetObservation(seg_, seg_.box);
+  return Initialize(seg_);
+}
+
+void HandTracker::Rescore(HandFit* tracked) {
+  std::vector<double> p(tracked->params.begin(), tracked->params.end());
+  models_[tracked->model].objective->Evaluate(p, std::span<double>(&tracked->objective, 1));
+}
+
+bool HandTracker::Judge(HandFit* fit) {
+  fit->quality = Measure(models_[fit->model], fit->params);
+  return JudgeFit(fit->quality, options_.verdict) == FitVerdict::kGood;
+}
+
 HandTrackResult HandTracker::Track(const HandFrame& frame) {
   HandTrackResult result;
   const std::int64_t evaluations_before = Evaluations();
   std::vector<Eigen::Vector3d> previous;
   std::vector<WristPlane> wrists;
-  if (pose_) {
-    previous.emplace_back((*pose_)[0], (*pose_)[1], (*pose_)[2]);
-    wrists.push_back(WristPlaneOf(model(), *pose_));
+  if (const auto& pose = loop_.pose()) {
+    previous.emplace_back((*pose)[0], (*pose)[1], (*pose)[2]);
+    wrists.push_back(WristPlaneOf(model(), *pose));
   }
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const Image<std::uint8_t>* skin = frame.skin.empty() ? nullptr : &frame.skin;
-  const HandSegmentation seg = SegmentHand(frame.depth_mm, skin, camera_, previous, options_.segmentation, wrists);
+  seg_ = SegmentHand(frame.depth_mm, skin, camera_, previous, options_.segmentation, wrists);
+  seg_without_prior_ = previous.empty();
   const auto t1 = Clock::now();
   result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   result.side = model().side();
   ++frame_;
-  if (seg.valid_depth_pixels == 0 || !seg.found(options_.segmentation)) {
-    result.status = seg.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
+  if (seg_.valid_depth_pixels == 0 || !seg_.found(options_.segmentation)) {
+    result.status = seg_.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
     Reset();  // when the hand comes back, start afresh
     return result;
   }
-  bool initialized = false;
-  bool checked = false;  // a fresh start was compared with the tracked pose and lost
-  if (!pose_) {
-    SetObservation(seg, seg.box);
-    Initialize(seg, &result, &active_);
-    initialized = true;
-  } else {
-    // Zoom on the previous solution (the motion between frames stays inside the margin).
-    std::vector<Primitive> prims(kHandPrimitives);
-    active().decoder->Decode(*pose_, prims);
-    double box[4];
-    if (!ProjectedBox(prims, camera_, box)) std::copy(seg.box, seg.box + 4, box);
-    SetObservation(seg, box);
-    result.params = Optimize(models_[active_], *pose_, 1.0, options_.generations, kTrackSearch, &result.objective);
-    result.quality = Measure(active(), result.params);
-    const bool doubtful = JudgeFit(result.quality, options_.verdict) != FitVerdict::kGood;
-    // A fit that stays doubtful while the hand is in view: start again around where it is, and
-    // keep whichever explains the frame better.
-    // A fresh start chooses the hand anew (the tracked pose's own segmentation may be wrong).
-    std::optional<HandSegmentation> fresh_seg;
-    if (doubtful && reinit_.Due()) fresh_seg = SegmentHand(frame.depth_mm, skin, camera_, {}, options_.segmentation);
-    if (fresh_seg && fresh_seg->found(options_.segmentation)) {
-      SetObservation(*fresh_seg, fresh_seg->box);
-      HandTrackResult fresh;
-      int index = active_;
-      Initialize(*fresh_seg, &fresh, &index);
-      // Both scored on the same (whole-region) tile.
-      std::vector<double> tracked(result.params.begin(), result.params.end());
-      double tracked_score = 0;
-      models_[active_].objective->Evaluate(tracked, std::span<double>(&tracked_score, 1));
-      if (fresh.objective < tracked_score) {
-        result.params = fresh.params;
-        result.objective = fresh.objective;
-        active_ = index;
-        initialized = true;
-        reinit_.Replaced();
-      } else {
-        result.objective = tracked_score;  // the tracked pose is still the best explanation
-        checked = true;
-        reinit_.Kept();
-      }
-    }
-  }
-  result.quality = Measure(active(), result.params);
+  frame_image_ = &frame;
+  // A hand was found, so a start always gives a fit.
+  TrackingStep<HandFit> step = loop_.pose() ? loop_.Track(*this) : *loop_.Start(*this);
+  frame_image_ = nullptr;
+  active_ = step.fit.model;
+  result.params = step.fit.params;
+  result.objective = step.fit.objective;
+  result.quality = step.fit.quality;
   const FitVerdict verdict =
       result.objective > options_.lost_objective ? FitVerdict::kBad : JudgeFit(result.quality, options_.verdict);
   // A suspect fit is trusted once a fresh start has failed to explain the frame better.
   if (verdict == FitVerdict::kGood) {
     suspect_checked_ = false;
-  } else if (checked) {
+  } else if (step.kept) {
     suspect_checked_ = true;
-  } else if (initialized || reinit_.doubtful() == 0) {
+  } else if (step.started || step.doubtful_before == 0) {
     suspect_checked_ = false;
   }
   result.verified = verdict == FitVerdict::kGood || (verdict == FitVerdict::kSuspect && suspect_checked_);
@@ -299,10 +302,9 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     Reset();  // nothing to track from: the next frame starts afresh
     return result;
   }
-  pose_ = result.params;
-  reinit_.Record(verdict == FitVerdict::kGood);
+  loop_.ReplacePose(std::vector<double>(result.params.begin(), result.params.end()));  // a calibrated refit
   result.status = !result.verified ? TrackStatus::kLost
-                  : initialized    ? TrackStatus::kInitialized
+                  : step.started   ? TrackStatus::kInitialized
                                    : TrackStatus::kTracked;
   return result;
 }

@@ -42,8 +42,8 @@ class FakeProblem : public TrackingProblem<FakeFit> {
     if (rescore_e >= 0) tracked->objective = rescore_e;
   }
   double Objective(const FakeFit& fit) const override { return fit.objective; }
-  std::span<const double> Params(const FakeFit& fit) const override { return fit.params; }
-  bool Good(const FakeFit& fit) override { return fit.objective < 1; }
+  std::span<const double> ParamsOf(const FakeFit& fit) const override { return fit.params; }
+  bool Judge(FakeFit* fit) override { return fit->objective < 1; }
 };
 
 TEST(TrackingLoop, TracksFromThePoseAndRejectsTrackingWithoutOne) {
@@ -54,7 +54,8 @@ TEST(TrackingLoop, TracksFromThePoseAndRejectsTrackingWithoutOne) {
   for (int f = 0; f < 3; ++f) {
     const TrackingStep<FakeFit> s = loop.Track(p);
     EXPECT_TRUE(s.good);
-    EXPECT_FALSE(s.replaced || s.kept);
+    EXPECT_FALSE(s.started || s.kept);
+    EXPECT_EQ(s.doubtful_before, 0);
     EXPECT_EQ(s.fit.params[0], 11 + f);
   }
   EXPECT_EQ(p.log, "O10 S O11 S O12 S ");  // a good fit never starts afresh
@@ -66,11 +67,12 @@ TEST(TrackingLoop, ADoubtfulFitIsComparedWhenDueAndTheLowerEKept) {
   p.search_e = 5;  // doubtful every frame
   TrackingLoop<FakeFit> loop(2);
   loop.SetPose({0});
-  EXPECT_FALSE(loop.Track(p).replaced);  // the first doubtful frame: not due yet
+  EXPECT_FALSE(loop.Track(p).started);  // the first doubtful frame: not due yet
   EXPECT_EQ(p.log, "O0 S ");
   const TrackingStep<FakeFit> s = loop.Track(p);  // the second: compared, the start wins
   EXPECT_EQ(p.log, "O0 S O1 S B R ");
-  EXPECT_TRUE(s.replaced);
+  EXPECT_EQ(s.doubtful_before, 1);
+  EXPECT_TRUE(s.started);
   EXPECT_TRUE(s.good);
   EXPECT_EQ(*loop.pose(), std::vector<double>{100});
   EXPECT_EQ(loop.schedule().doubtful(), 0);  // the good start restarts the count
@@ -87,7 +89,7 @@ TEST(TrackingLoop, TheTrackedFitIsKeptWhenItsRescoredEIsLowerAndTheWaitDoubles) 
   for (int f = 0; f < 8; ++f) {
     const TrackingStep<FakeFit> s = loop.Track(p);
     due += s.kept ? 'K' : '.';
-    EXPECT_FALSE(s.replaced);
+    EXPECT_FALSE(s.started);
     if (s.kept) {
       EXPECT_TRUE(s.fit.rescored);
       EXPECT_EQ(s.fit.objective, 2);
@@ -97,7 +99,7 @@ TEST(TrackingLoop, TheTrackedFitIsKeptWhenItsRescoredEIsLowerAndTheWaitDoubles) 
   EXPECT_EQ(due, "K.K...K.");  // due after 1 doubtful frame, then after waits of 2 and 4
 }
 
-TEST(TrackingLoop, NoStartCountsAsKeptAndStartLeavesThePoseWhenItFails) {
+TEST(TrackingLoop, NoStartCountsAsKeptAStartIsJudgedAndRecorded) {
   FakeProblem p;
   p.search_e = 5;
   p.can_start = false;
@@ -106,14 +108,21 @@ TEST(TrackingLoop, NoStartCountsAsKeptAndStartLeavesThePoseWhenItFails) {
   EXPECT_FALSE(loop.pose().has_value());
   loop.SetPose({0});
   const TrackingStep<FakeFit> s = loop.Track(p);
-  EXPECT_FALSE(s.replaced || s.kept);
+  EXPECT_FALSE(s.started || s.kept);
   EXPECT_FALSE(s.good);
   EXPECT_EQ(p.log, "B O0 S B ");        // no Rescore without a start to compare with
   EXPECT_FALSE(loop.schedule().Due());  // the next try waits longer
   p.can_start = true;
-  ASSERT_TRUE(loop.Start(p).has_value());
+  p.start_e = 3;  // a doubtful start: recorded as the first doubtful frame of the new schedule
+  const std::optional<TrackingStep<FakeFit>> start = loop.Start(p);
+  ASSERT_TRUE(start.has_value());
+  EXPECT_TRUE(start->started);
+  EXPECT_FALSE(start->good);
   EXPECT_EQ(*loop.pose(), std::vector<double>{100});
-  EXPECT_EQ(loop.schedule().doubtful(), 0);
+  EXPECT_EQ(loop.schedule().doubtful(), 1);
+  loop.ReplacePose({7});
+  EXPECT_EQ(*loop.pose(), std::vector<double>{7});
+  EXPECT_EQ(loop.schedule().doubtful(), 1);
   loop.Reset();
   EXPECT_FALSE(loop.pose().has_value());
 }

@@ -147,11 +147,11 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   // TrackingProblem, over the multiframe in colour_ and depth_.
   void Observe(std::span<const double> pose) override;
   HandObjectTrackResult Search(std::span<const double> pose) override;
-  std::optional<HandObjectTrackResult> Start() override;  // empty when fewer than two views show skin
+  std::optional<HandObjectTrackResult> Start() override;  // empty (start_error_ says why) when no start
   void Rescore(HandObjectTrackResult*) override {}        // each E is on windows around its own fit
   double Objective(const HandObjectTrackResult& fit) const override { return fit.terms.total; }
-  std::span<const double> Params(const HandObjectTrackResult& fit) const override { return fit.params; }
-  bool Good(const HandObjectTrackResult& fit) override { return !fit.lost; }
+  std::span<const double> ParamsOf(const HandObjectTrackResult& fit) const override { return fit.params; }
+  bool Judge(HandObjectTrackResult* fit) override { return !fit->lost; }  // Finish judged it
 
   std::vector<double> Spreads() const;
   // The automatic start's search on the current multiframe (Initialize without making it the
@@ -190,6 +190,7 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   // The multiframe being processed (set by Track and Initialize, for the TrackingProblem calls).
   const std::vector<Image<Rgb8>>* colour_ = nullptr;
   const std::vector<Image<float>>* depth_ = nullptr;
+  std::string start_error_;  // why the last Start gave none
 };
 
 /// ObjectDecoder parameters (centre, quaternion w x y z, sizes) of a rigid pose and sizes.

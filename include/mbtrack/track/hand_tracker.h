@@ -35,6 +35,7 @@
 #include "mbtrack/observe/hand_segmentation.h"
 #include "mbtrack/track/hand_search.h"
 #include "mbtrack/track/hand_size_calibration.h"
+#include "mbtrack/track/tracking_loop.h"
 
 namespace mbtrack {
 
@@ -110,8 +111,19 @@ struct HandTrackResult {
   double search_ms = 0;        // time spent in the PSO searches (rendering + comparison)
 };
 
-/// Tracks one hand through a sequence. Not thread-safe; uses `num_threads` workers internally.
-class HandTracker {
+// The per-frame solution of the one-hand mode: its pose, E, quality and model (one per side
+// with side_auto).
+struct HandFit {
+  std::array<double, kHandParams> params{};
+  double objective = 0;
+  FitQuality quality;
+  int model = 0;
+};
+
+/// Tracks one hand through a sequence: the mode's segmentation, search, start and verdict run
+/// by the shared TrackingLoop (track/tracking_loop.h). Not thread-safe; uses `num_threads`
+/// workers internally.
+class HandTracker : private TrackingProblem<HandFit> {
  public:
   /// Throws std::invalid_argument for invalid options or camera. With options.side_auto the
   /// model's side is only the first guess.
@@ -137,6 +149,17 @@ class HandTracker {
     std::shared_ptr<const HandDecoder> decoder;
     std::unique_ptr<DepthSkinObjective> objective;
   };
+  // TrackingProblem, over the frame in frame_image_ and its segmentation seg_.
+  void Observe(std::span<const double> pose) override;
+  HandFit Search(std::span<const double> pose) override;
+  // A start on the whole hand region, segmented without the previous pose (the tracked pose's
+  // own segmentation may be wrong); empty when no hand is found that way.
+  std::optional<HandFit> Start() override;
+  void Rescore(HandFit* tracked) override;  // on the start's (whole-region) tile
+  double Objective(const HandFit& fit) const override { return fit.objective; }
+  std::span<const double> ParamsOf(const HandFit& fit) const override { return fit.params; }
+  bool Judge(HandFit* fit) override;  // the pixel-count verdict (lost_objective is the mode's)
+
   SideModel MakeSideModel(HandModel model);
   const SideModel& active() const { return models_[active_]; }
   // A tracking search of model m around `center`.
@@ -144,7 +167,7 @@ class HandTracker {
                   double* best_score);
   void SetObservation(const HandSegmentation& seg, const double box[4]);
   // The lowest-E start over orientations (and sides): its pose, E and model index.
-  void Initialize(const HandSegmentation& seg, HandTrackResult* result, int* model_index);
+  HandFit Initialize(const HandSegmentation& seg);
   FitQuality Measure(const SideModel& m, std::span<const double> params) const;
   // calibrate_size: keeps a verified frame; with enough kept, resizes the models and refits
   // the result at the estimated size.
@@ -162,9 +185,11 @@ class HandTracker {
   Camera tile_camera_;
   Image<float> tile_depth_mm_;
   Image<std::uint8_t> tile_skin_;
-  std::optional<Params> pose_;
-  ReinitSchedule reinit_;
-  bool suspect_checked_ = false;  // since the fit became suspect, a fresh start did not beat it
+  TrackingLoop<HandFit> loop_;
+  const HandFrame* frame_image_ = nullptr;  // the frame being tracked
+  HandSegmentation seg_;                    // its segmentation
+  bool seg_without_prior_ = false;          // seg_ was made without the previous pose
+  bool suspect_checked_ = false;            // since the fit became suspect, a fresh start did not beat it
   std::int64_t frame_ = 0;
   std::vector<CalibrationFrame> calibration_frames_;
   int calibration_seen_ = 0;  // verified frames offered to the calibration

@@ -38,22 +38,26 @@ class TrackingProblem {
   /// observations may leave it as it is.
   virtual void Rescore(Fit* tracked) = 0;
   virtual double Objective(const Fit& fit) const = 0;
-  virtual std::span<const double> Params(const Fit& fit) const = 0;
-  /// The verdict: false for a doubtful fit. Asked after the search and again after a comparison.
-  virtual bool Good(const Fit& fit) = 0;
+  virtual std::span<const double> ParamsOf(const Fit& fit) const = 0;
+  /// The verdict on the current observation, false for a doubtful fit; what it measured may be
+  /// kept in the fit. Asked after a search or start, and again after a comparison.
+  virtual bool Judge(Fit* fit) = 0;
 };
 
 /// One frame of TrackingLoop::Track.
+/// One frame of TrackingLoop::Track or Start.
 template <class Fit>
 struct TrackingStep {
   Fit fit;
-  bool good = false;
-  /// The fit is a fresh start that replaced the doubtful tracked one.
-  bool replaced = false;
-  /// A fresh start was compared with the tracked fit and lost to it.
+  bool good = false;  // the verdict, recorded in the schedule
+  /// The fit is a start: Start's, or a fresh one that replaced the doubtful tracked fit.
+  bool started = false;
+  /// A fresh start was compared with the doubtful tracked fit and lost to it.
   bool kept = false;
+  /// Doubtful frames in a row before this one.
+  int doubtful_before = 0;
   double observe_ms = 0;  // Observe
-  double search_ms = 0;   // everything after it: search, verdicts, any fresh start and rescoring
+  double search_ms = 0;   // everything after it: search, verdicts, any start and rescoring
 };
 
 /// The loop. Holds the pose to track from and the re-initialization schedule.
@@ -76,55 +80,68 @@ class TrackingLoop {
   }
   const ReinitSchedule& schedule() const { return schedule_; }
 
-  /// A start on the problem's frame, made the pose to track from (the schedule starts over).
-  /// Empty, and the pose left as it was, when the frame cannot give one.
-  std::optional<Fit> Start(TrackingProblem<Fit>& problem) {
+  /// A mode's refinement of the frame's fit (e.g. refitted at a calibrated size) as the pose to
+  /// track from; the schedule goes on.
+  void ReplacePose(std::vector<double> params) { pose_ = std::move(params); }
+
+  /// A start on the problem's frame: the schedule starts over, the start is judged and its
+  /// verdict recorded, and it becomes the pose to track from. Empty, the pose and the schedule
+  /// left as they were, when the frame cannot give one.
+  std::optional<TrackingStep<Fit>> Start(TrackingProblem<Fit>& problem) {
+    const auto t0 = Clock::now();
     std::optional<Fit> fit = problem.Start();
-    if (fit) {
-      const std::span<const double> p = problem.Params(*fit);
-      SetPose(std::vector<double>(p.begin(), p.end()));
-    }
-    return fit;
+    if (!fit) return std::nullopt;
+    TrackingStep<Fit> step{std::move(*fit)};
+    step.started = true;
+    schedule_.Reset();
+    step.good = problem.Judge(&step.fit);
+    schedule_.Record(step.good);
+    const std::span<const double> p = problem.ParamsOf(step.fit);
+    pose_.emplace(p.begin(), p.end());
+    step.search_ms = MsSince(t0);
+    return step;
   }
 
   /// One frame from the pose (std::logic_error without one). The fit becomes the next pose.
   TrackingStep<Fit> Track(TrackingProblem<Fit>& problem) {
-    using Clock = std::chrono::steady_clock;
-    const auto ms_since = [](Clock::time_point t) {
-      return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-    };
     if (!pose_) throw std::logic_error("TrackingLoop::Track: no pose to track from");
     const auto t0 = Clock::now();
     problem.Observe(*pose_);
     const auto t1 = Clock::now();
     TrackingStep<Fit> step{problem.Search(*pose_)};
-    step.good = problem.Good(step.fit);
+    step.doubtful_before = schedule_.doubtful();
+    step.good = problem.Judge(&step.fit);
     if (!step.good && schedule_.Due()) {
       std::optional<Fit> fresh = problem.Start();
       if (fresh) {
         problem.Rescore(&step.fit);
         if (problem.Objective(*fresh) < problem.Objective(step.fit)) {
           step.fit = std::move(*fresh);
-          step.replaced = true;
+          step.started = true;
           schedule_.Replaced();
         } else {
           step.kept = true;
           schedule_.Kept();
         }
-        step.good = problem.Good(step.fit);
+        step.good = problem.Judge(&step.fit);
       } else {
         schedule_.Kept();  // nothing to compare with: wait longer before the next try
       }
     }
     schedule_.Record(step.good);
-    const std::span<const double> p = problem.Params(step.fit);
+    const std::span<const double> p = problem.ParamsOf(step.fit);
     pose_.emplace(p.begin(), p.end());
     step.observe_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    step.search_ms = ms_since(t1);
+    step.search_ms = MsSince(t1);
     return step;
   }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  static double MsSince(Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  }
+
   ReinitSchedule schedule_;
   std::optional<std::vector<double>> pose_;
 };

@@ -151,6 +151,7 @@ void HandObjectTracker::SetPose(std::span<const double> params) {
       throw std::invalid_argument("SetPose: parameter " + std::to_string(i) + " is not finite");
     pose[i] = std::clamp(pose[i], bounds_.lower[i], bounds_.upper[i]);
   }
+  loop_.Reset();
   loop_.SetPose(std::move(pose));
 }
 
@@ -299,7 +300,7 @@ HandObjectTrackResult HandObjectTracker::Search(std::span<const double> pose) {
   return result;
 }
 
-std::optional<HandObjectTrackResult> HandObjectTracker::Start() {
+std::optional<HandObjectTrackResult> HandObjectTracker::Start(std::span<const double>) {
   try {
     return StartOrThrow();
   } catch (const std::runtime_error& e) {  // the hand's skin in fewer than two views: no start
@@ -330,6 +331,7 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
   CheckImages(colour, depth_mm);
   colour_ = &colour, depth_ = &depth_mm;
   const std::int64_t before = objective_->evaluations() + hand_objective_->evaluations();
+  loop_.Reset();
   std::optional<TrackingStep<HandObjectTrackResult>> step = loop_.Start(*this);
   colour_ = nullptr, depth_ = nullptr;
   if (!step) throw std::runtime_error(start_error_);

@@ -105,7 +105,7 @@ void HandTracker::SetPose(std::span<const double> params) {
     if (!std::isfinite(v)) throw std::invalid_argument("SetPose: parameters must be finite");
   }
   NormalizeHandQuaternion(p);
-  suspect_checked_ = false;
+  Reset();
   loop_.SetPose(std::vector<double>(p.begin(), p.end()));
 }
 
@@ -222,11 +222,10 @@ HandFit HandTracker::Search(std::span<const double> pose) {
   return fit;
 }
 
-std::optional<HandFit> HandTracker::Start() {
-  if (!seg_without_prior_) {
+std::optional<HandFit> HandTracker::Start(std::span<const double> tracked) {
+  if (!tracked.empty()) {  // without a pose, the frame's segmentation had no prior
     const Image<std::uint8_t>* skin = frame_image_->skin.empty() ? nullptr : &frame_image_->skin;
     seg_ = SegmentHand(frame_image_->depth_mm, skin, camera_, {}, options_.segmentation);
-    seg_without_prior_ = true;
   }
   if (!seg_.found(options_.segmentation)) return std::nullopt;
   SetObservation(seg_, seg_.box);
@@ -238,9 +237,9 @@ void HandTracker::Rescore(HandFit* tracked) {
   models_[tracked->model].objective->Evaluate(p, std::span<double>(&tracked->objective, 1));
 }
 
-bool HandTracker::Judge(HandFit* fit) {
+LoopVerdict HandTracker::Judge(HandFit* fit) {
   fit->quality = Measure(models_[fit->model], fit->params);
-  return JudgeFit(fit->quality, options_.verdict) == FitVerdict::kGood;
+  return JudgeFit(fit->quality, options_.verdict) == FitVerdict::kGood ? LoopVerdict::kGood : LoopVerdict::kDoubtful;
 }
 
 HandTrackResult HandTracker::Track(const HandFrame& frame) {
@@ -256,7 +255,6 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
   const auto t0 = Clock::now();
   const Image<std::uint8_t>* skin = frame.skin.empty() ? nullptr : &frame.skin;
   seg_ = SegmentHand(frame.depth_mm, skin, camera_, previous, options_.segmentation, wrists);
-  seg_without_prior_ = previous.empty();
   const auto t1 = Clock::now();
   result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   result.side = model().side();
@@ -302,7 +300,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     Reset();  // nothing to track from: the next frame starts afresh
     return result;
   }
-  loop_.ReplacePose(std::vector<double>(result.params.begin(), result.params.end()));  // a calibrated refit
+  loop_.SetPose(std::vector<double>(result.params.begin(), result.params.end()));  // a calibrated refit
   result.status = !result.verified ? TrackStatus::kLost
                   : step.started   ? TrackStatus::kInitialized
                                    : TrackStatus::kTracked;

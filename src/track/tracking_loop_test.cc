@@ -19,7 +19,7 @@ struct FakeFit {
 class FakeProblem : public TrackingProblem<FakeFit> {
  public:
   double step = 1, search_e = 0.5, start_e = 0.2, start_param = 100, rescore_e = -1;
-  bool can_start = true;
+  bool can_start = true, part_lost = false;
   std::string log;
 
   void Observe(std::span<const double> pose) override {
@@ -31,7 +31,8 @@ class FakeProblem : public TrackingProblem<FakeFit> {
     log += "S ";
     return {{pose[0] + step}, search_e};
   }
-  std::optional<FakeFit> Start() override {
+  std::optional<FakeFit> Start(std::span<const double> tracked) override {
+    if (!tracked.empty()) log += "T ";
     log += "B ";
     if (!can_start) return std::nullopt;
     return FakeFit{{start_param}, start_e};
@@ -43,22 +44,25 @@ class FakeProblem : public TrackingProblem<FakeFit> {
   }
   double Objective(const FakeFit& fit) const override { return fit.objective; }
   std::span<const double> ParamsOf(const FakeFit& fit) const override { return fit.params; }
-  bool Judge(FakeFit* fit) override { return fit->objective < 1; }
+  LoopVerdict Judge(FakeFit* fit) override {
+    log += "J ";
+    return fit->objective < 1 ? LoopVerdict::kGood : part_lost ? LoopVerdict::kPartLost : LoopVerdict::kDoubtful;
+  }
 };
 
 TEST(TrackingLoop, TracksFromThePoseAndRejectsTrackingWithoutOne) {
   FakeProblem p;
   TrackingLoop<FakeFit> loop(3);
   EXPECT_THROW(loop.Track(p), std::logic_error);
-  loop.SetPose({10});
+  loop.SetPose(std::vector<double>{10});
   for (int f = 0; f < 3; ++f) {
     const TrackingStep<FakeFit> s = loop.Track(p);
-    EXPECT_TRUE(s.good);
+    EXPECT_TRUE(s.good());
     EXPECT_FALSE(s.started || s.kept);
     EXPECT_EQ(s.doubtful_before, 0);
     EXPECT_EQ(s.fit.params[0], 11 + f);
   }
-  EXPECT_EQ(p.log, "O10 S O11 S O12 S ");  // a good fit never starts afresh
+  EXPECT_EQ(p.log, "O10 S J O11 S J O12 S J ");  // a good fit never starts afresh
   EXPECT_EQ(*loop.pose(), std::vector<double>{13});
 }
 
@@ -66,14 +70,14 @@ TEST(TrackingLoop, ADoubtfulFitIsComparedWhenDueAndTheLowerEKept) {
   FakeProblem p;
   p.search_e = 5;  // doubtful every frame
   TrackingLoop<FakeFit> loop(2);
-  loop.SetPose({0});
+  loop.SetPose(std::vector<double>{0});
   EXPECT_FALSE(loop.Track(p).started);  // the first doubtful frame: not due yet
-  EXPECT_EQ(p.log, "O0 S ");
+  EXPECT_EQ(p.log, "O0 S J ");
   const TrackingStep<FakeFit> s = loop.Track(p);  // the second: compared, the start wins
-  EXPECT_EQ(p.log, "O0 S O1 S B R ");
+  EXPECT_EQ(p.log, "O0 S J O1 S J T B R J ");     // the start is given the tracked fit, then judged
   EXPECT_EQ(s.doubtful_before, 1);
   EXPECT_TRUE(s.started);
-  EXPECT_TRUE(s.good);
+  EXPECT_TRUE(s.good());
   EXPECT_EQ(*loop.pose(), std::vector<double>{100});
   EXPECT_EQ(loop.schedule().doubtful(), 0);  // the good start restarts the count
 }
@@ -84,7 +88,7 @@ TEST(TrackingLoop, TheTrackedFitIsKeptWhenItsRescoredEIsLowerAndTheWaitDoubles) 
   p.start_e = 3;
   p.rescore_e = 2;  // on the start's observation the tracked fit explains the frame better
   TrackingLoop<FakeFit> loop(1);
-  loop.SetPose({0});
+  loop.SetPose(std::vector<double>{0});
   std::string due;
   for (int f = 0; f < 8; ++f) {
     const TrackingStep<FakeFit> s = loop.Track(p);
@@ -106,25 +110,44 @@ TEST(TrackingLoop, NoStartCountsAsKeptAStartIsJudgedAndRecorded) {
   TrackingLoop<FakeFit> loop(1);
   EXPECT_FALSE(loop.Start(p).has_value());
   EXPECT_FALSE(loop.pose().has_value());
-  loop.SetPose({0});
+  loop.SetPose(std::vector<double>{0});
   const TrackingStep<FakeFit> s = loop.Track(p);
   EXPECT_FALSE(s.started || s.kept);
-  EXPECT_FALSE(s.good);
-  EXPECT_EQ(p.log, "B O0 S B ");        // no Rescore without a start to compare with
+  EXPECT_FALSE(s.good());
+  EXPECT_EQ(p.log, "B O0 S J T B ");    // no Rescore without a start to compare with
   EXPECT_FALSE(loop.schedule().Due());  // the next try waits longer
   p.can_start = true;
-  p.start_e = 3;  // a doubtful start: recorded as the first doubtful frame of the new schedule
+  p.start_e = 3;  // a doubtful start: the schedule goes on, one more doubtful frame
   const std::optional<TrackingStep<FakeFit>> start = loop.Start(p);
   ASSERT_TRUE(start.has_value());
   EXPECT_TRUE(start->started);
-  EXPECT_FALSE(start->good);
+  EXPECT_FALSE(start->good());
+  EXPECT_EQ(start->doubtful_before, 1);
   EXPECT_EQ(*loop.pose(), std::vector<double>{100});
-  EXPECT_EQ(loop.schedule().doubtful(), 1);
-  loop.ReplacePose({7});
+  EXPECT_EQ(loop.schedule().doubtful(), 2);
+  loop.SetPose(std::vector<double>{7});  // a mode's refit: the schedule goes on
   EXPECT_EQ(*loop.pose(), std::vector<double>{7});
-  EXPECT_EQ(loop.schedule().doubtful(), 1);
-  loop.Reset();
+  EXPECT_EQ(loop.schedule().doubtful(), 2);
+  loop.SetPose(std::nullopt);
   EXPECT_FALSE(loop.pose().has_value());
+  EXPECT_EQ(loop.schedule().doubtful(), 2);
+  loop.Reset();
+  EXPECT_EQ(loop.schedule().doubtful(), 0);
+}
+
+TEST(TrackingLoop, APartLostIsDoubtfulButNeverComparedWithAWholeStart) {
+  FakeProblem p;
+  p.search_e = 5;
+  p.part_lost = true;
+  TrackingLoop<FakeFit> loop(1);
+  loop.SetPose(std::vector<double>{0});
+  for (int f = 0; f < 3; ++f) {
+    const TrackingStep<FakeFit> s = loop.Track(p);
+    EXPECT_EQ(s.verdict, LoopVerdict::kPartLost);
+    EXPECT_FALSE(s.good() || s.started || s.kept);
+  }
+  EXPECT_EQ(p.log, "O0 S J O1 S J O2 S J ");
+  EXPECT_EQ(loop.schedule().doubtful(), 3);
 }
 
 }  // namespace

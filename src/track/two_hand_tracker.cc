@@ -80,7 +80,7 @@ TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel r
     : camera_(camera), options_(options), team_(num_threads) {
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  reinit_ = ReinitSchedule(options_.search.reinit_after);
+  loop_ = TrackingLoop<TwoHandFit>(options_.search.reinit_after);
   trend_ = ObjectiveTrend(options_.search.verdict.max_objective_jump);
   if (left.side() != Side::kLeft || right.side() != Side::kRight) {
     throw std::invalid_argument("TwoHandTracker needs a left and a right hand model, in that order");
@@ -130,15 +130,29 @@ void TwoHandTracker::SetPose(std::span<const double> params) {
     NormalizeHandQuaternion(p);
     poses_[h] = p;
   }
+  SyncLoopPose();
 }
 
 void TwoHandTracker::Reset() {
   poses_ = {};
-  reinit_.Reset();
+  loop_.Reset();
   trend_.Reset();
 }
 
-void TwoHandTracker::ResetHand(int hand) { poses_.at(hand).reset(); }
+void TwoHandTracker::ResetHand(int hand) {
+  poses_.at(hand).reset();
+  SyncLoopPose();
+}
+
+void TwoHandTracker::SyncLoopPose() {
+  if (!poses_[0] || !poses_[1]) {
+    loop_.SetPose(std::nullopt);
+    return;
+  }
+  std::vector<double> p(kTwoHandParams);
+  for (int h = 0; h < 2; ++h) std::copy(poses_[h]->begin(), poses_[h]->end(), p.begin() + h * kHandParams);
+  loop_.SetPose(std::move(p));
+}
 
 void TwoHandTracker::SetObservation(const HandSegmentation& seg, const double box[4]) {
   const Roi roi = SquareRoiAround(box[0], box[1], box[2], box[3], options_.search.roi_margin);
@@ -329,9 +343,66 @@ void TwoHandTracker::Verify(const Params& p, TwoHandTrackResult* result) {
   }
 }
 
+void TwoHandTracker::Observe(std::span<const double> pose) {
+  Params previous;
+  std::copy(pose.begin(), pose.end(), previous.begin());
+  double box[4];
+  if (!HandsBox(previous, 0, 2, box)) std::copy(seg_.box, seg_.box + 4, box);
+  SetObservation(seg_, box);
+}
+
+TwoHandFit TwoHandTracker::Search(std::span<const double> pose) {
+  TwoHandFit fit;
+  std::copy(pose.begin(), pose.end(), fit.params.begin());
+  const bool both[2] = {true, true};
+  fit.params = Search(fit.params, decoder_->ParamBounds(), 1.0, options_.search.generations, kTrackSearch, both,
+                      &fit.result.objective);
+  for (int h = 0; h < 2; ++h) {
+    fit.result.hands[h].status = TrackStatus::kTracked;
+    std::copy_n(fit.params.begin() + h * kHandParams, kHandParams, fit.result.hands[h].params.begin());
+  }
+  return fit;
+}
+
+std::optional<TwoHandFit> TwoHandTracker::Start(std::span<const double> tracked) {
+  TwoHandFit fit;
+  if (!tracked.empty()) {
+    // The fresh start keeps the tracked sides: a mirrored pair can explain a frame better than a
+    // fresh start of the right sides (synthetic seed 4, frame 78: E 10.6 against 18.0, the pair
+    // 130 mm off). The sides are decided again when both hands are lost.
+    Params pair;
+    std::copy(tracked.begin(), tracked.end(), pair.begin());
+    InitializeBoth(seg_, &fit.result, &pair, false);  // on the whole region's tile
+  } else if (!poses_[0] && !poses_[1]) {
+    InitializeBoth(seg_, &fit.result);
+  } else {
+    RecoverHand(poses_[0] ? 1 : 0, seg_, &fit.result);
+  }
+  for (int h = 0; h < 2; ++h) {
+    std::copy(fit.result.hands[h].params.begin(), fit.result.hands[h].params.end(),
+              fit.params.begin() + h * kHandParams);
+  }
+  return fit;
+}
+
+void TwoHandTracker::Rescore(TwoHandFit* tracked) {
+  std::vector<double> p(tracked->params.begin(), tracked->params.end());
+  objective_->Evaluate(p, std::span<double>(&tracked->result.objective, 1));
+}
+
+LoopVerdict TwoHandTracker::Judge(TwoHandFit* fit) {
+  Verify(fit->params, &fit->result);
+  if (JudgeFit(fit->result.quality, options_.search.verdict) == FitVerdict::kGood &&
+      !trend_.Jumped(fit->result.objective)) {
+    return LoopVerdict::kGood;
+  }
+  for (const TrackedHand& h : fit->result.hands) {
+    if (h.status == TrackStatus::kLost) return LoopVerdict::kPartLost;  // started again next frame
+  }
+  return LoopVerdict::kDoubtful;
+}
+
 TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
-  TwoHandTrackResult result;
-  for (int h = 0; h < 2; ++h) result.hands[h].side = models_[h].side();
   const std::int64_t evaluations_before = objective_->evaluations();
   std::vector<Eigen::Vector3d> previous;
   std::vector<WristPlane> wrists;
@@ -341,73 +412,34 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
     wrists.push_back(WristPlaneOf(models_[h], *poses_[h]));
   }
   const auto t0 = Clock::now();
-  const HandSegmentation seg = SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin, camera_,
-                                           previous, options_.search.segmentation, wrists);
+  seg_ = SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin, camera_, previous,
+                     options_.search.segmentation, wrists);
   const auto t1 = Clock::now();
-  result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  const double segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   ++frame_;
-  if (seg.valid_depth_pixels == 0 || !seg.found(options_.search.segmentation)) {
-    result.status = seg.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
-    for (TrackedHand& h : result.hands) h.status = result.status;
+  if (seg_.valid_depth_pixels == 0 || !seg_.found(options_.search.segmentation)) {
+    TwoHandTrackResult result;
+    result.segmentation_ms = segmentation_ms;
+    result.status = seg_.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
+    for (int h = 0; h < 2; ++h) {
+      result.hands[h].side = models_[h].side();
+      result.hands[h].status = result.status;
+    }
     Reset();  // when the hands come back, start afresh
     return result;
   }
-  if (!poses_[0] && !poses_[1]) {
-    InitializeBoth(seg, &result);
-  } else if (!poses_[0] || !poses_[1]) {
-    RecoverHand(poses_[0] ? 1 : 0, seg, &result);
-  } else {
-    Params previous_params;
-    for (int h = 0; h < 2; ++h)
-      std::copy(poses_[h]->begin(), poses_[h]->end(), previous_params.begin() + h * kHandParams);
-    const bool both[2] = {true, true};
-    double box[4];
-    if (!HandsBox(previous_params, 0, 2, box)) std::copy(seg.box, seg.box + 4, box);
-    SetObservation(seg, box);
-    const Params p = Search(previous_params, decoder_->ParamBounds(), 1.0, options_.search.generations, kTrackSearch,
-                            both, &result.objective);
-    for (int h = 0; h < 2; ++h) {
-      result.hands[h].status = TrackStatus::kTracked;
-      std::copy_n(p.begin() + h * kHandParams, kHandParams, result.hands[h].params.begin());
-    }
-  }
-  Params best;
-  for (int h = 0; h < 2; ++h)
-    std::copy(result.hands[h].params.begin(), result.hands[h].params.end(), best.begin() + h * kHandParams);
-  Verify(best, &result);
-  // Both hands tracked but the frame stays doubtful (a finger or a hand wrong): compare
-  // with a fresh start of both, and keep the better explanation.
+  const bool tracking = loop_.pose().has_value();
+  TrackingStep<TwoHandFit> step = tracking ? loop_.Track(*this) : *loop_.Start(*this);
+  TwoHandTrackResult result = std::move(step.fit.result);
+  result.segmentation_ms = segmentation_ms;
+  for (int h = 0; h < 2; ++h) result.hands[h].side = models_[h].side();
+  // Both hands tracked by the search (the pair compared with a fresh start, or judged alone
+  // with both verified): a good frame's E joins the trend.
   const bool tracked_both =
-      result.hands[0].status == TrackStatus::kTracked && result.hands[1].status == TrackStatus::kTracked;
-  const bool doubtful =
-      JudgeFit(result.quality, options_.search.verdict) != FitVerdict::kGood || trend_.Jumped(result.objective);
-  if (tracked_both && doubtful && reinit_.Due()) {
-    // The fresh start keeps the tracked sides: a mirrored pair can explain a frame better than a
-    // fresh start of the right sides (synthetic seed 4, frame 78: E 10.6 against 18.0, the pair
-    // 130 mm off). The sides are decided again when both hands are lost.
-    TwoHandTrackResult fresh;
-    InitializeBoth(seg, &fresh, &best, false);  // on the whole region's tile
-    std::vector<double> tracked(best.begin(), best.end());
-    double tracked_score = 0;
-    objective_->Evaluate(tracked, std::span<double>(&tracked_score, 1));
-    if (fresh.objective < tracked_score) {
-      for (int h = 0; h < 2; ++h) {
-        result.hands[h] = fresh.hands[h];
-        result.hands[h].side = models_[h].side();
-        std::copy(fresh.hands[h].params.begin(), fresh.hands[h].params.end(), best.begin() + h * kHandParams);
-      }
-      result.objective = fresh.objective;
-      reinit_.Replaced();
-    } else {
-      result.objective = tracked_score;
-      reinit_.Kept();
-    }
-    Verify(best, &result);
-  }
-  const bool good =
-      JudgeFit(result.quality, options_.search.verdict) == FitVerdict::kGood && !trend_.Jumped(result.objective);
-  reinit_.Record(good);
-  if (good && tracked_both) trend_.RecordGood(result.objective);
+      tracking &&
+      (step.started || step.kept ||
+       (result.hands[0].status == TrackStatus::kTracked && result.hands[1].status == TrackStatus::kTracked));
+  if (step.good() && tracked_both) trend_.RecordGood(result.objective);
   result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   result.evaluations = objective_->evaluations() - evaluations_before;
   const bool fit_failed = result.objective > options_.search.lost_objective;
@@ -427,6 +459,7 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
       poses_[h] = out.params;
     }
   }
+  SyncLoopPose();
   result.status = any_lost ? TrackStatus::kLost : any_initialized ? TrackStatus::kInitialized : TrackStatus::kTracked;
   return result;
 }

@@ -147,11 +147,14 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   // TrackingProblem, over the multiframe in colour_ and depth_.
   void Observe(std::span<const double> pose) override;
   HandObjectTrackResult Search(std::span<const double> pose) override;
-  std::optional<HandObjectTrackResult> Start() override;  // empty (start_error_ says why) when no start
-  void Rescore(HandObjectTrackResult*) override {}        // each E is on windows around its own fit
+  std::optional<HandObjectTrackResult> Start(
+      std::span<const double> tracked) override;    // empty (start_error_ says why) when no start
+  void Rescore(HandObjectTrackResult*) override {}  // each E is on windows around its own fit
   double Objective(const HandObjectTrackResult& fit) const override { return fit.terms.total; }
   std::span<const double> ParamsOf(const HandObjectTrackResult& fit) const override { return fit.params; }
-  bool Judge(HandObjectTrackResult* fit) override { return !fit->lost; }  // Finish judged it
+  LoopVerdict Judge(HandObjectTrackResult* fit) override {  // Finish judged it
+    return fit->lost ? LoopVerdict::kDoubtful : LoopVerdict::kGood;
+  }
 
   std::vector<double> Spreads() const;
   // The automatic start's search on the current multiframe (Initialize without making it the

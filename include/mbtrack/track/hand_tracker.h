@@ -152,13 +152,14 @@ class HandTracker : private TrackingProblem<HandFit> {
   // TrackingProblem, over the frame in frame_image_ and its segmentation seg_.
   void Observe(std::span<const double> pose) override;
   HandFit Search(std::span<const double> pose) override;
-  // A start on the whole hand region, segmented without the previous pose (the tracked pose's
-  // own segmentation may be wrong); empty when no hand is found that way.
-  std::optional<HandFit> Start() override;
+  // A start on the whole hand region; compared with a tracked fit, on a segmentation made
+  // afresh without the previous pose (the tracked pose's own may be wrong), and empty when no
+  // hand is found that way.
+  std::optional<HandFit> Start(std::span<const double> tracked) override;
   void Rescore(HandFit* tracked) override;  // on the start's (whole-region) tile
   double Objective(const HandFit& fit) const override { return fit.objective; }
   std::span<const double> ParamsOf(const HandFit& fit) const override { return fit.params; }
-  bool Judge(HandFit* fit) override;  // the pixel-count verdict (lost_objective is the mode's)
+  LoopVerdict Judge(HandFit* fit) override;  // the pixel-count verdict (lost_objective is the mode's)
 
   SideModel MakeSideModel(HandModel model);
   const SideModel& active() const { return models_[active_]; }
@@ -188,7 +189,6 @@ class HandTracker : private TrackingProblem<HandFit> {
   TrackingLoop<HandFit> loop_;
   const HandFrame* frame_image_ = nullptr;  // the frame being tracked
   HandSegmentation seg_;                    // its segmentation
-  bool seg_without_prior_ = false;          // seg_ was made without the previous pose
   bool suspect_checked_ = false;            // since the fit became suspect, a fresh start did not beat it
   std::int64_t frame_ = 0;
   std::vector<CalibrationFrame> calibration_frames_;

@@ -33,6 +33,7 @@
 #include "mbtrack/objective/fit_quality.h"
 #include "mbtrack/track/hand_search.h"
 #include "mbtrack/track/hand_tracker.h"
+#include "mbtrack/track/tracking_loop.h"
 
 namespace mbtrack {
 
@@ -93,9 +94,18 @@ struct TwoHandTrackResult {
   double search_ms = 0;
 };
 
-/// Tracks a left and a right hand through a sequence. Not thread-safe; uses `num_threads`
-/// workers internally. Results depend only on the seed, not the thread count.
-class TwoHandTracker {
+// The per-frame solution of the two-hand mode: both hands' parameters (left, right) and the
+// per-hand result.
+struct TwoHandFit {
+  std::array<double, kTwoHandParams> params{};
+  TwoHandTrackResult result;
+};
+
+/// Tracks a left and a right hand through a sequence: the mode's segmentation, search, starts
+/// (both hands, or a lost one with the other held) and verdict run by the shared TrackingLoop
+/// (track/tracking_loop.h). Not thread-safe; uses `num_threads` workers internally. Results
+/// depend only on the seed, not the thread count.
+class TwoHandTracker : private TrackingProblem<TwoHandFit> {
  public:
   /// `left` and `right` must be models of those sides. Throws std::invalid_argument for invalid
   /// options, camera or sides.
@@ -118,6 +128,19 @@ class TwoHandTracker {
 
  private:
   using Params = std::array<double, kTwoHandParams>;
+  // TrackingProblem, over the frame's segmentation seg_.
+  void Observe(std::span<const double> pose) override;
+  TwoHandFit Search(std::span<const double> pose) override;
+  // Compared with a tracked pair: both hands, the tracked sides kept. Without a pose: both
+  // hands, or the one without a pose (the other held). Always gives a fit.
+  std::optional<TwoHandFit> Start(std::span<const double> tracked) override;
+  void Rescore(TwoHandFit* tracked) override;  // on the start's (whole-region) tile
+  double Objective(const TwoHandFit& fit) const override { return fit.result.objective; }
+  std::span<const double> ParamsOf(const TwoHandFit& fit) const override { return fit.params; }
+  // Per-hand pixel counts (a hand that fails them is lost) and the E trend.
+  LoopVerdict Judge(TwoHandFit* fit) override;
+  // The loop tracks from the pair only while both hands have a pose.
+  void SyncLoopPose();
   Params Search(const Params& center, const Bounds& bounds, double spread_scale, int generations, int search,
                 std::span<const bool> free_hands, double* score);
   void SetObservation(const HandSegmentation& seg, const double box[4]);
@@ -144,9 +167,10 @@ class TwoHandTracker {
   Camera tile_camera_;
   Image<float> tile_depth_mm_;
   Image<std::uint8_t> tile_skin_;
-  std::array<std::optional<std::array<double, kHandParams>>, 2> poses_;
-  ReinitSchedule reinit_;  // fresh starts of both hands compared with a doubtful frame
-  ObjectiveTrend trend_;   // E of the recent good frames
+  std::array<std::optional<std::array<double, kHandParams>>, 2> poses_;  // per hand
+  TrackingLoop<TwoHandFit> loop_;                                        // its pose: both hands', while both have one
+  HandSegmentation seg_;                                                 // the frame's
+  ObjectiveTrend trend_;                                                 // E of the recent good frames
   std::int64_t frame_ = 0;
 };
 

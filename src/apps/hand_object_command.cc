@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <future>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -14,6 +13,7 @@
 #include "mbtrack/io/json_io.h"
 #include "mbtrack/io/multiview.h"
 #include "mbtrack/io/overlay.h"
+#include "mbtrack/io/read_ahead.h"
 #include "mbtrack/io/skin_model_io.h"
 #include "mbtrack/model/keypoint_fit.h"
 #include "mbtrack/synth/hand_object_synth.h"
@@ -152,15 +152,11 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
       start.insert(start.end(), object_start.begin(), object_start.end());
     }
     if (o.init_groundtruth) tracker.SetPose(start);
-    // The next multiframe's PNGs are decoded on another thread while this one is tracked (as a
-    // one-camera folder's are, io/frame_source.h); a read error surfaces at its frame.
-    const auto read_async = [&reader](int i) {
-      return std::async(std::launch::async, [&reader, i] { return reader.Read(i); });
-    };
-    std::future<MultiViewFrame> ahead = read_async(0);
+    // The next multiframe's PNGs are decoded on another thread while this one is tracked
+    // (io/read_ahead.h); a read error surfaces at its frame.
+    ReadAhead<MultiViewFrame> frames(n, [&reader](int i) { return reader.Read(i); });
     for (int i = 0; i < n; ++i) {
-      const MultiViewFrame frame = ahead.get();
-      if (i + 1 < n) ahead = read_async(i + 1);
+      const MultiViewFrame frame = frames.Next();
       const HandObjectTrackResult r = i == 0 && !o.init_groundtruth ? tracker.Initialize(frame.color, frame.depth_mm)
                                                                     : tracker.Track(frame.color, frame.depth_mm);
       run.cues_seconds += r.cues_ms / 1000;

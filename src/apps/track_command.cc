@@ -145,9 +145,9 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   FrameSourceOptions source_options;
   source_options.end_live_on_interrupt = true;
   source_options.prepare = [fo](SequenceFrame& frame) {
-    const auto t0 = Clock::now();
-    frame.skin = FrameSkinMap(fo, frame.rgb, frame.depth_mm.width(), frame.depth_mm.height());
-    frame.skin_ms = 1000 * Seconds(t0, Clock::now());
+    TimedSkinMap skin = FrameSkinMap(fo, frame.rgb, frame.depth_mm.width(), frame.depth_mm.height());
+    frame.skin = std::move(skin.mask);
+    frame.skin_ms = skin.ms;
   };
   const std::unique_ptr<FrameSource> source =
       OpenFrameSource(o.input_dir, ParseSequenceFormat(o.format), source_options);

@@ -2,32 +2,34 @@
 
 #include <cctype>
 #include <filesystem>
-#include <future>
 
 #include "mbtrack/io/openni_source.h"
+#include "mbtrack/io/read_ahead.h"
 
 namespace mbtrack {
 namespace {
 
 // A sequence folder read frame after frame; a frame whose files cannot be read is reported as
 // UnreadableFrameError with SequenceReader::Read's message, and the next call goes on. The next
-// frame is decoded on another thread while the caller works on this one (PNG decoding is a
-// third of a frame's time otherwise): SequenceReader::Read is const and thread-safe, and the
-// frames come out in order, the same as without it.
+// frame is decoded (and prepared) on another thread while the caller works on this one
+// (io/read_ahead.h): SequenceReader::Read is const and thread-safe, and the frames come out in
+// order, the same as without it.
 class FolderSource : public FrameSource {
  public:
   FolderSource(SequenceReader reader, std::function<void(SequenceFrame&)> prepare)
-      : reader_(std::move(reader)), prepare_(std::move(prepare)) {}
+      : reader_(std::move(reader)), prepare_(std::move(prepare)), frames_(reader_.num_frames(), [this](int i) {
+          SequenceFrame frame = reader_.Read(i);
+          if (prepare_) prepare_(frame);
+          return frame;
+        }) {}
   const Camera& camera() const override { return reader_.camera(); }
   int num_frames() const override { return reader_.num_frames(); }
   std::string groundtruth_path() const override { return reader_.groundtruth_path(); }
   bool Next(SequenceFrame* frame) override {
-    if (next_ >= reader_.num_frames()) return false;
-    const int i = next_++;
-    std::future<SequenceFrame> current = ahead_.valid() ? std::move(ahead_) : ReadAsync(i);
-    if (next_ < reader_.num_frames()) ahead_ = ReadAsync(next_);
+    if (frames_.done()) return false;
+    const int i = frames_.next_index();
     try {
-      *frame = current.get();
+      *frame = frames_.Next();
     } catch (const std::runtime_error& e) {
       throw UnreadableFrameError(reader_.first_index() + i, e.what());
     }
@@ -35,18 +37,9 @@ class FolderSource : public FrameSource {
   }
 
  private:
-  std::future<SequenceFrame> ReadAsync(int i) const {
-    return std::async(std::launch::async, [this, i] {
-      SequenceFrame frame = reader_.Read(i);
-      if (prepare_) prepare_(frame);
-      return frame;
-    });
-  }
-
   SequenceReader reader_;
   std::function<void(SequenceFrame&)> prepare_;
-  int next_ = 0;
-  std::future<SequenceFrame> ahead_;  // frame next_, being decoded; destroyed (waited for) first
+  ReadAhead<SequenceFrame> frames_;  // last: destroyed (its read waited for) before the reader
 };
 
 // "name:" at the start, as in a URI (RFC 3986: a letter, then letters, digits, + - .); the

@@ -168,9 +168,11 @@ std::vector<LabelInfo> FrameTracker::Labels() const { return hands_->Labels(); }
 
 std::optional<HandSize> FrameTracker::HandSizeEstimate() const { return hands_->HandSizeEstimate(); }
 
-Image<std::uint8_t> FrameSkinMap(const FrameTrackerOptions& options, const Image<Rgb8>& rgb, int width, int height) {
+TimedSkinMap FrameSkinMap(const FrameTrackerOptions& options, const Image<Rgb8>& rgb, int width, int height) {
   // Colour gives the skin map o_s; without it (or with depth_only) depth alone segments.
   if (rgb.empty() || options.depth_only) return {};
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   if (rgb.width() != width || rgb.height() != height) {
     throw std::invalid_argument("the colour image is " + std::to_string(rgb.width()) + "x" +
                                 std::to_string(rgb.height()) + ", the depth image " + std::to_string(width) + "x" +
@@ -180,15 +182,14 @@ Image<std::uint8_t> FrameSkinMap(const FrameTrackerOptions& options, const Image
   SkinDetectorOptions raw = options.skin;
   raw.keep_largest_blob = false;
   raw.dilation_radius_px = 0;
-  return DetectSkin(options.skin_model, rgb, raw);
+  TimedSkinMap skin{DetectSkin(options.skin_model, rgb, raw)};
+  skin.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  return skin;
 }
 
 FrameOutcome FrameTracker::Track(int frame_index, Image<float> depth_mm, const Image<Rgb8>& rgb) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  Image<std::uint8_t> skin = FrameSkinMap(options_, rgb, depth_mm.width(), depth_mm.height());
-  const double skin_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  return Track(frame_index, std::move(depth_mm), std::move(skin), skin_ms);
+  TimedSkinMap skin = FrameSkinMap(options_, rgb, depth_mm.width(), depth_mm.height());
+  return Track(frame_index, std::move(depth_mm), std::move(skin.mask), skin.ms);
 }
 
 FrameOutcome FrameTracker::Track(int frame_index, Image<float> depth_mm, Image<std::uint8_t> skin, double skin_ms) {

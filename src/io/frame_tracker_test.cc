@@ -82,7 +82,9 @@ TEST(FrameTracker, ASkinMapComputedAheadTracksLikeTheColourFrame) {
   Image<float> depth_mm;
   Image<Rgb8> rgb;
   SkinDiscFrame(&depth_mm, &rgb);
-  const Image<std::uint8_t> skin = FrameSkinMap(o, rgb, 160, 120);
+  const TimedSkinMap timed = FrameSkinMap(o, rgb, 160, 120);
+  const Image<std::uint8_t>& skin = timed.mask;
+  EXPECT_GE(timed.ms, 0);
   SkinDetectorOptions raw = o.skin;
   raw.keep_largest_blob = false;
   raw.dilation_radius_px = 0;
@@ -94,7 +96,7 @@ TEST(FrameTracker, ASkinMapComputedAheadTracksLikeTheColourFrame) {
   FrameTracker from_colour(SmallCamera(), o), from_skin(SmallCamera(), o);
   for (int frame = 0; frame < 2; ++frame) {
     const FrameOutcome a = from_colour.Track(frame, depth_mm, rgb);
-    const FrameOutcome b = from_skin.Track(frame, depth_mm, FrameSkinMap(o, rgb, 160, 120), 1.5);
+    const FrameOutcome b = from_skin.Track(frame, depth_mm, FrameSkinMap(o, rgb, 160, 120).mask, 1.5);
     EXPECT_EQ(a.record.status, b.record.status);
     EXPECT_EQ(a.objective, b.objective);
     ASSERT_EQ(a.record.hands.size(), b.record.hands.size());
@@ -103,10 +105,10 @@ TEST(FrameTracker, ASkinMapComputedAheadTracksLikeTheColourFrame) {
   }
   // Without colour, or with depth only, there is no skin map; a colour image of another size is
   // an error naming both sizes.
-  EXPECT_TRUE(FrameSkinMap(o, Image<Rgb8>(), 160, 120).empty());
+  EXPECT_TRUE(FrameSkinMap(o, Image<Rgb8>(), 160, 120).mask.empty());
   FrameTrackerOptions depth_only = o;
   depth_only.depth_only = true;
-  EXPECT_TRUE(FrameSkinMap(depth_only, rgb, 160, 120).empty());
+  EXPECT_TRUE(FrameSkinMap(depth_only, rgb, 160, 120).mask.empty());
   EXPECT_THROW(FrameSkinMap(o, rgb, 320, 240), std::invalid_argument);
   EXPECT_THROW(from_skin.Track(2, depth_mm, Image<std::uint8_t>(80, 60, 0), 0), std::invalid_argument);
 }

@@ -51,7 +51,11 @@ struct FrameTrackerOptions {
 /// the previous frame is tracked (io/frame_source.h, FrameSourceOptions::prepare). Thread-safe.
 /// Throws std::invalid_argument when the colour image's size differs from the depth image's
 /// (`width` x `height`).
-Image<std::uint8_t> FrameSkinMap(const FrameTrackerOptions& options, const Image<Rgb8>& rgb, int width, int height);
+struct TimedSkinMap {
+  Image<std::uint8_t> mask;
+  double ms = 0;  // the time it took
+};
+TimedSkinMap FrameSkinMap(const FrameTrackerOptions& options, const Image<Rgb8>& rgb, int width, int height);
 
 /// One frame's outcome.
 struct FrameOutcome {

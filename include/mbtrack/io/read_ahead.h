@@ -1,0 +1,51 @@
+// Reading item i + 1 on another thread while the caller works on item i: PNG decoding is a
+// third of a tracked frame's time otherwise. Used by the one-camera folder source
+// (io/frame_source.cc) and the multi-view track command.
+#pragma once
+
+#include <functional>
+#include <future>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace mbtrack {
+
+/// Items 0 .. count - 1 of `read`, in order, each read on a worker thread one step ahead of the
+/// caller. `read` must be safe to run beside the caller's work (e.g. a const, thread-safe
+/// reader). A read's exception is rethrown by the Next() that returns its item; the next call
+/// goes on with the item after it.
+template <class T>
+class ReadAhead {
+ public:
+  ReadAhead(int count, std::function<T(int)> read) : read_(std::move(read)), count_(count) {}
+  ReadAhead(const ReadAhead&) = delete;
+  ReadAhead& operator=(const ReadAhead&) = delete;
+
+  int count() const { return count_; }
+  /// The index of the item the next Next() returns; count() when all were returned.
+  int next_index() const { return next_; }
+  bool done() const { return next_ >= count_; }
+
+  /// Item next_index() (waiting for its read), after starting the read of the one after.
+  /// std::out_of_range when done().
+  T Next() {
+    if (done()) throw std::out_of_range("ReadAhead: all " + std::to_string(count_) + " items were read");
+    const int i = next_++;
+    std::future<T> current = ahead_.valid() ? std::move(ahead_) : Start(i);
+    if (next_ < count_) ahead_ = Start(next_);
+    return current.get();
+  }
+
+ private:
+  std::future<T> Start(int i) {
+    return std::async(std::launch::async, [this, i] { return read_(i); });
+  }
+
+  std::function<T(int)> read_;
+  int count_;
+  int next_ = 0;
+  std::future<T> ahead_;  // item next_, being read; destroyed (waited for) before read_
+};
+
+}  // namespace mbtrack

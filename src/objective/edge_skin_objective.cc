@@ -195,7 +195,7 @@ void EdgeSkinObjective::EvaluateTerms(std::span<const double> params, std::span<
       t = {};
       for (int v = 0; v < views; ++v) {
         const EdgeSkinSums& s = sums_[static_cast<size_t>(i) * views + v];
-        t.skin += 1.0 - 2.0 * s.skin_and / (s.skin_and + s.skin_or + eps);
+        t.skin += SkinTerm(s, eps);
         t.edge += static_cast<double>(s.edge_distance) / kEdgeDistanceSteps / (s.rendered_edges + eps);
         if (observations_[v].depth.width > 0)
           t.depth += DepthTerm(depth_sums_[static_cast<size_t>(i) * views + v], eps);

@@ -240,10 +240,11 @@ void BindHandObject(py::module_& m) {
           [](const PyHandObjectResult& r) {
             const EdgeSkinTerms& e = r.result.terms;
             return py::dict("skin"_a = e.skin, "edge"_a = e.edge, "depth"_a = e.depth, "penalty"_a = e.penalty,
-                            "total"_a = e.total);
+                            "total"_a = e.total, "skin_per_view"_a = r.result.view_skin);
           },
           "The terms of E, summed over the views: skin, edge (reference pixels), depth (mm, depth cues), "
-          "the penetration W (mm, before its weight) and the total.")
+          "the penetration W (mm, before its weight) and the total; skin_per_view: the skin term of each "
+          "view (0 = model and skin coincide, 1 = no overlap).")
       .def_property_readonly("cues_ms", [](const PyHandObjectResult& r) { return r.result.cues_ms; })
       .def_property_readonly("search_ms", [](const PyHandObjectResult& r) { return r.result.search_ms; })
       .def(

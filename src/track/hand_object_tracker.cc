@@ -279,6 +279,9 @@ std::vector<double> HandObjectTracker::RunSwarm(EdgeSkinObjective& objective, co
 
 void HandObjectTracker::Finish(HandObjectTrackResult* result) {
   objective_->EvaluateTerms(result->params, std::span<EdgeSkinTerms>(&result->terms, 1));
+  result->view_skin.clear();
+  for (const EdgeSkinSums& s : objective_->last_sums())
+    result->view_skin.push_back(SkinTerm(s, options_.objective.epsilon));
   result->lost = result->terms.skin / static_cast<double>(cameras_.size()) > options_.lost_skin_term;
   result->keypoints_mm = hand_.Keypoints(std::span<const double>(result->params).first(kHandParams));
   if (object_) {

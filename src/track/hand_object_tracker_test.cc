@@ -107,6 +107,14 @@ TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
             6.0);
   EXPECT_EQ(r.evaluations, 32 * 20 + 1);  // the budget, and the solution scored for its terms
   EXPECT_LT(r.terms.skin, 4 * 0.3);
+  ASSERT_EQ(r.view_skin.size(), 4u);  // one per view, summing to the skin term
+  double sum = 0;
+  for (double v : r.view_skin) {
+    EXPECT_GE(v, 0);
+    EXPECT_LE(v, 1);
+    sum += v;
+  }
+  EXPECT_DOUBLE_EQ(sum, r.terms.skin);
   EXPECT_NEAR(std::hypot(std::hypot(r.params[3], r.params[4]), std::hypot(r.params[5], r.params[6])), 1.0, 1e-12);
 }
 

@@ -63,6 +63,9 @@ def test_python_loop_matches_cli(mbtrack_cli, multiview, tmp_path):
         np.testing.assert_allclose(r.object["world_from_object"], rec["objects"][0]["world_from_object"], atol=1e-6)
         assert r.object["type"] == "cuboid" and r.params.shape == (37,)
         assert r.terms["total"] == pytest.approx(r.objective)
+        per_view = r.terms["skin_per_view"]
+        assert len(per_view) == len(seq.cameras) and all(0 <= s <= 1 for s in per_view)
+        assert sum(per_view) == pytest.approx(r.terms["skin"])
         rec.pop("ms")
         assert json.loads(r.to_json()) == rec  # the same poses.jsonl line, timing aside
     truth = np.array(ground_truth(seq)[-1]["hands"][0]["keypoints_mm"])

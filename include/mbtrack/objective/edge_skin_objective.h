@@ -68,6 +68,12 @@ struct EdgeSkinSums {
   std::int64_t edge_distance = 0;   // sum(o_d . r_e), 1/kEdgeDistanceSteps reference pixels
 };
 
+/// One view's skin term of Eq. 2: 1 - 2 |o_s AND r_s| / (|o_s AND r_s| + |o_s OR r_s| + eps), 0 when
+/// model and observed skin coincide, 1 when they do not overlap.
+inline double SkinTerm(const EdgeSkinSums& s, double epsilon) {
+  return 1.0 - 2.0 * s.skin_and / (s.skin_and + s.skin_or + epsilon);
+}
+
 /// Compares a rendered tile with an observation tile of the same size.
 EdgeSkinSums CompareEdgeSkinTile(const TileView& rendered, const EdgeSkinObservationTile& observed,
                                  float depth_edge_mm);

@@ -97,8 +97,9 @@ struct HandObjectTrackResult {
   std::vector<double> params;                                // hand (27) then object (7 + sizes), world frame
   std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // world frame
   std::optional<ObjectGeometry> object;
-  EdgeSkinTerms terms;  // of the solution
-  bool lost = false;    // the verdict (lost_skin_term): not to be trusted
+  EdgeSkinTerms terms;            // of the solution
+  std::vector<double> view_skin;  // its skin term in each view (terms.skin is their sum)
+  bool lost = false;              // the verdict (lost_skin_term): not to be trusted
   /// The pose comes from the automatic start: Initialize, or a lost fit re-initialized.
   bool reinitialized = false;
   std::int64_t evaluations = 0;

@@ -40,6 +40,11 @@ kp="$("$MBTRACK" eval --poses "$tmp/ho_far.jsonl" --groundtruth "$ho/groundtruth
 if grep -qx "reinitialized: 1" <<<"$out" && head -1 "$tmp/ho_far.jsonl" | grep -q '"status":"reinitialized"' &&
    awk -v k="$kp" 'BEGIN {exit !(k != "" && k < 20)}'; then
   echo "ok   ho_reinit_lost ($kp mm)"; else echo "FAIL ho_reinit_lost ($kp mm): $out"; fail=1; fi
+# Without re-initialization the wrong fit stays on the wrong spot: the verdict calls every frame
+# lost (the skin term threshold of 0.5 before session 9 passed frames 1-5).
+out="$("$MBTRACK" track --input "$far" --out "$tmp/ho_far0.jsonl" --init groundtruth --reinit-after 0 "${ho_fast[@]}" 2>&1)"
+if grep -qx "lost: 6" <<<"$out" && grep -qx "reinitialized: 0" <<<"$out"; then
+  echo "ok   ho_lost_verdict"; else echo "FAIL ho_lost_verdict: $out"; fail=1; fi
 expect_fail ho_init_bad "auto or groundtruth" "$MBTRACK" track --input "$ho" --out "$tmp/x.jsonl" --init guess
 bad="$tmp/ho_bad"
 cp -r "$ho" "$bad"

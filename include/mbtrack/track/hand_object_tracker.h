@@ -68,9 +68,11 @@ struct HandObjectTrackerOptions {
   /// Object sizes are searched in [min_object_size_mm, max_object_size_mm].
   double min_object_size_mm = 5.0;
   double max_object_size_mm = 300.0;
-  /// The verdict: a solution whose skin term, averaged over the views, exceeds this (the hand
-  /// model and the observed skin overlap by less than about a third) is reported lost.
-  double lost_skin_term = 0.5;
+  /// The verdict: a solution whose skin term, averaged over the views, exceeds this is reported
+  /// lost. Right fits stay below 0.19 on our synthetic and the realistic sequences, and wrong ones
+  /// (hand off by more than 30 mm) mostly above (scripts/hand_object_verdict.py,
+  /// docs/hand_object.md); 0.5, the earlier value, passed every wrong fit measured.
+  double lost_skin_term = 0.2;
   /// Consecutive lost frames before a re-initialization (and between further ones while the fit
   /// stays lost); 0 = never re-initialize.
   int reinit_after = 3;

@@ -138,6 +138,7 @@ class HandObjectTracker:
         cues: str = "color",
         hand_spec: HandSpecLike = None,
         reinit_after: int = 3,
+        lost_skin_term: Optional[float] = None,
     ) -> None: ...
     def set_pose(
         self, hand_params: Any, world_from_object: Any = None, size_mm: Optional[list[float]] = None

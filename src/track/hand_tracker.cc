@@ -300,7 +300,9 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
     Reset();  // nothing to track from: the next frame starts afresh
     return result;
   }
-  loop_.SetPose(std::vector<double>(result.params.begin(), result.params.end()));  // a calibrated refit
+  if (result.size_calibrated) {  // the loop's pose is the frame's fit; the refit at the new size replaces it
+    loop_.SetPose(std::vector<double>(result.params.begin(), result.params.end()));
+  }
   result.status = !result.verified ? TrackStatus::kLost
                   : step.started   ? TrackStatus::kInitialized
                                    : TrackStatus::kTracked;

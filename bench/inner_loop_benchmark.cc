@@ -6,6 +6,7 @@
 #include "mbtrack/objective/benchmark_scene.h"
 #include "mbtrack/objective/hand_priors.h"
 #include "mbtrack/objective/hypothesis_evaluator.h"
+#include "mbtrack/render/tile_renderer.h"
 
 namespace mbtrack {
 namespace {
@@ -42,6 +43,36 @@ BENCHMARK(EvaluateHandBatch)
 // A fixed amount of work (100 batches of 64 at 64x64, one thread) for instruction counting.
 BENCHMARK(EvaluateHandBatch)->Name("EvaluateHandBatchFixed")->Args({64, 64, 1, 1})->Iterations(100);
 BENCHMARK(EvaluateHandBatch)->Name("EvaluateTwoHandBatchFixed")->Args({64, 64, 1, 2})->Iterations(100);
+
+// The rasterizers alone (the tile's primitives decoded beforehand, one thread), with 8- and
+// 16-pixel chunks (render/tile_renderer.h; 16 only on AVX-512 CPUs). Args: tile side, chunk.
+void RenderHandTile(benchmark::State& state) {
+  const int tile = static_cast<int>(state.range(0));
+  const RasterChunk chunk = state.range(1) == 16 ? RasterChunk::k16 : RasterChunk::k8;
+  if (!RasterChunkAvailable(chunk)) {
+    state.SkipWithError("16-pixel chunks need AVX-512");
+    return;
+  }
+  const HandBenchmarkScene scene = MakeHandBenchmarkScene(tile, 64, 1, 600, 1, 1, 1);
+  const Decoder& decoder = *scene.decoder;
+  const int n = decoder.num_params(), batch = static_cast<int>(scene.batches[0].size()) / n;
+  std::vector<std::vector<Primitive>> hypotheses(batch, std::vector<Primitive>(decoder.num_primitives()));
+  for (int h = 0; h < batch; ++h) decoder.Decode({scene.batches[0].data() + h * n, size_t(n)}, hypotheses[h]);
+  std::vector<std::uint32_t> keys(tile * tile);
+  std::int64_t tests = 0;
+  int h = 0;
+  for (auto _ : state) {
+    tests += RenderTile(hypotheses[h], scene.tile_cameras[0], keys, chunk);
+    h = (h + 1) % batch;
+    benchmark::DoNotOptimize(keys.data());
+  }
+  state.SetItemsProcessed(state.iterations());  // items/s = tiles per second
+  state.counters["pixel_tests"] = benchmark::Counter(double(tests) / state.iterations());
+}
+BENCHMARK(RenderHandTile)
+    ->ArgsProduct({{24, 32, 48, 64, 96, 128}, {8, 16}})
+    ->ArgNames({"tile", "chunk"})
+    ->Unit(benchmark::kMicrosecond);
 
 // The optional collision term of the two-hand tracker, per candidate: both hands' forward
 // kinematics and the interpenetration of their collision spheres, for hands in contact.

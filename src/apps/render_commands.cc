@@ -66,9 +66,9 @@ std::string BenchRenderResult::Report() const {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "hypotheses: %lld\nmicroseconds_per_batch: %.1f\npixel_tests_per_hypothesis_view: "
-                "%.0f\nhand_pixels_per_tile: %.0f\nhypotheses_per_second: %.0f",
+                "%.0f\nhand_pixels_per_tile: %.0f\nraster_chunk_pixels: %d\nhypotheses_per_second: %.0f",
                 static_cast<long long>(hypotheses), microseconds_per_batch, pixel_tests_per_hypothesis,
-                hand_pixels_per_tile, hypotheses_per_second);
+                hand_pixels_per_tile, RasterChunkAvailable(RasterChunk::k16) ? 16 : 8, hypotheses_per_second);
   return buf;
 }
 

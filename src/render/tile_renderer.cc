@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "mbtrack/core/simd.h"
@@ -128,14 +129,14 @@ inline int RowSpans(float d2, float d1, float d0, int n, int spans[4]) {
   return count;
 }
 
-constexpr int kLanes = 8;  // pixels per chunk: one AVX2 register of floats
-
 // Applies key(u) to box-relative pixels [lo, hi] of one tile row (box origin x0) in whole
-// chunks of kLanes pixels, so every pixel goes through the vector loop (spans are short: a
-// scalar remainder loop would cost more than the vector body). The last chunk is shifted left
-// to end inside the row; pixels it repeats get the same key again, which min() ignores.
+// chunks of kLanes pixels (one vector register of floats: 8 for AVX2, 16 for AVX-512), so every
+// pixel goes through the vector loop (spans are short: a scalar remainder loop would cost more
+// than the vector body). The last chunk is shifted left to end inside the row; pixels it
+// repeats get the same key again, which min() ignores. Pixels a chunk tests beyond the span
+// get their exact key too, so the chunk width changes the work, never the tile.
 // Returns the number of pixel tests.
-template <typename KeyFn>
+template <int kLanes, typename KeyFn>
 inline int DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, int lo, int hi, const KeyFn& key) {
   if (tile_width < kLanes) {
     for (int i = lo; i <= hi; ++i) tile_row[x0 + i] = std::min(tile_row[x0 + i], key(float(i)));
@@ -151,8 +152,8 @@ inline int DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, 
   return tests;
 }
 
-MBTRACK_SIMD_CLONES
-int RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+template <int kLanes>
+inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   int tests = 0;
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
@@ -163,7 +164,7 @@ int RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_t
     const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
     int spans[4];
     if (RowSpans(d2, d1, d0, n, spans) == 0) continue;  // an ellipse: at most one span
-    tests += DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[0], spans[1], [&](float u) {
+    tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans[0], spans[1], [&](float u) {
       const float disc = (d2 * u + d1) * u + d0;
       const float b = b1 * u + b0;
       // Near root c / (sqrt(disc) - b): b < 0 for a primitive in front, so no cancellation.
@@ -176,7 +177,7 @@ int RasterizeEllipsoid(const PreparedPrimitive& p, int tile_width, std::uint32_t
 
 // Lateral surface (and, if kCapped, end disks) of a unit truncated cone. Boolean logic uses
 // & and | rather than && and ||: no branches, so the loop vectorises.
-template <bool kCapped>
+template <int kLanes, bool kCapped>
 inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   int tests = 0;
   const int n = p.x1 - p.x0 + 1;
@@ -220,19 +221,14 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
     int spans[4];
     const int num_spans = RowSpans(d2, d1, d0, n, spans);
     for (int span = 0; span < num_spans; ++span) {
-      tests += DrawSpan(keys + y * tile_width, tile_width, p.x0, spans[2 * span], spans[2 * span + 1], key);
+      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans[2 * span], spans[2 * span + 1], key);
     }
   }
   return tests;
 }
 
-MBTRACK_SIMD_CLONES
-int RasterizeCone(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
-  return p.capped ? RasterizeConeRows<true>(p, tile_width, keys) : RasterizeConeRows<false>(p, tile_width, keys);
-}
-
-MBTRACK_SIMD_CLONES
-int RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+template <int kLanes>
+inline int RasterizeBoxRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   int tests = 0;
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
@@ -244,7 +240,7 @@ int RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys
       dir1[k] = p.dir[k].x;
       dir0[k] = p.dir[k].y * v + p.dir[k].c;
     }
-    tests += DrawSpan(keys + y * tile_width, tile_width, p.x0, 0, n - 1, [&](float u) {
+    tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, 0, n - 1, [&](float u) {
       float enter = 0.0f, exit = 3.0e38f;
       for (int k = 0; k < 3; ++k) {  // slab test against -1 <= x_k <= 1
         const float inv = 1.0f / (dir1[k] * u + dir0[k]);
@@ -257,6 +253,35 @@ int RasterizeBox(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys
   }
   return tests;
 }
+
+template <int kLanes>
+inline int RasterizeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  switch (p.kind) {
+    case PrimitiveKind::kEllipsoid:
+      return RasterizeEllipsoidRows<kLanes>(p, tile_width, keys);
+    case PrimitiveKind::kCone:
+      return p.capped ? RasterizeConeRows<kLanes, true>(p, tile_width, keys)
+                      : RasterizeConeRows<kLanes, false>(p, tile_width, keys);
+    case PrimitiveKind::kBox:
+      return RasterizeBoxRows<kLanes>(p, tile_width, keys);
+  }
+  return 0;
+}
+
+MBTRACK_SIMD_CLONES
+int Rasterize8(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  return RasterizeRows<8>(p, tile_width, keys);
+}
+
+#if MBTRACK_HAS_WIDE_SIMD
+// 16-pixel chunks in one AVX-512 register: a finger's row span (5-20 pixels) takes one or two
+// vector operations instead of two or three. +16% hypotheses/s on a Zen 5 host (full-width
+// 512-bit units), against +6% for the 8-pixel kernels' own AVX-512 clone (docs/performance.md).
+MBTRACK_WIDE_SIMD
+int Rasterize16(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+  return RasterizeRows<16>(p, tile_width, keys);
+}
+#endif
 
 }  // namespace
 
@@ -412,26 +437,25 @@ bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, Pre
   return true;
 }
 
-int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
-  switch (p.kind) {
-    case PrimitiveKind::kEllipsoid:
-      return RasterizeEllipsoid(p, tile_width, keys);
-    case PrimitiveKind::kCone:
-      return RasterizeCone(p, tile_width, keys);
-    case PrimitiveKind::kBox:
-      return RasterizeBox(p, tile_width, keys);
-  }
-  return 0;
+bool RasterChunkAvailable(RasterChunk chunk) { return chunk != RasterChunk::k16 || WideSimdAvailable(); }
+
+int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys, RasterChunk chunk) {
+  if (chunk == RasterChunk::kAuto) chunk = WideSimdAvailable() ? RasterChunk::k16 : RasterChunk::k8;
+#if MBTRACK_HAS_WIDE_SIMD
+  if (chunk == RasterChunk::k16 && WideSimdAvailable()) return Rasterize16(p, tile_width, keys);
+#endif
+  if (chunk == RasterChunk::k16) throw std::invalid_argument("16-pixel raster chunks need AVX-512 (x86-64-v4)");
+  return Rasterize8(p, tile_width, keys);
 }
 
-std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera,
-                        std::span<std::uint32_t> keys) {
+std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera, std::span<std::uint32_t> keys,
+                        RasterChunk chunk) {
   std::fill(keys.begin(), keys.end(), kBackgroundKey);
   std::int64_t tests = 0;
   PreparedPrimitive prepared;
   for (const Primitive& primitive : primitives) {
     if (!PreparePrimitive(primitive, tile_camera, &prepared)) continue;
-    tests += RasterizePrimitive(prepared, tile_camera.intrinsics.width, keys.data());
+    tests += RasterizePrimitive(prepared, tile_camera.intrinsics.width, keys.data(), chunk);
   }
   return tests;
 }

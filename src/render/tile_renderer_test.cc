@@ -229,5 +229,54 @@ TEST(TileRenderer, MatchesTheReferenceWithRandomExtrinsicsAndNearTheNearPlane) {
   EXPECT_LE(near.max_depth_err, 0.005);
 }
 
+// The 16-pixel chunks (AVX-512) test more pixels per row than the 8-pixel ones but must draw
+// the same tile bit for bit: the trackers' poses may not depend on the CPU they run on.
+TEST(TileRenderer, SixteenPixelChunksDrawTheSameTilesAsEight) {
+  EXPECT_TRUE(RasterChunkAvailable(RasterChunk::k8));
+  if (!RasterChunkAvailable(RasterChunk::k16)) {
+    PreparedPrimitive p{};
+    p.kind = PrimitiveKind::kEllipsoid;
+    std::uint32_t key = kBackgroundKey;
+    EXPECT_THROW(RasterizePrimitive(p, 1, &key, RasterChunk::k16), std::invalid_argument);
+    GTEST_SKIP() << "no AVX-512 on this CPU or build";
+  }
+  Rng rng(77);
+  std::int64_t tests8 = 0, tests16 = 0, hand_pixels = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    HandDecoder decoder{HandModel(HandSpec::Default(), trial % 2 ? Side::kLeft : Side::kRight)};
+    const double z = rng.Uniform(300, 1500);
+    const auto params = RandomHandPose(rng, {rng.Uniform(-0.3, 0.3) * z, rng.Uniform(-0.3, 0.3) * z, z});
+    std::vector<Primitive> prims(kHandPrimitives);
+    decoder.Decode(params, prims);
+    if (trial % 2 == 0) {  // an object, for the box kernel and the occlusions
+      ObjectDecoder object(static_cast<ObjectShape>(trial / 2 % 3));
+      const Eigen::Quaterniond q = RandomRotation(rng);
+      std::vector<double> op = {params[0] + rng.Uniform(-50, 50),
+                                params[1] + rng.Uniform(-50, 50),
+                                params[2] + rng.Uniform(-50, 50),
+                                q.w(),
+                                q.x(),
+                                q.y(),
+                                q.z()};
+      for (int i = 0; i < object.num_shape_params(); ++i) op.push_back(rng.Uniform(15, 60));
+      Primitive extra;
+      object.Decode(op, {&extra, 1});
+      prims.push_back(extra);
+    }
+    Camera camera = TestCamera(480);
+    double box[4];
+    ASSERT_TRUE(ProjectedBox(prims, camera, box));
+    const int tile = std::vector<int>{12, 16, 20, 32, 45, 64, 96}[trial % 7];
+    const Camera tile_camera = ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    std::vector<std::uint32_t> keys8(tile * tile), keys16(tile * tile);
+    tests8 += RenderTile(prims, tile_camera, keys8, RasterChunk::k8);
+    tests16 += RenderTile(prims, tile_camera, keys16, RasterChunk::k16);
+    ASSERT_EQ(keys8, keys16) << "trial " << trial << ", tile " << tile;
+    hand_pixels += std::count_if(keys8.begin(), keys8.end(), [](std::uint32_t k) { return k != kBackgroundKey; });
+  }
+  EXPECT_GT(hand_pixels, 0);
+  EXPECT_GT(tests16, tests8);  // whole 16-pixel chunks
+}
+
 }  // namespace
 }  // namespace mbtrack

@@ -54,9 +54,19 @@ struct PreparedPrimitive {
 /// when it covers no pixel or is not entirely in front of the camera.
 bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, PreparedPrimitive* out);
 
+/// Pixels per chunk of the rasterizers' vector loops: 8 (an AVX2 register of floats) or 16 (an
+/// AVX-512 register; only where WideSimdAvailable(), core/simd.h). Both draw the same keys, bit
+/// for bit; they differ in the pixel tests done. kAuto takes the widest this CPU runs.
+enum class RasterChunk { kAuto, k8, k16 };
+
+/// Whether `chunk` runs on this CPU with this build.
+bool RasterChunkAvailable(RasterChunk chunk);
+
 /// Draws a prepared primitive into `keys` (tile_width x tile_height, row-major), keeping the
 /// nearer of old and new at each pixel. Returns the number of pixel tests.
-int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys);
+/// std::invalid_argument for a chunk that is not available.
+int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys,
+                       RasterChunk chunk = RasterChunk::kAuto);
 
 /// Pixel box [u0, u1] x [v0, v1] (continuous pixel coordinates) of a primitive's projection;
 /// false when it is not entirely in front of the camera.
@@ -70,8 +80,8 @@ bool EntirelyInFront(const Primitive& primitive, const Camera& camera);
 
 /// Clears `keys` (tile_camera width x height) to background and draws all primitives. Returns
 /// the number of pixel-primitive tests (the work done; benchmarks report it). Allocates nothing.
-std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera,
-                        std::span<std::uint32_t> keys);
+std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera, std::span<std::uint32_t> keys,
+                        RasterChunk chunk = RasterChunk::kAuto);
 
 /// Depth (mm, 0 = background) and label (0 = background) images of a rendering.
 struct RenderedImages {

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <atomic>
 #include <string>
 #include <thread>
@@ -28,17 +27,6 @@ TEST(ReadAhead, ReturnsEveryItemInOrderReadOnAnotherThread) {
   EXPECT_EQ(reads.load(), 5);  // each item read once, none beyond the last
   EXPECT_EQ(on_caller.load(), 0);
 }
-
-#if defined(__linux__)
-// The reading must yield to the caller's search threads (a lower priority), and only its own
-// thread: the caller's priority is unchanged.
-TEST(ReadAhead, ReadsAtALowerPriorityThanTheCaller) {
-  const int caller = getpriority(PRIO_PROCESS, static_cast<id_t>(gettid()));
-  ReadAhead<int> items(3, [](int) { return getpriority(PRIO_PROCESS, static_cast<id_t>(gettid())); });
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(items.Next(), std::min(caller + ReadAhead<int>::kReadNice, 19)) << i;
-  EXPECT_EQ(getpriority(PRIO_PROCESS, static_cast<id_t>(gettid())), caller);
-}
-#endif
 
 TEST(ReadAhead, AFailedReadSurfacesAtItsItemAndTheNextGoesOn) {
   ReadAhead<std::string> items(4, [](int i) {

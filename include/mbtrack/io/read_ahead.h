@@ -3,11 +3,6 @@
 // (io/frame_source.cc) and the multi-view track command.
 #pragma once
 
-#if defined(__linux__)
-#include <sys/resource.h>
-#include <unistd.h>
-#endif
-
 #include <functional>
 #include <future>
 #include <stdexcept>
@@ -18,16 +13,11 @@ namespace mbtrack {
 
 /// Items 0 .. count - 1 of `read`, in order, each read on a worker thread one step ahead of the
 /// caller. `read` must be safe to run beside the caller's work (e.g. a const, thread-safe
-/// reader). On Linux the reading thread runs at a lower priority (nice + kReadNice): the caller's
-/// search keeps both cores of a two-core machine while it works, whose workers wait for each
-/// other at every batch, and the reading fills the gaps between batches and frames. A read's exception is rethrown by
-/// the Next() that returns its item; the next call goes on with the item after it.
+/// reader). A read's exception is rethrown by the Next() that returns its item; the next call
+/// goes on with the item after it.
 template <class T>
 class ReadAhead {
  public:
-  /// Measured on real 13 with 2 threads: tracking 57 -> 63-66 frames/s (docs/performance.md).
-  static constexpr int kReadNice = 10;
-
   ReadAhead(int count, std::function<T(int)> read) : read_(std::move(read)), count_(count) {}
   ReadAhead(const ReadAhead&) = delete;
   ReadAhead& operator=(const ReadAhead&) = delete;
@@ -49,14 +39,7 @@ class ReadAhead {
 
  private:
   std::future<T> Start(int i) {
-    return std::async(std::launch::async, [this, i] {
-#if defined(__linux__)
-      // Per thread on Linux; raising it needs no privilege, and a failure only costs speed.
-      const id_t self = static_cast<id_t>(gettid());
-      setpriority(PRIO_PROCESS, self, getpriority(PRIO_PROCESS, self) + kReadNice);
-#endif
-      return read_(i);
-    });
+    return std::async(std::launch::async, [this, i] { return read_(i); });
   }
 
   std::function<T(int)> read_;

@@ -77,7 +77,8 @@ std::vector<Image<float>> DepthsFromPython(const py::object& depths) {
 
 PyHandObjectTracker MakeTracker(const py::object& cameras, const py::object& object, const std::string& side,
                                 std::uint64_t seed, int threads, const std::string& cues, const py::object& hand_spec,
-                                int reinit_after, std::optional<double> lost_skin_term) {
+                                int reinit_after, std::optional<double> lost_skin_term, int particles,
+                                int generations) {
   std::optional<ObjectShape> shape;
   if (!object.is_none()) {
     const std::string name = object.cast<std::string>();
@@ -88,6 +89,8 @@ PyHandObjectTracker MakeTracker(const py::object& cameras, const py::object& obj
   o.cues = ParseHandObjectCues(cues);
   o.reinit_after = reinit_after;
   if (lost_skin_term) o.lost_skin_term = *lost_skin_term;
+  o.particles = particles;
+  o.generations = generations;
   const HandModel hand(HandSpecFromPython(hand_spec), ParseSideName(side, "side"));
   return PyHandObjectTracker{
       std::make_unique<HandObjectTracker>(CamerasFromPython(cameras), hand, shape, o, DefaultSkinModel(), threads)};
@@ -267,14 +270,17 @@ void BindHandObject(py::module_& m) {
                                   "defaults of `mbtrack track` on a multi-view folder. Not thread-safe.")
       .def(py::init(&MakeTracker), "cameras"_a, "object"_a = "cuboid", "side"_a = "right", "seed"_a = 1,
            "threads"_a = 0, py::kw_only(), "cues"_a = "color", "hand_spec"_a = py::none(), "reinit_after"_a = 3,
-           "lost_skin_term"_a = py::none(),
+           "lost_skin_term"_a = py::none(), "particles"_a = HandObjectTrackerOptions{}.particles,
+           "generations"_a = HandObjectTrackerOptions{}.generations,
            "cameras: MultiViewSequence.cameras, a list of camera dicts, or the path of a cameras.json; "
            "object: 'ellipsoid', 'cuboid', 'cylinder', or None (the hand alone); side: 'right' or "
            "'left'; seed: the random seed (results depend on it only, not on threads); threads: 0 = "
            "all cores; cues: 'color' (the paper), 'depth' or 'both' (views with depth); hand_spec: "
            "None, a dict like a hand-spec JSON, or its path; reinit_after: lost frames in a row before "
            "the automatic start replaces a lost fit (0 = never); lost_skin_term: the verdict's threshold on the "
-           "mean skin term over the views (None: the default). Raises ValueError for a bad value.")
+           "mean skin term over the views (None: the default); particles, generations: the PSO budget per "
+           "frame (`track --particles --generations`; the paper's 64 x 40 by default). Raises ValueError for a "
+           "bad value.")
       .def("set_pose", &SetPose, "hand_params"_a, "world_from_object"_a = py::none(), "size_mm"_a = py::none(),
            "Sets the pose to track from: the hand's 27 parameters (a record's params) and, with an object, "
            "its world_from_object (4x4, mm) and size_mm (as in groundtruth.jsonl).")

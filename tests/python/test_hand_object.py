@@ -72,6 +72,28 @@ def test_python_loop_matches_cli(mbtrack_cli, multiview, tmp_path):
     assert np.linalg.norm(r.keypoints_mm - truth, axis=1).mean() < 10  # still on the hand
 
 
+def test_search_budget_matches_cli(mbtrack_cli, multiview, tmp_path):
+    out = tmp_path / "small.jsonl"
+    subprocess.run([str(mbtrack_cli), "track", "--input", str(multiview), "--out", str(out), "--init", "groundtruth",
+                    "--particles", "24", "--generations", "12", "--max-frames", "3", "--threads", "1"],
+                   check=True, capture_output=True)
+    cli = [json.loads(line) for line in out.read_text().splitlines()]
+    seq = mbtrack.read_multiview(str(multiview))
+    first = ground_truth(seq)[0]
+    hand, obj = first["hands"][0], first["objects"][0]
+    tracker = mbtrack.HandObjectTracker(seq.cameras, object=obj["type"], side=hand["side"], threads=1,
+                                        particles=24, generations=12)
+    tracker.set_pose(hand["params"], np.array(obj["world_from_object"]), obj["size_mm"])
+    assert len(cli) == 3
+    for i, rec in enumerate(cli):
+        rec.pop("ms")
+        assert json.loads(tracker.track(seq[i][0], frame=i).to_json()) == rec
+    with pytest.raises(ValueError, match="particles"):
+        mbtrack.HandObjectTracker(seq.cameras, particles=1)
+    with pytest.raises(ValueError, match="generations"):
+        mbtrack.HandObjectTracker(seq.cameras, generations=0)
+
+
 def test_bad_input_gives_clear_errors(multiview):
     seq = mbtrack.read_multiview(str(multiview))
     colors, _ = seq[0]

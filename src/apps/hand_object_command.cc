@@ -140,11 +140,13 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   summary.views = static_cast<int>(cameras.size());
 
   const auto loop_start = std::chrono::steady_clock::now();
+  // One team for the search and the reading ahead: its workers, not the OS, share the cores.
+  const auto team = std::make_shared<ThreadTeam>(o.threads);
   std::vector<Run> runs;
   for (size_t t = 0; t < types.size(); ++t) {
     Run run;
     run.type = types[t] ? ObjectShapeName(*types[t]) : "none";
-    HandObjectTracker tracker(cameras, hand, types[t], o.tracker, skin, o.threads);
+    HandObjectTracker tracker(cameras, hand, types[t], o.tracker, skin, team);
     run.labels = tracker.decoder().Labels();
     std::vector<double> start = hand_start;
     if (types[t] && o.init_groundtruth) {
@@ -152,9 +154,10 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
       start.insert(start.end(), object_start.begin(), object_start.end());
     }
     if (o.init_groundtruth) tracker.SetPose(start);
-    // The next multiframe's PNGs are decoded on another thread while this one is tracked
+    // The next multiframe's PNGs are decoded on the team while this one is tracked
     // (io/read_ahead.h); a read error surfaces at its frame.
-    ReadAhead<MultiViewFrame> frames(n, [&reader](int i) { return reader.Read(i); });
+    ReadAhead<MultiViewFrame> frames(
+        n, [&reader](int i) { return reader.Read(i); }, team);
     for (int i = 0; i < n; ++i) {
       const MultiViewFrame frame = frames.Next();
       const HandObjectTrackResult r = i == 0 && !o.init_groundtruth ? tracker.Initialize(frame.color, frame.depth_mm)

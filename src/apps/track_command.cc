@@ -142,8 +142,11 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
   // A folder, a recording or a live camera (io/frame_source.h); Ctrl-C ends a live run with
   // the poses so far committed. The skin map depends on the frame alone: the source computes it
   // where it reads the frame (a folder: ahead, beside the search of the previous frame).
+  // One team for the search and the reading ahead: its workers, not the OS, share the cores.
+  const auto team = std::make_shared<ThreadTeam>(fo.threads);
   FrameSourceOptions source_options;
   source_options.end_live_on_interrupt = true;
+  source_options.team = team;
   source_options.prepare = [fo](SequenceFrame& frame) {
     TimedSkinMap skin = FrameSkinMap(fo, frame.rgb, frame.depth_mm.width(), frame.depth_mm.height());
     frame.skin = std::move(skin.mask);
@@ -172,7 +175,7 @@ TrackSummary RunTrack(const TrackOptions& o, const std::function<void(int, int)>
       if (o.hands == 1) break;
     }
   }
-  FrameTracker tracker(source->camera(), fo);
+  FrameTracker tracker(source->camera(), fo, team);
   if (!start_pose.empty()) tracker.SetPose(start_pose);
   PoseRecordWriter writer(o.poses_path);
   std::unique_ptr<OverlayWriter> overlay;

@@ -29,11 +29,23 @@ void ThreadTeam::ParallelFor(int n, int grain, const std::function<void(int begi
     return;
   }
   impl_->arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, grain), [&](const tbb::blocked_range<int>& r) {
-      const int slot = tbb::this_task_arena::current_thread_index();
-      fn(r.begin(), r.end(), slot);
+    // Isolated: while waiting for the other chunks the caller may not pick up an enqueued task
+    // (a frame being read) and hold the loop up for its whole length.
+    tbb::this_task_arena::isolate([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, n, grain), [&](const tbb::blocked_range<int>& r) {
+        const int slot = tbb::this_task_arena::current_thread_index();
+        fn(r.begin(), r.end(), slot);
+      });
     });
   });
+}
+
+void ThreadTeam::Enqueue(std::function<void()> task) {
+  if (num_threads_ == 1) {
+    std::thread(std::move(task)).detach();
+  } else {
+    impl_->arena.enqueue(std::move(task));
+  }
 }
 
 }  // namespace mbtrack

@@ -16,12 +16,17 @@ namespace {
 // order, the same as without it.
 class FolderSource : public FrameSource {
  public:
-  FolderSource(SequenceReader reader, std::function<void(SequenceFrame&)> prepare)
-      : reader_(std::move(reader)), prepare_(std::move(prepare)), frames_(reader_.num_frames(), [this](int i) {
-          SequenceFrame frame = reader_.Read(i);
-          if (prepare_) prepare_(frame);
-          return frame;
-        }) {}
+  FolderSource(SequenceReader reader, std::function<void(SequenceFrame&)> prepare, std::shared_ptr<ThreadTeam> team)
+      : reader_(std::move(reader)),
+        prepare_(std::move(prepare)),
+        frames_(
+            reader_.num_frames(),
+            [this](int i) {
+              SequenceFrame frame = reader_.Read(i);
+              if (prepare_) prepare_(frame);
+              return frame;
+            },
+            std::move(team)) {}
   const Camera& camera() const override { return reader_.camera(); }
   int num_frames() const override { return reader_.num_frames(); }
   std::string groundtruth_path() const override { return reader_.groundtruth_path(); }
@@ -93,7 +98,7 @@ std::unique_ptr<FrameSource> OpenFrameSource(const std::string& input, SequenceF
                                              const FrameSourceOptions& options) {
   const FrameInputKind kind = ClassifyFrameInput(input);
   if (kind == FrameInputKind::kFolder) {
-    return std::make_unique<FolderSource>(SequenceReader::Open(input, format), options.prepare);
+    return std::make_unique<FolderSource>(SequenceReader::Open(input, format), options.prepare, options.team);
   }
   if (format != SequenceFormat::kMbtrack) {
     // Named as io/openni_source.h names it.

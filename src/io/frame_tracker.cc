@@ -48,8 +48,8 @@ FrameOutcome Outcome(const Result& r) {
 
 class OneHand final : public FrameTracker::Hands {
  public:
-  OneHand(const Camera& camera, const HandModel& model, const HandTrackerOptions& o, int threads)
-      : tracker_(camera, model, o, threads) {}
+  OneHand(const Camera& camera, const HandModel& model, const HandTrackerOptions& o, std::shared_ptr<ThreadTeam> team)
+      : tracker_(camera, model, o, std::move(team)) {}
   void SetPose(std::span<const double> p) override {
     if (p.size() != kHandParams) throw std::invalid_argument("a one-hand pose has 27 parameters");
     tracker_.SetPose(p);
@@ -86,8 +86,9 @@ class OneHand final : public FrameTracker::Hands {
 
 class TwoHands final : public FrameTracker::Hands {
  public:
-  TwoHands(const Camera& camera, const FrameTrackerOptions& o)
-      : tracker_(camera, HandModel(o.spec, Side::kLeft), HandModel(o.spec, Side::kRight), Options(o), o.threads) {}
+  TwoHands(const Camera& camera, const FrameTrackerOptions& o, std::shared_ptr<ThreadTeam> team)
+      : tracker_(camera, HandModel(o.spec, Side::kLeft), HandModel(o.spec, Side::kRight), Options(o), std::move(team)) {
+  }
   static TwoHandTrackerOptions Options(const FrameTrackerOptions& o) {
     TwoHandTrackerOptions t;
     t.search = o.tracker;
@@ -143,20 +144,22 @@ class TwoHands final : public FrameTracker::Hands {
   TwoHandTracker tracker_;
 };
 
-std::unique_ptr<FrameTracker::Hands> MakeHands(const Camera& camera, const FrameTrackerOptions& o) {
+std::unique_ptr<FrameTracker::Hands> MakeHands(const Camera& camera, const FrameTrackerOptions& o,
+                                               std::shared_ptr<ThreadTeam> team) {
   if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  if (o.hands == 2) return std::make_unique<TwoHands>(camera, o);
+  if (!team) team = std::make_shared<ThreadTeam>(o.threads);
+  if (o.hands == 2) return std::make_unique<TwoHands>(camera, o, std::move(team));
   // --side auto: start from a right hand, and let the start decide.
   HandTrackerOptions one_hand = o.tracker;
   one_hand.side_auto = o.side == "auto";
   const Side side = one_hand.side_auto ? Side::kRight : ParseSideName(o.side, "--side");
-  return std::make_unique<OneHand>(camera, HandModel(o.spec, side), one_hand, o.threads);
+  return std::make_unique<OneHand>(camera, HandModel(o.spec, side), one_hand, std::move(team));
 }
 
 }  // namespace
 
-FrameTracker::FrameTracker(const Camera& camera, const FrameTrackerOptions& options)
-    : options_(options), hands_(MakeHands(camera, options)) {}
+FrameTracker::FrameTracker(const Camera& camera, const FrameTrackerOptions& options, std::shared_ptr<ThreadTeam> team)
+    : options_(options), hands_(MakeHands(camera, options, std::move(team))) {}
 
 FrameTracker::~FrameTracker() = default;
 FrameTracker::FrameTracker(FrameTracker&&) noexcept = default;

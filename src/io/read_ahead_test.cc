@@ -2,21 +2,34 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace mbtrack {
 namespace {
 
-TEST(ReadAhead, ReturnsEveryItemInOrderReadOnAnotherThread) {
+// Each test runs with the reads on threads of their own (0) and as tasks of a team of 1 or 2.
+class ReadAheadTest : public ::testing::TestWithParam<int> {
+ protected:
+  std::shared_ptr<ThreadTeam> team() const { return GetParam() ? std::make_shared<ThreadTeam>(GetParam()) : nullptr; }
+};
+
+TEST_P(ReadAheadTest, ReturnsEveryItemInOrderReadOnAnotherThread) {
   const std::thread::id caller = std::this_thread::get_id();
   std::atomic<int> on_caller{0}, reads{0};
-  ReadAhead<int> items(5, [&](int i) {
-    if (std::this_thread::get_id() == caller) ++on_caller;
-    ++reads;
-    return 10 * i;
-  });
+  ReadAhead<int> items(
+      5,
+      [&](int i) {
+        if (std::this_thread::get_id() == caller) ++on_caller;
+        ++reads;
+        return 10 * i;
+      },
+      team());
   EXPECT_EQ(items.count(), 5);
   for (int i = 0; i < 5; ++i) {
     EXPECT_EQ(items.next_index(), i);
@@ -28,11 +41,14 @@ TEST(ReadAhead, ReturnsEveryItemInOrderReadOnAnotherThread) {
   EXPECT_EQ(on_caller.load(), 0);
 }
 
-TEST(ReadAhead, AFailedReadSurfacesAtItsItemAndTheNextGoesOn) {
-  ReadAhead<std::string> items(4, [](int i) {
-    if (i == 1) throw std::runtime_error("item 1 is corrupt");
-    return std::to_string(i);
-  });
+TEST_P(ReadAheadTest, AFailedReadSurfacesAtItsItemAndTheNextGoesOn) {
+  ReadAhead<std::string> items(
+      4,
+      [](int i) {
+        if (i == 1) throw std::runtime_error("item 1 is corrupt");
+        return std::to_string(i);
+      },
+      team());
   EXPECT_EQ(items.Next(), "0");
   try {
     items.Next();
@@ -44,20 +60,56 @@ TEST(ReadAhead, AFailedReadSurfacesAtItsItemAndTheNextGoesOn) {
   EXPECT_EQ(items.Next(), "3");
 }
 
-TEST(ReadAhead, NoItemsAndAnAbandonedReadAreSafe) {
-  ReadAhead<int> none(0, [](int) -> int { throw std::logic_error("never called"); });
+TEST_P(ReadAheadTest, NoItemsAndAnAbandonedReadAreSafe) {
+  ReadAhead<int> none(
+      0, [](int) -> int { throw std::logic_error("never called"); }, team());
   EXPECT_TRUE(none.done());
   std::atomic<int> reads{0};
   {
-    ReadAhead<int> items(3, [&](int i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      ++reads;
-      return i;
-    });
+    ReadAhead<int> items(
+        3,
+        [&](int i) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          ++reads;
+          return i;
+        },
+        team());
     EXPECT_EQ(items.Next(), 0);
   }  // destroyed with item 1's read in flight: it is waited for, not left running
   EXPECT_EQ(reads.load(), 2);
 }
+
+// The point of reading on the team: the caller's ParallelFor goes on while a read holds a
+// worker (or, in a team of one, its own thread), and both give their results.
+TEST(ReadAhead, TheTeamSearchesWhileItReads) {
+  for (int threads : {1, 2}) {
+    const auto team = std::make_shared<ThreadTeam>(threads);
+    std::atomic<bool> release{false};
+    ReadAhead<int> items(
+        2,
+        [&](int i) {
+          if (i == 1) {
+            while (!release) std::this_thread::yield();
+          }
+          return i;
+        },
+        team);
+    EXPECT_EQ(items.Next(), 0);  // item 1 is now being read, and waits for the search below
+    std::vector<int> covered(1000, 0);
+    team->ParallelFor(1000, 10, [&](int begin, int end, int /*slot*/) {
+      for (int i = begin; i < end; ++i) ++covered[i];
+    });
+    EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), 1000) << threads << " threads";
+    release = true;
+    EXPECT_EQ(items.Next(), 1);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, ReadAheadTest, ::testing::Values(0, 1, 2),
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                           return param_info.param ? "team_of_" + std::to_string(param_info.param)
+                                                   : std::string("own_thread");
+                         });
 
 }  // namespace
 }  // namespace mbtrack

@@ -105,13 +105,20 @@ std::vector<double> ObjectParams(const Eigen::Isometry3d& world_from_object, std
 
 HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
                                      const HandObjectTrackerOptions& options, SkinModel skin_model, int num_threads)
+    : HandObjectTracker(std::move(cameras), std::move(hand), object, options, std::move(skin_model),
+                        std::make_shared<ThreadTeam>(num_threads)) {}
+
+HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
+                                     const HandObjectTrackerOptions& options, SkinModel skin_model,
+                                     std::shared_ptr<ThreadTeam> team)
     : cameras_(std::move(cameras)),
       hand_(std::move(hand)),
       object_(object),
       options_(options),
       skin_model_(std::move(skin_model)),
-      team_(num_threads),
+      team_(std::move(team)),
       penetration_(hand_) {
+  if (!team_) throw std::invalid_argument("HandObjectTracker: no thread team");
   if (auto m = options_.Validate(); !m.empty()) throw std::invalid_argument(m);
   if (cameras_.empty()) throw std::invalid_argument("hand-object tracking needs at least one camera");
   for (size_t v = 0; v < cameras_.size(); ++v) {
@@ -124,9 +131,9 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
   EdgeSkinObjectiveOptions objective = options_.objective;
   if (options_.cues == HandObjectCues::kDepth) objective.lambda = 0;
   const auto penalty = [this](std::span<const double> params) { return Penetration(params); };
-  objective_ = std::make_unique<EdgeSkinObjective>(decoder_, &team_, objective, penalty);
+  objective_ = std::make_unique<EdgeSkinObjective>(decoder_, team_.get(), objective, penalty);
   hand_decoder_ = MakeDecoder(hand_, std::nullopt, options_);
-  hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, &team_, objective, penalty);
+  hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, team_.get(), objective, penalty);
   loop_ = TrackingLoop<HandObjectTrackResult>(options_.reinit_after);
 }
 
@@ -238,7 +245,7 @@ void HandObjectTracker::ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObj
   const bool use_depth = options_.cues != HandObjectCues::kColor;
   std::vector<Camera> tile_cameras(views);
   std::vector<EdgeSkinObservationTile> tiles(views);
-  team_.ParallelFor(views, 1, [&](int begin, int end, int) {
+  team_->ParallelFor(views, 1, [&](int begin, int end, int) {
     for (int v = begin; v < end; ++v) {
       const ViewCues cues = ComputeCues(v, colour[v], use_depth ? &depth_mm[v] : nullptr, rois[v]);
       Roi local = rois[v];

@@ -67,7 +67,12 @@ std::string HandTrackerOptions::Validate() const {
 }
 
 HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads)
-    : camera_(camera), options_(options), team_(num_threads) {
+    : HandTracker(camera, std::move(model), options, std::make_shared<ThreadTeam>(num_threads)) {}
+
+HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options,
+                         std::shared_ptr<ThreadTeam> team)
+    : camera_(camera), options_(options), team_(std::move(team)) {
+  if (!team_) throw std::invalid_argument("HandTracker: no thread team");
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   loop_ = TrackingLoop<HandFit>(options_.reinit_after);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
@@ -86,7 +91,7 @@ HandTracker::SideModel HandTracker::MakeSideModel(HandModel model) {
   auto decoder = std::make_shared<const HandDecoder>(std::move(model));
   m.decoder = decoder;
   m.objective = std::make_unique<DepthSkinObjective>(
-      decoder, &team_, options_.objective,
+      decoder, team_.get(), options_.objective,
       [decoder](std::span<const double> p) { return AdjacentFingerPenalty(decoder->model(), p); });
   return m;
 }
@@ -189,8 +194,9 @@ void HandTracker::CalibrateSize(HandTrackResult* result) {
   calibration_frames_.push_back(
       {tile_camera_, ObservationTile::FromImages(tile_depth_mm_, tile_skin_), result->params});
   if (static_cast<int>(calibration_frames_.size()) < o.frames) return;
-  const HandSizeEstimate estimate = EstimateHandSize(base_spec_, model().side(), calibration_frames_, options_, o,
-                                                     &team_, SearchSeed(options_.seed, frame_, kSizeCalibrationSearch));
+  const HandSizeEstimate estimate =
+      EstimateHandSize(base_spec_, model().side(), calibration_frames_, options_, o, team_.get(),
+                       SearchSeed(options_.seed, frame_, kSizeCalibrationSearch));
   const HandSpec spec = ResizeHandSpec(base_spec_, estimate.size);
   for (SideModel& m : models_) m = MakeSideModel(HandModel(spec, m.decoder->model().side()));
   // This frame's refit at the new size (the kept frames' last) is its pose, on its tile.

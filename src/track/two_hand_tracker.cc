@@ -77,7 +77,12 @@ std::string TwoHandTrackerOptions::Validate() const {
 
 TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel right,
                                const TwoHandTrackerOptions& options, int num_threads)
-    : camera_(camera), options_(options), team_(num_threads) {
+    : TwoHandTracker(camera, std::move(left), std::move(right), options, std::make_shared<ThreadTeam>(num_threads)) {}
+
+TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel right,
+                               const TwoHandTrackerOptions& options, std::shared_ptr<ThreadTeam> team)
+    : camera_(camera), options_(options), team_(std::move(team)) {
+  if (!team_) throw std::invalid_argument("TwoHandTracker: no thread team");
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   loop_ = TrackingLoop<TwoHandFit>(options_.search.reinit_after);
@@ -105,7 +110,7 @@ TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel r
   const double collision = options_.collision_weight;
   const HandModel l = models_[0], r = models_[1];
   objective_ = std::make_unique<DepthSkinObjective>(
-      decoder_, &team_, options_.search.objective, [l, r, collision](std::span<const double> p) {
+      decoder_, team_.get(), options_.search.objective, [l, r, collision](std::span<const double> p) {
         double penalty = AdjacentFingerPenalty(l, Hand(p, 0)) + AdjacentFingerPenalty(r, Hand(p, 1));
         if (collision > 0) {
           HandKinematics a, b;

@@ -24,8 +24,16 @@ class ThreadTeam {
   int num_threads() const { return num_threads_; }
 
   /// Calls fn(begin, end, slot) on disjoint chunks covering [0, n); blocks until all are done.
-  /// `grain` is the smallest chunk size. Exceptions thrown by fn propagate to the caller.
+  /// `grain` is the smallest chunk size. Exceptions thrown by fn propagate to the caller. The
+  /// caller's thread runs only this loop's chunks while it waits (never an Enqueue()d task).
   void ParallelFor(int n, int grain, const std::function<void(int begin, int end, int slot)>& fn);
+
+  /// Runs `task` on one of the team's workers, between or beside ParallelFor chunks, and
+  /// returns at once; with one thread the team has no worker, and `task` runs on a thread of
+  /// its own. A long task (reading the next frame) then takes a worker while the caller's
+  /// ParallelFor calls go on with the threads left, instead of the OS time-slicing three
+  /// threads on two cores. `task` must not throw; it must finish before the team is destroyed.
+  void Enqueue(std::function<void()> task);
 
  private:
   struct Impl;

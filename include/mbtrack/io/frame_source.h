@@ -13,6 +13,7 @@
 #include <string>
 
 #include "mbtrack/core/camera.h"
+#include "mbtrack/core/parallel.h"
 #include "mbtrack/io/sequence.h"
 
 namespace mbtrack {
@@ -62,6 +63,9 @@ struct FrameSourceOptions {
   /// that depends on the frame alone (the skin map, io/frame_tracker.h) leaves the caller's
   /// path; a camera or recording runs it in Next(). Must be thread-safe. Empty = none.
   std::function<void(SequenceFrame&)> prepare;
+  /// A folder reads ahead as tasks of this team (io/read_ahead.h): give the tracker's, so that
+  /// its workers share the cores between reading and search. Null = a thread of its own.
+  std::shared_ptr<ThreadTeam> team;
 };
 
 /// Opens `input` (see above); `format` applies to folders (kNyu with a camera is an error).

@@ -74,8 +74,10 @@ struct FrameOutcome {
 /// workers internally. Results depend on the seed only, not on the thread count.
 class FrameTracker {
  public:
-  /// Throws std::invalid_argument for invalid options or camera.
-  FrameTracker(const Camera& camera, const FrameTrackerOptions& options);
+  /// Throws std::invalid_argument for invalid options or camera. `team`: the search's workers,
+  /// shared with a frame source that reads ahead on them (FrameSourceOptions::team); null = a
+  /// team of options.threads of its own.
+  FrameTracker(const Camera& camera, const FrameTrackerOptions& options, std::shared_ptr<ThreadTeam> team = nullptr);
   ~FrameTracker();
   FrameTracker(FrameTracker&&) noexcept;
   FrameTracker& operator=(FrameTracker&&) noexcept;

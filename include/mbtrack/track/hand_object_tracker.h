@@ -118,6 +118,9 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
                     const HandObjectTrackerOptions& options, SkinModel skin_model = DefaultSkinModel(),
                     int num_threads = 0);
+  /// The same on a team shared with others (the multiframes read ahead on it, io/read_ahead.h).
+  HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
+                    const HandObjectTrackerOptions& options, SkinModel skin_model, std::shared_ptr<ThreadTeam> team);
 
   int num_params() const { return decoder_->num_params(); }
   const CompositeDecoder& decoder() const { return *decoder_; }
@@ -184,7 +187,7 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   std::optional<ObjectShape> object_;
   HandObjectTrackerOptions options_;
   SkinModel skin_model_;
-  ThreadTeam team_;
+  std::shared_ptr<ThreadTeam> team_;
   std::shared_ptr<const CompositeDecoder> decoder_;
   HandPenetration penetration_;
   std::unique_ptr<EdgeSkinObjective> objective_;

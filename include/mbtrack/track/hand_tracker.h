@@ -128,6 +128,9 @@ class HandTracker : private TrackingProblem<HandFit> {
   /// Throws std::invalid_argument for invalid options or camera. With options.side_auto the
   /// model's side is only the first guess.
   HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads = 0);
+  /// The same on a team shared with others (a frame source reading ahead on it, io/read_ahead.h).
+  HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options,
+              std::shared_ptr<ThreadTeam> team);
   ~HandTracker();
 
   /// Sets the pose to track from (e.g. ground truth of the first frame).
@@ -178,7 +181,7 @@ class HandTracker : private TrackingProblem<HandFit> {
   Camera camera_;
   HandTrackerOptions options_;
   HandSpec base_spec_;  // the given model's, before any size calibration
-  ThreadTeam team_;
+  std::shared_ptr<ThreadTeam> team_;
   std::vector<SideModel> models_;  // the given side first, then the other with side_auto
   int active_ = 0;
   bool side_decided_ = false;  // side_auto: a verified start chose the side

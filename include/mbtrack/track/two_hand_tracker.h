@@ -111,6 +111,9 @@ class TwoHandTracker : private TrackingProblem<TwoHandFit> {
   /// options, camera or sides.
   TwoHandTracker(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
                  int num_threads = 0);
+  /// The same on a team shared with others (a frame source reading ahead on it, io/read_ahead.h).
+  TwoHandTracker(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
+                 std::shared_ptr<ThreadTeam> team);
   ~TwoHandTracker();
 
   /// Sets both poses (54 parameters: left then right), e.g. ground truth of the first frame.
@@ -157,7 +160,7 @@ class TwoHandTracker : private TrackingProblem<TwoHandFit> {
 
   Camera camera_;
   TwoHandTrackerOptions options_;
-  ThreadTeam team_;
+  std::shared_ptr<ThreadTeam> team_;
   std::array<std::shared_ptr<const HandDecoder>, 2> hand_decoders_;
   std::vector<HandModel> models_;
   std::shared_ptr<const CompositeDecoder> decoder_;

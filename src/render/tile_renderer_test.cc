@@ -20,6 +20,20 @@ Camera TestCamera(int size) {
   return c;
 }
 
+// An object of `shape` with a random orientation and sizes (15-60 mm), its centre within
+// `offset_mm` of the hand's root position (hand_params[0..2]).
+Primitive RandomObjectNear(Rng& rng, ObjectShape shape, std::span<const double> hand_params, double offset_mm) {
+  ObjectDecoder object(shape);
+  const Eigen::Quaterniond q = RandomRotation(rng);
+  std::vector<double> op;
+  for (int i = 0; i < 3; ++i) op.push_back(hand_params[i] + rng.Uniform(-offset_mm, offset_mm));
+  op.insert(op.end(), {q.w(), q.x(), q.y(), q.z()});
+  for (int i = 0; i < object.num_shape_params(); ++i) op.push_back(rng.Uniform(15, 60));
+  Primitive out;
+  object.Decode(op, {&out, 1});
+  return out;
+}
+
 std::vector<std::uint32_t> Render(std::span<const Primitive> prims, const Camera& camera) {
   std::vector<std::uint32_t> keys(camera.intrinsics.width * camera.intrinsics.height);
   RenderTile(prims, camera, keys);
@@ -94,20 +108,7 @@ TEST(TileRenderer, MatchesTheReferenceOnRandomPosesAndCameras) {
     std::vector<Primitive> prims(kHandPrimitives);
     decoder.Decode(params, prims);
     if (trial % 3 == 0) {  // add an object near the hand
-      const ObjectShape shape = static_cast<ObjectShape>(trial / 3 % 3);
-      ObjectDecoder object(shape);
-      const Eigen::Quaterniond q = RandomRotation(rng);
-      std::vector<double> op = {params[0] + rng.Uniform(-60, 60),
-                                params[1] + rng.Uniform(-60, 60),
-                                params[2] + rng.Uniform(-60, 60),
-                                q.w(),
-                                q.x(),
-                                q.y(),
-                                q.z()};
-      for (int i = 0; i < object.num_shape_params(); ++i) op.push_back(rng.Uniform(15, 60));
-      Primitive extra;
-      object.Decode(op, {&extra, 1});
-      prims.push_back(extra);
+      prims.push_back(RandomObjectNear(rng, static_cast<ObjectShape>(trial / 3 % 3), params, 60));
     }
     Camera camera;
     camera.intrinsics = {
@@ -249,19 +250,7 @@ TEST(TileRenderer, SixteenPixelChunksDrawTheSameTilesAsEight) {
     std::vector<Primitive> prims(kHandPrimitives);
     decoder.Decode(params, prims);
     if (trial % 2 == 0) {  // an object, for the box kernel and the occlusions
-      ObjectDecoder object(static_cast<ObjectShape>(trial / 2 % 3));
-      const Eigen::Quaterniond q = RandomRotation(rng);
-      std::vector<double> op = {params[0] + rng.Uniform(-50, 50),
-                                params[1] + rng.Uniform(-50, 50),
-                                params[2] + rng.Uniform(-50, 50),
-                                q.w(),
-                                q.x(),
-                                q.y(),
-                                q.z()};
-      for (int i = 0; i < object.num_shape_params(); ++i) op.push_back(rng.Uniform(15, 60));
-      Primitive extra;
-      object.Decode(op, {&extra, 1});
-      prims.push_back(extra);
+      prims.push_back(RandomObjectNear(rng, static_cast<ObjectShape>(trial / 2 % 3), params, 50));
     }
     Camera camera = TestCamera(480);
     double box[4];

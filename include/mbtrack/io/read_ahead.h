@@ -1,6 +1,6 @@
 // Reading item i + 1 beside the caller's work on item i (on the caller's thread team, or a
-// thread of its own): PNG decoding is a third of a tracked frame's time otherwise. Used by the one-camera folder source
-// (io/frame_source.cc) and the multi-view track command.
+// thread of its own): PNG decoding is a third of a tracked frame's time otherwise. Used by the
+// one-camera folder source (io/frame_source.cc) and the multi-view track command.
 #pragma once
 
 #include <functional>

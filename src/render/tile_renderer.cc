@@ -440,11 +440,11 @@ bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, Pre
 bool RasterChunkAvailable(RasterChunk chunk) { return chunk != RasterChunk::k16 || WideSimdAvailable(); }
 
 int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys, RasterChunk chunk) {
-  if (chunk == RasterChunk::kAuto) chunk = WideSimdAvailable() ? RasterChunk::k16 : RasterChunk::k8;
+  if (chunk == RasterChunk::kAuto) chunk = RasterChunkAvailable(RasterChunk::k16) ? RasterChunk::k16 : RasterChunk::k8;
+  if (!RasterChunkAvailable(chunk)) throw std::invalid_argument("16-pixel raster chunks need AVX-512 (x86-64-v4)");
 #if MBTRACK_HAS_WIDE_SIMD
-  if (chunk == RasterChunk::k16 && WideSimdAvailable()) return Rasterize16(p, tile_width, keys);
+  if (chunk == RasterChunk::k16) return Rasterize16(p, tile_width, keys);
 #endif
-  if (chunk == RasterChunk::k16) throw std::invalid_argument("16-pixel raster chunks need AVX-512 (x86-64-v4)");
   return Rasterize8(p, tile_width, keys);
 }
 

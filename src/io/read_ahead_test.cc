@@ -84,11 +84,16 @@ TEST_P(ReadAheadTest, NoItemsAndAnAbandonedReadAreSafe) {
 TEST(ReadAhead, TheTeamSearchesWhileItReads) {
   for (int threads : {1, 2}) {
     const auto team = std::make_shared<ThreadTeam>(threads);
-    std::atomic<bool> release{false};
+    std::atomic<bool> release{false}, first_read{false};
     ReadAhead<int> items(
         2,
         [&](int i) {
-          if (i == 1) {
+          // Item 1 holds its thread until the search below is done, but only once item 0 is read:
+          // a team runs its queued reads in roughly FIFO order, not strictly, and item 1 run first
+          // would otherwise starve item 0 of the team's one worker (a deadlock of this test only:
+          // real reads do not wait for the caller).
+          if (i == 0) first_read = true;
+          if (i == 1 && first_read) {
             while (!release) std::this_thread::yield();
           }
           return i;

@@ -64,8 +64,7 @@ void HandObjectBatch(benchmark::State& state) {
   const HandModel model;
   const HandPenetration penetration(model);
   EdgeSkinObjective objective(scene.decoder, &team, {}, [&](std::span<const double> p) {
-    HandKinematics k;
-    model.Compute(p.first(kHandParams), &k);
+    const CollisionSpheres k = model.ComputeCollisionSpheres(p.first(kHandParams));
     return std::max(penetration.SelfMm(k),
                     penetration.ObjectMm(k, ObjectGeometry::FromParams(ObjectShape::kCuboid, p.subspan(kHandParams))));
   });

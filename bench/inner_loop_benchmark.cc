@@ -74,17 +74,52 @@ BENCHMARK(RenderHandTile)
     ->ArgNames({"tile", "chunk"})
     ->Unit(benchmark::kMicrosecond);
 
+// Decoding alone: forward kinematics and the primitives of a batch of hypotheses (one thread).
+// Args: hands (1, or 2 for the composite). items/s = hypotheses decoded per second.
+void DecodeHands(benchmark::State& state) {
+  const HandBenchmarkScene scene = MakeHandBenchmarkScene(64, 64, 1, 600, 1, 1, static_cast<int>(state.range(0)));
+  const Decoder& decoder = *scene.decoder;
+  const int n = decoder.num_params(), batch = static_cast<int>(scene.batches[0].size()) / n;
+  std::vector<Primitive> primitives(decoder.num_primitives());
+  int h = 0;
+  for (auto _ : state) {
+    decoder.Decode({scene.batches[0].data() + h * n, size_t(n)}, primitives);
+    h = (h + 1) % batch;
+    benchmark::DoNotOptimize(primitives.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(DecodeHands)->Arg(1)->Arg(2)->ArgName("hands")->Unit(benchmark::kMicrosecond);
+
+// The per-primitive set-up alone (PreparePrimitive over one hypothesis's 37 primitives, the
+// tile camera of a 64 x 64 tile): items/s = hypotheses set up per second.
+void PrepareHandPrimitives(benchmark::State& state) {
+  const HandBenchmarkScene scene = MakeHandBenchmarkScene(64, 64, 1, 600, 1, 1, 1);
+  const Decoder& decoder = *scene.decoder;
+  const int n = decoder.num_params(), batch = static_cast<int>(scene.batches[0].size()) / n;
+  std::vector<std::vector<Primitive>> hypotheses(batch, std::vector<Primitive>(decoder.num_primitives()));
+  for (int h = 0; h < batch; ++h) decoder.Decode({scene.batches[0].data() + h * n, size_t(n)}, hypotheses[h]);
+  PreparedPrimitive prepared;
+  int h = 0, drawn = 0;
+  for (auto _ : state) {
+    for (const Primitive& p : hypotheses[h]) drawn += PreparePrimitive(p, scene.tile_cameras[0], &prepared);
+    benchmark::DoNotOptimize(prepared);
+    h = (h + 1) % batch;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["drawn"] = benchmark::Counter(double(drawn) / state.iterations());
+}
+BENCHMARK(PrepareHandPrimitives)->Unit(benchmark::kMicrosecond);
+
 // The optional collision term of the two-hand tracker, per candidate: both hands' forward
 // kinematics and the interpenetration of their collision spheres, for hands in contact.
 void TwoHandCollisionPenalty(benchmark::State& state) {
   const HandModel left(HandSpec::Default(), Side::kLeft), right(HandSpec::Default(), Side::kRight);
   const auto pl = HandModel::OpenPalmPose({40, 0, 600}, Side::kLeft);
   const auto pr = HandModel::OpenPalmPose({-40, 0, 590}, Side::kRight);
-  HandKinematics a, b;
   for (auto _ : state) {
-    left.Compute(pl, &a);
-    right.Compute(pr, &b);
-    benchmark::DoNotOptimize(HandInterpenetrationMm(a, b));
+    benchmark::DoNotOptimize(
+        HandInterpenetrationMm(left.ComputeCollisionSpheres(pl), right.ComputeCollisionSpheres(pr)));
   }
 }
 BENCHMARK(TwoHandCollisionPenalty)->Unit(benchmark::kMicrosecond);

@@ -102,29 +102,48 @@ Primitive EllipsoidAt(const Eigen::Matrix3d& axes_frame, const Eigen::Vector3d& 
 }  // namespace
 
 void HandModel::Compute(std::span<const double> params, HandKinematics* out) const {
+  Kinematics(params, &out->world_from_hand, out->primitives.data(), out->keypoints.data(),
+             out->collision_spheres.data());
+}
+
+void HandModel::ComputePrimitives(std::span<const double> params, std::span<Primitive> out) const {
+  if (out.size() < kHandPrimitives) throw std::invalid_argument("ComputePrimitives: room for fewer than 37 primitives");
+  Kinematics(params, nullptr, out.data(), nullptr, nullptr);
+}
+
+CollisionSpheres HandModel::ComputeCollisionSpheres(std::span<const double> params) const {
+  CollisionSpheres spheres;
+  Kinematics(params, nullptr, nullptr, nullptr, spheres.data());
+  return spheres;
+}
+
+// Every output may be null: what is not asked for is not computed (the same arithmetic either
+// way, so the outputs of every variant are bit-identical).
+void HandModel::Kinematics(std::span<const double> params, Eigen::Affine3d* world_from_hand, Primitive* prims,
+                           Eigen::Vector3d* kp, Sphere* spheres) const {
   const PalmSpec& palm = spec_.palm;
   // Rotation-only arithmetic (3x3 frames and points), cheaper than chaining 4x4 transforms.
   Eigen::Matrix3d hand_axes = RotationFromParams(params);
   if (side_ == Side::kLeft) hand_axes.col(0) *= -1.0;  // mirror x
   const Eigen::Vector3d origin(params[kHandPosition], params[kHandPosition + 1], params[kHandPosition + 2]);
-  out->world_from_hand.linear() = hand_axes;
-  out->world_from_hand.translation() = origin;
+  if (world_from_hand) {
+    world_from_hand->linear() = hand_axes;
+    world_from_hand->translation() = origin;
+  }
   auto to_world = [&](const Eigen::Vector3d& p_in_hand) { return origin + hand_axes * p_in_hand; };
-
-  auto& prims = out->primitives;
-  auto& kp = out->keypoints;
-  auto& spheres = out->collision_spheres;
 
   // Palm: elliptic cylinder along y (cross-section axes x and z) and two ellipsoid caps whose
   // central cross-sections equal the cylinder's, so the cylinder's end disks stay inside them.
   {
     const Eigen::Vector3d a = to_world({0, -palm.half_length_mm, 0});
     const Eigen::Vector3d b = to_world({0, palm.half_length_mm, 0});
-    prims[0] = MakeSegmentCone(a, b, 1.0, 1.0, hand_axes.col(0) * palm.half_width_mm,
-                               hand_axes.col(2) * palm.half_thickness_mm);
-    prims[1] = EllipsoidAt(hand_axes, b, {palm.half_width_mm, palm.top_cap_mm, palm.half_thickness_mm});
-    prims[2] = EllipsoidAt(hand_axes, a, {palm.half_width_mm, palm.bottom_cap_mm, palm.half_thickness_mm});
-    kp[0] = to_world({0, -palm.half_length_mm - palm.bottom_cap_mm, 0});
+    if (prims) {
+      prims[0] = MakeSegmentCone(a, b, 1.0, 1.0, hand_axes.col(0) * palm.half_width_mm,
+                                 hand_axes.col(2) * palm.half_thickness_mm);
+      prims[1] = EllipsoidAt(hand_axes, b, {palm.half_width_mm, palm.top_cap_mm, palm.half_thickness_mm});
+      prims[2] = EllipsoidAt(hand_axes, a, {palm.half_width_mm, palm.bottom_cap_mm, palm.half_thickness_mm});
+    }
+    if (kp) kp[0] = to_world({0, -palm.half_length_mm - palm.bottom_cap_mm, 0});
     // Collision spheres across the palm: three near the knuckles, two near the wrist.
     const double r = palm.half_thickness_mm;
     const double xs = 0.55 * palm.half_width_mm;
@@ -134,7 +153,9 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
                                              {xs, yd, 0},
                                              {-0.35 * palm.half_width_mm, -yd, 0},
                                              {0.35 * palm.half_width_mm, -yd, 0}};
-    for (int i = 0; i < 5; ++i) spheres[i] = {to_world(palm_centres[i]), r};
+    if (spheres) {
+      for (int i = 0; i < 5; ++i) spheres[i] = {to_world(palm_centres[i]), r};
+    }
   }
 
   int prim = 3;
@@ -154,7 +175,9 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
       RotateX(&frame[k], angle[k + 1]);
     }
     joint[3] = joint[2] + g.lengths_mm[2] * frame[2].col(1);
-    for (int k = 0; k < 4; ++k) kp[1 + 4 * d + k] = joint[k];
+    if (kp) {
+      for (int k = 0; k < 4; ++k) kp[1 + 4 * d + k] = joint[k];
+    }
 
     auto cone = [&](int k, double ra, double rb) {
       return MakeSegmentCone(joint[k], joint[k + 1], ra, rb, frame[k].col(0), frame[k].col(2));
@@ -162,25 +185,35 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
     const auto& r = g.radii_mm;
     auto lerp = [&](int k, double t) { return joint[k] + t * (joint[k + 1] - joint[k]); };
     if (d == 0) {  // thumb: metacarpal ellipsoid, 3 spheres, 2 cones
-      prims[prim++] = EllipsoidAt(frame[0], lerp(0, 0.5), {r[0], 0.5 * g.lengths_mm[0], r[0]});
-      for (int k = 1; k < 4; ++k) prims[prim++] = SphereAt(joint[k], r[k]);
-      prims[prim++] = cone(1, r[1], r[2]);
-      prims[prim++] = cone(2, r[2], r[3]);
-      spheres[21] = {lerp(0, 0.5), r[0]};
-      spheres[22] = {lerp(1, 1.0 / 3), r[1]};
-      spheres[23] = {lerp(1, 2.0 / 3), 0.5 * (r[1] + r[2])};
-      spheres[24] = {lerp(2, 0.5), 0.5 * (r[2] + r[3])};
+      if (prims) {
+        prims[prim++] = EllipsoidAt(frame[0], lerp(0, 0.5), {r[0], 0.5 * g.lengths_mm[0], r[0]});
+        for (int k = 1; k < 4; ++k) prims[prim++] = SphereAt(joint[k], r[k]);
+        prims[prim++] = cone(1, r[1], r[2]);
+        prims[prim++] = cone(2, r[2], r[3]);
+      }
+      if (spheres) {
+        spheres[21] = {lerp(0, 0.5), r[0]};
+        spheres[22] = {lerp(1, 1.0 / 3), r[1]};
+        spheres[23] = {lerp(1, 2.0 / 3), 0.5 * (r[1] + r[2])};
+        spheres[24] = {lerp(2, 0.5), 0.5 * (r[2] + r[3])};
+      }
     } else {  // finger: 4 spheres, 3 cones
-      for (int k = 0; k < 4; ++k) prims[prim++] = SphereAt(joint[k], r[k]);
-      for (int k = 0; k < 3; ++k) prims[prim++] = cone(k, r[k], r[k + 1]);
-      const int s = 5 + 4 * (d - 1);
-      spheres[s + 0] = {lerp(0, 0.25), 0.75 * r[0] + 0.25 * r[1]};
-      spheres[s + 1] = {lerp(0, 0.75), 0.25 * r[0] + 0.75 * r[1]};
-      spheres[s + 2] = {lerp(1, 0.5), 0.5 * (r[1] + r[2])};
-      spheres[s + 3] = {lerp(2, 0.5), 0.5 * (r[2] + r[3])};
+      if (prims) {
+        for (int k = 0; k < 4; ++k) prims[prim++] = SphereAt(joint[k], r[k]);
+        for (int k = 0; k < 3; ++k) prims[prim++] = cone(k, r[k], r[k + 1]);
+      }
+      if (spheres) {
+        const int s = 5 + 4 * (d - 1);
+        spheres[s + 0] = {lerp(0, 0.25), 0.75 * r[0] + 0.25 * r[1]};
+        spheres[s + 1] = {lerp(0, 0.75), 0.25 * r[0] + 0.75 * r[1]};
+        spheres[s + 2] = {lerp(1, 0.5), 0.5 * (r[1] + r[2])};
+        spheres[s + 3] = {lerp(2, 0.5), 0.5 * (r[2] + r[3])};
+      }
     }
   }
-  for (int i = 0; i < kHandPrimitives; ++i) prims[i].label = static_cast<std::uint8_t>(1 + i);
+  if (prims) {
+    for (int i = 0; i < kHandPrimitives; ++i) prims[i].label = static_cast<std::uint8_t>(1 + i);
+  }
 }
 
 std::array<Eigen::Vector3d, kHandKeypoints> HandModel::Keypoints(std::span<const double> params) const {
@@ -256,11 +289,7 @@ std::vector<LabelInfo> HandDecoder::Labels() const {
 }
 
 void HandDecoder::Decode(std::span<const double> params, std::span<Primitive> out) const {
-  HandKinematics k;
-  model_.Compute(params, &k);
-  for (int i = 0; i < kHandPrimitives; ++i) {
-    out[i] = k.primitives[i];
-    out[i].label = static_cast<std::uint8_t>(label_base_ + i);
-  }
+  model_.ComputePrimitives(params, out.first(kHandPrimitives));
+  for (int i = 0; i < kHandPrimitives; ++i) out[i].label = static_cast<std::uint8_t>(label_base_ + i);
 }
 }  // namespace mbtrack

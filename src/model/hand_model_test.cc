@@ -99,6 +99,35 @@ TEST(HandModel, BoneLengthsAreConstantUnderRandomPoses) {
   }
 }
 
+// The partial variants (the decoder's and the collision penalties' inner loops) compute the
+// same numbers as Compute, bit for bit, for both sides and random poses and sizes.
+TEST(HandModel, PrimitivesAndSpheresAloneAreBitIdenticalToCompute) {
+  Rng rng(11);
+  for (int trial = 0; trial < 100; ++trial) {
+    HandSpec spec = HandSpec::Default();
+    spec.scale = rng.Uniform(0.8, 1.2);
+    const HandModel model(spec, trial % 2 ? Side::kLeft : Side::kRight);
+    const auto p = RandomHandPose(rng, {rng.Uniform(-300, 300), rng.Uniform(-300, 300), rng.Uniform(300, 1500)});
+    HandKinematics k;
+    model.Compute(p, &k);
+    std::vector<Primitive> prims(kHandPrimitives);
+    model.ComputePrimitives(p, prims);
+    for (int i = 0; i < kHandPrimitives; ++i) {
+      EXPECT_EQ(prims[i].kind, k.primitives[i].kind);
+      EXPECT_EQ(prims[i].label, k.primitives[i].label);
+      EXPECT_EQ(prims[i].taper, k.primitives[i].taper);
+      EXPECT_TRUE(prims[i].world_from_unit.matrix() == k.primitives[i].world_from_unit.matrix()) << "primitive " << i;
+    }
+    const CollisionSpheres spheres = model.ComputeCollisionSpheres(p);
+    for (int i = 0; i < kHandCollisionSpheres; ++i) {
+      EXPECT_TRUE(spheres[i].centre == k.collision_spheres[i].centre) << "sphere " << i;
+      EXPECT_EQ(spheres[i].radius, k.collision_spheres[i].radius);
+    }
+  }
+  std::vector<Primitive> too_few(kHandPrimitives - 1);
+  EXPECT_THROW(HandModel().ComputePrimitives(IdentityPose(), too_few), std::invalid_argument);
+}
+
 TEST(HandModel, QuaternionIsNormalised) {
   HandModel model;
   Rng rng(3);

@@ -101,19 +101,19 @@ HandPenetration::HandPenetration(const HandModel& model) {
   }
 }
 
-double HandPenetration::SelfMm(const HandKinematics& hand) const {
+double HandPenetration::SelfMm(const CollisionSpheres& hand) const {
   double worst = 0;
   for (const auto& [i, j] : pairs_) {
-    const Sphere& a = hand.collision_spheres[i];
-    const Sphere& b = hand.collision_spheres[j];
+    const Sphere& a = hand[i];
+    const Sphere& b = hand[j];
     worst = std::max(worst, a.radius + b.radius - (a.centre - b.centre).norm());
   }
   return worst;
 }
 
-double HandPenetration::ObjectMm(const HandKinematics& hand, const ObjectGeometry& object) const {
+double HandPenetration::ObjectMm(const CollisionSpheres& hand, const ObjectGeometry& object) const {
   double worst = 0;
-  for (const Sphere& s : hand.collision_spheres) worst = std::max(worst, SphereObjectPenetrationMm(s, object));
+  for (const Sphere& s : hand) worst = std::max(worst, SphereObjectPenetrationMm(s, object));
   return worst;
 }
 

@@ -101,13 +101,13 @@ TEST(Penetration, NeutralHandHasNoSelfPenetrationAndACurledFingerIntoThePalmHas)
   for (int i = 7; i < kHandParams; ++i) neutral[i] = 0;
   HandKinematics k;
   model.Compute(neutral, &k);
-  EXPECT_EQ(pen.SelfMm(k), 0);
+  EXPECT_EQ(pen.SelfMm(k.collision_spheres), 0);
   // Index and middle crossed by abduction: their spheres overlap.
   auto crossed = neutral;
   crossed[DigitParam(1)] = -0.26;
   crossed[DigitParam(2)] = 0.26;
   model.Compute(crossed, &k);
-  EXPECT_GT(pen.SelfMm(k), 2.0);
+  EXPECT_GT(pen.SelfMm(k.collision_spheres), 2.0);
   // A single finger bent to 3/4 of its limits is free of self-penetration; fully bent (a fist)
   // its tip touches the palm by at most a millimetre.
   for (int d = 0; d < kNumDigits; ++d) {
@@ -115,15 +115,15 @@ TEST(Penetration, NeutralHandHasNoSelfPenetrationAndACurledFingerIntoThePalmHas)
       auto bent = neutral;
       for (int j = 1; j < 4; ++j) bent[DigitParam(d) + j] = f * kHandAngleBoundsDeg[d][j][1] * M_PI / 180;
       model.Compute(bent, &k);
-      EXPECT_LE(pen.SelfMm(k), f < 1 ? 0.0 : 1.0) << DigitName(d) << " " << f;
+      EXPECT_LE(pen.SelfMm(k.collision_spheres), f < 1 ? 0.0 : 1.0) << DigitName(d) << " " << f;
     }
   }
   // An object through the palm: penetration about the palm sphere's radius + the object's.
   const double box[10] = {neutral[0], neutral[1], neutral[2], 1, 0, 0, 0, 40, 40, 40};
   model.Compute(neutral, &k);
-  EXPECT_GT(pen.ObjectMm(k, ObjectGeometry::FromParams(ObjectShape::kCuboid, box)), 10);
+  EXPECT_GT(pen.ObjectMm(k.collision_spheres, ObjectGeometry::FromParams(ObjectShape::kCuboid, box)), 10);
   const double far_box[10] = {neutral[0], neutral[1], neutral[2] - 200, 1, 0, 0, 0, 20, 20, 20};
-  EXPECT_EQ(pen.ObjectMm(k, ObjectGeometry::FromParams(ObjectShape::kCuboid, far_box)), 0);
+  EXPECT_EQ(pen.ObjectMm(k.collision_spheres, ObjectGeometry::FromParams(ObjectShape::kCuboid, far_box)), 0);
 }
 
 }  // namespace

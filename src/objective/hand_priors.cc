@@ -16,22 +16,22 @@ double AdjacentFingerPenalty(const HandModel& model, std::span<const double> par
   return penalty;
 }
 
-double HandInterpenetrationMm(const HandKinematics& a, const HandKinematics& b) {
+double HandInterpenetrationMm(const CollisionSpheres& a, const CollisionSpheres& b) {
   // Bounding spheres first: hands apart (the common case) cost two loops, not 625 pairs.
-  const auto bound = [](const HandKinematics& k) {
+  const auto bound = [](const CollisionSpheres& spheres) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const Sphere& s : k.collision_spheres) c += s.centre;
+    for (const Sphere& s : spheres) c += s.centre;
     c /= kHandCollisionSpheres;
     double r = 0;
-    for (const Sphere& s : k.collision_spheres) r = std::max(r, (s.centre - c).norm() + s.radius);
+    for (const Sphere& s : spheres) r = std::max(r, (s.centre - c).norm() + s.radius);
     return Sphere{c, r};
   };
   const Sphere ba = bound(a), bb = bound(b);
   if ((ba.centre - bb.centre).norm() >= ba.radius + bb.radius) return 0;
   double depth = 0;
-  for (const Sphere& sa : a.collision_spheres) {
+  for (const Sphere& sa : a) {
     if ((sa.centre - bb.centre).norm() >= sa.radius + bb.radius) continue;
-    for (const Sphere& sb : b.collision_spheres) {
+    for (const Sphere& sb : b) {
       const double r = sa.radius + sb.radius;
       const double d2 = (sa.centre - sb.centre).squaredNorm();
       if (d2 < r * r) depth += r - std::sqrt(d2);

@@ -30,9 +30,10 @@ double ReferenceInterpenetration(const HandKinematics& a, const HandKinematics& 
 TEST(HandInterpenetration, ZeroForHandsApartPositiveWhenTheyOverlap) {
   const HandModel left(HandSpec::Default(), Side::kLeft), right(HandSpec::Default(), Side::kRight);
   const HandKinematics r = Kinematics(right, {0, 0, 600});
-  EXPECT_EQ(HandInterpenetrationMm(Kinematics(left, {300, 0, 600}), r), 0.0);
+  EXPECT_EQ(HandInterpenetrationMm(Kinematics(left, {300, 0, 600}).collision_spheres, r.collision_spheres), 0.0);
   for (double dx : {120.0, 80.0, 40.0, 0.0}) {
-    EXPECT_GT(HandInterpenetrationMm(Kinematics(left, {dx, 0, 600}), r), 5.0) << "dx " << dx;
+    EXPECT_GT(HandInterpenetrationMm(Kinematics(left, {dx, 0, 600}).collision_spheres, r.collision_spheres), 5.0)
+        << "dx " << dx;
   }
 }
 
@@ -47,8 +48,8 @@ TEST(HandInterpenetration, EqualsTheBruteForceSumAndIsSymmetric) {
     left.Compute(pa, &a);
     right.Compute(pb, &b);
     const double ref = ReferenceInterpenetration(a, b);
-    EXPECT_NEAR(HandInterpenetrationMm(a, b), ref, 1e-9 * (1 + ref));
-    EXPECT_NEAR(HandInterpenetrationMm(b, a), ref, 1e-9 * (1 + ref));
+    EXPECT_NEAR(HandInterpenetrationMm(a.collision_spheres, b.collision_spheres), ref, 1e-9 * (1 + ref));
+    EXPECT_NEAR(HandInterpenetrationMm(b.collision_spheres, a.collision_spheres), ref, 1e-9 * (1 + ref));
   }
 }
 

@@ -328,10 +328,7 @@ double PairPeriodS(HandMotion m) { return m == HandMotion::kCrossing ? 3.4 : m =
 using PairParams = std::array<std::array<double, kHandParams>, 2>;
 
 double PairInterpenetrationMm(const std::array<HandModel, 2>& models, const PairParams& p) {
-  HandKinematics a, b;
-  models[0].Compute(p[0], &a);
-  models[1].Compute(p[1], &b);
-  return HandInterpenetrationMm(a, b);
+  return HandInterpenetrationMm(models[0].ComputeCollisionSpheres(p[0]), models[1].ComputeCollisionSpheres(p[1]));
 }
 
 // Resolves an overlap beyond kSynthInterpenetrationToleranceMm: the hands move apart along

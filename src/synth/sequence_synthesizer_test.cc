@@ -671,7 +671,7 @@ TEST(SynthTwoHands, MotionsAreSmoothBarelyInterpenetratingAndTouchWhenTheyShould
           for (int i = 0; i < kHandKeypoints; ++i)
             max_step = std::max(max_step, (k[h].keypoints[i] - previous[h].keypoints[i]).norm());
         previous = k;
-        max_pen = std::max(max_pen, HandInterpenetrationMm(k[0], k[1]));
+        max_pen = std::max(max_pen, HandInterpenetrationMm(k[0].collision_spheres, k[1].collision_spheres));
         touching += MinGapMm(k) < 1.0;
       }
       const std::string name = HandMotionName(m);

@@ -138,8 +138,7 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
 }
 
 double HandObjectTracker::Penetration(std::span<const double> params) const {
-  HandKinematics k;
-  hand_.Compute(params.first(kHandParams), &k);
+  const CollisionSpheres k = hand_.ComputeCollisionSpheres(params.first(kHandParams));
   double w = penetration_.SelfMm(k);
   if (object_ && static_cast<int>(params.size()) > kHandParams) {
     w = std::max(w, penetration_.ObjectMm(k, ObjectGeometry::FromParams(*object_, params.subspan(kHandParams))));

@@ -113,10 +113,8 @@ TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel r
       decoder_, team_.get(), options_.search.objective, [l, r, collision](std::span<const double> p) {
         double penalty = AdjacentFingerPenalty(l, Hand(p, 0)) + AdjacentFingerPenalty(r, Hand(p, 1));
         if (collision > 0) {
-          HandKinematics a, b;
-          l.Compute(Hand(p, 0), &a);
-          r.Compute(Hand(p, 1), &b);
-          penalty += collision * HandInterpenetrationMm(a, b);
+          penalty += collision * HandInterpenetrationMm(l.ComputeCollisionSpheres(Hand(p, 0)),
+                                                        r.ComputeCollisionSpheres(Hand(p, 1)));
         }
         return penalty;
       });

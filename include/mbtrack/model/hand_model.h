@@ -44,6 +44,9 @@ struct Sphere {
   double radius = 0.0;
 };
 
+/// The 25 collision spheres: palm (5), then per finger index..little (4 each), then thumb (4).
+using CollisionSpheres = std::array<Sphere, kHandCollisionSpheres>;
+
 /// Everything forward kinematics computes for one parameter vector (fixed size, no heap).
 struct HandKinematics {
   Eigen::Affine3d world_from_hand = Eigen::Affine3d::Identity();
@@ -54,8 +57,7 @@ struct HandKinematics {
   /// spheres, proximal and distal cones), then each finger (MCP, PIP, DIP, TIP spheres,
   /// proximal, middle, distal cones). Labels 1..37 in this order.
   std::array<Primitive, kHandPrimitives> primitives;
-  /// Palm (5), then per finger index..little (4 each), then thumb (4).
-  std::array<Sphere, kHandCollisionSpheres> collision_spheres;
+  CollisionSpheres collision_spheres;
 };
 
 /// An immutable hand model built from a spec and a side; thread-safe.
@@ -70,6 +72,11 @@ class HandModel {
 
   /// Forward kinematics. params: kHandParams values (finite; not checked here).
   void Compute(std::span<const double> params, HandKinematics* out) const;
+  /// Only the primitives (kHandPrimitives of them, labels 1..37), as Compute writes them: the
+  /// decoders' inner loop, without a HandKinematics to fill and copy.
+  void ComputePrimitives(std::span<const double> params, std::span<Primitive> out) const;
+  /// Only the collision spheres, as Compute writes them (the collision penalties' inner loop).
+  CollisionSpheres ComputeCollisionSpheres(std::span<const double> params) const;
   /// Only the keypoints (world frame, mm).
   std::array<Eigen::Vector3d, kHandKeypoints> Keypoints(std::span<const double> params) const;
 
@@ -84,6 +91,10 @@ class HandModel {
   double AbductionAngle(std::span<const double> params, int digit) const;
 
  private:
+  // Forward kinematics into whichever outputs are not null.
+  void Kinematics(std::span<const double> params, Eigen::Affine3d* world_from_hand, Primitive* primitives,
+                  Eigen::Vector3d* keypoints, Sphere* spheres) const;
+
   HandSpec spec_;
   Side side_;
   std::array<Eigen::Matrix3d, kNumDigits> rest_rotation_;  // digit base frame in the hand frame

@@ -16,7 +16,6 @@ std::string DepthSkinObjectiveOptions::Validate() const {
 DepthSkinObjective::DepthSkinObjective(const std::shared_ptr<const Decoder>& decoder, ThreadTeam* team,
                                        DepthSkinObjectiveOptions options, Penalty penalty)
     : evaluator_(decoder, team, options.depth),
-      team_(team),
       options_(options),
       penalty_(std::move(penalty)),
       dim_(decoder->num_params()) {
@@ -35,25 +34,22 @@ void DepthSkinObjective::EvaluateTerms(std::span<const double> params, std::span
                                 std::to_string(n) + " candidates of " + std::to_string(dim_));
   }
   sums_.resize(n * views);
-  evaluator_.ComputeSums(params, sums_);
-  // Penalties may cost forward kinematics (collision models): spread them over the team.
-  const auto combine = [&](int begin, int end, int /*slot*/) {
-    for (int i = begin; i < end; ++i) {
-      DepthSkinTerms& t = terms[i];
-      t = {};
-      for (int v = 0; v < views; ++v) {
-        const TileSums& s = sums_[i * views + v];
-        t.depth += DepthTerm(s, options_.epsilon);
-        t.skin += SkinTerm(s, options_.epsilon);
-      }
-      if (penalty_) t.penalty = penalty_(params.subspan(i * dim_, dim_));
-      t.total = t.depth + options_.lambda * t.skin + options_.lambda_k * t.penalty;
+  penalties_.assign(n, 0.0);
+  // Penalties may cost forward kinematics (collision models): each is computed by the worker
+  // that renders its hypothesis.
+  std::function<void(int)> penalty;
+  if (penalty_) penalty = [&](int i) { penalties_[i] = penalty_(params.subspan(i * dim_, dim_)); };
+  evaluator_.ComputeSums(params, sums_, penalty);
+  for (size_t i = 0; i < n; ++i) {
+    DepthSkinTerms& t = terms[i];
+    t = {};
+    for (int v = 0; v < views; ++v) {
+      const TileSums& s = sums_[i * views + v];
+      t.depth += DepthTerm(s, options_.epsilon);
+      t.skin += SkinTerm(s, options_.epsilon);
     }
-  };
-  if (penalty_) {
-    team_->ParallelFor(static_cast<int>(n), 8, combine);
-  } else {
-    combine(0, static_cast<int>(n), 0);
+    t.penalty = penalties_[i];
+    t.total = t.depth + options_.lambda * t.skin + options_.lambda_k * t.penalty;
   }
   evaluations_ += static_cast<std::int64_t>(n);
 }

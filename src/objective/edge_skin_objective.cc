@@ -147,7 +147,7 @@ std::string EdgeSkinObjectiveOptions::Validate() const {
 
 EdgeSkinObjective::EdgeSkinObjective(std::shared_ptr<const Decoder> decoder, ThreadTeam* team,
                                      EdgeSkinObjectiveOptions options, Penalty penalty)
-    : renderer_(std::move(decoder), team), team_(team), options_(options), penalty_(std::move(penalty)) {
+    : renderer_(std::move(decoder), team), options_(options), penalty_(std::move(penalty)) {
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
 }
 
@@ -183,31 +183,27 @@ void EdgeSkinObjective::EvaluateTerms(std::span<const double> params, std::span<
   sums_.resize(n * views);
   depth_sums_.resize(n * views);
   const float depth_edge = static_cast<float>(options_.depth_edge_mm);
+  penalties_.assign(n, 0.0);
+  // Penalties cost forward kinematics: each is computed by the worker that renders its
+  // hypothesis, in the same parallel pass.
   renderer_.Render(params, views_, [&](int i, int j, const TileView& tile, int) {
+    if (j == 0 && penalty_) penalties_[i] = penalty_(params.subspan(static_cast<size_t>(i) * dim, dim));
     const size_t k = static_cast<size_t>(i) * views + j;
     sums_[k] = CompareEdgeSkinTile(tile, observations_[j], depth_edge);
     if (observations_[j].depth.width > 0) depth_sums_[k] = CompareTile(tile, observations_[j].depth, options_.depth);
   });
   const double eps = options_.epsilon;
-  const auto combine = [&](int begin, int end, int /*slot*/) {
-    for (int i = begin; i < end; ++i) {
-      EdgeSkinTerms& t = terms[i];
-      t = {};
-      for (int v = 0; v < views; ++v) {
-        const EdgeSkinSums& s = sums_[static_cast<size_t>(i) * views + v];
-        t.skin += SkinTerm(s, eps);
-        t.edge += static_cast<double>(s.edge_distance) / kEdgeDistanceSteps / (s.rendered_edges + eps);
-        if (observations_[v].depth.width > 0)
-          t.depth += DepthTerm(depth_sums_[static_cast<size_t>(i) * views + v], eps);
-      }
-      if (penalty_) t.penalty = penalty_(params.subspan(static_cast<size_t>(i) * dim, dim));
-      t.total = t.skin + options_.lambda * t.edge + options_.depth_weight * t.depth + options_.lambda_k * t.penalty;
+  for (size_t i = 0; i < n; ++i) {
+    EdgeSkinTerms& t = terms[i];
+    t = {};
+    for (int v = 0; v < views; ++v) {
+      const EdgeSkinSums& s = sums_[i * views + v];
+      t.skin += SkinTerm(s, eps);
+      t.edge += static_cast<double>(s.edge_distance) / kEdgeDistanceSteps / (s.rendered_edges + eps);
+      if (observations_[v].depth.width > 0) t.depth += DepthTerm(depth_sums_[i * views + v], eps);
     }
-  };
-  if (penalty_) {
-    team_->ParallelFor(static_cast<int>(n), 8, combine);
-  } else {
-    combine(0, static_cast<int>(n), 0);
+    t.penalty = penalties_[i];
+    t.total = t.skin + options_.lambda * t.edge + options_.depth_weight * t.depth + options_.lambda_k * t.penalty;
   }
   evaluations_ += static_cast<std::int64_t>(n);
 }

@@ -64,11 +64,11 @@ class DepthSkinObjective final : public BatchObjective {
 
  private:
   HypothesisEvaluator evaluator_;
-  ThreadTeam* team_;
   DepthSkinObjectiveOptions options_;
   Penalty penalty_;
   int dim_;
-  std::vector<TileSums> sums_;  // n x views scratch, kept between calls
+  std::vector<TileSums> sums_;     // n x views scratch, kept between calls
+  std::vector<double> penalties_;  // per candidate, computed by the worker that renders it
   std::vector<DepthSkinTerms> terms_;
   std::int64_t evaluations_ = 0;
 };

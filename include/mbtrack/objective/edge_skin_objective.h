@@ -121,13 +121,13 @@ class EdgeSkinObjective final : public BatchObjective {
 
  private:
   BatchRenderer renderer_;
-  ThreadTeam* team_;
   EdgeSkinObjectiveOptions options_;
   Penalty penalty_;
   std::vector<Camera> views_;
   std::vector<EdgeSkinObservationTile> observations_;
   std::vector<EdgeSkinSums> sums_;
   std::vector<TileSums> depth_sums_;
+  std::vector<double> penalties_;  // per candidate, computed by the worker that renders it
   std::vector<EdgeSkinTerms> terms_;
   std::int64_t evaluations_ = 0;
 };

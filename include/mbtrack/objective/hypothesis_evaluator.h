@@ -2,6 +2,7 @@
 // each in every view and compare it with that view's observation, fused, on all threads.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -25,8 +26,12 @@ class HypothesisEvaluator {
   int num_views() const { return static_cast<int>(views_.size()); }
   const BatchRenderer& renderer() const { return renderer_; }
 
-  /// params: n x num_params row-major; sums: n x num_views(), row-major.
-  void ComputeSums(std::span<const double> params, std::span<TileSums> sums);
+  /// params: n x num_params row-major; sums: n x num_views(), row-major. `alongside`, when
+  /// given, is called once per hypothesis on the worker that renders it (a penalty's work, in
+  /// the same parallel pass rather than a second one); calls for different hypotheses run
+  /// concurrently.
+  void ComputeSums(std::span<const double> params, std::span<TileSums> sums,
+                   const std::function<void(int hypothesis)>& alongside = {});
 
  private:
   BatchRenderer renderer_;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -79,6 +80,34 @@ TEST_P(ReadAheadTest, NoItemsAndAnAbandonedReadAreSafe) {
   EXPECT_EQ(reads.load(), 2);
 }
 
+// Reads start in item order, one after the other, on a team of two as well (whose task queue
+// alone would not keep the order).
+TEST_P(ReadAheadTest, ReadsRunOneAtATimeInOrder) {
+  std::mutex mutex;
+  std::vector<int> started;
+  std::atomic<int> in_flight{0}, most_in_flight{0};
+  ReadAhead<int> items(
+      50,
+      [&](int i) {
+        const int now = ++in_flight;
+        int most = most_in_flight;
+        while (now > most && !most_in_flight.compare_exchange_weak(most, now)) {
+        }
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          started.push_back(i);
+        }
+        --in_flight;
+        return i;
+      },
+      team());
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(items.Next(), i);
+  std::vector<int> order(50);
+  for (int i = 0; i < 50; ++i) order[i] = i;
+  EXPECT_EQ(started, order);
+  EXPECT_EQ(most_in_flight.load(), 1);
+}
+
 // The point of reading on the team: the caller's ParallelFor goes on while a read holds a
 // worker (or, in a team of one, its own thread), and both give their results.
 TEST(ReadAhead, TheTeamSearchesWhileItReads) {
@@ -88,10 +117,10 @@ TEST(ReadAhead, TheTeamSearchesWhileItReads) {
     ReadAhead<int> items(
         2,
         [&](int i) {
-          // Item 1 holds its thread until the search below is done, but only once item 0 is read:
-          // a team runs its queued reads in roughly FIFO order, not strictly, and item 1 run first
-          // would otherwise starve item 0 of the team's one worker (a deadlock of this test only:
-          // real reads do not wait for the caller).
+          // Item 1 holds its thread until the search below is done. It starts only once item 0
+          // is read (ReadsRunOneAtATimeInOrder); the guard keeps a regression of that order a
+          // failure of that test rather than a deadlock of this one (real reads never wait for
+          // the caller).
           if (i == 0) first_read = true;
           if (i == 1 && first_read) {
             while (!release) std::this_thread::yield();

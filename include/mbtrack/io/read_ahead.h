@@ -45,8 +45,14 @@ class ReadAhead {
   T Next() {
     if (done()) throw std::out_of_range("ReadAhead: all " + std::to_string(count_) + " items were read");
     const int i = next_++;
+    // One read in flight at a time, each started once the one before is done, so the reads run
+    // in order (a team's queue is not strictly FIFO): the first item is waited for before the
+    // read of the second starts.
     std::future<T> current = ahead_.valid() ? std::move(ahead_) : Start(i);
-    if (next_ < count_) ahead_ = Start(next_);
+    if (next_ < count_) {
+      current.wait();
+      ahead_ = Start(next_);
+    }
     return current.get();
   }
 

@@ -91,25 +91,33 @@ void DecodeHands(benchmark::State& state) {
 }
 BENCHMARK(DecodeHands)->Arg(1)->Arg(2)->ArgName("hands")->Unit(benchmark::kMicrosecond);
 
-// The per-primitive set-up alone (PreparePrimitive over one hypothesis's 37 primitives, the
-// tile camera of a 64 x 64 tile): items/s = hypotheses set up per second.
+// The per-primitive set-up alone, over one hypothesis's 37 primitives and the tile camera of a
+// 64 x 64 tile: one at a time (PreparePrimitive, batched 0) or eight at a time in vector
+// registers (PreparePrimitives, batched 1; what RenderTile runs). items/s = hypotheses set up
+// per second.
 void PrepareHandPrimitives(benchmark::State& state) {
+  const bool batched = state.range(0) != 0;
   const HandBenchmarkScene scene = MakeHandBenchmarkScene(64, 64, 1, 600, 1, 1, 1);
   const Decoder& decoder = *scene.decoder;
   const int n = decoder.num_params(), batch = static_cast<int>(scene.batches[0].size()) / n;
   std::vector<std::vector<Primitive>> hypotheses(batch, std::vector<Primitive>(decoder.num_primitives()));
   for (int h = 0; h < batch; ++h) decoder.Decode({scene.batches[0].data() + h * n, size_t(n)}, hypotheses[h]);
-  PreparedPrimitive prepared;
-  int h = 0, drawn = 0;
+  std::vector<PreparedPrimitive> prepared(decoder.num_primitives());
+  std::int64_t drawn = 0;
+  int h = 0;
   for (auto _ : state) {
-    for (const Primitive& p : hypotheses[h]) drawn += PreparePrimitive(p, scene.tile_cameras[0], &prepared);
-    benchmark::DoNotOptimize(prepared);
+    if (batched) {
+      drawn += PreparePrimitives(hypotheses[h], scene.tile_cameras[0], prepared);
+    } else {
+      for (const Primitive& p : hypotheses[h]) drawn += PreparePrimitive(p, scene.tile_cameras[0], &prepared[0]);
+    }
+    benchmark::DoNotOptimize(prepared.data());
     h = (h + 1) % batch;
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["drawn"] = benchmark::Counter(double(drawn) / state.iterations());
 }
-BENCHMARK(PrepareHandPrimitives)->Unit(benchmark::kMicrosecond);
+BENCHMARK(PrepareHandPrimitives)->Arg(0)->Arg(1)->ArgName("batched")->Unit(benchmark::kMicrosecond);
 
 // The optional collision term of the two-hand tracker, per candidate: both hands' forward
 // kinematics and the interpenetration of their collision spheres, for hands in contact.

@@ -7,47 +7,13 @@
 
 #include "mbtrack/core/simd.h"
 
+// The set-up's Lanes pass by value between helpers that flatten inlines into the cloned
+// callers, so the baseline ABI for 64-byte vectors, which GCC warns about (at the end of the
+// file, where the templates are instantiated), is never used.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace mbtrack {
 namespace {
-
-using Quadratic = PreparedPrimitive::Quadratic;
-using Affine = PreparedPrimitive::Affine;
-
-// An affine vector field f(u, v) = c + du * u + dv * v over box-relative pixels.
-struct AffineField {
-  Eigen::Vector3d c, du, dv;
-};
-
-// Sum over components i of sign[i] * f_i(u, v)^2, as a Quadratic.
-Quadratic SignedSquares(const AffineField& f, const Eigen::Vector3d& sign) {
-  double xx = 0, xy = 0, yy = 0, x = 0, y = 0, c = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double s = sign[i], a = f.c[i], bu = f.du[i], bv = f.dv[i];
-    xx += s * bu * bu;
-    xy += 2 * s * bu * bv;
-    yy += s * bv * bv;
-    x += 2 * s * a * bu;
-    y += 2 * s * a * bv;
-    c += s * a * a;
-  }
-  return {float(xx), float(xy), float(yy), float(x), float(y), float(c)};
-}
-
-Quadratic Add(const Quadratic& p, const Quadratic& q) {
-  return {p.xx + q.xx, p.xy + q.xy, p.yy + q.yy, p.x + q.x, p.y + q.y, p.c + q.c};
-}
-
-// Dot product of a constant vector with an affine field, weighted by sign.
-Affine SignedDot(const Eigen::Vector3d& w, const AffineField& f, const Eigen::Vector3d& sign) {
-  const Eigen::Vector3d ws = w.cwiseProduct(sign);
-  return {float(ws.dot(f.du)), float(ws.dot(f.dv)), float(ws.dot(f.c))};
-}
-
-Affine Component(const AffineField& f, int i) { return {float(f.du[i]), float(f.dv[i]), float(f.c[i])}; }
-
-AffineField Cross(const Eigen::Vector3d& w, const AffineField& f) {
-  return {w.cross(f.c), w.cross(f.du), w.cross(f.dv)};
-}
 
 // Pixel-coordinate extent [lo, hi] of the projection of the (possibly flat) ellipsoid
 // centre + linear * unit ball, from its dual conic: the lines u = const tangent to it satisfy
@@ -367,22 +333,296 @@ bool ProjectedBox(std::span<const Primitive> primitives, const Camera& camera, d
   return any;
 }
 
-// Cloned like the pixel kernels: the per-primitive set-up (double-precision 3x3 algebra, the
-// projected extents) is about a seventh of a hypothesis's time, and FMA and AVX help it too.
-MBTRACK_SIMD_CLONES
-bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, PreparedPrimitive* out) {
+namespace {
+
+// The per-primitive set-up of ellipsoids and cones, written once for a scalar T (double: one
+// primitive) and for Lanes (kSetUpLanes primitives of one kind, one per lane; GCC's vector
+// extension, which the clones compile to AVX-512, AVX2 or SSE2 registers). Both run the same
+// operations in the same order, so each lane is bit-identical to the scalar set-up of its
+// primitive; lanes that cover no pixel are masked out at the end, not branched around.
+constexpr int kSetUpLanes = 8;
+using Lanes = double __attribute__((vector_size(kSetUpLanes * sizeof(double))));
+
+template <class T>
+inline T Min(T a, T b) {
+  return b < a ? b : a;
+}
+template <class T>
+inline T Max(T a, T b) {
+  return a < b ? b : a;
+}
+inline double Sqrt(double x) { return std::sqrt(x); }
+inline double Ceil(double x) { return std::ceil(x); }
+inline double Floor(double x) { return std::floor(x); }
+inline Lanes Sqrt(Lanes x) {
+  for (int i = 0; i < kSetUpLanes; ++i) x[i] = std::sqrt(x[i]);
+  return x;
+}
+inline Lanes Ceil(Lanes x) {
+  for (int i = 0; i < kSetUpLanes; ++i) x[i] = std::ceil(x[i]);
+  return x;
+}
+inline Lanes Floor(Lanes x) {
+  for (int i = 0; i < kSetUpLanes; ++i) x[i] = std::floor(x[i]);
+  return x;
+}
+
+// Lane `lane` of a set-up value (a scalar has just the one).
+inline void SetLane(double& to, int /*lane*/, double v) { to = v; }
+inline void SetLane(Lanes& to, int lane, double v) { to[lane] = v; }
+inline double GetLane(double v, int /*lane*/) { return v; }
+inline double GetLane(const Lanes& v, int lane) { return v[lane]; }
+
+// The tile camera, as the set-up uses it.
+struct SetUpCamera {
+  double r[3][3], t[3];  // cam_from_world
+  double fx, fy, cx, cy, inv_fx, inv_fy, max_x, max_y;
+  explicit SetUpCamera(const Camera& camera) {
+    const Eigen::Matrix3d r_ = camera.cam_from_world.linear();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) r[i][j] = r_(i, j);
+      t[i] = camera.cam_from_world.translation()[i];
+    }
+    const Intrinsics& k = camera.intrinsics;
+    fx = k.fx;
+    fy = k.fy;
+    cx = k.cx;
+    cy = k.cy;
+    inv_fx = 1.0 / k.fx;
+    inv_fy = 1.0 / k.fy;
+    max_x = k.width - 1.0;
+    max_y = k.height - 1.0;
+  }
+};
+
+// One primitive (or one per lane): world_from_unit and the cone's taper.
+template <class T>
+struct SetUpInput {
+  T linear[3][3], translation[3], taper;
+};
+
+// Everything PreparedPrimitive holds but the kind, cap and label, in double precision.
+template <class T>
+struct SetUpOutput {
+  T box[4];  // x0, y0, x1, y1
+  T disc[6], a[6], b[3], dir[3][3], c, origin[3], taper_sq;
+};
+
+template <class T>
+inline T Dot3(const T a[3], const T b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+// The pixel extent [u0, u1] x [v0, v1] of the (possibly flat) ellipsoid centre + linear * unit
+// ball, from its dual conic: the lines u = const tangent to it satisfy C00 - 2 u C02 + u^2 C22
+// = 0 (likewise for v). Only five entries of K (L L^T - c c^T) K^T are needed.
+template <class T>
+inline void ConicExtent(const T linear[3][3], const T centre[3], const SetUpCamera& k, T extent[4]) {
+  auto m = [&](int i, int j) { return Dot3(linear[i], linear[j]) - centre[i] * centre[j]; };
+  const T m00 = m(0, 0), m11 = m(1, 1), m22 = m(2, 2), m02 = m(0, 2), m12 = m(1, 2);
+  const T c02 = k.fx * m02 + k.cx * m22, c12 = k.fy * m12 + k.cy * m22;
+  const T c00 = (k.fx * k.fx) * m00 + (2 * k.fx * k.cx) * m02 + (k.cx * k.cx) * m22;
+  const T c11 = (k.fy * k.fy) * m11 + (2 * k.fy * k.cy) * m12 + (k.cy * k.cy) * m22;
+  const T inv_c22 = 1.0 / m22;
+  auto roots = [&](T b, T c, T* lo, T* hi) {
+    const T s = Sqrt(Max(b * b - m22 * c, T{} + 0.0));
+    const T r0 = (b - s) * inv_c22, r1 = (b + s) * inv_c22;
+    *lo = Min(r0, r1);
+    *hi = Max(r0, r1);
+  };
+  roots(c02, c00, &extent[0], &extent[1]);
+  roots(c12, c11, &extent[2], &extent[3]);
+}
+
+// Sum over components i of sign[i] * f_i(u, v)^2 as a quadratic (xx, xy, yy, x, y, c) in
+// box-relative pixels, for the affine field f = c + du u + dv v.
+template <class T>
+inline void SignedSquares(const T c[3], const T du[3], const T dv[3], const double sign[3], T q[6]) {
+  for (int j = 0; j < 6; ++j) q[j] = T{} + 0.0;
+  for (int i = 0; i < 3; ++i) {
+    q[0] += sign[i] * du[i] * du[i];
+    q[1] += 2 * sign[i] * du[i] * dv[i];
+    q[2] += sign[i] * dv[i] * dv[i];
+    q[3] += 2 * sign[i] * c[i] * du[i];
+    q[4] += 2 * sign[i] * c[i] * dv[i];
+    q[5] += sign[i] * c[i] * c[i];
+  }
+}
+
+template <class T>
+inline void Cross(const T a[3], const T b[3], T out[3]) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+// Sets up ellipsoids (kCone false) or cones; the mask says which lanes cover a pixel and lie
+// entirely in front of the camera.
+template <bool kCone, class T>
+inline auto SetUp(const SetUpInput<T>& in, const SetUpCamera& k, SetUpOutput<T>* out) {
+  const T zero = T{} + 0.0;
+  // cam_from_unit = cam_from_world * world_from_unit.
+  T lc[3][3], pc[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      lc[i][j] = k.r[i][0] * in.linear[0][j] + k.r[i][1] * in.linear[1][j] + k.r[i][2] * in.linear[2][j];
+    }
+    pc[i] = k.r[i][0] * in.translation[0] + k.r[i][1] * in.translation[1] + k.r[i][2] * in.translation[2] + k.t[i];
+  }
+  // The smallest camera depth, and the exact extent of the projection (valid when in front).
+  T min_depth, e[4];
+  if constexpr (kCone) {
+    // The truncated cone is the convex hull of its two end disks: the union of their extents.
+    const T lateral = Sqrt(lc[2][0] * lc[2][0] + lc[2][1] * lc[2][1]);
+    min_depth = Min(pc[2] - lateral, pc[2] + lc[2][2] - in.taper * lateral);
+    T disk[3][3], end_centre[3], e1[4];
+    for (int i = 0; i < 3; ++i) {
+      disk[i][0] = lc[i][0];
+      disk[i][1] = lc[i][1];
+      disk[i][2] = zero;
+    }
+    ConicExtent(disk, pc, k, e);
+    for (int i = 0; i < 3; ++i) {
+      disk[i][0] = lc[i][0] * in.taper;
+      disk[i][1] = lc[i][1] * in.taper;
+      end_centre[i] = pc[i] + lc[i][2];
+    }
+    ConicExtent(disk, end_centre, k, e1);
+    e[0] = Min(e[0], e1[0]);
+    e[1] = Max(e[1], e1[1]);
+    e[2] = Min(e[2], e1[2]);
+    e[3] = Max(e[3], e1[3]);
+  } else {
+    min_depth = pc[2] - Sqrt(lc[2][0] * lc[2][0] + lc[2][1] * lc[2][1] + lc[2][2] * lc[2][2]);
+    ConicExtent(lc, pc, k, e);
+  }
+  const T lo_x = Max(Ceil(e[0]), zero), hi_x = Min(Floor(e[1]), zero + k.max_x);
+  const T lo_y = Max(Ceil(e[2]), zero), hi_y = Min(Floor(e[3]), zero + k.max_y);
+  // (u1 >= u0 also rejects NaN.)
+  const auto drawn = (min_depth >= kNearPlaneMm) & (e[1] >= e[0]) & (e[3] >= e[2]) & (lo_x <= hi_x) & (lo_y <= hi_y);
+  out->box[0] = lo_x;
+  out->box[1] = lo_y;
+  out->box[2] = hi_x;
+  out->box[3] = hi_y;
+
+  // unit_from_cam: the inverse of lc by cofactors.
+  T li[3][3];
+  li[0][0] = lc[1][1] * lc[2][2] - lc[1][2] * lc[2][1];
+  li[1][0] = lc[1][2] * lc[2][0] - lc[1][0] * lc[2][2];
+  li[2][0] = lc[1][0] * lc[2][1] - lc[1][1] * lc[2][0];
+  const T inv_det = 1.0 / (lc[0][0] * li[0][0] + lc[0][1] * li[1][0] + lc[0][2] * li[2][0]);
+  li[0][1] = (lc[0][2] * lc[2][1] - lc[0][1] * lc[2][2]) * inv_det;
+  li[1][1] = (lc[0][0] * lc[2][2] - lc[0][2] * lc[2][0]) * inv_det;
+  li[2][1] = (lc[0][1] * lc[2][0] - lc[0][0] * lc[2][1]) * inv_det;
+  li[0][2] = (lc[0][1] * lc[1][2] - lc[0][2] * lc[1][1]) * inv_det;
+  li[1][2] = (lc[0][2] * lc[1][0] - lc[0][0] * lc[1][2]) * inv_det;
+  li[2][2] = (lc[0][0] * lc[1][1] - lc[0][1] * lc[1][0]) * inv_det;
+  for (int i = 0; i < 3; ++i) li[i][0] *= inv_det;
+
+  // Rays in unit-shape coordinates: origin o (the camera centre) plus t * D(u, v), where
+  // D = unit_from_cam * ((x - cx) / fx, (y - cy) / fy, 1) is affine in box-relative pixels.
+  T o[3], dc[3], du[3], dv[3];
+  const T u0 = (lo_x - k.cx) * k.inv_fx, v0 = (lo_y - k.cy) * k.inv_fy;
+  for (int i = 0; i < 3; ++i) {
+    o[i] = -(li[i][0] * pc[0] + li[i][1] * pc[1] + li[i][2] * pc[2]);
+    du[i] = li[i][0] * k.inv_fx;
+    dv[i] = li[i][1] * k.inv_fy;
+    dc[i] = li[i][0] * u0 + li[i][1] * v0 + li[i][2];
+    out->origin[i] = o[i];
+    out->dir[i][0] = du[i];
+    out->dir[i][1] = dv[i];
+    out->dir[i][2] = dc[i];
+  }
+  out->taper_sq = in.taper * in.taper;
+  if constexpr (kCone) {
+    // x^2 + y^2 - (1 + k z)^2 = 0 with k = taper - 1 is a Minkowski form <w, w> with
+    // signature (+, +, -) on w = (x, y, 1 + k z). Along the ray w = e + t f with
+    // e = (ox, oy, 1 + k oz), f = (Dx, Dy, k Dz):  a = <f, f>, b = <e, f>, c = <e, e>, and
+    // b^2 - ac = g_x^2 + g_y^2 - g_z^2 with g = e x f (Euclidean cross product).
+    static constexpr double kSig[3] = {1, 1, -1};
+    const T kk = in.taper - 1.0;
+    const T e3[3] = {o[0], o[1], 1.0 + kk * o[2]};
+    const T fc[3] = {dc[0], dc[1], kk * dc[2]}, fu[3] = {du[0], du[1], kk * du[2]}, fv[3] = {dv[0], dv[1], kk * dv[2]};
+    SignedSquares(fc, fu, fv, kSig, out->a);
+    out->b[0] = e3[0] * fu[0] + e3[1] * fu[1] - e3[2] * fu[2];
+    out->b[1] = e3[0] * fv[0] + e3[1] * fv[1] - e3[2] * fv[2];
+    out->b[2] = e3[0] * fc[0] + e3[1] * fc[1] - e3[2] * fc[2];
+    out->c = e3[0] * e3[0] + e3[1] * e3[1] - e3[2] * e3[2];
+    T gc[3], gu[3], gv[3];
+    Cross(e3, fc, gc);
+    Cross(e3, fu, gu);
+    Cross(e3, fv, gv);
+    SignedSquares(gc, gu, gv, kSig, out->disc);
+  } else {
+    // |o + t D|^2 = 1: b = o.D, c = |o|^2 - 1, disc = b^2 - |D|^2 c = |D|^2 - |o x D|^2.
+    static constexpr double kPlus[3] = {1, 1, 1}, kMinus[3] = {-1, -1, -1};
+    out->b[0] = Dot3(o, du);
+    out->b[1] = Dot3(o, dv);
+    out->b[2] = Dot3(o, dc);
+    out->c = Dot3(o, o) - 1.0;
+    T dd[6], gg[6], gc[3], gu[3], gv[3];
+    SignedSquares(dc, du, dv, kPlus, dd);
+    Cross(o, dc, gc);
+    Cross(o, du, gu);
+    Cross(o, dv, gv);
+    SignedSquares(gc, gu, gv, kMinus, gg);
+    for (int j = 0; j < 6; ++j) {
+      out->disc[j] = dd[j] + gg[j];
+      out->a[j] = zero;
+    }
+  }
+  return drawn;
+}
+
+// The set-up's input of a primitive (lane `lane` of `in`, or the scalar `in`).
+template <class T>
+inline void Load(const Primitive& p, SetUpInput<T>* in, int lane) {
+  const Eigen::Matrix4d& m = p.world_from_unit.matrix();
+  auto put = [lane](T& to, double v) { SetLane(to, lane, v); };
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) put(in->linear[i][j], m(i, j));
+    put(in->translation[i], m(i, 3));
+  }
+  put(in->taper, p.taper);
+}
+
+// PreparedPrimitive from lane `lane` of the set-up's output (or the scalar output).
+template <class T>
+inline void Store(const Primitive& primitive, const SetUpOutput<T>& o, int lane, PreparedPrimitive* out) {
+  auto get = [lane](const T& v) { return GetLane(v, lane); };
+  PreparedPrimitive& p = *out;
+  p.kind = primitive.kind;
+  p.capped = primitive.capped;
+  p.label = primitive.label;
+  p.x0 = int(get(o.box[0]));
+  p.y0 = int(get(o.box[1]));
+  p.x1 = int(get(o.box[2]));
+  p.y1 = int(get(o.box[3]));
+  p.disc = {float(get(o.disc[0])), float(get(o.disc[1])), float(get(o.disc[2])),
+            float(get(o.disc[3])), float(get(o.disc[4])), float(get(o.disc[5]))};
+  p.a = {float(get(o.a[0])), float(get(o.a[1])), float(get(o.a[2])),
+         float(get(o.a[3])), float(get(o.a[4])), float(get(o.a[5]))};
+  p.b = {float(get(o.b[0])), float(get(o.b[1])), float(get(o.b[2]))};
+  for (int i = 0; i < 3; ++i) {
+    p.dir[i] = {float(get(o.dir[i][0])), float(get(o.dir[i][1])), float(get(o.dir[i][2]))};
+    p.origin[i] = float(get(o.origin[i]));
+  }
+  p.c = float(get(o.c));
+  p.taper_sq = float(get(o.taper_sq));
+}
+
+// A box: its pixel extent from the eight projected corners; the rays as for the others.
+bool PrepareBox(const Primitive& primitive, const Camera& tile_camera, PreparedPrimitive* out) {
   const Intrinsics& k = tile_camera.intrinsics;
   const Eigen::Affine3d cam_from_unit = tile_camera.cam_from_world * primitive.world_from_unit;
   if (MinDepth(primitive, cam_from_unit) < kNearPlaneMm) return false;
-  const Eigen::Matrix3d& lc = cam_from_unit.linear();
-  const Eigen::Vector3d& pc = cam_from_unit.translation();
   const Extent e = ExtentInFront(primitive, cam_from_unit, tile_camera);
   if (!(e.u1 >= e.u0 && e.v1 >= e.v0)) return false;  // also rejects NaN
   const double lo_x = std::max(std::ceil(e.u0), 0.0), hi_x = std::min(std::floor(e.u1), k.width - 1.0);
   const double lo_y = std::max(std::ceil(e.v0), 0.0), hi_y = std::min(std::floor(e.v1), k.height - 1.0);
   if (lo_x > hi_x || lo_y > hi_y) return false;
-
   PreparedPrimitive& p = *out;
+  p = {};
   p.kind = primitive.kind;
   p.capped = primitive.capped;
   p.label = primitive.label;
@@ -390,51 +630,77 @@ bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, Pre
   p.x1 = int(hi_x);
   p.y0 = int(lo_y);
   p.y1 = int(hi_y);
-
-  // Rays in unit-shape coordinates: origin o (the camera centre) plus t * D(u, v), where
-  // D = unit_from_cam * ((x - cx) / fx, (y - cy) / fy, 1) is affine in box-relative pixels.
-  const Eigen::Matrix3d li = lc.inverse();
-  const Eigen::Vector3d o = -li * pc;
-  AffineField d;
-  d.du = li.col(0) / k.fx;
-  d.dv = li.col(1) / k.fy;
-  d.c = li * Eigen::Vector3d((p.x0 - k.cx) / k.fx, (p.y0 - k.cy) / k.fy, 1.0);
+  const Eigen::Matrix3d li = cam_from_unit.linear().inverse();
+  const Eigen::Vector3d o = -li * cam_from_unit.translation();
+  const Eigen::Vector3d du = li.col(0) / k.fx, dv = li.col(1) / k.fy;
+  const Eigen::Vector3d dc = li * Eigen::Vector3d((p.x0 - k.cx) / k.fx, (p.y0 - k.cy) / k.fy, 1.0);
   for (int i = 0; i < 3; ++i) {
     p.origin[i] = float(o[i]);
-    p.dir[i] = Component(d, i);
+    p.dir[i] = {float(du[i]), float(dv[i]), float(dc[i])};
   }
   p.taper_sq = float(primitive.taper * primitive.taper);
-  const Eigen::Vector3d plus(1, 1, 1), minus(-1, -1, -1);
-  switch (primitive.kind) {
-    case PrimitiveKind::kEllipsoid:
-      // |o + t D|^2 = 1: b = o.D, c = |o|^2 - 1, disc = b^2 - |D|^2 c = |D|^2 - |o x D|^2.
-      p.b = SignedDot(o, d, plus);
-      p.c = float(o.squaredNorm() - 1.0);
-      p.disc = Add(SignedSquares(d, plus), SignedSquares(Cross(o, d), minus));
-      p.a = {};
-      break;
-    case PrimitiveKind::kCone: {
-      // x^2 + y^2 - (1 + k z)^2 = 0 with k = taper - 1 is a Minkowski form <w, w> with
-      // signature (+, +, -) on w = (x, y, 1 + k z). Along the ray w = e + t f with
-      // e = (ox, oy, 1 + k oz), f = (Dx, Dy, k Dz):  a = <f, f>, b = <e, f>, c = <e, e>, and
-      // b^2 - ac = g_x^2 + g_y^2 - g_z^2 with g = e x f (Euclidean cross product).
-      const double kk = primitive.taper - 1.0;
-      const Eigen::Vector3d e3(o.x(), o.y(), 1.0 + kk * o.z());
-      const Eigen::Vector3d scale(1, 1, kk), sig(1, 1, -1);
-      AffineField f{d.c.cwiseProduct(scale), d.du.cwiseProduct(scale), d.dv.cwiseProduct(scale)};
-      p.a = SignedSquares(f, sig);
-      p.b = SignedDot(e3, f, sig);
-      p.c = float(e3.x() * e3.x() + e3.y() * e3.y() - e3.z() * e3.z());
-      p.disc = SignedSquares(Cross(e3, f), sig);
-      break;
-    }
-    case PrimitiveKind::kBox:
-      p.a = p.disc = {};
-      p.b = {};
-      p.c = 0;
-      break;
-  }
   return true;
+}
+
+// Sets up the primitives `group` (all ellipsoids, or all cones) kSetUpLanes at a time, the last
+// lanes of a partial batch repeating its last primitive; appends the drawn ones to `out`.
+template <bool kCone>
+inline int SetUpGroup(std::span<const Primitive* const> group, const SetUpCamera& camera, PreparedPrimitive* out) {
+  int count = 0;
+  for (size_t first = 0; first < group.size(); first += kSetUpLanes) {
+    const int n = static_cast<int>(std::min<size_t>(kSetUpLanes, group.size() - first));
+    SetUpInput<Lanes> in;
+    for (int lane = 0; lane < kSetUpLanes; ++lane) Load(*group[first + std::min(lane, n - 1)], &in, lane);
+    SetUpOutput<Lanes> set_up;
+    const auto drawn = SetUp<kCone>(in, camera, &set_up);
+    for (int lane = 0; lane < n; ++lane) {
+      if (drawn[lane]) Store(*group[first + lane], set_up, lane, &out[count++]);
+    }
+  }
+  return count;
+}
+
+}  // namespace
+
+// Cloned like the pixel kernels (and flattened, so the helpers are compiled for each clone too).
+MBTRACK_SIMD_CLONES
+bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, PreparedPrimitive* out) {
+  if (primitive.kind == PrimitiveKind::kBox) return PrepareBox(primitive, tile_camera, out);
+  const SetUpCamera camera(tile_camera);
+  SetUpInput<double> in;
+  Load(primitive, &in, 0);
+  SetUpOutput<double> set_up;
+  const bool drawn =
+      primitive.kind == PrimitiveKind::kCone ? SetUp<true>(in, camera, &set_up) : SetUp<false>(in, camera, &set_up);
+  if (drawn) Store(primitive, set_up, 0, out);
+  return drawn;
+}
+
+MBTRACK_SIMD_CLONES
+int PreparePrimitives(std::span<const Primitive> primitives, const Camera& tile_camera,
+                      std::span<PreparedPrimitive> out) {
+  if (out.size() < primitives.size()) throw std::invalid_argument("PreparePrimitives: output too small");
+  const SetUpCamera camera(tile_camera);
+  constexpr size_t kChunk = 64;  // primitives grouped by kind at a time
+  int count = 0;
+  for (size_t first = 0; first < primitives.size(); first += kChunk) {
+    const Primitive* ellipsoids[kChunk];
+    const Primitive* cones[kChunk];
+    size_t num_ellipsoids = 0, num_cones = 0;
+    for (size_t i = first; i < std::min(primitives.size(), first + kChunk); ++i) {
+      const Primitive& p = primitives[i];
+      if (p.kind == PrimitiveKind::kEllipsoid) {
+        ellipsoids[num_ellipsoids++] = &p;
+      } else if (p.kind == PrimitiveKind::kCone) {
+        cones[num_cones++] = &p;
+      } else {
+        count += PrepareBox(p, tile_camera, &out[count]);
+      }
+    }
+    count += SetUpGroup<false>({ellipsoids, num_ellipsoids}, camera, &out[count]);
+    count += SetUpGroup<true>({cones, num_cones}, camera, &out[count]);
+  }
+  return count;
 }
 
 bool RasterChunkAvailable(RasterChunk chunk) { return chunk != RasterChunk::k16 || WideSimdAvailable(); }
@@ -452,10 +718,13 @@ std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& til
                         RasterChunk chunk) {
   std::fill(keys.begin(), keys.end(), kBackgroundKey);
   std::int64_t tests = 0;
-  PreparedPrimitive prepared;
-  for (const Primitive& primitive : primitives) {
-    if (!PreparePrimitive(primitive, tile_camera, &prepared)) continue;
-    tests += RasterizePrimitive(prepared, tile_camera.intrinsics.width, keys.data(), chunk);
+  constexpr size_t kBatch = 96;  // a two-hand hypothesis (74 primitives) in one set-up
+  PreparedPrimitive prepared[kBatch];
+  for (size_t first = 0; first < primitives.size(); first += kBatch) {
+    const int n = PreparePrimitives(primitives.subspan(first, std::min(kBatch, primitives.size() - first)), tile_camera,
+                                    prepared);
+    for (int i = 0; i < n; ++i)
+      tests += RasterizePrimitive(prepared[i], tile_camera.intrinsics.width, keys.data(), chunk);
   }
   return tests;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -265,6 +266,63 @@ TEST(TileRenderer, SixteenPixelChunksDrawTheSameTilesAsEight) {
   }
   EXPECT_GT(hand_pixels, 0);
   EXPECT_GT(tests16, tests8);  // whole 16-pixel chunks
+}
+
+// Field by field (the struct has padding), floats compared as bits.
+bool SameBits(const PreparedPrimitive& a, const PreparedPrimitive& b) {
+  auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof(x)) == 0; };
+  return a.kind == b.kind && a.capped == b.capped && a.label == b.label && a.x0 == b.x0 && a.y0 == b.y0 &&
+         a.x1 == b.x1 && a.y1 == b.y1 && same(a.disc, b.disc) && same(a.a, b.a) && same(a.b, b.b) &&
+         same(a.dir, b.dir) && same(a.c, b.c) && same(a.origin, b.origin) && same(a.taper_sq, b.taper_sq);
+}
+
+// The batched set-up (eight primitives of a kind per vector register) gives every primitive
+// exactly PreparePrimitive's result, bit for bit, whatever the lane it lands in: hands with and
+// without objects, random extrinsics, primitives behind the camera, across the near plane and
+// off the tile among them.
+TEST(TileRenderer, BatchedSetUpIsBitIdenticalToOneAtATime) {
+  Rng rng(5);
+  int drawn = 0, skipped = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    HandDecoder decoder{HandModel(HandSpec::Default(), trial % 2 ? Side::kLeft : Side::kRight)};
+    const Eigen::Vector3d palm(rng.Uniform(-500, 500), rng.Uniform(-500, 500), rng.Uniform(-500, 500));
+    const auto params = RandomHandPose(rng, palm);
+    std::vector<Primitive> prims(kHandPrimitives);
+    decoder.Decode(params, prims);
+    for (int k = 0; k < trial % 4; ++k) {
+      prims.push_back(RandomObjectNear(rng, static_cast<ObjectShape>(k % 3), params, 80));
+      prims.back().label = static_cast<std::uint8_t>(kNonSkinLabelBit | (1 + k));
+    }
+    const double z = rng.Uniform(30, 1500);  // close ones cross the near plane
+    Camera tile_camera = RandomExtrinsics(rng, palm, {rng.Uniform(-0.4, 0.4) * z, rng.Uniform(-0.4, 0.4) * z, z});
+    const int tile = std::vector<int>{16, 32, 64, 100}[trial % 4];
+    tile_camera.intrinsics = {tile,
+                              tile,
+                              rng.Uniform(0.5, 3) * tile,
+                              rng.Uniform(0.5, 3) * tile,
+                              rng.Uniform(-0.5, 1.5) * tile,
+                              rng.Uniform(-0.5, 1.5) * tile};
+    std::vector<PreparedPrimitive> batched(prims.size());
+    const int n = PreparePrimitives(prims, tile_camera, batched);
+    std::vector<PreparedPrimitive> single;
+    for (const Primitive& p : prims) {
+      PreparedPrimitive one;
+      if (PreparePrimitive(p, tile_camera, &one)) single.push_back(one);
+    }
+    ASSERT_EQ(n, static_cast<int>(single.size())) << "trial " << trial;
+    drawn += n;
+    skipped += static_cast<int>(prims.size()) - n;
+    // Labels are unique: match the (kind-grouped) batched output to the one-at-a-time one.
+    for (const PreparedPrimitive& b : std::span(batched).first(n)) {
+      const auto one = std::find_if(single.begin(), single.end(), [&](const auto& s) { return s.label == b.label; });
+      ASSERT_NE(one, single.end());
+      EXPECT_TRUE(SameBits(b, *one)) << "trial " << trial << ", label " << int(b.label);
+    }
+  }
+  EXPECT_GT(drawn, 1000);
+  EXPECT_GT(skipped, 100);
+  std::vector<PreparedPrimitive> too_small(1);
+  EXPECT_THROW(PreparePrimitives(std::vector<Primitive>(2), TestCamera(16), too_small), std::invalid_argument);
 }
 
 }  // namespace

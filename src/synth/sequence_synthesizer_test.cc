@@ -82,7 +82,10 @@ std::uint64_t FrameHash(const SynthFrame& f) {
 // The default sensor and scenes are what the project's recorded results were made with: new
 // sensor presets and scenes must leave them bit for bit as they were. The hashes were taken
 // before the presets existed (x86-64, this project's toolchain; another libm or compiler may
-// legitimately differ: then regenerate them from a commit before the change).
+// legitimately differ: then regenerate them from a commit before the change). The batched
+// primitive set-up (render/tile_renderer.cc, session 11) rounds differently: the two-hand and
+// the clean cases were regenerated then; over 20 default frames it changed 40 of 6.1M colour
+// pixels by one level and no depth or mask pixel (docs/performance.md).
 TEST(Synth, DefaultOutputIsUnchanged) {
   struct Case {
     const char* name;
@@ -102,12 +105,12 @@ TEST(Synth, DefaultOutputIsUnchanged) {
   two.hands = 2;
   two.motion = HandMotion::kInteraction;
   two.distance_mm = 600;
-  cases.push_back({"two hands", two, 0x0ab829d667c631dcULL});
+  cases.push_back({"two hands", two, 0x8790e0af64be24d6ULL});
   SynthOptions clean = Small(3);
   clean.DisableSensorEffects();
   clean.scene = SynthScene::kNone;
   clean.side = Side::kLeft;
-  cases.push_back({"clean, no scene, left", clean, 0xebadc276139511daULL});
+  cases.push_back({"clean, no scene, left", clean, 0xbc73b15055fd94f5ULL});
   for (const Case& c : cases) {
     const SequenceSynthesizer synth(c.options);
     std::uint64_t h = 0;

@@ -54,6 +54,14 @@ struct PreparedPrimitive {
 /// when it covers no pixel or is not entirely in front of the camera.
 bool PreparePrimitive(const Primitive& primitive, const Camera& tile_camera, PreparedPrimitive* out);
 
+/// PreparePrimitive over all `primitives`, the ellipsoids and the cones set up several at a time
+/// in vector registers (bit-identical to PreparePrimitive on each). Writes those that cover a
+/// pixel to `out`, grouped by kind rather than in input order (the order a tile's primitives
+/// are drawn in does not change it), and returns their number. std::invalid_argument when `out`
+/// is smaller than `primitives`.
+int PreparePrimitives(std::span<const Primitive> primitives, const Camera& tile_camera,
+                      std::span<PreparedPrimitive> out);
+
 /// Pixels per chunk of the rasterizers' vector loops: 8 (an AVX2 register of floats) or 16 (an
 /// AVX-512 register; only where WideSimdAvailable(), core/simd.h). Both draw the same keys, bit
 /// for bit; they differ in the pixel tests done. kAuto takes the widest this CPU runs.

@@ -63,8 +63,8 @@ void HandObjectBatch(benchmark::State& state) {
   ThreadTeam team(static_cast<int>(state.range(2)));
   const HandModel model;
   const HandPenetration penetration(model);
-  EdgeSkinObjective objective(scene.decoder, &team, {}, [&](std::span<const double> p) {
-    const CollisionSpheres k = model.ComputeCollisionSpheres(p.first(kHandParams));
+  EdgeSkinObjective objective(scene.decoder, &team, {}, [&](std::span<const double> p, std::span<const Sphere> s) {
+    const HandSpheres k = s.first<kHandCollisionSpheres>();
     return std::max(penetration.SelfMm(k),
                     penetration.ObjectMm(k, ObjectGeometry::FromParams(ObjectShape::kCuboid, p.subspan(kHandParams))));
   });

@@ -1,6 +1,7 @@
 #include "mbtrack/model/composite_decoder.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace mbtrack {
 
@@ -13,6 +14,7 @@ CompositeDecoder::CompositeDecoder(std::vector<std::shared_ptr<const Decoder>> c
     Child c;
     c.param_offset = num_params_;
     c.primitive_offset = num_primitives_;
+    c.sphere_offset = num_spheres_;
     for (const LabelInfo& info : decoder->Labels()) {
       int& next = info.skin() ? next_skin : next_other;
       const int limit = info.skin() ? (kNonSkinLabelBit - 1) : kMaxLabel;
@@ -21,6 +23,7 @@ CompositeDecoder::CompositeDecoder(std::vector<std::shared_ptr<const Decoder>> c
     }
     num_params_ += decoder->num_params();
     num_primitives_ += decoder->num_primitives();
+    num_spheres_ += decoder->num_spheres();
     c.decoder = std::move(decoder);
     children_.push_back(std::move(c));
   }
@@ -57,6 +60,19 @@ void CompositeDecoder::Decode(std::span<const double> params, std::span<Primitiv
   for (const Child& c : children_) {
     auto child_out = out.subspan(c.primitive_offset, c.decoder->num_primitives());
     c.decoder->Decode(params.subspan(c.param_offset, c.decoder->num_params()), child_out);
+    for (Primitive& p : child_out) p.label = c.label_map[p.label];
+  }
+}
+
+void CompositeDecoder::DecodeWithSpheres(std::span<const double> params, std::span<Primitive> out,
+                                         std::span<Sphere> spheres) const {
+  if (spheres.size() < static_cast<size_t>(num_spheres_)) {
+    throw std::invalid_argument("DecodeWithSpheres: room for fewer than " + std::to_string(num_spheres_) + " spheres");
+  }
+  for (const Child& c : children_) {
+    auto child_out = out.subspan(c.primitive_offset, c.decoder->num_primitives());
+    c.decoder->DecodeWithSpheres(params.subspan(c.param_offset, c.decoder->num_params()), child_out,
+                                 spheres.subspan(c.sphere_offset, c.decoder->num_spheres()));
     for (Primitive& p : child_out) p.label = c.label_map[p.label];
   }
 }

@@ -111,6 +111,15 @@ void HandModel::ComputePrimitives(std::span<const double> params, std::span<Prim
   Kinematics(params, nullptr, out.data(), nullptr, nullptr);
 }
 
+void HandModel::ComputePrimitives(std::span<const double> params, std::span<Primitive> out,
+                                  std::span<Sphere> spheres) const {
+  if (out.size() < kHandPrimitives) throw std::invalid_argument("ComputePrimitives: room for fewer than 37 primitives");
+  if (spheres.size() < kHandCollisionSpheres) {
+    throw std::invalid_argument("ComputePrimitives: room for fewer than 25 collision spheres");
+  }
+  Kinematics(params, nullptr, out.data(), nullptr, spheres.data());
+}
+
 CollisionSpheres HandModel::ComputeCollisionSpheres(std::span<const double> params) const {
   CollisionSpheres spheres;
   Kinematics(params, nullptr, nullptr, nullptr, spheres.data());
@@ -290,6 +299,12 @@ std::vector<LabelInfo> HandDecoder::Labels() const {
 
 void HandDecoder::Decode(std::span<const double> params, std::span<Primitive> out) const {
   model_.ComputePrimitives(params, out.first(kHandPrimitives));
+  for (int i = 0; i < kHandPrimitives; ++i) out[i].label = static_cast<std::uint8_t>(label_base_ + i);
+}
+
+void HandDecoder::DecodeWithSpheres(std::span<const double> params, std::span<Primitive> out,
+                                    std::span<Sphere> spheres) const {
+  model_.ComputePrimitives(params, out.first(kHandPrimitives), spheres);
   for (int i = 0; i < kHandPrimitives; ++i) out[i].label = static_cast<std::uint8_t>(label_base_ + i);
 }
 }  // namespace mbtrack

@@ -128,6 +128,41 @@ TEST(HandModel, PrimitivesAndSpheresAloneAreBitIdenticalToCompute) {
   EXPECT_THROW(HandModel().ComputePrimitives(IdentityPose(), too_few), std::invalid_argument);
 }
 
+// A composite decoder's spheres are its hands' collision spheres in child order (an object has
+// none), from the same kinematics as its primitives: bit-identical to Compute's.
+TEST(HandModel, CompositeDecodesTheHandsCollisionSpheres) {
+  const HandModel left(HandSpec::Default(), Side::kLeft), right(HandSpec::Default(), Side::kRight);
+  const CompositeDecoder decoder({std::make_shared<HandDecoder>(left),
+                                  std::make_shared<ObjectDecoder>(ObjectShape::kCuboid),
+                                  std::make_shared<HandDecoder>(right)});
+  ASSERT_EQ(decoder.num_spheres(), 2 * kHandCollisionSpheres);
+  EXPECT_EQ(decoder.sphere_offset(2), kHandCollisionSpheres);
+  Rng rng(3);
+  const auto pl = RandomHandPose(rng, {-60, 0, 600}), pr = RandomHandPose(rng, {60, 0, 600});
+  std::vector<double> params(pl.begin(), pl.end());
+  params.insert(params.end(), {0, 0, 600, 1, 0, 0, 0, 40, 40, 40});
+  params.insert(params.end(), pr.begin(), pr.end());
+  std::vector<Primitive> prims(decoder.num_primitives()), plain(decoder.num_primitives());
+  std::vector<Sphere> spheres(decoder.num_spheres());
+  decoder.DecodeWithSpheres(params, prims, spheres);
+  decoder.Decode(params, plain);
+  for (size_t i = 0; i < prims.size(); ++i) {
+    EXPECT_TRUE(prims[i].world_from_unit.matrix() == plain[i].world_from_unit.matrix());
+    EXPECT_EQ(prims[i].label, plain[i].label);
+  }
+  HandKinematics kl, kr;
+  left.Compute(pl, &kl);
+  right.Compute(pr, &kr);
+  for (int i = 0; i < kHandCollisionSpheres; ++i) {
+    EXPECT_TRUE(spheres[i].centre == kl.collision_spheres[i].centre &&
+                spheres[i].radius == kl.collision_spheres[i].radius);
+    const Sphere& s = spheres[kHandCollisionSpheres + i];
+    EXPECT_TRUE(s.centre == kr.collision_spheres[i].centre && s.radius == kr.collision_spheres[i].radius);
+  }
+  std::vector<Sphere> too_few(kHandCollisionSpheres);
+  EXPECT_THROW(decoder.DecodeWithSpheres(params, prims, too_few), std::invalid_argument);
+}
+
 TEST(HandModel, QuaternionIsNormalised) {
   HandModel model;
   Rng rng(3);

@@ -101,7 +101,7 @@ HandPenetration::HandPenetration(const HandModel& model) {
   }
 }
 
-double HandPenetration::SelfMm(const CollisionSpheres& hand) const {
+double HandPenetration::SelfMm(HandSpheres hand) const {
   double worst = 0;
   for (const auto& [i, j] : pairs_) {
     const Sphere& a = hand[i];
@@ -111,7 +111,7 @@ double HandPenetration::SelfMm(const CollisionSpheres& hand) const {
   return worst;
 }
 
-double HandPenetration::ObjectMm(const CollisionSpheres& hand, const ObjectGeometry& object) const {
+double HandPenetration::ObjectMm(HandSpheres hand, const ObjectGeometry& object) const {
   double worst = 0;
   for (const Sphere& s : hand) worst = std::max(worst, SphereObjectPenetrationMm(s, object));
   return worst;

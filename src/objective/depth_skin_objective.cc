@@ -35,10 +35,14 @@ void DepthSkinObjective::EvaluateTerms(std::span<const double> params, std::span
   }
   sums_.resize(n * views);
   penalties_.assign(n, 0.0);
-  // Penalties may cost forward kinematics (collision models): each is computed by the worker
-  // that renders its hypothesis.
-  std::function<void(int)> penalty;
-  if (penalty_) penalty = [&](int i) { penalties_[i] = penalty_(params.subspan(i * dim_, dim_)); };
+  // Each penalty is computed by the worker that renders its hypothesis, on the collision
+  // spheres of the same decoding.
+  HypothesisSink penalty;
+  if (penalty_) {
+    penalty = [&](int i, std::span<const Sphere> spheres, int) {
+      penalties_[i] = penalty_(params.subspan(i * dim_, dim_), spheres);
+    };
+  }
   evaluator_.ComputeSums(params, sums_, penalty);
   for (size_t i = 0; i < n; ++i) {
     DepthSkinTerms& t = terms[i];

@@ -71,7 +71,9 @@ TEST(DepthSkinObjective, CombinesTheTermsAsEquationsOneAndTwo) {
   std::vector<TileSums> sums(n * 2);
   evaluator.ComputeSums(s.params, sums);
   const HandModel model;
-  const auto penalty = [&model](std::span<const double> p) { return AdjacentFingerPenalty(model, p); };
+  const auto penalty = [&model](std::span<const double> p, std::span<const Sphere>) {
+    return AdjacentFingerPenalty(model, p);
+  };
   for (const auto& [lambda, lambda_k] :
        {std::pair{20.0, 10.0}, std::pair{0.0, 10.0}, std::pair{20.0, 0.0}, std::pair{3.5, 250.0}}) {
     DepthSkinObjectiveOptions o;
@@ -111,8 +113,9 @@ TEST(DepthSkinObjective, AttachmentCWeightsAreATenthOfAttachmentB) {
   Scene s = MakeScene(n);
   ThreadTeam team(1);
   const HandModel model;
-  DepthSkinObjective b(s.decoder, &team, {},
-                       [&model](std::span<const double> p) { return AdjacentFingerPenalty(model, p); });
+  DepthSkinObjective b(s.decoder, &team, {}, [&model](std::span<const double> p, std::span<const Sphere>) {
+    return AdjacentFingerPenalty(model, p);
+  });
   b.SetObservations(s.views, s.observations);
   std::vector<DepthSkinTerms> terms(n);
   b.EvaluateTerms(s.params, terms);

@@ -184,14 +184,23 @@ void EdgeSkinObjective::EvaluateTerms(std::span<const double> params, std::span<
   depth_sums_.resize(n * views);
   const float depth_edge = static_cast<float>(options_.depth_edge_mm);
   penalties_.assign(n, 0.0);
-  // Penalties cost forward kinematics: each is computed by the worker that renders its
-  // hypothesis, in the same parallel pass.
-  renderer_.Render(params, views_, [&](int i, int j, const TileView& tile, int) {
-    if (j == 0 && penalty_) penalties_[i] = penalty_(params.subspan(static_cast<size_t>(i) * dim, dim));
-    const size_t k = static_cast<size_t>(i) * views + j;
-    sums_[k] = CompareEdgeSkinTile(tile, observations_[j], depth_edge);
-    if (observations_[j].depth.width > 0) depth_sums_[k] = CompareTile(tile, observations_[j].depth, options_.depth);
-  });
+  // Each penalty is computed by the worker that renders its hypothesis, on the collision
+  // spheres of the same decoding.
+  HypothesisSink penalty;
+  if (penalty_) {
+    penalty = [&](int i, std::span<const Sphere> spheres, int) {
+      penalties_[i] = penalty_(params.subspan(static_cast<size_t>(i) * dim, dim), spheres);
+    };
+  }
+  renderer_.Render(
+      params, views_,
+      [&](int i, int j, const TileView& tile, int) {
+        const size_t k = static_cast<size_t>(i) * views + j;
+        sums_[k] = CompareEdgeSkinTile(tile, observations_[j], depth_edge);
+        if (observations_[j].depth.width > 0)
+          depth_sums_[k] = CompareTile(tile, observations_[j].depth, options_.depth);
+      },
+      penalty);
   const double eps = options_.epsilon;
   for (size_t i = 0; i < n; ++i) {
     EdgeSkinTerms& t = terms[i];

@@ -16,9 +16,9 @@ double AdjacentFingerPenalty(const HandModel& model, std::span<const double> par
   return penalty;
 }
 
-double HandInterpenetrationMm(const CollisionSpheres& a, const CollisionSpheres& b) {
+double HandInterpenetrationMm(HandSpheres a, HandSpheres b) {
   // Bounding spheres first: hands apart (the common case) cost two loops, not 625 pairs.
-  const auto bound = [](const CollisionSpheres& spheres) {
+  const auto bound = [](HandSpheres spheres) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const Sphere& s : spheres) c += s.centre;
     c /= kHandCollisionSpheres;

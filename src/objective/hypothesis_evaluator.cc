@@ -30,16 +30,18 @@ void HypothesisEvaluator::SetObservations(std::vector<Camera> tile_cameras, std:
 }
 
 void HypothesisEvaluator::ComputeSums(std::span<const double> params, std::span<TileSums> sums,
-                                      const std::function<void(int hypothesis)>& alongside) {
+                                      const HypothesisSink& per_hypothesis) {
   const size_t n = params.size() / renderer_.decoder().num_params();
   if (sums.size() != n * views_.size()) {
     throw std::invalid_argument("ComputeSums: output has " + std::to_string(sums.size()) + " entries, expected " +
                                 std::to_string(n * views_.size()));
   }
-  renderer_.Render(params, views_, [&](int i, int j, const TileView& tile, int) {
-    if (j == 0 && alongside) alongside(i);
-    sums[static_cast<size_t>(i) * views_.size() + j] = CompareTile(tile, observations_[j], options_);
-  });
+  renderer_.Render(
+      params, views_,
+      [&](int i, int j, const TileView& tile, int) {
+        sums[static_cast<size_t>(i) * views_.size() + j] = CompareTile(tile, observations_[j], options_);
+      },
+      per_hypothesis);
 }
 
 }  // namespace mbtrack

@@ -26,7 +26,8 @@ int MaxTilePixels(std::span<const Camera> views) {
 BatchRenderer::BatchRenderer(std::shared_ptr<const Decoder> decoder, ThreadTeam* team)
     : decoder_(std::move(decoder)), team_(team), scratch_(team->num_threads()) {}
 
-void BatchRenderer::Render(std::span<const double> params, std::span<const Camera> views, const TileSink& sink) {
+void BatchRenderer::Render(std::span<const double> params, std::span<const Camera> views, const TileSink& sink,
+                           const HypothesisSink& per_hypothesis) {
   const int d = decoder_->num_params();
   if (params.size() % d != 0) {
     throw std::invalid_argument("BatchRenderer: params size " + std::to_string(params.size()) +
@@ -36,13 +37,20 @@ void BatchRenderer::Render(std::span<const double> params, std::span<const Camer
   const int max_pixels = MaxTilePixels(views);
   for (Scratch& s : scratch_) {  // sized once; reused by every later batch of the same shape
     s.primitives.resize(decoder_->num_primitives());
+    s.spheres.resize(decoder_->num_spheres());
     if (static_cast<int>(s.keys.size()) < max_pixels) s.keys.resize(max_pixels);
     s.pixel_tests = 0;
   }
   team_->ParallelFor(n, 1, [&](int begin, int end, int slot) {
     Scratch& s = scratch_[slot];
     for (int i = begin; i < end; ++i) {
-      decoder_->Decode(params.subspan(static_cast<size_t>(i) * d, d), s.primitives);
+      const auto p = params.subspan(static_cast<size_t>(i) * d, d);
+      if (per_hypothesis) {
+        decoder_->DecodeWithSpheres(p, s.primitives, s.spheres);
+        per_hypothesis(i, s.spheres, slot);
+      } else {
+        decoder_->Decode(p, s.primitives);
+      }
       for (int j = 0; j < static_cast<int>(views.size()); ++j) {
         const Intrinsics& k = views[j].intrinsics;
         const auto keys = std::span(s.keys).first(static_cast<size_t>(k.width) * k.height);

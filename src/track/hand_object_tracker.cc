@@ -130,15 +130,17 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
   bounds_ = decoder_->ParamBounds();
   EdgeSkinObjectiveOptions objective = options_.objective;
   if (options_.cues == HandObjectCues::kDepth) objective.lambda = 0;
-  const auto penalty = [this](std::span<const double> params) { return Penetration(params); };
+  const auto penalty = [this](std::span<const double> params, std::span<const Sphere> spheres) {
+    return Penetration(params, spheres);
+  };
   objective_ = std::make_unique<EdgeSkinObjective>(decoder_, team_.get(), objective, penalty);
   hand_decoder_ = MakeDecoder(hand_, std::nullopt, options_);
   hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, team_.get(), objective, penalty);
   loop_ = TrackingLoop<HandObjectTrackResult>(options_.reinit_after);
 }
 
-double HandObjectTracker::Penetration(std::span<const double> params) const {
-  const CollisionSpheres k = hand_.ComputeCollisionSpheres(params.first(kHandParams));
+double HandObjectTracker::Penetration(std::span<const double> params, std::span<const Sphere> spheres) const {
+  const HandSpheres k = spheres.first<kHandCollisionSpheres>();  // the hand's (the object has none)
   double w = penetration_.SelfMm(k);
   if (object_ && static_cast<int>(params.size()) > kHandParams) {
     w = std::max(w, penetration_.ObjectMm(k, ObjectGeometry::FromParams(*object_, params.subspan(kHandParams))));

@@ -23,9 +23,10 @@ SizeScore ScoreSize(const HandSpec& base, Side side, const HandSize& size, std::
                     const HandTrackerOptions& tracker, const HandSizeCalibrationOptions& options, ThreadTeam* team,
                     std::uint64_t seed, std::int64_t* evaluations) {
   auto decoder = std::make_shared<const HandDecoder>(HandModel(ResizeHandSpec(base, size), side));
-  DepthSkinObjective objective(decoder, team, tracker.objective, [decoder](std::span<const double> p) {
-    return AdjacentFingerPenalty(decoder->model(), p);
-  });
+  DepthSkinObjective objective(decoder, team, tracker.objective,
+                               [decoder](std::span<const double> p, std::span<const Sphere>) {
+                                 return AdjacentFingerPenalty(decoder->model(), p);
+                               });
   const Bounds bounds = HandModel::ParamBounds();
   const std::vector<double> spread = HandSpreads(tracker, 1, 0.5);
   const bool free_hand[1] = {true};

@@ -90,9 +90,10 @@ HandTracker::SideModel HandTracker::MakeSideModel(HandModel model) {
   SideModel m;
   auto decoder = std::make_shared<const HandDecoder>(std::move(model));
   m.decoder = decoder;
-  m.objective = std::make_unique<DepthSkinObjective>(
-      decoder, team_.get(), options_.objective,
-      [decoder](std::span<const double> p) { return AdjacentFingerPenalty(decoder->model(), p); });
+  m.objective = std::make_unique<DepthSkinObjective>(decoder, team_.get(), options_.objective,
+                                                     [decoder](std::span<const double> p, std::span<const Sphere>) {
+                                                       return AdjacentFingerPenalty(decoder->model(), p);
+                                                     });
   return m;
 }
 

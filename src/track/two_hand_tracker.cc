@@ -110,11 +110,13 @@ TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel r
   const double collision = options_.collision_weight;
   const HandModel l = models_[0], r = models_[1];
   objective_ = std::make_unique<DepthSkinObjective>(
-      decoder_, team_.get(), options_.search.objective, [l, r, collision](std::span<const double> p) {
+      decoder_, team_.get(), options_.search.objective,
+      [l, r, collision](std::span<const double> p, std::span<const Sphere> spheres) {
         double penalty = AdjacentFingerPenalty(l, Hand(p, 0)) + AdjacentFingerPenalty(r, Hand(p, 1));
-        if (collision > 0) {
-          penalty += collision * HandInterpenetrationMm(l.ComputeCollisionSpheres(Hand(p, 0)),
-                                                        r.ComputeCollisionSpheres(Hand(p, 1)));
+        if (collision > 0) {  // the decoder's spheres: left hand's, then right hand's
+          penalty +=
+              collision * HandInterpenetrationMm(spheres.first<kHandCollisionSpheres>(),
+                                                 spheres.subspan<kHandCollisionSpheres, kHandCollisionSpheres>());
         }
         return penalty;
       });

@@ -31,6 +31,14 @@ class Decoder {
   virtual std::vector<LabelInfo> Labels() const = 0;
   /// Writes num_primitives() primitives for `params` (num_params() values) into `out`.
   virtual void Decode(std::span<const double> params, std::span<Primitive> out) const = 0;
+  /// Collision spheres DecodeWithSpheres writes (0: the decoder has no collision model).
+  virtual int num_spheres() const { return 0; }
+  /// Decode, and the num_spheres() collision spheres of the same parameters into `spheres`,
+  /// from the same forward kinematics (a penalty then needs no second pass).
+  virtual void DecodeWithSpheres(std::span<const double> params, std::span<Primitive> out,
+                                 std::span<Sphere> /*spheres*/) const {
+    Decode(params, out);
+  }
 };
 
 }  // namespace mbtrack

@@ -38,14 +38,10 @@ inline constexpr double kHandAngleBoundsDeg[kNumDigits][4][2] = {
     {{-15, 15}, {-20, 90}, {0, 110}, {-5, 90}},    // little
 };
 
-/// A sphere of the collision model.
-struct Sphere {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  double radius = 0.0;
-};
-
 /// The 25 collision spheres: palm (5), then per finger index..little (4 each), then thumb (4).
 using CollisionSpheres = std::array<Sphere, kHandCollisionSpheres>;
+/// A hand's collision spheres wherever they are (a CollisionSpheres, or a decoder's output).
+using HandSpheres = std::span<const Sphere, kHandCollisionSpheres>;
 
 /// Everything forward kinematics computes for one parameter vector (fixed size, no heap).
 struct HandKinematics {
@@ -75,6 +71,9 @@ class HandModel {
   /// Only the primitives (kHandPrimitives of them, labels 1..37), as Compute writes them: the
   /// decoders' inner loop, without a HandKinematics to fill and copy.
   void ComputePrimitives(std::span<const double> params, std::span<Primitive> out) const;
+  /// Primitives and collision spheres, as Compute writes them (the decoder with spheres).
+  /// `spheres` needs room for kHandCollisionSpheres.
+  void ComputePrimitives(std::span<const double> params, std::span<Primitive> out, std::span<Sphere> spheres) const;
   /// Only the collision spheres, as Compute writes them (the collision penalties' inner loop).
   CollisionSpheres ComputeCollisionSpheres(std::span<const double> params) const;
   /// Only the keypoints (world frame, mm).
@@ -112,6 +111,9 @@ class HandDecoder final : public Decoder {
   std::vector<std::string> ParamNames() const override { return HandModel::ParamNames(); }
   std::vector<LabelInfo> Labels() const override;
   void Decode(std::span<const double> params, std::span<Primitive> out) const override;
+  int num_spheres() const override { return kHandCollisionSpheres; }
+  void DecodeWithSpheres(std::span<const double> params, std::span<Primitive> out,
+                         std::span<Sphere> spheres) const override;
 
  private:
   HandModel model_;

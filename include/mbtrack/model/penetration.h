@@ -46,9 +46,9 @@ class HandPenetration {
   explicit HandPenetration(const HandModel& model);
 
   /// max over non-structural sphere pairs of max(0, r_i + r_j - |c_i - c_j|), mm.
-  double SelfMm(const CollisionSpheres& hand) const;
+  double SelfMm(HandSpheres hand) const;
   /// max over the collision spheres of SphereObjectPenetrationMm, mm.
-  double ObjectMm(const CollisionSpheres& hand, const ObjectGeometry& object) const;
+  double ObjectMm(HandSpheres hand, const ObjectGeometry& object) const;
   /// The sphere pairs that count for SelfMm.
   const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
 

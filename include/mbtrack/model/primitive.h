@@ -32,6 +32,12 @@ struct Primitive {
   Eigen::Affine3d world_from_unit = Eigen::Affine3d::Identity();
 };
 
+/// A sphere of a collision model (a model's coarse volume, for interpenetration penalties).
+struct Sphere {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
 /// What a label stands for: the entity (hand, object) and the part.
 struct LabelInfo {
   std::uint8_t label = 1;

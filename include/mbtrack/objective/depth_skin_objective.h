@@ -45,7 +45,9 @@ struct DepthSkinTerms {
 /// Scores batches of hypotheses against the observations of the current frame.
 class DepthSkinObjective final : public BatchObjective {
  public:
-  using Penalty = std::function<double(std::span<const double> params)>;
+  /// A prior on a candidate: its parameters and the collision spheres of its decoding
+  /// (Decoder::DecodeWithSpheres; empty when the decoder has none).
+  using Penalty = std::function<double(std::span<const double> params, std::span<const Sphere> spheres)>;
 
   /// `penalty` may be empty (no penalty); it is called from the team's threads. `team` must
   /// outlive the objective.

@@ -102,7 +102,9 @@ struct EdgeSkinTerms {
 /// Scores batches of hypotheses against one multiframe's observations.
 class EdgeSkinObjective final : public BatchObjective {
  public:
-  using Penalty = std::function<double(std::span<const double> params)>;
+  /// A prior on a candidate: its parameters and the collision spheres of its decoding
+  /// (Decoder::DecodeWithSpheres; empty when the decoder has none).
+  using Penalty = std::function<double(std::span<const double> params, std::span<const Sphere> spheres)>;
 
   /// `penalty` may be empty; it is called from the team's threads. `team` must outlive this.
   EdgeSkinObjective(std::shared_ptr<const Decoder> decoder, ThreadTeam* team, EdgeSkinObjectiveOptions options,

@@ -16,6 +16,6 @@ double AdjacentFingerPenalty(const HandModel& model, std::span<const double> par
 
 /// Interpenetration of two hands, mm: the sum over every pair (sphere of a, sphere of b) of the
 /// collision spheres of max(0, r_a + r_b - |c_a - c_b|). 0 when the hands do not touch.
-double HandInterpenetrationMm(const CollisionSpheres& a, const CollisionSpheres& b);
+double HandInterpenetrationMm(HandSpheres a, HandSpheres b);
 
 }  // namespace mbtrack

@@ -2,7 +2,6 @@
 // each in every view and compare it with that view's observation, fused, on all threads.
 #pragma once
 
-#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -26,12 +25,10 @@ class HypothesisEvaluator {
   int num_views() const { return static_cast<int>(views_.size()); }
   const BatchRenderer& renderer() const { return renderer_; }
 
-  /// params: n x num_params row-major; sums: n x num_views(), row-major. `alongside`, when
-  /// given, is called once per hypothesis on the worker that renders it (a penalty's work, in
-  /// the same parallel pass rather than a second one); calls for different hypotheses run
-  /// concurrently.
-  void ComputeSums(std::span<const double> params, std::span<TileSums> sums,
-                   const std::function<void(int hypothesis)>& alongside = {});
+  /// params: n x num_params row-major; sums: n x num_views(), row-major. `per_hypothesis`, when
+  /// given, gets every hypothesis and its collision spheres on the worker that renders it (a
+  /// penalty's work, in the same parallel pass and on the same kinematics).
+  void ComputeSums(std::span<const double> params, std::span<TileSums> sums, const HypothesisSink& per_hypothesis = {});
 
  private:
   BatchRenderer renderer_;

@@ -23,6 +23,10 @@ namespace mbtrack {
 /// Receives each rendered tile: hypothesis index, view index, the tile, the worker's slot.
 /// Called concurrently from several threads (for different hypotheses).
 using TileSink = std::function<void(int hypothesis, int view, const TileView& tile, int slot)>;
+/// Receives each hypothesis once, before its tiles, with the collision spheres of its decoding
+/// (decoder().num_spheres() of them): what a penalty needs, without a second forward kinematics.
+/// Called concurrently from several threads (for different hypotheses).
+using HypothesisSink = std::function<void(int hypothesis, std::span<const Sphere> spheres, int slot)>;
 
 /// Renders batches of hypotheses of one decoder. Thread-safe for one caller at a time.
 class BatchRenderer {
@@ -35,8 +39,10 @@ class BatchRenderer {
 
   /// params: n x decoder().num_params() row-major. views: one tile camera per view (its
   /// intrinsics size is the tile size, 1..4096 each side). Calls sink for every (hypothesis,
-  /// view). Deterministic: the same tiles for any thread count.
-  void Render(std::span<const double> params, std::span<const Camera> views, const TileSink& sink);
+  /// view), and `per_hypothesis`, when given, for every hypothesis. Deterministic: the same
+  /// tiles for any thread count.
+  void Render(std::span<const double> params, std::span<const Camera> views, const TileSink& sink,
+              const HypothesisSink& per_hypothesis = {});
 
   /// Renders into `out`: for hypothesis i and view j, the tile at offset
   /// (i * v + j) * max_tile_pixels, where max_tile_pixels is the largest view's pixel count.
@@ -48,6 +54,7 @@ class BatchRenderer {
  private:
   struct Scratch {
     std::vector<Primitive> primitives;
+    std::vector<Sphere> spheres;
     std::vector<std::uint32_t> keys;
     std::int64_t pixel_tests = 0;
   };

@@ -167,8 +167,9 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   // pose). Throws std::runtime_error when fewer than two views show skin.
   HandObjectTrackResult StartOrThrow();
   // W of Eq. 1, mm: self-penetration, and with an object's parameters after the hand's, its
-  // penetration by the hand (model/penetration.h). Called from the team's threads.
-  double Penetration(std::span<const double> params) const;
+  // penetration by the hand (model/penetration.h), from the hand's collision spheres as the
+  // decoder computed them. Called from the team's threads.
+  double Penetration(std::span<const double> params, std::span<const Sphere> spheres) const;
   void CheckImages(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm) const;
   // Sets `objective`'s observations: view v's cues over rois[v] (window and tile).
   void ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective);

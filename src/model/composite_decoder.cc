@@ -57,22 +57,22 @@ std::vector<LabelInfo> CompositeDecoder::Labels() const {
 }
 
 void CompositeDecoder::Decode(std::span<const double> params, std::span<Primitive> out) const {
-  for (const Child& c : children_) {
-    auto child_out = out.subspan(c.primitive_offset, c.decoder->num_primitives());
-    c.decoder->Decode(params.subspan(c.param_offset, c.decoder->num_params()), child_out);
-    for (Primitive& p : child_out) p.label = c.label_map[p.label];
-  }
+  DecodeWithSpheres(params, out, {});
 }
 
 void CompositeDecoder::DecodeWithSpheres(std::span<const double> params, std::span<Primitive> out,
                                          std::span<Sphere> spheres) const {
-  if (spheres.size() < static_cast<size_t>(num_spheres_)) {
+  if (!spheres.empty() && spheres.size() < static_cast<size_t>(num_spheres_)) {
     throw std::invalid_argument("DecodeWithSpheres: room for fewer than " + std::to_string(num_spheres_) + " spheres");
   }
   for (const Child& c : children_) {
     auto child_out = out.subspan(c.primitive_offset, c.decoder->num_primitives());
-    c.decoder->DecodeWithSpheres(params.subspan(c.param_offset, c.decoder->num_params()), child_out,
-                                 spheres.subspan(c.sphere_offset, c.decoder->num_spheres()));
+    const auto child_params = params.subspan(c.param_offset, c.decoder->num_params());
+    if (spheres.empty()) {
+      c.decoder->Decode(child_params, child_out);
+    } else {
+      c.decoder->DecodeWithSpheres(child_params, child_out, spheres.subspan(c.sphere_offset, c.decoder->num_spheres()));
+    }
     for (Primitive& p : child_out) p.label = c.label_map[p.label];
   }
 }

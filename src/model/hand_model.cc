@@ -106,18 +106,13 @@ void HandModel::Compute(std::span<const double> params, HandKinematics* out) con
              out->collision_spheres.data());
 }
 
-void HandModel::ComputePrimitives(std::span<const double> params, std::span<Primitive> out) const {
-  if (out.size() < kHandPrimitives) throw std::invalid_argument("ComputePrimitives: room for fewer than 37 primitives");
-  Kinematics(params, nullptr, out.data(), nullptr, nullptr);
-}
-
 void HandModel::ComputePrimitives(std::span<const double> params, std::span<Primitive> out,
                                   std::span<Sphere> spheres) const {
   if (out.size() < kHandPrimitives) throw std::invalid_argument("ComputePrimitives: room for fewer than 37 primitives");
-  if (spheres.size() < kHandCollisionSpheres) {
+  if (!spheres.empty() && spheres.size() < kHandCollisionSpheres) {
     throw std::invalid_argument("ComputePrimitives: room for fewer than 25 collision spheres");
   }
-  Kinematics(params, nullptr, out.data(), nullptr, spheres.data());
+  Kinematics(params, nullptr, out.data(), nullptr, spheres.empty() ? nullptr : spheres.data());
 }
 
 CollisionSpheres HandModel::ComputeCollisionSpheres(std::span<const double> params) const {
@@ -298,8 +293,7 @@ std::vector<LabelInfo> HandDecoder::Labels() const {
 }
 
 void HandDecoder::Decode(std::span<const double> params, std::span<Primitive> out) const {
-  model_.ComputePrimitives(params, out.first(kHandPrimitives));
-  for (int i = 0; i < kHandPrimitives; ++i) out[i].label = static_cast<std::uint8_t>(label_base_ + i);
+  DecodeWithSpheres(params, out, {});
 }
 
 void HandDecoder::DecodeWithSpheres(std::span<const double> params, std::span<Primitive> out,

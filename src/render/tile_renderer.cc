@@ -341,6 +341,8 @@ namespace {
 // operations in the same order, so each lane is bit-identical to the scalar set-up of its
 // primitive; lanes that cover no pixel are masked out at the end, not branched around.
 constexpr int kSetUpLanes = 8;
+// Primitives grouped by kind at a time: a two-hand hypothesis (74 primitives) in one group.
+constexpr size_t kSetUpBatch = 96;
 using Lanes = double __attribute__((vector_size(kSetUpLanes * sizeof(double))));
 
 template <class T>
@@ -681,13 +683,12 @@ int PreparePrimitives(std::span<const Primitive> primitives, const Camera& tile_
                       std::span<PreparedPrimitive> out) {
   if (out.size() < primitives.size()) throw std::invalid_argument("PreparePrimitives: output too small");
   const SetUpCamera camera(tile_camera);
-  constexpr size_t kChunk = 64;  // primitives grouped by kind at a time
   int count = 0;
-  for (size_t first = 0; first < primitives.size(); first += kChunk) {
-    const Primitive* ellipsoids[kChunk];
-    const Primitive* cones[kChunk];
+  for (size_t first = 0; first < primitives.size(); first += kSetUpBatch) {
+    const Primitive* ellipsoids[kSetUpBatch];
+    const Primitive* cones[kSetUpBatch];
     size_t num_ellipsoids = 0, num_cones = 0;
-    for (size_t i = first; i < std::min(primitives.size(), first + kChunk); ++i) {
+    for (size_t i = first; i < std::min(primitives.size(), first + kSetUpBatch); ++i) {
       const Primitive& p = primitives[i];
       if (p.kind == PrimitiveKind::kEllipsoid) {
         ellipsoids[num_ellipsoids++] = &p;
@@ -718,11 +719,10 @@ std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& til
                         RasterChunk chunk) {
   std::fill(keys.begin(), keys.end(), kBackgroundKey);
   std::int64_t tests = 0;
-  constexpr size_t kBatch = 96;  // a two-hand hypothesis (74 primitives) in one set-up
-  PreparedPrimitive prepared[kBatch];
-  for (size_t first = 0; first < primitives.size(); first += kBatch) {
-    const int n = PreparePrimitives(primitives.subspan(first, std::min(kBatch, primitives.size() - first)), tile_camera,
-                                    prepared);
+  PreparedPrimitive prepared[kSetUpBatch];
+  for (size_t first = 0; first < primitives.size(); first += kSetUpBatch) {
+    const int n = PreparePrimitives(primitives.subspan(first, std::min(kSetUpBatch, primitives.size() - first)),
+                                    tile_camera, prepared);
     for (int i = 0; i < n; ++i)
       tests += RasterizePrimitive(prepared[i], tile_camera.intrinsics.width, keys.data(), chunk);
   }

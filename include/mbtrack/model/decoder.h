@@ -34,7 +34,8 @@ class Decoder {
   /// Collision spheres DecodeWithSpheres writes (0: the decoder has no collision model).
   virtual int num_spheres() const { return 0; }
   /// Decode, and the num_spheres() collision spheres of the same parameters into `spheres`,
-  /// from the same forward kinematics (a penalty then needs no second pass).
+  /// from the same forward kinematics (a penalty then needs no second pass). Empty `spheres`:
+  /// Decode alone.
   virtual void DecodeWithSpheres(std::span<const double> params, std::span<Primitive> out,
                                  std::span<Sphere> /*spheres*/) const {
     Decode(params, out);

@@ -68,12 +68,11 @@ class HandModel {
 
   /// Forward kinematics. params: kHandParams values (finite; not checked here).
   void Compute(std::span<const double> params, HandKinematics* out) const;
-  /// Only the primitives (kHandPrimitives of them, labels 1..37), as Compute writes them: the
+  /// Only the primitives (kHandPrimitives of them, labels 1..37) and, unless `spheres` is empty,
+  /// the collision spheres (room for kHandCollisionSpheres), as Compute writes them: the
   /// decoders' inner loop, without a HandKinematics to fill and copy.
-  void ComputePrimitives(std::span<const double> params, std::span<Primitive> out) const;
-  /// Primitives and collision spheres, as Compute writes them (the decoder with spheres).
-  /// `spheres` needs room for kHandCollisionSpheres.
-  void ComputePrimitives(std::span<const double> params, std::span<Primitive> out, std::span<Sphere> spheres) const;
+  void ComputePrimitives(std::span<const double> params, std::span<Primitive> out,
+                         std::span<Sphere> spheres = {}) const;
   /// Only the collision spheres, as Compute writes them (the collision penalties' inner loop).
   CollisionSpheres ComputeCollisionSpheres(std::span<const double> params) const;
   /// Only the keypoints (world frame, mm).

@@ -268,6 +268,9 @@ void RegisterTrackCommands(CLI::App* app) {
   auto nearest = std::make_shared<bool>(false);
   track->add_flag("--init-nearest", *nearest, "Automatic start: the nearest hand-like region, not the most hand-like");
   track->add_option("--tile", o->tracker.tile, "Observation tile side, pixels");
+  track->add_option("--coarse-generations", o->tracker.coarse_generations,
+                    "Depth sequences: the first N generations of every tracking search on the coarse tile (0 = off)");
+  track->add_option("--coarse-tile", o->tracker.coarse_tile, "Depth sequences: coarse tile side, pixels");
   track->add_option("--side", o->side, "right | left | auto (one hand; auto: the start tries both)");
   track->add_option("--hands", o->hands, "1, or 2 (a left and a right hand, tracked jointly)");
   track->add_option("--collision-weight", o->collision_weight,

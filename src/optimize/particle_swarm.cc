@@ -25,6 +25,11 @@ void CheckAgainstProblem(const PsoOptions& options, const Bounds& bounds) {
     const std::string message = ValidatePopulation(options.initial_population, options.particles, bounds);
     if (!message.empty()) throw std::invalid_argument("pso: initial_" + message);
   }
+  if (options.coarse.objective != nullptr && options.coarse.objective->dim() != bounds.dim()) {
+    throw std::invalid_argument("pso: the coarse objective has dimension " +
+                                std::to_string(options.coarse.objective->dim()) + ", the problem " +
+                                std::to_string(bounds.dim()));
+  }
 }
 
 }  // namespace
@@ -41,6 +46,10 @@ std::string PsoOptions::Validate() const {
   }
   if (!(c1 + c2 > 4.0)) {
     return "pso: c1 + c2 must exceed 4 for the constriction factor (got " + std::to_string(c1 + c2) + ")";
+  }
+  if (coarse.objective != nullptr && !(coarse.generations >= 0 && coarse.generations < generations)) {
+    return "pso: coarse generations must be in [0, generations) (got " + std::to_string(coarse.generations) + " of " +
+           std::to_string(generations) + ")";
   }
   if (randomize_every < 0) {
     return "pso: randomize_every must be >= 0 (got " + std::to_string(randomize_every) + ")";
@@ -75,7 +84,11 @@ OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& b
                                                              : options.initial_population;  // positions (n x d)
   std::vector<double> v(x.size(), 0.0);                                                     // velocities (n x d)
   std::vector<double> scores(n);                                                            // scores of x (n)
-  objective.Evaluate(x, scores);
+  const int coarse_generations = options.coarse.objective != nullptr ? options.coarse.generations : 0;
+  auto scorer = [&](int generation) -> BatchObjective& {
+    return generation < coarse_generations ? *options.coarse.objective : objective;
+  };
+  scorer(0).Evaluate(x, scores);
   SanitizeScores(scores);
   std::vector<double> p = x;              // personal best positions (n x d)
   std::vector<double> p_scores = scores;  // (n)
@@ -97,6 +110,12 @@ OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& b
   const bool can_randomize = options.randomize_every > 0 && !options.randomize_dims.empty();
   const int num_randomized = static_cast<int>(std::lround(options.randomize_fraction * n));
   for (int generation = 1; generation < options.generations; ++generation) {
+    if (generation == coarse_generations) {  // the switch to the fine scale: rescore the bests
+      objective.Evaluate(p, p_scores);
+      SanitizeScores(p_scores);
+      summary.evaluations += n;
+      g = static_cast<int>(std::min_element(p_scores.begin(), p_scores.end()) - p_scores.begin());
+    }
     const std::span<const double> swarm_best = Candidate(p, g, d);
     for (int i = 0; i < n; ++i) {
       const std::span<double> xi = Candidate(x, i, d), vi = Candidate(v, i, d);
@@ -127,7 +146,7 @@ OptimizeSummary MinimizeParticleSwarm(BatchObjective& objective, const Bounds& b
         Candidate(x, order[k], d)[dim] = rng.Uniform(bounds.lower[dim], bounds.upper[dim]);
       }
     }
-    objective.Evaluate(x, scores);
+    scorer(generation).Evaluate(x, scores);
     SanitizeScores(scores);
     summary.evaluations += n;
     for (int i = 0; i < n; ++i) {

@@ -76,6 +76,16 @@ TEST(PsoOptionsTest, InvalidOptionsGiveClearMessages) {
   EXPECT_EQ(message([](PsoOptions& o) { o.randomize_fraction = 1.5; }),
             "pso: randomize_fraction must be in [0, 1] (got 1.500000)");
   EXPECT_EQ(message([](PsoOptions& o) { o.randomize_dims = {2, -1}; }), "pso: randomize_dims must be >= 0 (got -1)");
+  TestFunctionObjective coarse(TestFunction::kSphere, 2);
+  EXPECT_EQ(message([&](PsoOptions& o) {
+              o.coarse = {&coarse, 25};
+            }),
+            "pso: coarse generations must be in [0, generations) (got 25 of 25)");
+  EXPECT_EQ(message([&](PsoOptions& o) {
+              o.coarse = {&coarse, -1};
+            }),
+            "pso: coarse generations must be in [0, generations) (got -1 of 25)");
+  EXPECT_EQ(message([](PsoOptions& o) { o.coarse = {nullptr, 40}; }), "");  // no coarse stage
 }
 
 TEST(PsoTest, InvalidProblemThrowsWithMessage) {
@@ -102,6 +112,10 @@ TEST(PsoTest, InvalidProblemThrowsWithMessage) {
   bad = good;
   bad.initial_population.assign(7, 0.0);
   EXPECT_EQ(error(box, bad), "pso: initial_population has 7 values, expected 4 x 2");
+  TestFunctionObjective coarse3(TestFunction::kSphere, 3);
+  bad = good;
+  bad.coarse = {&coarse3, 1};
+  EXPECT_EQ(error(box, bad), "pso: the coarse objective has dimension 3, the problem 2");
 }
 
 // The four test functions in 5-D at 40 x 300 over ten seeds, for both bound policies: the
@@ -357,6 +371,44 @@ TEST(PsoTest, SameSeedSameLogAnyThreadCount) {
   EXPECT_EQ(one_thread, run(3, 1));
   EXPECT_EQ(one_thread, run(3, 2));
   EXPECT_NE(one_thread, run(4, 1));
+}
+
+// The coarse objective scores the first generations, then the personal bests are rescored by
+// the objective in one extra batch, and the result is the objective's.
+TEST(PsoTest, CoarseStageScoresTheFirstGenerationsThenRescoresTheBests) {
+  auto fine_fn = [](std::span<const double> x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2]; };
+  // A coarse scale that rounds the fine one and is offset from it: its scores never compare
+  // with the fine ones.
+  auto coarse_fn = [&](std::span<const double> x) { return std::round(fine_fn(x) * 10) / 10 - 5; };
+  CountingObjective fine(3, fine_fn), coarse(3, coarse_fn);
+  PsoOptions options = Options(12, 9, 5);
+  options.coarse = {&coarse, 4};
+  std::vector<double> reported;
+  options.on_generation = [&](const GenerationReport& r) { reported.push_back(r.best_score); };
+  const OptimizeSummary summary = MinimizeParticleSwarm(fine, Bounds::Uniform(3, -1.0, 1.0), options);
+  EXPECT_EQ(coarse.batch_sizes, std::vector<int>(4, 12));
+  EXPECT_EQ(fine.batch_sizes, std::vector<int>(6, 12));  // the rescoring, then generations 4-8
+  EXPECT_EQ(summary.evaluations, 120);
+  ASSERT_EQ(reported.size(), 9u);
+  EXPECT_LT(reported[3], 0.0);  // coarse scores
+  EXPECT_GE(reported[4], 0.0);  // fine from the switch on
+  EXPECT_TRUE(std::is_sorted(reported.begin() + 4, reported.end(), std::greater<>()));
+  EXPECT_EQ(summary.best_score, fine_fn(summary.best));
+}
+
+// With the objective as its own coarse stage, the rescoring changes no score: the run is the
+// plain run's, one batch longer.
+TEST(PsoTest, CoarseStageOfTheSameObjectiveChangesNothing) {
+  TestFunctionObjective plain_objective(TestFunction::kRastrigin, 4), coarse(TestFunction::kRastrigin, 4);
+  const Bounds bounds = StandardBounds(TestFunction::kRastrigin, 4);
+  PsoOptions options = Options(16, 20, 9);
+  options.randomize_dims = {1, 3};
+  const OptimizeSummary plain = MinimizeParticleSwarm(plain_objective, bounds, options);
+  options.coarse = {&coarse, 7};
+  const OptimizeSummary staged = MinimizeParticleSwarm(plain_objective, bounds, options);
+  EXPECT_EQ(staged.best, plain.best);
+  EXPECT_EQ(staged.best_per_generation, plain.best_per_generation);
+  EXPECT_EQ(staged.evaluations, plain.evaluations + 16);
 }
 
 TEST(PsoTest, NanScoresNeverWin) {

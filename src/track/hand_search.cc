@@ -44,7 +44,8 @@ std::vector<double> HandSpreads(const HandTrackerOptions& o, int hands, double s
 }
 
 PsoOptions TrackingPso(const HandTrackerOptions& o, int generations, std::uint64_t seed,
-                       std::vector<double> initial_population, std::span<const bool> free_hands) {
+                       std::vector<double> initial_population, std::span<const bool> free_hands,
+                       BatchObjective* coarse) {
   PsoOptions pso;
   pso.particles = o.particles;
   pso.generations = generations;
@@ -53,6 +54,8 @@ PsoOptions TrackingPso(const HandTrackerOptions& o, int generations, std::uint64
   pso.c2 = o.c2;
   pso.randomize_every = o.randomize_every;
   pso.initial_population = std::move(initial_population);
+  if (coarse != nullptr && o.coarse_generations > 0)
+    pso.coarse = {coarse, std::min(o.coarse_generations, generations - 1)};
   for (size_t h = 0; h < free_hands.size(); ++h) {
     if (!free_hands[h]) continue;
     for (int i = DigitParam(0); i < kHandParams; ++i) {
@@ -75,11 +78,11 @@ Eigen::Quaterniond InitialOrientation(int k, int count) {
 std::vector<double> SearchHands(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
                                 std::span<const double> center, std::span<const double> spread, int generations,
                                 std::uint64_t population_seed, std::uint64_t pso_seed, std::span<const bool> free_hands,
-                                double* score) {
+                                double* score, BatchObjective* coarse) {
   Rng rng(population_seed);
   std::vector<double> population = PerturbedPopulation(center, spread, options.particles, bounds, &rng);
   const OptimizeSummary summary = MinimizeParticleSwarm(
-      objective, bounds, TrackingPso(options, generations, pso_seed, std::move(population), free_hands));
+      objective, bounds, TrackingPso(options, generations, pso_seed, std::move(population), free_hands, coarse));
   std::vector<double> best = summary.best;
   // A frozen hand (lower = upper) keeps its values bit for bit, so a result can seed the next
   // search under the same bounds.

@@ -49,6 +49,9 @@ std::string HandTrackerOptions::Validate() const {
   if (particles < 2 || particles > 4096) return "particles must be in [2, 4096]";
   if (generations < 1 || generations > 10000) return "generations must be in [1, 10000]";
   if (tile < 16 || tile > 256) return "tile must be in [16, 256]";
+  if (coarse_generations < 0 || coarse_generations >= generations)
+    return "coarse_generations must be in [0, generations)";
+  if (coarse_tile < 16 || coarse_tile > tile) return "coarse_tile must be in [16, tile]";
   if (!(roi_margin >= 0 && roi_margin <= 2)) return "roi_margin must be in [0, 2]";
   if (!(c1 >= 0 && c2 >= 0 && c1 + c2 > 4)) return "PSO needs c1, c2 >= 0 and c1 + c2 > 4";
   if (randomize_every < 0) return "randomize_every must be >= 0";
@@ -90,16 +93,22 @@ HandTracker::SideModel HandTracker::MakeSideModel(HandModel model) {
   SideModel m;
   auto decoder = std::make_shared<const HandDecoder>(std::move(model));
   m.decoder = decoder;
-  m.objective = std::make_unique<DepthSkinObjective>(decoder, team_.get(), options_.objective,
-                                                     [decoder](std::span<const double> p, std::span<const Sphere>) {
-                                                       return AdjacentFingerPenalty(decoder->model(), p);
-                                                     });
+  auto make_objective = [&] {
+    return std::make_unique<DepthSkinObjective>(decoder, team_.get(), options_.objective,
+                                                [decoder](std::span<const double> p, std::span<const Sphere>) {
+                                                  return AdjacentFingerPenalty(decoder->model(), p);
+                                                });
+  };
+  m.objective = make_objective();
+  if (options_.coarse_generations > 0) m.coarse_objective = make_objective();
   return m;
 }
 
 std::int64_t HandTracker::Evaluations() const {
   std::int64_t n = 0;
-  for (const SideModel& m : models_) n += m.objective->evaluations();
+  for (const SideModel& m : models_) {
+    n += m.objective->evaluations() + (m.coarse_objective ? m.coarse_objective->evaluations() : 0);
+  }
   return n;
 }
 
@@ -128,6 +137,11 @@ void HandTracker::SetObservation(const HandSegmentation& seg, const double box[4
   tile_skin_ = ResampleNearest(seg.mask, roi, t, t);
   const ObservationTile tile = ObservationTile::FromImages(tile_depth_mm_, tile_skin_);
   for (SideModel& m : models_) m.objective->SetObservations({tile_camera_}, {tile});
+  if (options_.coarse_generations == 0) return;
+  const int c = options_.coarse_tile;
+  const ObservationTile coarse =
+      ObservationTile::FromImages(ResampleNearest(seg.depth_mm, roi, c, c), ResampleNearest(seg.mask, roi, c, c));
+  for (SideModel& m : models_) m.coarse_objective->SetObservations({ZoomToRoi(camera_, roi, c, c)}, {coarse});
 }
 
 FitQuality HandTracker::Measure(const SideModel& m, std::span<const double> params) const {
@@ -156,7 +170,7 @@ HandTracker::Params HandTracker::Optimize(SideModel& m, std::span<const double> 
   const std::vector<double> best =
       SearchHands(*m.objective, HandModel::ParamBounds(), options_, center, HandSpreads(options_, 1, spread_scale),
                   generations, SearchSeed(options_.seed, frame_, search + kPopulationStream),
-                  SearchSeed(options_.seed, frame_, search), free_hand, best_score);
+                  SearchSeed(options_.seed, frame_, search), free_hand, best_score, m.coarse_objective.get());
   Params p;
   std::copy(best.begin(), best.end(), p.begin());
   return p;

@@ -73,6 +73,28 @@ TEST(HandTracker, TracksASyntheticSequenceFromGroundTruth) {
   EXPECT_LT(sum / n, 8.0);
 }
 
+// Coarse to fine: the first generations on a 32-pixel tile still track the motion, and every
+// search spends the coarse generations plus one rescoring batch on it.
+TEST(HandTracker, CoarseToFineTracksASyntheticSequence) {
+  const HandModel model;
+  Camera camera;
+  HandTrackerOptions options;
+  options.coarse_generations = 10;
+  HandTracker tracker(camera, model, options, 2);
+  tracker.SetPose(MotionPose(0));
+  double sum = 0;
+  const int frames = 20;
+  for (int f = 1; f <= frames; ++f) {
+    const auto truth = MotionPose(f);
+    const HandTrackResult r = tracker.Track(RenderFrame(model, camera, truth));
+    ASSERT_TRUE(r.has_pose);
+    EXPECT_EQ(r.status, TrackStatus::kTracked) << "frame " << f;
+    EXPECT_EQ(r.evaluations, options.particles * (options.generations + 1)) << "frame " << f;
+    sum += MeanKeypointError(r, model, truth);
+  }
+  EXPECT_LT(sum / frames, 8.0);
+}
+
 // A wrong start (the hand turned 180 degrees about the viewing axis, at the right place: the
 // fingers where the wrist is) is doubted by the verdict, compared with a fresh start within
 // `reinit_after` frames and replaced; the frames before are reported lost, not tracked.
@@ -233,6 +255,12 @@ TEST(HandTracker, RejectsInvalidOptions) {
   o = {};
   o.objective.lambda = -1;
   EXPECT_FALSE(o.Validate().empty());
+  o = {};
+  o.coarse_generations = o.generations;
+  EXPECT_EQ(o.Validate(), "coarse_generations must be in [0, generations)");
+  o = {};
+  o.coarse_tile = 96;
+  EXPECT_EQ(o.Validate(), "coarse_tile must be in [16, tile]");
 }
 
 }  // namespace

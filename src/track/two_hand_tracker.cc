@@ -109,20 +109,28 @@ TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel r
   }
   const double collision = options_.collision_weight;
   const HandModel l = models_[0], r = models_[1];
-  objective_ = std::make_unique<DepthSkinObjective>(
-      decoder_, team_.get(), options_.search.objective,
-      [l, r, collision](std::span<const double> p, std::span<const Sphere> spheres) {
-        double penalty = AdjacentFingerPenalty(l, Hand(p, 0)) + AdjacentFingerPenalty(r, Hand(p, 1));
-        if (collision > 0) {  // the decoder's spheres: left hand's, then right hand's
-          penalty +=
-              collision * HandInterpenetrationMm(spheres.first<kHandCollisionSpheres>(),
-                                                 spheres.subspan<kHandCollisionSpheres, kHandCollisionSpheres>());
-        }
-        return penalty;
-      });
+  auto make_objective = [&] {
+    return std::make_unique<DepthSkinObjective>(
+        decoder_, team_.get(), options_.search.objective,
+        [l, r, collision](std::span<const double> p, std::span<const Sphere> spheres) {
+          double penalty = AdjacentFingerPenalty(l, Hand(p, 0)) + AdjacentFingerPenalty(r, Hand(p, 1));
+          if (collision > 0) {  // the decoder's spheres: left hand's, then right hand's
+            penalty +=
+                collision * HandInterpenetrationMm(spheres.first<kHandCollisionSpheres>(),
+                                                   spheres.subspan<kHandCollisionSpheres, kHandCollisionSpheres>());
+          }
+          return penalty;
+        });
+  };
+  objective_ = make_objective();
+  if (options_.search.coarse_generations > 0) coarse_objective_ = make_objective();
 }
 
 TwoHandTracker::~TwoHandTracker() = default;
+
+std::int64_t TwoHandTracker::Evaluations() const {
+  return objective_->evaluations() + (coarse_objective_ ? coarse_objective_->evaluations() : 0);
+}
 
 void TwoHandTracker::SetPose(std::span<const double> params) {
   if (params.size() != kTwoHandParams) throw std::invalid_argument("SetPose: need 54 parameters (left, right)");
@@ -166,6 +174,11 @@ void TwoHandTracker::SetObservation(const HandSegmentation& seg, const double bo
   tile_depth_mm_ = ResampleNearest(seg.depth_mm, roi, t, t);
   tile_skin_ = ResampleNearest(seg.mask, roi, t, t);
   objective_->SetObservations({tile_camera_}, {ObservationTile::FromImages(tile_depth_mm_, tile_skin_)});
+  if (!coarse_objective_) return;
+  const int c = options_.search.coarse_tile;
+  coarse_objective_->SetObservations(
+      {ZoomToRoi(camera_, roi, c, c)},
+      {ObservationTile::FromImages(ResampleNearest(seg.depth_mm, roi, c, c), ResampleNearest(seg.mask, roi, c, c))});
 }
 
 bool TwoHandTracker::HandsBox(const Params& p, int first_hand, int hands, double box[4]) const {
@@ -178,14 +191,15 @@ bool TwoHandTracker::HandsBox(const Params& p, int first_hand, int hands, double
 
 TwoHandTracker::Params TwoHandTracker::Search(const Params& center, const Bounds& bounds, double spread_scale,
                                               int generations, int search, std::span<const bool> free_hands,
-                                              double* score) {
+                                              double* score, bool coarse) {
   std::vector<double> spread = HandSpreads(options_.search, 2, spread_scale);
   for (int h = 0; h < 2; ++h) {
     if (!free_hands[h]) std::fill_n(spread.begin() + h * kHandParams, kHandParams, 0.0);
   }
   const std::vector<double> best = SearchHands(*objective_, bounds, options_.search, center, spread, generations,
                                                SearchSeed(options_.search.seed, frame_, kPopulationStream + search),
-                                               SearchSeed(options_.search.seed, frame_, search), free_hands, score);
+                                               SearchSeed(options_.search.seed, frame_, search), free_hands, score,
+                                               coarse ? coarse_objective_.get() : nullptr);
   Params p;
   std::copy(best.begin(), best.end(), p.begin());
   return p;
@@ -361,7 +375,7 @@ TwoHandFit TwoHandTracker::Search(std::span<const double> pose) {
   std::copy(pose.begin(), pose.end(), fit.params.begin());
   const bool both[2] = {true, true};
   fit.params = Search(fit.params, decoder_->ParamBounds(), 1.0, options_.search.generations, kTrackSearch, both,
-                      &fit.result.objective);
+                      &fit.result.objective, true);
   for (int h = 0; h < 2; ++h) {
     fit.result.hands[h].status = TrackStatus::kTracked;
     std::copy_n(fit.params.begin() + h * kHandParams, kHandParams, fit.result.hands[h].params.begin());
@@ -408,7 +422,7 @@ LoopVerdict TwoHandTracker::Judge(TwoHandFit* fit) {
 }
 
 TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
-  const std::int64_t evaluations_before = objective_->evaluations();
+  const std::int64_t evaluations_before = Evaluations();
   std::vector<Eigen::Vector3d> previous;
   std::vector<WristPlane> wrists;
   for (int h = 0; h < 2; ++h) {
@@ -446,7 +460,7 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
        (result.hands[0].status == TrackStatus::kTracked && result.hands[1].status == TrackStatus::kTracked));
   if (step.good() && tracked_both) trend_.RecordGood(result.objective);
   result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
-  result.evaluations = objective_->evaluations() - evaluations_before;
+  result.evaluations = Evaluations() - evaluations_before;
   const bool fit_failed = result.objective > options_.search.lost_objective;
   bool any_lost = false, any_initialized = false;
   for (int h = 0; h < 2; ++h) {

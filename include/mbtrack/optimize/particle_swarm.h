@@ -29,6 +29,18 @@ enum class PsoBoundPolicy {
   kZeroVelocity,
 };
 
+/// Coarse to fine: a cheaper stand-in for the objective (e.g. the same comparison on a smaller
+/// tile) scores the first generations. At the switch the personal bests are rescored by the
+/// objective (one more batch of `particles`), because the two scales' scores are not comparable:
+/// a best found on the coarse scale must not outrank every fine score by a rounding of pixels.
+struct PsoCoarseStage {
+  /// Not owned; must outlive the run. Null = no coarse stage.
+  BatchObjective* objective = nullptr;
+  /// Generations [0, generations) are scored by `objective`; must be < PsoOptions::generations
+  /// so that the result is the objective's.
+  int generations = 0;
+};
+
 /// Options of MinimizeParticleSwarm; defaults are paper B's (64 particles x 25 generations).
 struct PsoOptions {
   /// N: particles per generation.
@@ -57,6 +69,8 @@ struct PsoOptions {
   std::vector<double> initial_population;
   /// Optional, called after every generation.
   GenerationCallback on_generation;
+  /// Optional coarse-to-fine schedule; off by default.
+  PsoCoarseStage coarse;
 
   /// Empty when valid, else a message naming the first bad option. Checks that need the
   /// problem's dimension (randomize_dims, initial_population) happen in MinimizeParticleSwarm.

@@ -32,8 +32,10 @@ std::vector<double> HandSpreads(const HandTrackerOptions& options, int hands, do
 
 /// PSO options of a tracking search: the tracker's constants, `generations`, a start population
 /// and partial randomization over the finger angles of the hands whose `free` flag is set.
+/// With a `coarse` objective, the first options.coarse_generations are scored by it.
 PsoOptions TrackingPso(const HandTrackerOptions& options, int generations, std::uint64_t seed,
-                       std::vector<double> initial_population, std::span<const bool> free_hands);
+                       std::vector<double> initial_population, std::span<const bool> free_hands,
+                       BatchObjective* coarse = nullptr);
 
 /// Start orientation k of `count` for single-frame initialization: palm towards the camera,
 /// then the back of the hand, each turned about the viewing axis in equal steps.
@@ -43,11 +45,12 @@ Eigen::Quaterniond InitialOrientation(int k, int count);
 /// `center` perturbed by `spread` (seeded by `population_seed`), particle 0 `center` itself.
 /// `free_hands` (one flag per hand) selects the hands that move: partial randomization may
 /// redraw their finger angles and their quaternions are normalised in the result; the others
-/// must be frozen by `bounds` (FreezeHand).
+/// must be frozen by `bounds` (FreezeHand). `coarse`, when given, is the objective on the
+/// coarse tile (options.coarse_generations; see TrackingPso).
 std::vector<double> SearchHands(BatchObjective& objective, const Bounds& bounds, const HandTrackerOptions& options,
                                 std::span<const double> center, std::span<const double> spread, int generations,
                                 std::uint64_t population_seed, std::uint64_t pso_seed, std::span<const bool> free_hands,
-                                double* score);
+                                double* score, BatchObjective* coarse = nullptr);
 
 /// A candidate start of single-frame initialization.
 struct HandStart {

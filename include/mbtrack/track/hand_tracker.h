@@ -56,6 +56,11 @@ struct HandTrackerOptions {
   double c2 = 1.3;          // PSO social component (c1 + c2 > 4)
   int randomize_every = 3;  // partial randomization of the finger angles (0 = off)
   int tile = 64;            // side of the zoomed observation tile, pixels
+  /// Coarse to fine: the first `coarse_generations` of every tracking search are scored on a
+  /// `coarse_tile`-pixel tile of the same region, a quarter of the pixels at 32 (0 = off;
+  /// starts always search on `tile`).
+  int coarse_generations = 0;
+  int coarse_tile = 32;
   double roi_margin = 0.2;  // ROI = previous hand box enlarged by this fraction per side
   std::uint64_t seed = 1;
   /// Standard deviations of the per-frame perturbations: position (mm), quaternion components,
@@ -151,6 +156,7 @@ class HandTracker : private TrackingProblem<HandFit> {
   struct SideModel {
     std::shared_ptr<const HandDecoder> decoder;
     std::unique_ptr<DepthSkinObjective> objective;
+    std::unique_ptr<DepthSkinObjective> coarse_objective;  // on the coarse tile; null when off
   };
   // TrackingProblem, over the frame in frame_image_ and its segmentation seg_.
   void Observe(std::span<const double> pose) override;

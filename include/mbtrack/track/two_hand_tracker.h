@@ -144,8 +144,10 @@ class TwoHandTracker : private TrackingProblem<TwoHandFit> {
   LoopVerdict Judge(TwoHandFit* fit) override;
   // The loop tracks from the pair only while both hands have a pose.
   void SyncLoopPose();
+  std::int64_t Evaluations() const;  // of both objectives
+  // `coarse`: the first generations on the coarse tile (the per-frame tracking search).
   Params Search(const Params& center, const Bounds& bounds, double spread_scale, int generations, int search,
-                std::span<const bool> free_hands, double* score);
+                std::span<const bool> free_hands, double* score, bool coarse = false);
   void SetObservation(const HandSegmentation& seg, const double box[4]);
   /// Pixel box of hands first_hand .. first_hand + hands - 1 of `p`; false if none is in front.
   bool HandsBox(const Params& p, int first_hand, int hands, double box[4]) const;
@@ -165,7 +167,8 @@ class TwoHandTracker : private TrackingProblem<TwoHandFit> {
   std::vector<HandModel> models_;
   std::shared_ptr<const CompositeDecoder> decoder_;
   std::unique_ptr<DepthSkinObjective> objective_;
-  std::array<std::uint8_t, 256> label_hand_{};  // composite label -> 1 + hand, 0 = none
+  std::unique_ptr<DepthSkinObjective> coarse_objective_;  // on the coarse tile; null when off
+  std::array<std::uint8_t, 256> label_hand_{};            // composite label -> 1 + hand, 0 = none
   // The current observation tile (kept to check each hand against it).
   Camera tile_camera_;
   Image<float> tile_depth_mm_;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mbtrack/core/simd.h"
+#include "row_spans.h"
 
 // The set-up's Lanes pass by value between helpers that flatten inlines into the cloned
 // callers, so the baseline ABI for 64-byte vectors, which GCC warns about (at the end of the
@@ -14,6 +15,10 @@
 
 namespace mbtrack {
 namespace {
+
+using render_internal::BlockRowSpans;
+using render_internal::kSpanRows;
+using render_internal::RowSpanBlock;
 
 // Pixel-coordinate extent [lo, hi] of the projection of the (possibly flat) ellipsoid
 // centre + linear * unit ball, from its dual conic: the lines u = const tangent to it satisfy
@@ -52,49 +57,6 @@ inline std::uint32_t HitKey(bool hit, float t, std::uint32_t label) {
   return hit ? key : kBackgroundKey;
 }
 
-// Pixels u in [0, n) of one row where the discriminant d2 u^2 + d1 u + d0 may be >= 0, as at
-// most two inclusive spans, widened by one pixel so float rounding never loses a pixel (the
-// per-pixel test still decides). Returns the number of spans.
-inline int RowSpans(float d2, float d1, float d0, int n, int spans[4]) {
-  const float delta = d1 * d1 - 4.0f * d2 * d0;
-  if (d2 == 0.0f || !(std::abs(delta) < 3.0e38f)) {  // degenerate: test the whole row
-    spans[0] = 0;
-    spans[1] = n - 1;
-    return 1;
-  }
-  if (delta < 0.0f) {  // no root: all in or all out
-    spans[0] = 0;
-    spans[1] = n - 1;
-    return d2 > 0.0f ? 1 : 0;
-  }
-  const float s = std::sqrt(delta);
-  const float q = -0.5f * (d1 + std::copysign(s, d1));
-  float r0 = q / d2, r1 = q != 0.0f ? d0 / q : r0;
-  if (r0 > r1) std::swap(r0, r1);
-  auto clamp = [n](float u) { return static_cast<int>(std::clamp(u, -1.0f, float(n))); };
-  int count = 0;
-  auto add = [&](int lo, int hi) {
-    lo = std::max(lo, 0);
-    hi = std::min(hi, n - 1);
-    if (lo <= hi) {
-      spans[2 * count] = lo;
-      spans[2 * count + 1] = hi;
-      ++count;
-    }
-  };
-  if (d2 < 0.0f) {  // inside between the roots
-    add(clamp(std::floor(r0)) - 1, clamp(std::ceil(r1)) + 1);
-  } else {  // inside outside the roots
-    add(0, clamp(std::ceil(r0)) + 1);
-    add(clamp(std::floor(r1)) - 1, n - 1);
-    if (count == 2 && spans[2] <= spans[1] + 1) {  // overlapping: merge
-      spans[1] = spans[3];
-      count = 1;
-    }
-  }
-  return count;
-}
-
 // Applies key(u) to box-relative pixels [lo, hi] of one tile row (box origin x0) in whole
 // chunks of kLanes pixels (one vector register of floats: 8 for AVX2, 16 for AVX-512), so every
 // pixel goes through the vector loop (spans are short: a scalar remainder loop would cost more
@@ -124,19 +86,24 @@ inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, st
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
   const float c = p.c;
-  for (int y = p.y0; y <= p.y1; ++y) {
-    const float v = float(y - p.y0);
-    const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
-    const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
-    int spans[4];
-    if (RowSpans(d2, d1, d0, n, spans) == 0) continue;  // an ellipse: at most one span
-    tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans[0], spans[1], [&](float u) {
-      const float disc = (d2 * u + d1) * u + d0;
-      const float b = b1 * u + b0;
-      // Near root c / (sqrt(disc) - b): b < 0 for a primitive in front, so no cancellation.
-      const float t = c / (std::sqrt(std::max(disc, 0.0f)) - b);
-      return HitKey(disc >= 0.0f, t, label);
-    });
+  RowSpanBlock spans;
+  for (int first = p.y0; first <= p.y1; first += kSpanRows) {
+    const int rows = std::min(kSpanRows, p.y1 - first + 1);
+    BlockRowSpans(p.disc, first - p.y0, rows, n, &spans);
+    for (int r = 0; r < rows; ++r) {
+      if (spans.count[r] == 0) continue;  // an ellipse: at most one span
+      const int y = first + r;
+      const float v = float(y - p.y0);
+      const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
+      const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
+      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r], [&](float u) {
+        const float disc = (d2 * u + d1) * u + d0;
+        const float b = b1 * u + b0;
+        // Near root c / (sqrt(disc) - b): b < 0 for a primitive in front, so no cancellation.
+        const float t = c / (std::sqrt(std::max(disc, 0.0f)) - b);
+        return HitKey(disc >= 0.0f, t, label);
+      });
+    }
   }
   return tests;
 }
@@ -150,44 +117,50 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
   const std::uint32_t label = p.label;
   const float c = p.c, ox = p.origin[0], oy = p.origin[1], oz = p.origin[2];
   const float taper_sq = p.taper_sq;
-  for (int y = p.y0; y <= p.y1; ++y) {
-    const float v = float(y - p.y0);
-    const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
-    const float a2 = p.a.xx, a1 = p.a.xy * v + p.a.x, a0 = (p.a.yy * v + p.a.y) * v + p.a.c;
-    const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
-    const float dx1 = p.dir[0].x, dx0 = p.dir[0].y * v + p.dir[0].c;
-    const float dy1 = p.dir[1].x, dy0 = p.dir[1].y * v + p.dir[1].c;
-    const float dz1 = p.dir[2].x, dz0 = p.dir[2].y * v + p.dir[2].c;
-    auto key = [&](float u) {
-      const float disc = (d2 * u + d1) * u + d0;
-      const float a = (a2 * u + a1) * u + a0;
-      const float b = b1 * u + b0;
-      const float dz = dz1 * u + dz0;
-      // Stable roots of a t^2 + 2 b t + c: q = -(b + sign(b) sqrt(disc)), t = q / a, c / q.
-      const float s = std::sqrt(std::max(disc, 0.0f));
-      const float q = -(b + std::copysign(s, b));
-      const float t1 = q / a, t2 = c / q;
-      const float z1 = oz + t1 * dz, z2 = oz + t2 * dz;
-      const bool real = disc >= 0.0f;
-      const bool v1 = real & (t1 > 0.0f) & (z1 >= 0.0f) & (z1 <= 1.0f);
-      const bool v2 = real & (t2 > 0.0f) & (z2 >= 0.0f) & (z2 <= 1.0f);
-      const float big = 3.0e38f;
-      float t = std::min(v1 ? t1 : big, v2 ? t2 : big);
-      if constexpr (kCapped) {
-        const float dx = dx1 * u + dx0, dy = dy1 * u + dy0;
-        const float tc0 = -oz / dz, tc1 = (1.0f - oz) / dz;
-        const float x0 = ox + tc0 * dx, y0 = oy + tc0 * dy;
-        const float x1 = ox + tc1 * dx, y1 = oy + tc1 * dy;
-        const bool h0 = (tc0 > 0.0f) & (x0 * x0 + y0 * y0 <= 1.0f);
-        const bool h1 = (tc1 > 0.0f) & (x1 * x1 + y1 * y1 <= taper_sq);
-        t = std::min(t, std::min(h0 ? tc0 : big, h1 ? tc1 : big));
+  RowSpanBlock spans;
+  for (int first = p.y0; first <= p.y1; first += kSpanRows) {
+    const int rows = std::min(kSpanRows, p.y1 - first + 1);
+    BlockRowSpans(p.disc, first - p.y0, rows, n, &spans);
+    for (int r = 0; r < rows; ++r) {
+      if (spans.count[r] == 0) continue;
+      const int y = first + r;
+      const float v = float(y - p.y0);
+      const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
+      const float a2 = p.a.xx, a1 = p.a.xy * v + p.a.x, a0 = (p.a.yy * v + p.a.y) * v + p.a.c;
+      const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
+      const float dx1 = p.dir[0].x, dx0 = p.dir[0].y * v + p.dir[0].c;
+      const float dy1 = p.dir[1].x, dy0 = p.dir[1].y * v + p.dir[1].c;
+      const float dz1 = p.dir[2].x, dz0 = p.dir[2].y * v + p.dir[2].c;
+      auto key = [&](float u) {
+        const float disc = (d2 * u + d1) * u + d0;
+        const float a = (a2 * u + a1) * u + a0;
+        const float b = b1 * u + b0;
+        const float dz = dz1 * u + dz0;
+        // Stable roots of a t^2 + 2 b t + c: q = -(b + sign(b) sqrt(disc)), t = q / a, c / q.
+        const float s = std::sqrt(std::max(disc, 0.0f));
+        const float q = -(b + std::copysign(s, b));
+        const float t1 = q / a, t2 = c / q;
+        const float z1 = oz + t1 * dz, z2 = oz + t2 * dz;
+        const bool real = disc >= 0.0f;
+        const bool v1 = real & (t1 > 0.0f) & (z1 >= 0.0f) & (z1 <= 1.0f);
+        const bool v2 = real & (t2 > 0.0f) & (z2 >= 0.0f) & (z2 <= 1.0f);
+        const float big = 3.0e38f;
+        float t = std::min(v1 ? t1 : big, v2 ? t2 : big);
+        if constexpr (kCapped) {
+          const float dx = dx1 * u + dx0, dy = dy1 * u + dy0;
+          const float tc0 = -oz / dz, tc1 = (1.0f - oz) / dz;
+          const float x0 = ox + tc0 * dx, y0 = oy + tc0 * dy;
+          const float x1 = ox + tc1 * dx, y1 = oy + tc1 * dy;
+          const bool h0 = (tc0 > 0.0f) & (x0 * x0 + y0 * y0 <= 1.0f);
+          const bool h1 = (tc1 > 0.0f) & (x1 * x1 + y1 * y1 <= taper_sq);
+          t = std::min(t, std::min(h0 ? tc0 : big, h1 ? tc1 : big));
+        }
+        return HitKey(t < big, t, label);
+      };
+      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r], key);
+      if (spans.count[r] == 2) {
+        tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo1[r], spans.hi1[r], key);
       }
-      return HitKey(t < big, t, label);
-    };
-    int spans[4];
-    const int num_spans = RowSpans(d2, d1, d0, n, spans);
-    for (int span = 0; span < num_spans; ++span) {
-      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans[2 * span], spans[2 * span + 1], key);
     }
   }
   return tests;

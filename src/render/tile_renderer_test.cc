@@ -8,9 +8,11 @@
 #include <span>
 #include <vector>
 
+#include "mbtrack/core/simd.h"
 #include "mbtrack/model/hand_pose_sampling.h"
 #include "mbtrack/model/object_model.h"
 #include "mbtrack/render/reference_renderer.h"
+#include "row_spans.h"
 
 namespace mbtrack {
 namespace {
@@ -323,6 +325,91 @@ TEST(TileRenderer, BatchedSetUpIsBitIdenticalToOneAtATime) {
   EXPECT_GT(skipped, 100);
   std::vector<PreparedPrimitive> too_small(1);
   EXPECT_THROW(PreparePrimitives(std::vector<Primitive>(2), TestCamera(16), too_small), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mbtrack
+
+namespace mbtrack {
+namespace {
+
+struct SpanCase {
+  PreparedPrimitive::Quadratic disc;
+  int v0, rows, n;
+};
+
+struct SpanCheck {
+  int uncovered = 0;  // pixels the rasterizer's test would draw that no block span holds
+  int moved = 0;      // rows whose spans and the reference's differ in more than one pixel
+};
+
+// Both span computations, in a cloned function so that on this CPU they run compiled as the
+// rasterizers are (the vector ISA, multiply-add contraction).
+MBTRACK_SIMD_CLONES
+SpanCheck CheckBlockSpans(const SpanCase& c) {
+  render_internal::RowSpanBlock block;
+  render_internal::BlockRowSpans(c.disc, c.v0, c.rows, c.n, &block);
+  SpanCheck check;
+  for (int r = 0; r < c.rows; ++r) {
+    const float v = float(c.v0 + r);
+    const float d2 = c.disc.xx, d1 = c.disc.xy * v + c.disc.x, d0 = (c.disc.yy * v + c.disc.y) * v + c.disc.c;
+    const int spans[4] = {block.lo0[r], block.hi0[r], block.lo1[r], block.hi1[r]};
+    int ref[4] = {0, -1, 0, -1};
+    const int ref_count = render_internal::RowSpans(d2, d1, d0, c.n, ref);
+    auto in = [](int u, int count, const int ends[4]) {  // ends: lo, hi of each span
+      bool inside = false;
+      for (int s = 0; s < count; ++s) inside |= u >= ends[2 * s] && u <= ends[2 * s + 1];
+      return inside;
+    };
+    int differing = 0;
+    for (int u = 0; u < c.n; ++u) {
+      const float disc = (d2 * float(u) + d1) * float(u) + d0;  // the rasterizers' per-pixel test
+      const bool inside = in(u, block.count[r], spans);
+      check.uncovered += disc >= 0.0f && !inside;
+      differing += inside != in(u, ref_count, ref);
+    }
+    check.moved += differing > 1;
+  }
+  return check;
+}
+
+// The rasterizers' block pass against the one-row reference, on fresh random discriminants:
+// ellipses and hyperbola-like rows (d2 of either sign), rows with no root, degenerate ones
+// (d2 = 0, overflowing coefficients), spans off either side of the box, boxes 1-100 wide. The
+// vector loop may contract its multiply-adds unlike the scalar code, which moves a root by a
+// rounding and a span end by a pixel (about once in 10^6 rows): the one-pixel margin of the
+// spans is for that. So every pixel the per-pixel test draws must lie in a span, and the spans
+// must be the reference's to within that pixel at each end.
+TEST(RowSpans, BlockPassMatchesTheOneRowReference) {
+  Rng rng(static_cast<std::uint64_t>(::testing::UnitTest::GetInstance()->random_seed()) + 17);
+  int rows = 0;
+  SpanCheck total;
+  for (int trial = 0; trial < 20000; ++trial) {
+    SpanCase c;
+    const int n = 1 + static_cast<int>(rng.UniformInt(100));
+    const float centre = static_cast<float>(rng.Uniform(-0.5 * n, 1.5 * n));
+    const float radius = static_cast<float>(rng.Uniform(0.2, n));
+    const float scale = static_cast<float>(std::exp(rng.Uniform(-8, 8)));
+    const int kind = static_cast<int>(rng.UniformInt(6));
+    const float sign = kind < 3 ? -1.0f : 1.0f;  // concave (an ellipse's rows) or convex
+    // sign * scale * ((u - centre)^2 - radius^2 + slope * v): v shifts and tilts the rows.
+    c.disc.xx = kind == 5 ? 0.0f : sign * scale;
+    c.disc.x = -2 * centre * sign * scale;
+    c.disc.xy = static_cast<float>(rng.Uniform(-1, 1)) * sign * scale;
+    c.disc.yy = static_cast<float>(rng.Uniform(-0.2, 0.2)) * sign * scale;
+    c.disc.y = static_cast<float>(rng.Uniform(-2, 2)) * sign * scale;
+    c.disc.c = (centre * centre - radius * radius) * sign * scale;
+    if (kind == 4 && trial % 7 == 0) c.disc.c = 3.0e38f;  // overflowing discriminant
+    c.v0 = static_cast<int>(rng.UniformInt(200));
+    c.rows = 1 + static_cast<int>(rng.UniformInt(render_internal::kSpanRows));
+    c.n = n;
+    rows += c.rows;
+    const SpanCheck check = CheckBlockSpans(c);
+    total.uncovered += check.uncovered;
+    total.moved += check.moved;
+  }
+  EXPECT_EQ(total.uncovered, 0) << "pixels, in " << rows << " rows";
+  EXPECT_EQ(total.moved, 0) << "rows of " << rows;
 }
 
 }  // namespace

@@ -95,8 +95,11 @@ Image<std::uint8_t> KeepLargestBlobs(const Image<std::uint8_t>& mask, int count,
 Image<std::uint8_t> SeededRegions(const Image<std::uint8_t>& levels, int count, double min_fraction) {
   Image<std::uint8_t> out(levels.width(), levels.height(), 0);
   if (levels.empty()) return out;
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(View(levels) != 0, labels, stats, centroids, 8, CV_32S);
+  // Kept per thread: a frame's labels are 4 bytes a pixel, and fresh ones each frame would be
+  // fresh pages to fault in (a sequence's frames share a size, so they are reused as they are).
+  thread_local cv::Mat nonzero, labels, stats, centroids;
+  cv::compare(View(levels), 0, nonzero, cv::CMP_NE);
+  const int n = cv::connectedComponentsWithStats(nonzero, labels, stats, centroids, 8, CV_32S);
   std::vector<std::uint8_t> seeded(n, 0);
   for (int y = 0; y < levels.height(); ++y) {
     const int* l = labels.ptr<int>(y);

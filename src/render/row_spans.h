@@ -95,7 +95,7 @@ inline void BlockRowSpans(const PreparedPrimitive::Quadratic& disc, int v0, int 
     const bool full_row = whole | no_root | (roots & !concave & merged);
     const int roots_count = concave ? (between_lo <= between_hi ? 1 : 0) : (merged ? 1 : 2);
     out->count[r] = whole ? 1 : no_root ? (concave ? 0 : 1) : roots_count;
-    out->lo0[r] = full_row | !concave ? 0 : between_lo;
+    out->lo0[r] = (full_row | !concave) ? 0 : between_lo;
     out->hi0[r] = full_row ? n - 1 : concave ? between_hi : outside_hi0;
     out->lo1[r] = outside_lo1;
     out->hi1[r] = n - 1;

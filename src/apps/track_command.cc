@@ -269,7 +269,8 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_flag("--init-nearest", *nearest, "Automatic start: the nearest hand-like region, not the most hand-like");
   track->add_option("--tile", o->tracker.tile, "Observation tile side, pixels");
   track->add_option("--coarse-generations", o->tracker.coarse_generations,
-                    "Depth sequences: the first N generations of every tracking search on the coarse tile (0 = off)");
+                    "The first N generations of every tracking search on the coarse tile (depth sequences) or on "
+                    "--coarse-views of the cameras (multi-view); 0 = off");
   track->add_option("--coarse-tile", o->tracker.coarse_tile, "Depth sequences: coarse tile side, pixels");
   track->add_option("--side", o->side, "right | left | auto (one hand; auto: the start tries both)");
   track->add_option("--hands", o->hands, "1, or 2 (a left and a right hand, tracked jointly)");
@@ -335,6 +336,8 @@ void RegisterTrackCommands(CLI::App* app) {
                     "Multi-view folders: weight of the edge term (attachment A: 0.02)");
   track->add_option("--penetration-weight", hand_object->objective.lambda_k,
                     "Multi-view folders: weight of the interpenetration W, per mm (attachment A: 0.1)");
+  track->add_option("--coarse-views", hand_object->coarse_views,
+                    "Multi-view folders: cameras of the coarse generations (--coarse-generations), evenly spaced");
   auto manifest = std::make_shared<ManifestTrackOptions>();
   auto shard = std::make_shared<std::string>("1/1");
   track->add_option("--manifest", manifest->manifest_path,
@@ -366,6 +369,7 @@ void RegisterTrackCommands(CLI::App* app) {
     h.tracker.cues = ParseHandObjectCues(*cues);
     if (track->count("--particles")) h.tracker.particles = o->tracker.particles;
     if (track->count("--generations")) h.tracker.generations = o->tracker.generations;
+    if (track->count("--coarse-generations")) h.tracker.coarse_generations = o->tracker.coarse_generations;
     if (track->count("--tile")) h.tracker.tile = o->tracker.tile;
     if (track->count("--seed")) h.tracker.seed = o->tracker.seed;
     if (track->count("--reinit-after")) h.tracker.reinit_after = o->tracker.reinit_after;

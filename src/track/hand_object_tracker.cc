@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "mbtrack/core/random.h"
@@ -72,6 +73,29 @@ HandObjectTrackerOptions::HandObjectTrackerOptions() {
   skin.dilation_radius_px = 0;
 }
 
+std::vector<int> SpreadViews(std::span<const Camera> cameras, int count) {
+  std::vector<Eigen::Vector3d> axes;  // viewing directions in the world
+  for (const Camera& c : cameras) axes.push_back(c.cam_from_world.linear().row(2).transpose().normalized());
+  // Dissimilarity of two views: 1 - |cos| of the angle between their axes, so that opposite
+  // cameras (mirrored silhouettes) count as alike and orthogonal ones as the most different.
+  auto apart = [&](int a, int b) { return 1.0 - std::abs(axes[a].dot(axes[b])); };
+  std::vector<int> chosen;
+  // Dissimilarity to the nearest chosen view; -1 once chosen.
+  std::vector<double> distance(cameras.size(), std::numeric_limits<double>::infinity());
+  for (int k = 0; k < std::min<int>(count, static_cast<int>(cameras.size())); ++k) {
+    int next = -1;  // the first camera, then the one least like those chosen (ties: the first)
+    for (size_t v = 0; v < cameras.size(); ++v) {
+      if (distance[v] >= 0 && (next < 0 || distance[v] > distance[next])) next = static_cast<int>(v);
+    }
+    chosen.push_back(next);
+    distance[next] = -1;
+    for (size_t v = 0; v < cameras.size(); ++v) {
+      if (distance[v] >= 0) distance[v] = std::min(distance[v], apart(static_cast<int>(v), next));
+    }
+  }
+  return chosen;
+}
+
 std::string HandObjectTrackerOptions::Validate() const {
   if (particles < 2 || particles > 100000) return "particles must be in [2, 100000]";
   if (generations < 1 || generations > 100000) return "generations must be in [1, 100000]";
@@ -84,6 +108,9 @@ std::string HandObjectTrackerOptions::Validate() const {
   }
   if (!(lost_skin_term > 0 && lost_skin_term <= 1)) return "lost skin term must be in (0, 1]";
   if (reinit_after < 0) return "reinit_after must be >= 0";
+  if (coarse_generations < 0 || coarse_generations >= generations)
+    return "coarse generations must be in [0, generations)";
+  if (coarse_views < 1) return "coarse views must be >= 1";
   if (!(min_object_size_mm > 0 && max_object_size_mm > min_object_size_mm)) {
     return "object sizes need 0 < min < max";
   }
@@ -134,6 +161,10 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
     return Penetration(params, spheres);
   };
   objective_ = std::make_unique<EdgeSkinObjective>(decoder_, team_.get(), objective, penalty);
+  if (options_.coarse_generations > 0 && options_.coarse_views < static_cast<int>(cameras_.size())) {
+    coarse_objective_ = std::make_unique<EdgeSkinObjective>(decoder_, team_.get(), objective, penalty);
+    coarse_views_ = SpreadViews(cameras_, options_.coarse_views);
+  }
   hand_decoder_ = MakeDecoder(hand_, std::nullopt, options_);
   hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, team_.get(), objective, penalty);
   loop_ = TrackingLoop<HandObjectTrackResult>(options_.reinit_after);
@@ -239,7 +270,8 @@ void HandObjectTracker::CheckImages(const std::vector<Image<Rgb8>>& colour,
   }
 }
 
-void HandObjectTracker::ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective) {
+void HandObjectTracker::ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective,
+                                       EdgeSkinObjective* coarse) {
   const std::vector<Image<Rgb8>>& colour = *colour_;
   const std::vector<Image<float>>& depth_mm = *depth_;
   const int views = static_cast<int>(cameras_.size());
@@ -257,12 +289,21 @@ void HandObjectTracker::ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObj
       tile_cameras[v] = ZoomToRoi(cameras_[v], rois[v], options_.tile, options_.tile);
     }
   });
+  if (coarse != nullptr) {
+    std::vector<Camera> coarse_cameras;
+    std::vector<EdgeSkinObservationTile> coarse_tiles;
+    for (int v : coarse_views_) {
+      coarse_cameras.push_back(tile_cameras[v]);
+      coarse_tiles.push_back(tiles[v]);
+    }
+    coarse->SetObservations(std::move(coarse_cameras), std::move(coarse_tiles));
+  }
   objective->SetObservations(std::move(tile_cameras), std::move(tiles));
 }
 
 std::vector<double> HandObjectTracker::RunSwarm(EdgeSkinObjective& objective, const Bounds& bounds,
                                                 std::span<const double> center, std::span<const double> spread,
-                                                int generations, int search, double* score) {
+                                                int generations, int search, double* score, EdgeSkinObjective* coarse) {
   PsoOptions pso;
   pso.particles = options_.particles;
   pso.generations = generations;
@@ -275,6 +316,7 @@ std::vector<double> HandObjectTracker::RunSwarm(EdgeSkinObjective& objective, co
     Rng rng(SearchSeed(options_.seed, frame_, 2 * search));
     pso.initial_population = PerturbedPopulation(center, spread, options_.particles, bounds, &rng);
   }
+  if (coarse != nullptr) pso.coarse = {coarse, std::min(options_.coarse_generations, generations - 1)};
   const OptimizeSummary best = MinimizeParticleSwarm(objective, bounds, pso);
   std::vector<double> params = best.best;
   NormalizeHandQuaternion(std::span<double>(params).first(kHandParams));
@@ -283,6 +325,11 @@ std::vector<double> HandObjectTracker::RunSwarm(EdgeSkinObjective& objective, co
   }
   *score = best.best_score;
   return params;
+}
+
+std::int64_t HandObjectTracker::Evaluations() const {
+  return objective_->evaluations() + hand_objective_->evaluations() +
+         (coarse_objective_ ? coarse_objective_->evaluations() : 0);
 }
 
 void HandObjectTracker::Finish(HandObjectTrackResult* result) {
@@ -300,13 +347,13 @@ void HandObjectTracker::Finish(HandObjectTrackResult* result) {
 void HandObjectTracker::Observe(std::span<const double> pose) {
   std::vector<Roi> rois(cameras_.size());
   for (size_t v = 0; v < cameras_.size(); ++v) rois[v] = RoiAround(static_cast<int>(v), pose);
-  ObserveWindows(rois, objective_.get());
+  ObserveWindows(rois, objective_.get(), coarse_objective_.get());
 }
 
 HandObjectTrackResult HandObjectTracker::Search(std::span<const double> pose) {
   HandObjectTrackResult result;
-  result.params =
-      RunSwarm(*objective_, bounds_, pose, Spreads(), options_.generations, kTrackSearch, &result.terms.total);
+  result.params = RunSwarm(*objective_, bounds_, pose, Spreads(), options_.generations, kTrackSearch,
+                           &result.terms.total, coarse_objective_.get());
   Finish(&result);
   return result;
 }
@@ -325,11 +372,11 @@ HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& c
   if (!loop_.pose()) throw std::logic_error("HandObjectTracker: SetPose or Initialize before Track");
   CheckImages(colour, depth_mm);
   colour_ = &colour, depth_ = &depth_mm;
-  const std::int64_t before = objective_->evaluations() + hand_objective_->evaluations();
+  const std::int64_t before = Evaluations();
   TrackingStep<HandObjectTrackResult> step = loop_.Track(*this);
   HandObjectTrackResult result = std::move(step.fit);
   result.reinitialized = step.started;
-  result.evaluations = objective_->evaluations() + hand_objective_->evaluations() - before;
+  result.evaluations = Evaluations() - before;
   result.cues_ms = step.observe_ms;
   result.search_ms = step.search_ms;
   colour_ = nullptr, depth_ = nullptr;
@@ -341,7 +388,7 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
                                                     const std::vector<Image<float>>& depth_mm) {
   CheckImages(colour, depth_mm);
   colour_ = &colour, depth_ = &depth_mm;
-  const std::int64_t before = objective_->evaluations() + hand_objective_->evaluations();
+  const std::int64_t before = Evaluations();
   loop_.Reset();
   std::optional<TrackingStep<HandObjectTrackResult>> step = loop_.Start(*this);
   colour_ = nullptr, depth_ = nullptr;
@@ -349,7 +396,7 @@ HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8
   HandObjectTrackResult result = std::move(step->fit);
   result.search_ms = step->search_ms;
   result.reinitialized = true;
-  result.evaluations = objective_->evaluations() + hand_objective_->evaluations() - before;
+  result.evaluations = Evaluations() - before;
   ++frame_;
   return result;
 }

@@ -118,6 +118,31 @@ TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
   EXPECT_NEAR(std::hypot(std::hypot(r.params[3], r.params[4]), std::hypot(r.params[5], r.params[6])), 1.0, 1e-12);
 }
 
+// Coarse to fine over the views: the first generations scored on 2 of the 4 cameras still
+// converge, and a search spends its budget plus the rescoring batch.
+TEST(HandObjectTracker, CoarseViewsTrackToo) {
+  const Scene s = MakeScene(4);
+  HandObjectTrackerOptions o = FastOptions();
+  o.coarse_generations = 10;
+  o.coarse_views = 2;
+  HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
+  std::vector<Image<Rgb8>> images;
+  for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
+  std::vector<double> start = s.truth;
+  start[0] += 12;
+  start[2] -= 8;
+  start[kHandParams + 1] += 10;
+  tracker.SetPose(start);
+  const double start_error = MeanKeypointError(tracker.hand_model(), start, s.truth);
+  HandObjectTrackResult r;
+  for (int f = 0; f < 6; ++f) r = tracker.Track(images);
+  EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 0.5 * start_error);
+  EXPECT_EQ(r.evaluations, 32 * 21 + 1);
+  ASSERT_EQ(r.view_skin.size(), 4u);  // the result is scored on every view
+  o.coarse_generations = o.generations;
+  EXPECT_EQ(o.Validate(), "coarse generations must be in [0, generations)");
+}
+
 TEST(HandObjectTracker, AutomaticStartFindsHandAndObjectFromOneMultiframe) {
   const Scene s = MakeScene(4);
   HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), 2);
@@ -238,6 +263,30 @@ TEST(HandObjectTracker, BadInputIsRejectedWithClearErrors) {
   HandObjectTrackerOptions bad = FastOptions();
   bad.tile = 2;
   EXPECT_THROW(HandObjectTracker(s.cameras, HandModel(), std::nullopt, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mbtrack
+
+namespace mbtrack {
+namespace {
+
+// Eight cameras on a ring (the shared data's layout, opposite pairs first): two spread views are
+// a quarter turn apart (an opposite pair sees mirrored silhouettes), four an eighth.
+TEST(HandObjectTracker, SpreadViewsAreNearOrthogonal) {
+  std::vector<Camera> ring;
+  const double azimuths[8] = {0, 180, 90, 270, 45, 225, 135, 315};
+  for (double a : azimuths) ring.push_back(RingCamera({0, 0, 480}, a, 0, 600));
+  EXPECT_EQ(SpreadViews(ring, 2), (std::vector<int>{0, 2}));
+  std::vector<double> chosen;
+  for (int v : SpreadViews(ring, 4)) chosen.push_back(std::fmod(azimuths[v], 180.0));
+  std::sort(chosen.begin(), chosen.end());
+  EXPECT_EQ(chosen, (std::vector<double>{0, 45, 90, 135}));
+  std::vector<int> all = SpreadViews(ring, 20);  // at most every camera, each once
+  std::sort(all.begin(), all.end());
+  EXPECT_EQ(all, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
+  const std::vector<Camera> twins = {ring[0], ring[0], ring[2]};  // two cameras alike
+  EXPECT_EQ(SpreadViews(twins, 3), (std::vector<int>{0, 2, 1}));
 }
 
 }  // namespace

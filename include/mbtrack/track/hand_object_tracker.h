@@ -23,6 +23,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,12 @@ const char* HandObjectCuesName(HandObjectCues cues);
 /// Throws std::invalid_argument naming the choices for another name.
 HandObjectCues ParseHandObjectCues(const std::string& name);
 
+/// `count` of the cameras, their views as different as can be: the first, then each time the
+/// one whose viewing axis is nearest orthogonal to those chosen (1 - |cos| of the angle: an
+/// opposite camera sees a mirrored silhouette, little that is new). Indices, in the order
+/// chosen; ties to the first.
+std::vector<int> SpreadViews(std::span<const Camera> cameras, int count);
+
 struct HandObjectTrackerOptions {
   int particles = 64;
   int generations = 40;
@@ -57,6 +64,11 @@ struct HandObjectTrackerOptions {
   double c2 = 1.3;
   int tile = 64;             // observation tile side per view, pixels
   double roi_margin = 0.25;  // window = model's projected box enlarged by this fraction per side
+  /// Coarse to fine over the views: the first `coarse_generations` of every tracking search
+  /// are scored on `coarse_views` of the cameras, spread around the scene (SpreadViews), and
+  /// the swarm's bests rescored on all at the switch (0 = off; off too with no more cameras).
+  int coarse_generations = 0;
+  int coarse_views = 2;
   std::uint64_t seed = 1;
   /// Standard deviations of the per-frame perturbations.
   double spread_position_mm = 10.0;
@@ -172,12 +184,17 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   double Penetration(std::span<const double> params, std::span<const Sphere> spheres) const;
   void CheckImages(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm) const;
   // Sets `objective`'s observations: view v's cues over rois[v] (window and tile).
-  void ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective);
+  // The views' cues in `rois` become the observations of `objective` and, when given, of
+  // `coarse` (its views only).
+  void ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective, EdgeSkinObjective* coarse = nullptr);
   // One PSO search (velocities zeroed at the bounds): from `center` perturbed by `spread`, or
   // from a uniform population when `center` is empty; quaternions normalised. `search` numbers
   // the frame's searches for their seeds.
+  // `coarse`: the first options_.coarse_generations on it (PsoCoarseStage).
   std::vector<double> RunSwarm(EdgeSkinObjective& objective, const Bounds& bounds, std::span<const double> center,
-                               std::span<const double> spread, int generations, int search, double* score);
+                               std::span<const double> spread, int generations, int search, double* score,
+                               EdgeSkinObjective* coarse = nullptr);
+  std::int64_t Evaluations() const;  // of every objective
   // Terms, keypoints and object of result->params against the current observations.
   void Finish(HandObjectTrackResult* result);
   // The ROI of view v around the projection of `params` (the model's primitives).
@@ -192,6 +209,8 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   std::shared_ptr<const CompositeDecoder> decoder_;
   HandPenetration penetration_;
   std::unique_ptr<EdgeSkinObjective> objective_;
+  std::unique_ptr<EdgeSkinObjective> coarse_objective_;  // on coarse_views_ only; null when off
+  std::vector<int> coarse_views_;
   std::shared_ptr<const CompositeDecoder> hand_decoder_;  // the hand alone, for Initialize
   std::unique_ptr<EdgeSkinObjective> hand_objective_;
   Bounds bounds_;

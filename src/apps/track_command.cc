@@ -337,7 +337,8 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--penetration-weight", hand_object->objective.lambda_k,
                     "Multi-view folders: weight of the interpenetration W, per mm (attachment A: 0.1)");
   track->add_option("--coarse-views", hand_object->coarse_views,
-                    "Multi-view folders: cameras of the coarse generations (--coarse-generations), evenly spaced");
+                    "Multi-view folders: cameras of the coarse generations (--coarse-generations), the ones whose "
+                    "viewing axes are nearest orthogonal");
   auto manifest = std::make_shared<ManifestTrackOptions>();
   auto shard = std::make_shared<std::string>("1/1");
   track->add_option("--manifest", manifest->manifest_path,

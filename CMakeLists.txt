@@ -29,6 +29,13 @@ find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+# libdeflate (Debian: libdeflate-dev), the whole-buffer inflater of the PNG decoder's fast path
+# (io/png_decoder.h). Linked by its path, so the installed package needs no target for it.
+find_path(MBTRACK_LIBDEFLATE_INCLUDE_DIR libdeflate.h)
+find_library(MBTRACK_LIBDEFLATE_LIBRARY deflate)
+if(NOT MBTRACK_LIBDEFLATE_INCLUDE_DIR OR NOT MBTRACK_LIBDEFLATE_LIBRARY)
+  message(FATAL_ERROR "mbtrack: libdeflate not found (Debian: libdeflate-dev; scripts/install_deps.sh installs it)")
+endif()
 
 # OpenNI2 (Debian: libopenni2-dev) is optional: without it `openni:` and .oni inputs give a clear
 # error and everything else is the same. Its pkg-config file when there is one, else a search.
@@ -139,6 +146,8 @@ mbtrack_add_layer(track DEPS mbtrack_objective mbtrack_optimize)
 mbtrack_add_layer(io DEPS mbtrack_track mbtrack_physics nlohmann_json::nlohmann_json
                   OpenCV::core OpenCV::imgproc
                   OpenCV::imgcodecs OpenCV::videoio)
+target_include_directories(mbtrack_io SYSTEM PRIVATE ${MBTRACK_LIBDEFLATE_INCLUDE_DIR})
+target_link_libraries(mbtrack_io PRIVATE ${MBTRACK_LIBDEFLATE_LIBRARY})
 mbtrack_add_layer(eval DEPS mbtrack_io)
 mbtrack_add_layer(synth DEPS mbtrack_io)
 mbtrack_add_layer(experiments DEPS mbtrack_synth)
@@ -236,13 +245,13 @@ elseif(MBTRACK_PYTHON)
                  "pybind11 (Debian: python3-dev pybind11-dev)")
 endif()
 
-# Micro-benchmarks of the hot paths (Google Benchmark; no OpenCV, so valgrind can run them).
+# Micro-benchmarks of the hot paths (Google Benchmark).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cc)
   add_executable(mbtrack_benchmarks ${bench_sources})
   target_compile_options(mbtrack_benchmarks PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
-  target_link_libraries(mbtrack_benchmarks PRIVATE mbtrack_objective benchmark::benchmark)
+  target_link_libraries(mbtrack_benchmarks PRIVATE mbtrack_objective mbtrack_io benchmark::benchmark)
 endif()
 
 if(MBTRACK_FUZZ)

@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev nlohmann-json3-dev libcli11-dev libtbb-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+  libdeflate-dev  # the PNG decoder's inflater
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenni2-dev  # depth cameras and .oni recordings (optional: built when found)
   pybind11-dev python3-dev python3-numpy python3-pytest

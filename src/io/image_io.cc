@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "mbtrack/io/file_output.h"
+#include "mbtrack/io/png_decoder.h"
 
 namespace mbtrack {
 namespace {
@@ -65,14 +66,7 @@ std::pair<std::uint32_t, std::uint32_t> CheckPngHeader(const std::string& path) 
 }
 
 Image<float> ReadDepthPng(const std::string& path, double scale_mm) {
-  CheckPngHeader(path);
-  cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {  // e.g. an image larger than OpenCV's pixel limit
-    throw std::runtime_error(path + ": cannot decode: " + e.what());
-  }
-  if (m.empty()) throw std::runtime_error(path + ": not a readable image (corrupt or unknown format)");
+  const cv::Mat m = ReadPng(path);
   if (m.channels() != 1) {
     throw std::runtime_error(path + ": depth must be a single-channel image, got " + std::to_string(m.channels()) +
                              " channels");

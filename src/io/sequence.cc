@@ -13,6 +13,7 @@
 #include "mbtrack/io/file_output.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
+#include "mbtrack/io/png_decoder.h"
 
 namespace mbtrack {
 namespace {
@@ -23,18 +24,6 @@ namespace fs = std::filesystem;
 // sequences are written at tens of frames per second, and stronger settings save little on
 // noisy images.
 const std::vector<int> kPngParams = {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE};
-
-cv::Mat ReadPng(const std::string& path) {
-  CheckPngHeader(path);  // only PNGs reach OpenCV (io/image_io.h)
-  cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot decode: " + e.what());
-  }
-  if (m.empty()) throw std::runtime_error(path + ": not a readable image (corrupt or unknown format)");
-  return m;
-}
 
 // Encoded in memory and written atomically (io/file_output.h). One encoding buffer per thread,
 // as for the conversion buffers below.

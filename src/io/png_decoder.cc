@@ -1,0 +1,272 @@
+#include "mbtrack/io/png_decoder.h"
+
+#include <libdeflate.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
+#include <vector>
+
+#include "mbtrack/core/simd.h"
+#include "mbtrack/io/image_io.h"
+
+namespace mbtrack {
+namespace {
+
+constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+// Larger images go to OpenCV, whose own pixel limit (2^30) then applies.
+constexpr std::uint64_t kMaxFastPixels = std::uint64_t{1} << 28;
+
+std::uint32_t Be32(const std::uint8_t* b) {
+  return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) | b[3];
+}
+
+bool ChunkIs(const std::uint8_t* type, const char* name) { return std::memcmp(type, name, 4) == 0; }
+
+// libpng refuses a chunk type that is not four ASCII letters.
+bool ValidChunkType(const std::uint8_t* type) {
+  return std::all_of(type, type + 4, [](std::uint8_t c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); });
+}
+
+struct DecompressorDeleter {
+  void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+};
+
+// One decompressor and one buffer for the inflated rows per thread: frames are decoded one
+// after another, and fresh pages for every frame would cost more than the decoding.
+libdeflate_decompressor* ThreadDecompressor() {
+  thread_local std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> d(libdeflate_alloc_decompressor());
+  return d.get();
+}
+
+// Undoes one row's filter in place (PNG specification, section 9): `row` holds n bytes, n a
+// multiple of the kBpp bytes of one pixel, `prior` the previous row already unfiltered (zeros
+// above the first row). The left pixel `a` and the upper-left `c` stay in registers: reading
+// them back from the row just written would chain every byte through a store and a load.
+// False for an unknown filter type.
+template <size_t kBpp>
+bool UnfilterRow(std::uint8_t type, std::uint8_t* __restrict row, const std::uint8_t* __restrict prior, size_t n) {
+  std::uint8_t a[kBpp] = {}, c[kBpp] = {};
+  switch (type) {
+    case 0:  // None
+      return true;
+    case 1:  // Sub
+      for (size_t i = 0; i < n; i += kBpp) {
+        for (size_t k = 0; k < kBpp; ++k) row[i + k] = a[k] = std::uint8_t(row[i + k] + a[k]);
+      }
+      return true;
+    case 2:  // Up
+      for (size_t i = 0; i < n; ++i) row[i] = std::uint8_t(row[i] + prior[i]);
+      return true;
+    case 3:  // Average
+      for (size_t i = 0; i < n; i += kBpp) {
+        for (size_t k = 0; k < kBpp; ++k) row[i + k] = a[k] = std::uint8_t(row[i + k] + ((a[k] + prior[i + k]) >> 1));
+      }
+      return true;
+    case 4:  // Paeth
+      for (size_t i = 0; i < n; i += kBpp) {
+        for (size_t k = 0; k < kBpp; ++k) {
+          const int b = prior[i + k];
+          const int pa = std::abs(b - c[k]), pb = std::abs(a[k] - c[k]), pc = std::abs(a[k] + b - 2 * c[k]);
+          const int predictor = (pa <= pb && pa <= pc) ? a[k] : pb <= pc ? b : c[k];
+          row[i + k] = a[k] = std::uint8_t(row[i + k] + predictor);
+          c[k] = std::uint8_t(b);
+        }
+      }
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool Unfilter(std::uint8_t type, std::uint8_t* row, const std::uint8_t* prior, size_t n, size_t bpp) {
+  switch (bpp) {
+    case 1:
+      return UnfilterRow<1>(type, row, prior, n);
+    case 2:
+      return UnfilterRow<2>(type, row, prior, n);
+    case 3:
+      return UnfilterRow<3>(type, row, prior, n);
+    case 4:
+      return UnfilterRow<4>(type, row, prior, n);
+    case 6:
+      return UnfilterRow<6>(type, row, prior, n);
+    case 8:
+      return UnfilterRow<8>(type, row, prior, n);
+  }
+  return false;
+}
+
+// One unfiltered PNG row into an OpenCV row: colour channels reversed (R, G, B -> B, G, R),
+// 16-bit samples from big-endian to host order.
+void ConvertRow(const std::uint8_t* __restrict src, std::uint8_t* __restrict dst, int width, int channels,
+                int bytes_per_sample) {
+  if (bytes_per_sample == 1) {
+    if (channels == 1) {
+      std::memcpy(dst, src, size_t(width));
+      return;
+    }
+    // One loop per channel count, with constant strides, so that it vectorises.
+    if (channels == 3) {
+      for (int x = 0; x < 3 * width; x += 3) {
+        dst[x] = src[x + 2];
+        dst[x + 1] = src[x + 1];
+        dst[x + 2] = src[x];
+      }
+    } else {
+      for (int x = 0; x < 4 * width; x += 4) {
+        dst[x] = src[x + 2];
+        dst[x + 1] = src[x + 1];
+        dst[x + 2] = src[x];
+        dst[x + 3] = src[x + 3];
+      }
+    }
+    return;
+  }
+  auto* out = reinterpret_cast<std::uint16_t*>(dst);
+  const auto sample = [src](int i) { return std::uint16_t((src[2 * i] << 8) | src[2 * i + 1]); };
+  if (channels == 1) {
+    for (int x = 0; x < width; ++x) out[x] = sample(x);
+    return;
+  }
+  for (int x = 0; x < width; ++x) {
+    const int i = x * channels;
+    out[i] = sample(i + 2);
+    out[i + 1] = sample(i + 1);
+    out[i + 2] = sample(i);
+    if (channels == 4) out[i + 3] = sample(i + 3);
+  }
+}
+
+// Undoes every row's filter in `raw` (the inflated image: a filter byte, then row_bytes) and
+// converts the rows into `image`. Cloned for AVX2 and AVX-512: the byte shuffles of the
+// conversion and the Up filter, most rows of camera frames, need more than SSE2.
+MBTRACK_SIMD_CLONES
+bool UnfilterAndConvert(std::uint8_t* raw, size_t row_bytes, int channels, int bytes_per_sample, cv::Mat* image) {
+  thread_local std::vector<std::uint8_t> zeros;
+  if (zeros.size() < row_bytes) zeros.assign(row_bytes, 0);
+  const size_t bpp = size_t(channels) * size_t(bytes_per_sample);
+  const std::uint8_t* prior = zeros.data();
+  for (int y = 0; y < image->rows; ++y) {
+    std::uint8_t* row = raw + size_t(y) * (row_bytes + 1);
+    if (!Unfilter(row[0], row + 1, prior, row_bytes, bpp)) return false;
+    ConvertRow(row + 1, image->ptr<std::uint8_t>(y), image->cols, channels, bytes_per_sample);
+    prior = row + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool DecodePngFast(std::span<const std::uint8_t> png, cv::Mat* out) {
+  const std::uint8_t* const data = png.data();
+  const size_t size = png.size();
+  if (size < 8 + 25 || std::memcmp(data, kSignature, 8) != 0) return false;
+  std::uint32_t width = 0, height = 0;
+  int channels = 0, bytes_per_sample = 0;
+  bool header = false, ended = false;
+  // The IDAT chunks' bytes: one chunk is used in place, several are joined (thread-local).
+  const std::uint8_t* compressed = nullptr;
+  size_t compressed_size = 0;
+  thread_local std::vector<std::uint8_t> joined;
+  int idat_chunks = 0;
+  bool idat_run_over = false;  // a chunk other than IDAT came after the IDATs
+  for (size_t pos = 8; !ended;) {
+    if (size - pos < 12) return false;  // truncated
+    const std::uint32_t length = Be32(data + pos);
+    if (length > 0x7fffffffu || size - pos - 12 < length) return false;
+    const std::uint8_t* type = data + pos + 4;
+    const std::uint8_t* body = type + 4;
+    if (!ValidChunkType(type)) return false;
+    const bool critical = (type[0] & 0x20) == 0;
+    // A critical chunk's checksum is checked, as libpng does; an ancillary chunk, which libpng
+    // would drop when its checksum is bad, is skipped unread.
+    if (critical && libdeflate_crc32(0, type, size_t(length) + 4) != Be32(body + length)) return false;
+    if (!header) {
+      if (!ChunkIs(type, "IHDR") || length != 13) return false;
+      width = Be32(body);
+      height = Be32(body + 4);
+      const int bit_depth = body[8], colour_type = body[9];
+      if (width == 0 || height == 0 || width > 0x7fffffffu || height > 0x7fffffffu) return false;
+      if (std::uint64_t{width} * height > kMaxFastPixels) return false;
+      if (bit_depth != 8 && bit_depth != 16) return false;
+      channels = colour_type == 0 ? 1 : colour_type == 2 ? 3 : colour_type == 6 ? 4 : 0;
+      if (channels == 0) return false;  // palette or grey + alpha: OpenCV converts those
+      if (body[10] != 0 || body[11] != 0 || body[12] != 0) return false;  // compression, filter, interlace
+      bytes_per_sample = bit_depth / 8;
+      header = true;
+    } else if (ChunkIs(type, "IDAT")) {
+      if (idat_run_over) return false;
+      if (idat_chunks == 1) joined.assign(compressed, compressed + compressed_size);
+      if (idat_chunks >= 1) joined.insert(joined.end(), body, body + length);
+      compressed = body;
+      compressed_size = length;
+      ++idat_chunks;
+    } else if (ChunkIs(type, "IEND")) {
+      ended = true;
+    } else if (ChunkIs(type, "PLTE")) {                    // a colour image's suggested palette, ignored as libpng does
+      if (channels == 1 || idat_chunks > 0) return false;  // errors for libpng
+    } else if (critical || ChunkIs(type, "tRNS")) {
+      return false;  // a second IHDR, unknown critical chunks; OpenCV turns tRNS into alpha
+    } else if (idat_chunks > 0) {
+      idat_run_over = true;
+    }
+    pos += size_t(length) + 12;
+  }
+  if (idat_chunks == 0) return false;
+  if (idat_chunks > 1) {
+    compressed = joined.data();
+    compressed_size = joined.size();
+  }
+
+  const size_t row_bytes = size_t(width) * size_t(channels) * size_t(bytes_per_sample);
+  const size_t expected = size_t(height) * (row_bytes + 1);
+  thread_local std::vector<std::uint8_t> raw;
+  if (raw.size() < expected) raw.resize(expected);
+  size_t used_in = 0, produced = 0;
+  // Exactly the image's bytes from exactly the IDAT bytes: anything else (libpng's "extra
+  // compressed data", "not enough image data") is left to OpenCV.
+  if (libdeflate_zlib_decompress_ex(ThreadDecompressor(), compressed, compressed_size, raw.data(), expected, &used_in,
+                                    &produced) != LIBDEFLATE_SUCCESS ||
+      used_in != compressed_size || produced != expected) {
+    return false;
+  }
+
+  const int cv_depth = bytes_per_sample == 1 ? CV_8U : CV_16U;
+  cv::Mat image(int(height), int(width), CV_MAKETYPE(cv_depth, channels));
+  if (!UnfilterAndConvert(raw.data(), row_bytes, channels, bytes_per_sample, &image)) return false;
+  *out = std::move(image);
+  return true;
+}
+
+cv::Mat DecodePng(std::span<const std::uint8_t> png) {
+  cv::Mat m;
+  if (DecodePngFast(png, &m)) return m;
+  const cv::Mat bytes(1, int(std::min<size_t>(png.size(), 0x7fffffff)), CV_8U, const_cast<std::uint8_t*>(png.data()));
+  return cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+}
+
+cv::Mat ReadPng(const std::string& path) {
+  CheckPngHeader(path);  // only PNGs reach OpenCV (io/image_io.h)
+  // The file's bytes, in a buffer kept per thread (as the inflated rows are).
+  thread_local std::vector<std::uint8_t> bytes;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), std::fclose);
+  if (!f) throw std::runtime_error(path + ": cannot open file");
+  bytes.clear();
+  std::uint8_t block[1 << 16];
+  for (size_t n; (n = std::fread(block, 1, sizeof block, f.get())) > 0;) bytes.insert(bytes.end(), block, block + n);
+  if (std::ferror(f.get())) throw std::runtime_error(path + ": cannot read file");
+  cv::Mat m;
+  try {
+    m = DecodePng(bytes);
+  } catch (const cv::Exception& e) {  // e.g. an image larger than OpenCV's pixel limit
+    throw std::runtime_error(path + ": cannot decode: " + e.what());
+  }
+  if (m.empty()) throw std::runtime_error(path + ": not a readable image (corrupt or unknown format)");
+  return m;
+}
+
+}  // namespace mbtrack

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
@@ -80,12 +81,70 @@ inline int DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, 
   return tests;
 }
 
+// Two narrow spans of consecutive rows in one 16-pixel chunk: pixels [lo_a, lo_a + 8) of row
+// `row_a` in its first 8 lanes, [lo_b, lo_b + 8) of the next row in the other 8 (box-relative,
+// origin x0; each span at most 8 pixels wide; tile_width >= 8). key(u, coefficients) takes the
+// row's coefficients per lane, so each lane computes what DrawSpan computes for that pixel, and
+// the tile stays the same bit for bit. Each half is shifted left to end inside its row, as in
+// DrawSpan. Returns the number of pixel tests.
+template <typename Row, typename KeyFn>
+inline int DrawSpanPair(std::uint32_t* __restrict row_a, std::uint32_t* __restrict row_b, int tile_width, int x0,
+                        int lo_a, int lo_b, const Row& a, const Row& b, const KeyFn& key) {
+  const int start_a = std::min(x0 + lo_a, tile_width - 8), start_b = std::min(x0 + lo_b, tile_width - 8);
+  const float u_a = float(start_a - x0), u_b = float(start_b - x0);
+  std::uint32_t hit[16];
+  for (int j = 0; j < 16; ++j) {
+    const bool first = j < 8;
+    hit[j] = key(first ? u_a + float(j) : u_b + float(j - 8), Row::Select(first, a, b));
+  }
+  // The halves' minimum with the rows in explicit 8-lane vectors: written as loops, GCC
+  // stores them pixel by pixel.
+  using Keys8 = std::uint32_t __attribute__((vector_size(32)));
+  const auto merge = [](std::uint32_t* row, const std::uint32_t* keys) {
+    Keys8 old, drawn;
+    std::memcpy(&old, row, sizeof old);
+    std::memcpy(&drawn, keys, sizeof drawn);
+    old = drawn < old ? drawn : old;
+    std::memcpy(row, &old, sizeof old);
+  };
+  merge(row_a + start_a, hit);
+  merge(row_b + start_b, hit + 8);
+  return 16;
+}
+
+// Whether rows r and r + 1 of a block each have one span of at most 8 pixels, to be drawn as
+// a pair (DrawSpanPair) when the chunks are 16 pixels wide: 61% of a hand's row spans at
+// 64 x 64 (82% for two hands) are that narrow, and would otherwise fill half a chunk each.
+template <int kLanes>
+inline bool NarrowPair(const RowSpanBlock& spans, int r, int rows, int tile_width) {
+  return kLanes == 16 && tile_width >= 8 && r + 1 < rows && spans.count[r] == 1 && spans.count[r + 1] == 1 &&
+         spans.hi0[r] - spans.lo0[r] < 8 && spans.hi0[r + 1] - spans.lo0[r + 1] < 8;
+}
+
+// The row-dependent coefficients of an ellipsoid's ray-hit test at row v (box-relative).
+struct EllipsoidRow {
+  float d1, d0, b0;
+  static EllipsoidRow At(const PreparedPrimitive& p, float v) {
+    return {p.disc.xy * v + p.disc.x, (p.disc.yy * v + p.disc.y) * v + p.disc.c, p.b.y * v + p.b.c};
+  }
+  static EllipsoidRow Select(bool first, const EllipsoidRow& a, const EllipsoidRow& b) {
+    return {first ? a.d1 : b.d1, first ? a.d0 : b.d0, first ? a.b0 : b.b0};
+  }
+};
+
 template <int kLanes>
 inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   int tests = 0;
   const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
-  const float c = p.c;
+  const float c = p.c, d2 = p.disc.xx, b1 = p.b.x;
+  const auto key = [&](float u, const EllipsoidRow& w) {
+    const float disc = (d2 * u + w.d1) * u + w.d0;
+    const float b = b1 * u + w.b0;
+    // Near root c / (sqrt(disc) - b): b < 0 for a primitive in front, so no cancellation.
+    const float t = c / (std::sqrt(std::max(disc, 0.0f)) - b);
+    return HitKey(disc >= 0.0f, t, label);
+  };
   RowSpanBlock spans;
   for (int first = p.y0; first <= p.y1; first += kSpanRows) {
     const int rows = std::min(kSpanRows, p.y1 - first + 1);
@@ -93,20 +152,34 @@ inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, st
     for (int r = 0; r < rows; ++r) {
       if (spans.count[r] == 0) continue;  // an ellipse: at most one span
       const int y = first + r;
-      const float v = float(y - p.y0);
-      const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
-      const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
-      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r], [&](float u) {
-        const float disc = (d2 * u + d1) * u + d0;
-        const float b = b1 * u + b0;
-        // Near root c / (sqrt(disc) - b): b < 0 for a primitive in front, so no cancellation.
-        const float t = c / (std::sqrt(std::max(disc, 0.0f)) - b);
-        return HitKey(disc >= 0.0f, t, label);
-      });
+      const EllipsoidRow w = EllipsoidRow::At(p, float(y - p.y0));
+      if (NarrowPair<kLanes>(spans, r, rows, tile_width)) {
+        tests += DrawSpanPair(keys + y * tile_width, keys + (y + 1) * tile_width, tile_width, p.x0, spans.lo0[r],
+                              spans.lo0[r + 1], w, EllipsoidRow::At(p, float(y + 1 - p.y0)), key);
+        ++r;
+        continue;
+      }
+      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r],
+                                [&](float u) { return key(u, w); });
     }
   }
   return tests;
 }
+
+// The row-dependent coefficients of a cone's ray-hit test at row v (box-relative).
+struct ConeRow {
+  float d1, d0, a1, a0, b0, dx0, dy0, dz0;
+  static ConeRow At(const PreparedPrimitive& p, float v) {
+    return {p.disc.xy * v + p.disc.x,    (p.disc.yy * v + p.disc.y) * v + p.disc.c,
+            p.a.xy * v + p.a.x,          (p.a.yy * v + p.a.y) * v + p.a.c,
+            p.b.y * v + p.b.c,           p.dir[0].y * v + p.dir[0].c,
+            p.dir[1].y * v + p.dir[1].c, p.dir[2].y * v + p.dir[2].c};
+  }
+  static ConeRow Select(bool first, const ConeRow& a, const ConeRow& b) {
+    return {first ? a.d1 : b.d1, first ? a.d0 : b.d0,   first ? a.a1 : b.a1,   first ? a.a0 : b.a0,
+            first ? a.b0 : b.b0, first ? a.dx0 : b.dx0, first ? a.dy0 : b.dy0, first ? a.dz0 : b.dz0};
+  }
+};
 
 // Lateral surface (and, if kCapped, end disks) of a unit truncated cone. Boolean logic uses
 // & and | rather than && and ||: no branches, so the loop vectorises.
@@ -117,6 +190,33 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
   const std::uint32_t label = p.label;
   const float c = p.c, ox = p.origin[0], oy = p.origin[1], oz = p.origin[2];
   const float taper_sq = p.taper_sq;
+  const float d2 = p.disc.xx, a2 = p.a.xx, b1 = p.b.x, dx1 = p.dir[0].x, dy1 = p.dir[1].x, dz1 = p.dir[2].x;
+  const auto key = [&](float u, const ConeRow& w) {
+    const float disc = (d2 * u + w.d1) * u + w.d0;
+    const float a = (a2 * u + w.a1) * u + w.a0;
+    const float b = b1 * u + w.b0;
+    const float dz = dz1 * u + w.dz0;
+    // Stable roots of a t^2 + 2 b t + c: q = -(b + sign(b) sqrt(disc)), t = q / a, c / q.
+    const float s = std::sqrt(std::max(disc, 0.0f));
+    const float q = -(b + std::copysign(s, b));
+    const float t1 = q / a, t2 = c / q;
+    const float z1 = oz + t1 * dz, z2 = oz + t2 * dz;
+    const bool real = disc >= 0.0f;
+    const bool v1 = real & (t1 > 0.0f) & (z1 >= 0.0f) & (z1 <= 1.0f);
+    const bool v2 = real & (t2 > 0.0f) & (z2 >= 0.0f) & (z2 <= 1.0f);
+    const float big = 3.0e38f;
+    float t = std::min(v1 ? t1 : big, v2 ? t2 : big);
+    if constexpr (kCapped) {
+      const float dx = dx1 * u + w.dx0, dy = dy1 * u + w.dy0;
+      const float tc0 = -oz / dz, tc1 = (1.0f - oz) / dz;
+      const float x0 = ox + tc0 * dx, y0 = oy + tc0 * dy;
+      const float x1 = ox + tc1 * dx, y1 = oy + tc1 * dy;
+      const bool h0 = (tc0 > 0.0f) & (x0 * x0 + y0 * y0 <= 1.0f);
+      const bool h1 = (tc1 > 0.0f) & (x1 * x1 + y1 * y1 <= taper_sq);
+      t = std::min(t, std::min(h0 ? tc0 : big, h1 ? tc1 : big));
+    }
+    return HitKey(t < big, t, label);
+  };
   RowSpanBlock spans;
   for (int first = p.y0; first <= p.y1; first += kSpanRows) {
     const int rows = std::min(kSpanRows, p.y1 - first + 1);
@@ -124,42 +224,17 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
     for (int r = 0; r < rows; ++r) {
       if (spans.count[r] == 0) continue;
       const int y = first + r;
-      const float v = float(y - p.y0);
-      const float d2 = p.disc.xx, d1 = p.disc.xy * v + p.disc.x, d0 = (p.disc.yy * v + p.disc.y) * v + p.disc.c;
-      const float a2 = p.a.xx, a1 = p.a.xy * v + p.a.x, a0 = (p.a.yy * v + p.a.y) * v + p.a.c;
-      const float b1 = p.b.x, b0 = p.b.y * v + p.b.c;
-      const float dx1 = p.dir[0].x, dx0 = p.dir[0].y * v + p.dir[0].c;
-      const float dy1 = p.dir[1].x, dy0 = p.dir[1].y * v + p.dir[1].c;
-      const float dz1 = p.dir[2].x, dz0 = p.dir[2].y * v + p.dir[2].c;
-      auto key = [&](float u) {
-        const float disc = (d2 * u + d1) * u + d0;
-        const float a = (a2 * u + a1) * u + a0;
-        const float b = b1 * u + b0;
-        const float dz = dz1 * u + dz0;
-        // Stable roots of a t^2 + 2 b t + c: q = -(b + sign(b) sqrt(disc)), t = q / a, c / q.
-        const float s = std::sqrt(std::max(disc, 0.0f));
-        const float q = -(b + std::copysign(s, b));
-        const float t1 = q / a, t2 = c / q;
-        const float z1 = oz + t1 * dz, z2 = oz + t2 * dz;
-        const bool real = disc >= 0.0f;
-        const bool v1 = real & (t1 > 0.0f) & (z1 >= 0.0f) & (z1 <= 1.0f);
-        const bool v2 = real & (t2 > 0.0f) & (z2 >= 0.0f) & (z2 <= 1.0f);
-        const float big = 3.0e38f;
-        float t = std::min(v1 ? t1 : big, v2 ? t2 : big);
-        if constexpr (kCapped) {
-          const float dx = dx1 * u + dx0, dy = dy1 * u + dy0;
-          const float tc0 = -oz / dz, tc1 = (1.0f - oz) / dz;
-          const float x0 = ox + tc0 * dx, y0 = oy + tc0 * dy;
-          const float x1 = ox + tc1 * dx, y1 = oy + tc1 * dy;
-          const bool h0 = (tc0 > 0.0f) & (x0 * x0 + y0 * y0 <= 1.0f);
-          const bool h1 = (tc1 > 0.0f) & (x1 * x1 + y1 * y1 <= taper_sq);
-          t = std::min(t, std::min(h0 ? tc0 : big, h1 ? tc1 : big));
-        }
-        return HitKey(t < big, t, label);
-      };
-      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r], key);
+      const ConeRow w = ConeRow::At(p, float(y - p.y0));
+      if (NarrowPair<kLanes>(spans, r, rows, tile_width)) {
+        tests += DrawSpanPair(keys + y * tile_width, keys + (y + 1) * tile_width, tile_width, p.x0, spans.lo0[r],
+                              spans.lo0[r + 1], w, ConeRow::At(p, float(y + 1 - p.y0)), key);
+        ++r;
+        continue;
+      }
+      const auto row_key = [&](float u) { return key(u, w); };
+      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r], row_key);
       if (spans.count[r] == 2) {
-        tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo1[r], spans.hi1[r], key);
+        tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo1[r], spans.hi1[r], row_key);
       }
     }
   }

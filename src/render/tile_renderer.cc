@@ -98,7 +98,8 @@ inline int DrawSpanPair(std::uint32_t* __restrict row_a, std::uint32_t* __restri
     hit[j] = key(first ? u_a + float(j) : u_b + float(j - 8), Row::Select(first, a, b));
   }
   // The halves' minimum with the rows in explicit 8-lane vectors: written as loops, GCC
-  // stores them pixel by pixel.
+  // stores them pixel by pixel. (A vector size that depends on a template parameter would be
+  // dropped by GCC without a word, so the width stays a constant.)
   using Keys8 = std::uint32_t __attribute__((vector_size(32)));
   const auto merge = [](std::uint32_t* row, const std::uint32_t* keys) {
     Keys8 old, drawn;
@@ -119,6 +120,27 @@ template <int kLanes>
 inline bool NarrowPair(const RowSpanBlock& spans, int r, int rows, int tile_width) {
   return kLanes == 16 && tile_width >= 8 && r + 1 < rows && spans.count[r] == 1 && spans.count[r + 1] == 1 &&
          spans.hi0[r] - spans.lo0[r] < 8 && spans.hi0[r + 1] - spans.lo0[r + 1] < 8;
+}
+
+// Draws row r's spans (the second only if kTwoSpans: an ellipse has one), or rows r and r + 1
+// as a pair (NarrowPair); returns the rows drawn and adds the pixel tests to *tests. row_at(y) gives a row's
+// coefficients, key(u, row) a pixel's key.
+template <int kLanes, bool kTwoSpans, typename RowAt, typename KeyFn>
+inline int DrawRows(const PreparedPrimitive& p, const RowSpanBlock& spans, int first, int r, int rows, int tile_width,
+                    std::uint32_t* keys, const RowAt& row_at, const KeyFn& key, int* tests) {
+  const int y = first + r;
+  const auto w = row_at(y);
+  if (NarrowPair<kLanes>(spans, r, rows, tile_width)) {
+    *tests += DrawSpanPair(keys + y * tile_width, keys + (y + 1) * tile_width, tile_width, p.x0, spans.lo0[r],
+                           spans.lo0[r + 1], w, row_at(y + 1), key);
+    return 2;
+  }
+  const auto row_key = [&](float u) { return key(u, w); };
+  *tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r], row_key);
+  if (kTwoSpans && spans.count[r] == 2) {
+    *tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo1[r], spans.hi1[r], row_key);
+  }
+  return 1;
 }
 
 // The row-dependent coefficients of an ellipsoid's ray-hit test at row v (box-relative).
@@ -145,22 +167,15 @@ inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, st
     const float t = c / (std::sqrt(std::max(disc, 0.0f)) - b);
     return HitKey(disc >= 0.0f, t, label);
   };
+  const auto row_at = [&](int y) { return EllipsoidRow::At(p, float(y - p.y0)); };
   RowSpanBlock spans;
   for (int first = p.y0; first <= p.y1; first += kSpanRows) {
     const int rows = std::min(kSpanRows, p.y1 - first + 1);
     BlockRowSpans(p.disc, first - p.y0, rows, n, &spans);
-    for (int r = 0; r < rows; ++r) {
-      if (spans.count[r] == 0) continue;  // an ellipse: at most one span
-      const int y = first + r;
-      const EllipsoidRow w = EllipsoidRow::At(p, float(y - p.y0));
-      if (NarrowPair<kLanes>(spans, r, rows, tile_width)) {
-        tests += DrawSpanPair(keys + y * tile_width, keys + (y + 1) * tile_width, tile_width, p.x0, spans.lo0[r],
-                              spans.lo0[r + 1], w, EllipsoidRow::At(p, float(y + 1 - p.y0)), key);
-        ++r;
-        continue;
-      }
-      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r],
-                                [&](float u) { return key(u, w); });
+    for (int r = 0; r < rows;) {
+      r += spans.count[r] == 0
+               ? 1
+               : DrawRows<kLanes, false>(p, spans, first, r, rows, tile_width, keys, row_at, key, &tests);
     }
   }
   return tests;
@@ -217,25 +232,15 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
     }
     return HitKey(t < big, t, label);
   };
+  const auto row_at = [&](int y) { return ConeRow::At(p, float(y - p.y0)); };
   RowSpanBlock spans;
   for (int first = p.y0; first <= p.y1; first += kSpanRows) {
     const int rows = std::min(kSpanRows, p.y1 - first + 1);
     BlockRowSpans(p.disc, first - p.y0, rows, n, &spans);
-    for (int r = 0; r < rows; ++r) {
-      if (spans.count[r] == 0) continue;
-      const int y = first + r;
-      const ConeRow w = ConeRow::At(p, float(y - p.y0));
-      if (NarrowPair<kLanes>(spans, r, rows, tile_width)) {
-        tests += DrawSpanPair(keys + y * tile_width, keys + (y + 1) * tile_width, tile_width, p.x0, spans.lo0[r],
-                              spans.lo0[r + 1], w, ConeRow::At(p, float(y + 1 - p.y0)), key);
-        ++r;
-        continue;
-      }
-      const auto row_key = [&](float u) { return key(u, w); };
-      tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r], row_key);
-      if (spans.count[r] == 2) {
-        tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo1[r], spans.hi1[r], row_key);
-      }
+    for (int r = 0; r < rows;) {
+      r += spans.count[r] == 0
+               ? 1
+               : DrawRows<kLanes, true>(p, spans, first, r, rows, tile_width, keys, row_at, key, &tests);
     }
   }
   return tests;

@@ -1,5 +1,6 @@
 #include "mbtrack/objective/tile_comparison.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -9,15 +10,21 @@
 namespace mbtrack {
 namespace {
 
-struct RowSums {
+struct RunSums {
   std::int32_t diff = 0, or_ = 0, and_ = 0, rendered = 0, observed = 0;
 };
 
-// One row, all-integer so that it vectorises and sums exactly.
+// ComparePixels sums at most this many pixels in 32 bits: with the clamp at most 400 mm
+// (TileComparisonOptions::Validate), 4096 clamped differences stay below 2^31.
+constexpr size_t kMaxPixelsPerRun = 4096;
+
+// A run of n <= kMaxPixelsPerRun consecutive pixels of a tile (rows are contiguous, so a whole
+// 64 x 64 tile is one run: one call and one reduction of the vector sums instead of 64), all
+// integer so that it vectorises and sums exactly.
 MBTRACK_SIMD_CLONES
-RowSums CompareRow(const std::uint32_t* __restrict keys, const std::int32_t* __restrict od,
-                   const std::int32_t* __restrict os, const std::int32_t* __restrict unknown_depth, int n,
-                   std::int32_t match, std::int32_t clamp, std::int32_t skin_without_depth_unknown) {
+RunSums ComparePixels(const std::uint32_t* __restrict keys, const std::int32_t* __restrict od,
+                      const std::int32_t* __restrict os, const std::int32_t* __restrict unknown_depth, int n,
+                      std::int32_t match, std::int32_t clamp, std::int32_t skin_without_depth_unknown) {
   std::int32_t diff_sum = 0, or_sum = 0, and_sum = 0, rendered_sum = 0, observed_sum = 0;
   for (int i = 0; i < n; ++i) {
     const std::uint32_t key = keys[i];
@@ -63,7 +70,7 @@ ObservationTile ObservationTile::FromImages(const Image<float>& depth_mm, const 
 
 std::string TileComparisonOptions::Validate() const {
   if (!(match_mm > 0 && std::isfinite(match_mm))) return "depth match threshold d_m must be > 0";
-  // 400 mm keeps a 4096-pixel row's fixed-point sum inside 32 bits.
+  // 400 mm keeps the fixed-point sum of a run of 4096 pixels (ComparePixels) inside 32 bits.
   if (!(clamp_mm >= match_mm && clamp_mm <= 400)) return "depth clamp d_M must be in [d_m, 400] mm";
   return {};
 }
@@ -85,11 +92,12 @@ TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, 
   const auto clamp = static_cast<std::int32_t>(options.clamp_mm * kKeyStepsPerMm);
   TileSums sums;
   std::int64_t diff = 0;
-  for (int y = 0; y < rendered.height; ++y) {
-    const size_t offset = static_cast<size_t>(y) * rendered.width;
-    const RowSums r = CompareRow(rendered.keys.data() + offset, observed.depth.data() + offset,
-                                 observed.skin.data() + offset, observed.depth_unknown.data() + offset, rendered.width,
-                                 match, clamp, options.skin_without_depth_unknown ? 1 : 0);
+  const size_t pixels = static_cast<size_t>(rendered.width) * rendered.height;
+  for (size_t offset = 0; offset < pixels; offset += kMaxPixelsPerRun) {
+    const int n = static_cast<int>(std::min(kMaxPixelsPerRun, pixels - offset));
+    const RunSums r = ComparePixels(rendered.keys.data() + offset, observed.depth.data() + offset,
+                                    observed.skin.data() + offset, observed.depth_unknown.data() + offset, n, match,
+                                    clamp, options.skin_without_depth_unknown ? 1 : 0);
     diff += r.diff;
     sums.skin_or_matched += r.or_;
     sums.skin_and_matched += r.and_;

@@ -83,6 +83,18 @@ TEST(CompareTile, MatchesAScalarReferenceOnRandomTiles) {
   }
 }
 
+// The sums are 32-bit per run of pixels: a large tile with every difference at the largest
+// clamp (400 mm) must still sum exactly.
+TEST(CompareTile, LargeTilesAtTheLargestClampSumExactly) {
+  const int w = 128, h = 96;
+  const std::vector<std::uint32_t> keys(w * h, PackDepthLabel(100, 3));
+  const ObservationTile obs = MakeObservation(w, h, std::vector<float>(w * h, 2000.0f), std::vector<int>(w * h, 2));
+  const TileSums s = CompareTile({w, h, keys}, obs, TileComparisonOptions{10, 400});
+  EXPECT_DOUBLE_EQ(s.depth_diff_mm, 400.0 * w * h);
+  EXPECT_EQ(s.rendered_skin, w * h);
+  EXPECT_EQ(s.observed_skin, w * h);
+}
+
 // A seen hand pixel without depth is unknown: no depth difference under a rendered pixel (the
 // paper's formula, kept as an option, counts it as background: d_M). Missing depth on the mask's
 // dilated rim, or without skin, stays background.

@@ -245,13 +245,19 @@ elseif(MBTRACK_PYTHON)
                  "pybind11 (Debian: python3-dev pybind11-dev)")
 endif()
 
-# Micro-benchmarks of the hot paths (Google Benchmark).
+# Micro-benchmarks of the hot paths (Google Benchmark). mbtrack_benchmarks links no OpenCV video
+# I/O, so valgrind can run it (scripts/count_instructions.sh; docs/performance.md says why); the
+# file readers' benchmarks (bench/io) are a second binary.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cc)
   add_executable(mbtrack_benchmarks ${bench_sources})
   target_compile_options(mbtrack_benchmarks PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
-  target_link_libraries(mbtrack_benchmarks PRIVATE mbtrack_objective mbtrack_io benchmark::benchmark)
+  target_link_libraries(mbtrack_benchmarks PRIVATE mbtrack_objective benchmark::benchmark)
+  file(GLOB io_bench_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/io/*.cc)
+  add_executable(mbtrack_io_benchmarks ${io_bench_sources})
+  target_compile_options(mbtrack_io_benchmarks PRIVATE ${MBTRACK_WARNINGS} ${MBTRACK_OPT_FLAGS})
+  target_link_libraries(mbtrack_io_benchmarks PRIVATE mbtrack_io benchmark::benchmark benchmark::benchmark_main)
 endif()
 
 if(MBTRACK_FUZZ)

@@ -2,7 +2,7 @@
 // for every frame: a 640x480 colour frame and a 16-bit depth frame, encoded as mbtrack's
 // sequence writer does (OpenCV, level 1, run-length strategy), decoded by the fast path and by
 // OpenCV (libpng + zlib).
-//   build/mbtrack_benchmarks --benchmark_filter=Png
+//   build/mbtrack_io_benchmarks
 #include <benchmark/benchmark.h>
 
 #include <cmath>

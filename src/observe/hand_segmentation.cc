@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <vector>
@@ -59,9 +60,12 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   HandSegmentation seg;
   seg.mask = Image<std::uint8_t>(w, h, 0);
   seg.depth_mm = Image<float>(w, h, 0.0f);
-  auto valid = [](float z) { return std::isfinite(z) && z > 0; };
+  // Finite and positive; written with comparisons only, so the frame-wide count vectorises.
+  auto valid = [](float z) { return (z > 0.0f) & (z < std::numeric_limits<float>::infinity()); };
   for (float z : depth_mm.pixels()) seg.valid_depth_pixels += valid(z);
   if (seg.valid_depth_pixels == 0) return seg;
+  // Where seg.mask may be non-zero, for the gate below: the whole frame, or the kept pixels' box.
+  int gate_x0 = 0, gate_y0 = 0, gate_x1 = w, gate_y1 = h;
 
   // Candidate pixels and the reference depth of the gate.
   std::vector<double> references;  // depths the gate is centred on
@@ -122,6 +126,7 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
         }
       }
     }
+    gate_x1 = gate_y1 = 0;  // nothing kept: nothing to gate
     if (bx1 >= 0) {
       bx0 = std::max(bx0 - dilation, 0);
       by0 = std::max(by0 - dilation, 0);
@@ -132,6 +137,10 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
       box = KeepLargestBlobs(box, options.max_regions, 0.05);
       box = DilateMarkingRim(box, dilation);
       for (int y = by0; y < by1; ++y) std::copy_n(box.row(y - by0), bx1 - bx0, seg.mask.row(y) + bx0);
+      gate_x0 = bx0;
+      gate_y0 = by0;
+      gate_x1 = bx1;
+      gate_y1 = by1;
     }
   } else {
     // No previous position: choose the hand(s) by what a hand is, not by area.
@@ -165,8 +174,8 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   seg.box[0] = w;
   seg.box[1] = h;
   seg.box[2] = seg.box[3] = -1;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
+  for (int y = gate_y0; y < gate_y1; ++y) {
+    for (int x = gate_x0; x < gate_x1; ++x) {
       if (!seg.mask(x, y)) continue;
       const float z = depth_mm(x, y);
       if (valid(z) && !near_a_reference(z)) {

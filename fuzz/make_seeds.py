@@ -63,3 +63,14 @@ put("ball_csv_fuzzer", "tt3d", b"\1" + b"Timestamp,X,Y,Z\n0.0,1.0,0.5,0.2\n0.005
 put("ball_csv_fuzzer", "spindoe", b"\2" + b"0.0;1.0;0.5;0.2\n0.005;1.01;0.5;0.21\n0.010;1.02;0.5;0.22\n")
 put("ball_csv_fuzzer", "detect", b"\3" + b"Timestamp,X,Y,Z\n0.0,1.0,0.5,0.2\n0.005,1.01,0.5,0.21\n")
 put("ball_csv_fuzzer", "csv2d", b"\4" + b"t,u,v\n0,320,240\n0.01,321,239.5\n")
+
+# The PNG decoder's differential target: byte 0 even, a file (its checksums recomputed by the
+# target); byte 0 odd, a recipe (width, height, depth index, colour type, interlace, level,
+# IDAT chunks, size tweak, then the filtered rows).
+for src in ["color_png_fuzzer", "depth_png_fuzzer"]:
+    d = os.path.join(root, "corpus", src)
+    for name in sorted(os.listdir(d)):
+        put("png_decoder_fuzzer", "file_%s_%s" % (src.split("_")[0], name), b"\0" + open(os.path.join(d, name), "rb").read())
+for i, (depth, colour) in enumerate([(0, 0), (1, 0), (0, 2), (1, 2), (0, 6), (1, 6), (0, 3), (0, 4), (4, 0)]):
+    rows = bytes((j * 37 + i) % 256 if j % 7 else j % 5 for j in range(300))
+    put("png_decoder_fuzzer", "recipe_%d" % i, bytes([1, 11 + i, 7 + i, depth, colour, 1, 6, i % 4, 0]) + rows)

@@ -4,7 +4,7 @@
 # unit tests again under AddressSanitizer and UndefinedBehaviorSanitizer (not the installed-package
 # consumer test: a sanitized library needs a sanitized consumer; skip them all with
 # MBTRACK_SKIP_SANITIZERS=1), then, when clang is installed, every parser's fuzzer for 20 s
-# (scripts/fuzz.sh; 11 targets: about 4 min plus the first clang build into build-fuzz/; skip
+# (scripts/fuzz.sh; 12 targets: about 4 min plus the first clang build into build-fuzz/; skip
 # with MBTRACK_SKIP_FUZZ=1), and, when clang-format and clang-tidy are installed, the static
 # checks (scripts/lint.sh: formatting and .clang-tidy's checks, about 5 min on 2 cores; skip with
 # MBTRACK_SKIP_LINT=1).

@@ -8,6 +8,7 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "mbtrack/core/simd.h"
@@ -242,9 +243,30 @@ bool DecodePngFast(std::span<const std::uint8_t> png, cv::Mat* out) {
   return true;
 }
 
+std::string PngChunkOverrun(std::span<const std::uint8_t> png) {
+  const size_t size = png.size();
+  if (size < 8) return {};
+  for (size_t pos = 8; size - pos >= 8;) {
+    const std::uint32_t length = Be32(png.data() + pos);
+    const size_t follow = size - pos - 8;  // after the chunk's length and type
+    if (follow < std::uint64_t{length} + 4) {
+      const std::uint8_t* type = png.data() + pos + 4;
+      const bool named = std::all_of(type, type + 4, [](std::uint8_t c) { return c >= 0x20 && c < 0x7f; });
+      std::string why = "truncated or corrupt: the chunk ";
+      if (named) why.append("\"").append(type, type + 4).append("\" ");
+      why.append("at byte ").append(std::to_string(pos)).append(" declares ").append(std::to_string(length));
+      return why.append(" bytes but only ").append(std::to_string(follow)).append(" follow");
+    }
+    if (ChunkIs(png.data() + pos + 4, "IEND")) return {};
+    pos += size_t(length) + 12;
+  }
+  return {};
+}
+
 cv::Mat DecodePng(std::span<const std::uint8_t> png) {
   cv::Mat m;
   if (DecodePngFast(png, &m)) return m;
+  if (!PngChunkOverrun(png).empty()) return {};  // libpng would allocate the declared size first
   const cv::Mat bytes(1, int(std::min<size_t>(png.size(), 0x7fffffff)), CV_8U, const_cast<std::uint8_t*>(png.data()));
   return cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
 }
@@ -259,6 +281,9 @@ cv::Mat ReadPng(const std::string& path) {
   std::uint8_t block[1 << 16];
   for (size_t n; (n = std::fread(block, 1, sizeof block, f.get())) > 0;) bytes.insert(bytes.end(), block, block + n);
   if (std::ferror(f.get())) throw std::runtime_error(path + ": cannot read file");
+  if (const std::string overrun = PngChunkOverrun(bytes); !overrun.empty()) {
+    throw std::runtime_error(path + ": not a readable image (" + overrun + ")");
+  }
   cv::Mat m;
   try {
     m = DecodePng(bytes);

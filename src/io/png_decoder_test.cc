@@ -263,6 +263,26 @@ TEST(PngDecoder, DamagedFilesAreOpenCvsOrIdentical) {
   EXPECT_GT(refused_with_fixed_checksum, 0);
 }
 
+// libpng allocates a chunk's declared size before reading it: a chunk declaring more than the
+// file holds is refused first (fuzz finding 5: a 52-byte file made it allocate 2 GB).
+TEST(PngDecoder, ChunksRunningPastTheEndAreRefusedBeforeOpenCv) {
+  std::mt19937 rng(9);
+  Encoding e;
+  e.comment = true;
+  const Bytes png = EncodePng(5, 4, RandomSamples(15, 4, &rng), e, &rng);
+  EXPECT_EQ(PngChunkOverrun(png), "");
+  Bytes overrun = png;
+  const size_t text = 8 + 25;  // the tEXt chunk after IHDR
+  ASSERT_EQ(std::string(overrun.begin() + text + 4, overrun.begin() + text + 8), "tEXt");
+  overrun[text] = 0x7a;  // its length: 2 GB
+  const std::string why = PngChunkOverrun(overrun);
+  EXPECT_NE(why.find("the chunk \"tEXt\" at byte 33 declares"), std::string::npos) << why;
+  EXPECT_TRUE(DecodePng(overrun).empty());
+  // A file cut inside a chunk is caught as well; one cut between chunks is left to the decoders.
+  EXPECT_NE(PngChunkOverrun(Bytes(png.begin(), png.end() - 18)), "");  // inside the last tEXt
+  EXPECT_EQ(PngChunkOverrun(Bytes(png.begin(), png.end() - 12)), "");
+}
+
 TEST(PngDecoder, ReadPngNamesTheFile) {
   const std::string dir = mbtrack::testing::FreshDir("png_decoder");
   const std::string missing = dir + "/missing.png";

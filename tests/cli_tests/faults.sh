@@ -30,6 +30,21 @@ else
   echo "FAIL faults_bad_frames_skipped: rc=$rc $out $(cut -c 1-80 "$faults/poses.jsonl" 2>/dev/null)"; fail=1
 fi
 no_temporaries "$faults" faults_bad_frames_no_temporaries
+# A 52-byte depth frame whose text chunk declares 2 GB (fuzz finding 5: libpng allocated it):
+# refused before decoding, by name; with no frame tracked the rate is 0, not a division by 0.
+overrun="$faults/overrun"
+mkdir -p "$overrun/depth"
+printf '{"width": 2, "height": 2, "fx": 2, "fy": 2, "cx": 1, "cy": 1}\n' >"$overrun/camera.json"  # the file's 2x2
+for i in 000000 000001; do
+  cp "$(dirname "${BASH_SOURCE[0]}")/../../fuzz/regressions/depth_png_fuzzer/ztxt_chunk_declares_2gb.png" "$overrun/depth/$i.png"
+done
+out="$("$MBTRACK" track --input "$overrun" --out "$faults/overrun.jsonl" --threads 2 2>&1)"; rc=$?
+if [ $rc -eq 0 ] && grep -q 'warning: frame 1: .*depth/000001.png: .*chunk "zTXt" at byte 33 declares 2052348020 bytes' <<<"$out" &&
+   grep -q '^unreadable_frames: 2$' <<<"$out" && grep -q '^frames_per_second: 0.0$' <<<"$out"; then
+  echo "ok   faults_chunk_overrun_refused"
+else
+  echo "FAIL faults_chunk_overrun_refused: rc=$rc $out"; fail=1
+fi
 # eval counts the skipped frames as failures.
 out="$("$MBTRACK" eval --poses "$faults/poses.jsonl" --groundtruth "$seq/groundtruth.jsonl" 2>&1)"
 if grep -qE '^frames_failed: 3' <<<"$out"; then echo "ok   faults_eval_counts_skipped"; else echo "FAIL faults_eval_counts_skipped: $out"; fail=1; fi

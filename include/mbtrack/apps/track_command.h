@@ -54,7 +54,11 @@ struct TrackSummary {
   double search_seconds = 0;          // PSO searches (part of estimation)
   std::optional<HandSize> hand_size;  // estimated by --calibrate-size (one hand)
   std::string overlay_codec;          // with an overlay: OverlayWriter::codec()
-  double frames_per_second() const { return frames / std::max(estimation_seconds, 1e-9); }
+  /// Frames tracked (unreadable ones excluded) per second inside the tracker; 0 when none was.
+  double frames_per_second() const {
+    const int tracked = frames - static_cast<int>(unreadable_frames.size());
+    return tracked > 0 && estimation_seconds > 0 ? tracked / estimation_seconds : 0.0;
+  }
   double end_to_end_frames_per_second() const { return frames / std::max(total_seconds, 1e-9); }
 };
 

@@ -101,45 +101,33 @@ bool Unfilter(std::uint8_t type, std::uint8_t* row, const std::uint8_t* prior, s
   return false;
 }
 
-// One unfiltered PNG row into an OpenCV row: colour channels reversed (R, G, B -> B, G, R),
-// 16-bit samples from big-endian to host order.
-void ConvertRow(const std::uint8_t* __restrict src, std::uint8_t* __restrict dst, int width, int channels,
-                int bytes_per_sample) {
-  if (bytes_per_sample == 1) {
-    if (channels == 1) {
-      std::memcpy(dst, src, size_t(width));
-      return;
-    }
-    // One loop per channel count, with constant strides, so that it vectorises.
-    if (channels == 3) {
-      for (int x = 0; x < 3 * width; x += 3) {
-        dst[x] = src[x + 2];
-        dst[x + 1] = src[x + 1];
-        dst[x + 2] = src[x];
-      }
+// One unfiltered PNG row of kChannels samples of type T per pixel into an OpenCV row: colour
+// channels reversed (R, G, B -> B, G, R), 16-bit samples from big-endian to host order. The
+// channel count is a constant, so the strides are and the loop vectorises.
+template <typename T, int kChannels>
+void ConvertRow(const std::uint8_t* __restrict src, T* __restrict dst, int width) {
+  const auto sample = [src](int i) {
+    if constexpr (sizeof(T) == 1) return src[i];
+    return T((src[2 * i] << 8) | src[2 * i + 1]);
+  };
+  for (int i = 0; i < kChannels * width; i += kChannels) {
+    if constexpr (kChannels == 1) {
+      dst[i] = sample(i);
     } else {
-      for (int x = 0; x < 4 * width; x += 4) {
-        dst[x] = src[x + 2];
-        dst[x + 1] = src[x + 1];
-        dst[x + 2] = src[x];
-        dst[x + 3] = src[x + 3];
-      }
+      dst[i] = sample(i + 2);
+      dst[i + 1] = sample(i + 1);
+      dst[i + 2] = sample(i);
+      if constexpr (kChannels == 4) dst[i + 3] = sample(i + 3);
     }
-    return;
   }
-  auto* out = reinterpret_cast<std::uint16_t*>(dst);
-  const auto sample = [src](int i) { return std::uint16_t((src[2 * i] << 8) | src[2 * i + 1]); };
-  if (channels == 1) {
-    for (int x = 0; x < width; ++x) out[x] = sample(x);
-    return;
-  }
-  for (int x = 0; x < width; ++x) {
-    const int i = x * channels;
-    out[i] = sample(i + 2);
-    out[i + 1] = sample(i + 1);
-    out[i + 2] = sample(i);
-    if (channels == 4) out[i + 3] = sample(i + 3);
-  }
+}
+
+template <typename T>
+void ConvertRow(const std::uint8_t* src, std::uint8_t* dst, int width, int channels) {
+  T* out = reinterpret_cast<T*>(dst);
+  if (channels == 1) return ConvertRow<T, 1>(src, out, width);
+  if (channels == 3) return ConvertRow<T, 3>(src, out, width);
+  ConvertRow<T, 4>(src, out, width);
 }
 
 // Undoes every row's filter in `raw` (the inflated image: a filter byte, then row_bytes) and
@@ -154,7 +142,11 @@ bool UnfilterAndConvert(std::uint8_t* raw, size_t row_bytes, int channels, int b
   for (int y = 0; y < image->rows; ++y) {
     std::uint8_t* row = raw + size_t(y) * (row_bytes + 1);
     if (!Unfilter(row[0], row + 1, prior, row_bytes, bpp)) return false;
-    ConvertRow(row + 1, image->ptr<std::uint8_t>(y), image->cols, channels, bytes_per_sample);
+    if (bytes_per_sample == 1) {
+      ConvertRow<std::uint8_t>(row + 1, image->ptr<std::uint8_t>(y), image->cols, channels);
+    } else {
+      ConvertRow<std::uint16_t>(row + 1, image->ptr<std::uint8_t>(y), image->cols, channels);
+    }
     prior = row + 1;
   }
   return true;
@@ -263,12 +255,24 @@ std::string PngChunkOverrun(std::span<const std::uint8_t> png) {
   return {};
 }
 
+namespace {
+
+// A file the fast path refused: OpenCV decides, unless a chunk runs past the end (libpng would
+// allocate its declared size first). Empty, with the reason in *overrun, for such a file.
+cv::Mat DecodeRefused(std::span<const std::uint8_t> png, std::string* overrun) {
+  *overrun = PngChunkOverrun(png);
+  if (!overrun->empty()) return {};
+  const cv::Mat bytes(1, int(std::min<size_t>(png.size(), 0x7fffffff)), CV_8U, const_cast<std::uint8_t*>(png.data()));
+  return cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+}
+
+}  // namespace
+
 cv::Mat DecodePng(std::span<const std::uint8_t> png) {
   cv::Mat m;
   if (DecodePngFast(png, &m)) return m;
-  if (!PngChunkOverrun(png).empty()) return {};  // libpng would allocate the declared size first
-  const cv::Mat bytes(1, int(std::min<size_t>(png.size(), 0x7fffffff)), CV_8U, const_cast<std::uint8_t*>(png.data()));
-  return cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  std::string overrun;
+  return DecodeRefused(png, &overrun);
 }
 
 cv::Mat ReadPng(const std::string& path) {
@@ -281,15 +285,15 @@ cv::Mat ReadPng(const std::string& path) {
   std::uint8_t block[1 << 16];
   for (size_t n; (n = std::fread(block, 1, sizeof block, f.get())) > 0;) bytes.insert(bytes.end(), block, block + n);
   if (std::ferror(f.get())) throw std::runtime_error(path + ": cannot read file");
-  if (const std::string overrun = PngChunkOverrun(bytes); !overrun.empty()) {
-    throw std::runtime_error(path + ": not a readable image (" + overrun + ")");
-  }
   cv::Mat m;
+  if (DecodePngFast(bytes, &m)) return m;
+  std::string overrun;
   try {
-    m = DecodePng(bytes);
+    m = DecodeRefused(bytes, &overrun);
   } catch (const cv::Exception& e) {  // e.g. an image larger than OpenCV's pixel limit
     throw std::runtime_error(path + ": cannot decode: " + e.what());
   }
+  if (!overrun.empty()) throw std::runtime_error(path + ": not a readable image (" + overrun + ")");
   if (m.empty()) throw std::runtime_error(path + ": not a readable image (corrupt or unknown format)");
   return m;
 }

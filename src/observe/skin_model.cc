@@ -34,9 +34,9 @@ void BlurHistogram(std::vector<double>* h, int bins, double sigma) {
 
 // The level of each pixel: `level[bin]`, or `dark` below min_luma. Branch-free over int32 so both
 // clones vectorise it, gathers included (core/simd.h): the gather runs on every pixel (a load
-// under a condition is a branch), and `out` is restrict (a byte store may alias anything). The file is compiled without
-// multiply-add contraction, so the AVX2 clone bins every colour exactly like BinOf (tested on
-// all 2^24 colours).
+// under a condition is a branch), and `out` is restrict (a byte store may alias anything). The
+// file is compiled without multiply-add contraction, so the AVX2 clone bins every colour
+// exactly like BinOf (tested on all 2^24 colours).
 MBTRACK_SIMD_CLONES
 void LevelsOfPixels(const SkinHistograms& histograms, const std::int32_t* __restrict level, std::int32_t dark,
                     float min_luma, const Rgb8* __restrict in, std::uint8_t* __restrict out, size_t n) {

@@ -114,8 +114,9 @@ inline int DrawSpanPair(std::uint32_t* __restrict row_a, std::uint32_t* __restri
 }
 
 // Whether rows r and r + 1 of a block each have one span of at most 8 pixels, to be drawn as
-// a pair (DrawSpanPair) when the chunks are 16 pixels wide: 61% of a hand's row spans at
-// 64 x 64 (82% for two hands) are that narrow, and would otherwise fill half a chunk each.
+// a pair (DrawSpanPair) when the chunks are 16 pixels wide: 47% of one hand's row spans at
+// 64 x 64 (77% for two hands in one tile; docs/performance.md, "Session 13") are that narrow
+// and would otherwise fill half a chunk each.
 template <int kLanes>
 inline bool NarrowPair(const RowSpanBlock& spans, int r, int rows, int tile_width) {
   return kLanes == 16 && tile_width >= 8 && r + 1 < rows && spans.count[r] == 1 && spans.count[r + 1] == 1 &&
@@ -123,8 +124,8 @@ inline bool NarrowPair(const RowSpanBlock& spans, int r, int rows, int tile_widt
 }
 
 // Draws row r's spans (the second only if kTwoSpans: an ellipse has one), or rows r and r + 1
-// as a pair (NarrowPair); returns the rows drawn and adds the pixel tests to *tests. row_at(y) gives a row's
-// coefficients, key(u, row) a pixel's key.
+// as a pair (NarrowPair); returns the rows drawn and adds the pixel tests to *tests. row_at(y)
+// gives a row's coefficients, key(u, row) a pixel's key.
 template <int kLanes, bool kTwoSpans, typename RowAt, typename KeyFn>
 inline int DrawRows(const PreparedPrimitive& p, const RowSpanBlock& spans, int first, int r, int rows, int tile_width,
                     std::uint32_t* keys, const RowAt& row_at, const KeyFn& key, int* tests) {
@@ -143,6 +144,26 @@ inline int DrawRows(const PreparedPrimitive& p, const RowSpanBlock& spans, int f
   return 1;
 }
 
+// Every row of a primitive's box, its spans computed kSpanRows rows at a time (BlockRowSpans),
+// each row or pair of rows drawn by DrawRows. Returns the number of pixel tests.
+template <int kLanes, bool kTwoSpans, typename RowAt, typename KeyFn>
+inline int DrawPrimitiveRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys, const RowAt& row_at,
+                             const KeyFn& key) {
+  int tests = 0;
+  const int n = p.x1 - p.x0 + 1;
+  RowSpanBlock spans;
+  for (int first = p.y0; first <= p.y1; first += kSpanRows) {
+    const int rows = std::min(kSpanRows, p.y1 - first + 1);
+    BlockRowSpans(p.disc, first - p.y0, rows, n, &spans);
+    for (int r = 0; r < rows;) {
+      r += spans.count[r] == 0
+               ? 1
+               : DrawRows<kLanes, kTwoSpans>(p, spans, first, r, rows, tile_width, keys, row_at, key, &tests);
+    }
+  }
+  return tests;
+}
+
 // The row-dependent coefficients of an ellipsoid's ray-hit test at row v (box-relative).
 struct EllipsoidRow {
   float d1, d0, b0;
@@ -156,8 +177,6 @@ struct EllipsoidRow {
 
 template <int kLanes>
 inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
-  int tests = 0;
-  const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
   const float c = p.c, d2 = p.disc.xx, b1 = p.b.x;
   const auto key = [&](float u, const EllipsoidRow& w) {
@@ -168,17 +187,7 @@ inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, st
     return HitKey(disc >= 0.0f, t, label);
   };
   const auto row_at = [&](int y) { return EllipsoidRow::At(p, float(y - p.y0)); };
-  RowSpanBlock spans;
-  for (int first = p.y0; first <= p.y1; first += kSpanRows) {
-    const int rows = std::min(kSpanRows, p.y1 - first + 1);
-    BlockRowSpans(p.disc, first - p.y0, rows, n, &spans);
-    for (int r = 0; r < rows;) {
-      r += spans.count[r] == 0
-               ? 1
-               : DrawRows<kLanes, false>(p, spans, first, r, rows, tile_width, keys, row_at, key, &tests);
-    }
-  }
-  return tests;
+  return DrawPrimitiveRows<kLanes, false>(p, tile_width, keys, row_at, key);
 }
 
 // The row-dependent coefficients of a cone's ray-hit test at row v (box-relative).
@@ -200,8 +209,6 @@ struct ConeRow {
 // & and | rather than && and ||: no branches, so the loop vectorises.
 template <int kLanes, bool kCapped>
 inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
-  int tests = 0;
-  const int n = p.x1 - p.x0 + 1;
   const std::uint32_t label = p.label;
   const float c = p.c, ox = p.origin[0], oy = p.origin[1], oz = p.origin[2];
   const float taper_sq = p.taper_sq;
@@ -233,17 +240,7 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
     return HitKey(t < big, t, label);
   };
   const auto row_at = [&](int y) { return ConeRow::At(p, float(y - p.y0)); };
-  RowSpanBlock spans;
-  for (int first = p.y0; first <= p.y1; first += kSpanRows) {
-    const int rows = std::min(kSpanRows, p.y1 - first + 1);
-    BlockRowSpans(p.disc, first - p.y0, rows, n, &spans);
-    for (int r = 0; r < rows;) {
-      r += spans.count[r] == 0
-               ? 1
-               : DrawRows<kLanes, true>(p, spans, first, r, rows, tile_width, keys, row_at, key, &tests);
-    }
-  }
-  return tests;
+  return DrawPrimitiveRows<kLanes, true>(p, tile_width, keys, row_at, key);
 }
 
 template <int kLanes>

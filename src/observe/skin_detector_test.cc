@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
 #include "mbtrack/core/random.h"
 
 namespace mbtrack {
@@ -51,6 +55,91 @@ TEST(SkinDetector, LargestBlobAndDisc) {
   EXPECT_EQ(disc(14, 14), 0);  // sqrt(32) > 5: outside the disc
   EXPECT_NEAR(Count(disc), 3.14159 * 25, 12);
   EXPECT_EQ(Count(DilateDisc(dot, 0)), 1);
+}
+
+// KeepLargestBlobs labels runs; OpenCV's labelling of pixels, which it replaced, is the
+// reference (below, with the documented ties: equal areas in row-major order of their first
+// pixel). Fresh random masks: scattered pixels (many one-pixel ties), blobs, dense noise with
+// diagonal-only contacts, rows of every width down to 1 (no zero word to skip), counts 1-4.
+Image<std::uint8_t> OpenCvLargestBlobs(const Image<std::uint8_t>& mask, int count, double min_fraction) {
+  Image<std::uint8_t> out(mask.width(), mask.height(), 0);
+  cv::Mat labels, stats, centroids;
+  const cv::Mat binary = cv::Mat(mask.height(), mask.width(), CV_8UC1, const_cast<std::uint8_t*>(mask.row(0))) != 0;
+  const int n = cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
+  std::vector<int> first(n, -1), order;  // each label's first pixel, row-major
+  for (int i = 0; i < mask.width() * mask.height(); ++i) {
+    const int l = labels.at<int>(i / mask.width(), i % mask.width());
+    if (l > 0 && first[l] < 0) first[l] = i;
+  }
+  for (int l = 1; l < n; ++l) order.push_back(l);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const int area_a = stats.at<int>(a, cv::CC_STAT_AREA), area_b = stats.at<int>(b, cv::CC_STAT_AREA);
+    return area_a != area_b ? area_a > area_b : first[a] < first[b];
+  });
+  if (order.empty()) return out;
+  const double min_area = min_fraction * stats.at<int>(order[0], cv::CC_STAT_AREA);
+  for (int k = 0; k < std::min<int>(count, order.size()); ++k) {
+    if (stats.at<int>(order[k], cv::CC_STAT_AREA) < min_area) continue;
+    for (int y = 0; y < mask.height(); ++y) {
+      for (int x = 0; x < mask.width(); ++x) out(x, y) |= labels.at<int>(y, x) == order[k];
+    }
+  }
+  return out;
+}
+
+TEST(SkinDetector, KeepLargestBlobsIsOpenCvsLabellingWithRowMajorTies) {
+  Rng rng(static_cast<std::uint64_t>(::testing::UnitTest::GetInstance()->random_seed()) + 5);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int w = 1 + static_cast<int>(rng.UniformInt(60)), h = 1 + static_cast<int>(rng.UniformInt(60));
+    Image<std::uint8_t> m(w, h, 0);
+    const int kind = trial % 4;
+    if (kind == 3) {  // blobs: discs of random sizes
+      for (int b = static_cast<int>(rng.UniformInt(6)); b > 0; --b) {
+        const double cx = rng.Uniform(0, w), cy = rng.Uniform(0, h), r = rng.Uniform(0.5, 12);
+        for (int y = 0; y < h; ++y) {
+          for (int x = 0; x < w; ++x) {
+            if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) m(x, y) = 200;
+          }
+        }
+      }
+    } else {
+      const double density = kind == 0 ? 0.02 : kind == 1 ? 0.3 : 0.6;
+      for (std::uint8_t& v : m.pixels()) v = rng.Uniform() < density ? static_cast<std::uint8_t>(1 + rng.UniformInt(255)) : 0;
+    }
+    const int count = 1 + static_cast<int>(rng.UniformInt(4));
+    const double min_fraction = trial % 2 ? 0.0 : 0.3;
+    const Image<std::uint8_t> ours = KeepLargestBlobs(m, count, min_fraction);
+    const Image<std::uint8_t> reference = OpenCvLargestBlobs(m, count, min_fraction);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        ASSERT_EQ(ours(x, y), reference(x, y)) << "pixel " << x << "," << y << " of " << w << "x" << h << ", count "
+                                               << count << ", trial " << trial;
+      }
+    }
+  }
+}
+
+// DilateDisc is our separable dilation; cv::dilate with OpenCV's elliptic element, which it
+// replaced, is the reference: every pixel the same, on fresh random masks of every density,
+// sizes down to a single pixel (smaller than the disc) and radii 0-9, blobs at the borders.
+TEST(SkinDetector, DilateDiscIsOpenCvsDilationByItsEllipse) {
+  Rng rng(static_cast<std::uint64_t>(::testing::UnitTest::GetInstance()->random_seed()) + 3);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int w = 1 + static_cast<int>(rng.UniformInt(70)), h = 1 + static_cast<int>(rng.UniformInt(70));
+    const int r = static_cast<int>(rng.UniformInt(10));
+    const double density = trial % 3 == 0 ? 0.002 : trial % 3 == 1 ? 0.05 : 0.5;
+    Image<std::uint8_t> m(w, h, 0);
+    for (std::uint8_t& v : m.pixels()) v = rng.Uniform() < density ? static_cast<std::uint8_t>(1 + rng.UniformInt(255)) : 0;
+    cv::Mat binary = cv::Mat(h, w, CV_8UC1, m.row(0)) != 0, dilated;
+    cv::dilate(binary, dilated, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+    const Image<std::uint8_t> ours = DilateDisc(m, r);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        ASSERT_EQ(ours(x, y), dilated.at<std::uint8_t>(y, x) ? 1 : 0)
+            << "pixel " << x << "," << y << " of " << w << "x" << h << ", radius " << r << ", trial " << trial;
+      }
+    }
+  }
 }
 
 TEST(SkinDetector, DetectsASkinPatchOnAWall) {

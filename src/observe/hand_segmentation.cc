@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "mbtrack/observe/skin_detector.h"
+#include "mask_scan.h"
 
 namespace mbtrack {
 namespace {
@@ -18,6 +21,31 @@ double Median(std::vector<float> v) {
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
 }
+
+// Calls f(x) for each x in [x0, x1) where row[x] != 0, in increasing x.
+template <typename F>
+inline void ForEachNonzero(const std::uint8_t* row, int x0, int x1, F&& f) {
+  for (int x = observe_internal::NextNonzero(row, x0, x1); x < x1; x = observe_internal::NextNonzero(row, x + 1, x1)) {
+    f(x);
+  }
+}
+
+// Camera::Unproject with the per-column factor (u - cx) / fx tabulated: the same operations in
+// the same order, so the same points, without two divisions per pixel.
+class Unprojector {
+ public:
+  Unprojector(const Camera& camera, int x0, int x1) : x0_(x0), camera_(camera), column_(std::max(x1 - x0, 0)) {
+    for (int x = x0; x < x1; ++x) column_[x - x0] = (x - camera.intrinsics.cx) / camera.intrinsics.fx;
+  }
+  void SetRow(int y) { row_ = (y - camera_.intrinsics.cy) / camera_.intrinsics.fy; }
+  Eigen::Vector3d operator()(int x, double z) const { return {column_[x - x0_] * z, row_ * z, z}; }
+
+ private:
+  int x0_;
+  const Camera& camera_;
+  std::vector<double> column_;
+  double row_ = 0;
+};
 
 // The mask dilated by `radius_px`, its own pixels marked seen and the added ones rim.
 Image<std::uint8_t> DilateMarkingRim(const Image<std::uint8_t>& mask, int radius_px) {
@@ -45,6 +73,14 @@ std::string HandSegmentationOptions::Validate() const {
 HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin, const Camera& camera,
                              std::span<const Eigen::Vector3d> previous_palms_mm, const HandSegmentationOptions& options,
                              std::span<const WristPlane> previous_wrists) {
+  HandSegmentation seg;
+  SegmentHand(depth_mm, skin, camera, previous_palms_mm, options, previous_wrists, &seg);
+  return seg;
+}
+
+void SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin, const Camera& camera,
+                 std::span<const Eigen::Vector3d> previous_palms_mm, const HandSegmentationOptions& options,
+                 std::span<const WristPlane> previous_wrists, HandSegmentation* out) {
   if (!previous_wrists.empty() && previous_wrists.size() != previous_palms_mm.size()) {
     throw std::invalid_argument("SegmentHand: one wrist plane per previous palm");
   }
@@ -57,13 +93,25 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   if (skin && (skin->width() != w || skin->height() != h)) {
     throw std::invalid_argument("skin mask and depth image differ in size");
   }
-  HandSegmentation seg;
-  seg.mask = Image<std::uint8_t>(w, h, 0);
-  seg.depth_mm = Image<float>(w, h, 0.0f);
+  // A fresh segmentation in the images of *out when they have the frame's size.
+  HandSegmentation& seg = *out;
+  {
+    HandSegmentation fresh;
+    fresh.mask = std::move(seg.mask);
+    fresh.depth_mm = std::move(seg.depth_mm);
+    seg = std::move(fresh);
+  }
+  if (seg.mask.width() == w && seg.mask.height() == h && seg.depth_mm.width() == w && seg.depth_mm.height() == h) {
+    std::fill(seg.mask.pixels().begin(), seg.mask.pixels().end(), 0);
+    std::fill(seg.depth_mm.pixels().begin(), seg.depth_mm.pixels().end(), 0.0f);
+  } else {
+    seg.mask = Image<std::uint8_t>(w, h, 0);
+    seg.depth_mm = Image<float>(w, h, 0.0f);
+  }
   // Finite and positive; written with comparisons only, so the frame-wide count vectorises.
   auto valid = [](float z) { return (z > 0.0f) & (z < std::numeric_limits<float>::infinity()); };
   for (float z : depth_mm.pixels()) seg.valid_depth_pixels += valid(z);
-  if (seg.valid_depth_pixels == 0) return seg;
+  if (seg.valid_depth_pixels == 0) return;
   // Where seg.mask may be non-zero, for the gate below: the whole frame, or the kept pixels' box.
   int gate_x0 = 0, gate_y0 = 0, gate_x1 = w, gate_y1 = h;
 
@@ -106,23 +154,32 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
       by1 = std::max(by1, y);
     };
     const double r2 = options.radius_mm * options.radius_mm;
-    for (int y = y0; y < y1; ++y) {
-      for (int x = x0; x < x1; ++x) {
-        const float z = depth_mm(x, y);
-        if ((skin && !(*skin)(x, y)) || !valid(z)) {
-          // A skin pixel without depth stays a candidate: missing depth is unknown.
-          if (skin && (*skin)(x, y)) keep(x, y);
-          continue;
+    Unprojector unproject(camera, x0, x1);
+    const auto candidate = [&](int x, int y) {
+      const float z = depth_mm(x, y);
+      if (!valid(z)) {
+        // A skin pixel without depth stays a candidate: missing depth is unknown.
+        if (skin) keep(x, y);
+        return;
+      }
+      const Eigen::Vector3d point = unproject(x, z);
+      for (size_t k = 0; k < previous_palms_mm.size(); ++k) {
+        if ((point - previous_palms_mm[k]).squaredNorm() > r2) continue;
+        if (!previous_wrists.empty()) {
+          const WristPlane& wp = previous_wrists[k];
+          if ((point - wp.wrist_mm).dot(wp.into_hand) < -options.forearm_margin_mm) continue;  // forearm
         }
-        const Eigen::Vector3d point = camera.Unproject(x, y, z);
-        for (size_t k = 0; k < previous_palms_mm.size(); ++k) {
-          if ((point - previous_palms_mm[k]).squaredNorm() > r2) continue;
-          if (!previous_wrists.empty()) {
-            const WristPlane& wp = previous_wrists[k];
-            if ((point - wp.wrist_mm).dot(wp.into_hand) < -options.forearm_margin_mm) continue;  // forearm
-          }
-          keep(x, y);
-          break;
+        keep(x, y);
+        break;
+      }
+    };
+    for (int y = y0; y < y1; ++y) {
+      unproject.SetRow(y);
+      if (skin) {  // only skin pixels are candidates
+        ForEachNonzero(skin->row(y), x0, x1, [&](int x) { candidate(x, y); });
+      } else {
+        for (int x = x0; x < x1; ++x) {
+          if (valid(depth_mm(x, y))) candidate(x, y);
         }
       }
     }
@@ -154,7 +211,7 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
         if (valid(depth_mm.pixels()[i])) d.push_back(depth_mm.pixels()[i]);
       }
     }
-    if (d.empty()) return seg;  // nothing hand-like in view
+    if (d.empty()) return;  // nothing hand-like in view
     references.push_back(Median(d));
     // The skin mask's conservative extent (the paper's dilation); a depth region has exact edges.
     seg.mask = DilateMarkingRim(seg.mask, dilation);
@@ -174,13 +231,14 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
   seg.box[0] = w;
   seg.box[1] = h;
   seg.box[2] = seg.box[3] = -1;
+  Unprojector unproject(camera, gate_x0, gate_x1);
   for (int y = gate_y0; y < gate_y1; ++y) {
-    for (int x = gate_x0; x < gate_x1; ++x) {
-      if (!seg.mask(x, y)) continue;
+    unproject.SetRow(y);
+    ForEachNonzero(seg.mask.row(y), gate_x0, gate_x1, [&](int x) {
       const float z = depth_mm(x, y);
       if (valid(z) && !near_a_reference(z)) {
         seg.mask(x, y) = 0;  // skin-coloured, but far from the hand: not the hand
-        continue;
+        return;
       }
       ++seg.pixels;
       seg.box[0] = std::min<double>(seg.box[0], x);
@@ -190,14 +248,13 @@ HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint
       if (valid(z)) {
         seg.depth_mm(x, y) = z;
         hand_depths.push_back(z);
-        sum += camera.Unproject(x, y, z);
+        sum += unproject(x, z);
         ++with_depth;
       }
-    }
+    });
   }
   if (with_depth > 0) seg.centroid_mm = sum / with_depth;
   seg.median_depth_mm = Median(hand_depths);
-  return seg;
 }
 
 std::vector<MaskRegion> LargestRegions(const HandSegmentation& seg, const Camera& camera, int count) {

@@ -246,7 +246,7 @@ HandFit HandTracker::Search(std::span<const double> pose) {
 std::optional<HandFit> HandTracker::Start(std::span<const double> tracked) {
   if (!tracked.empty()) {  // without a pose, the frame's segmentation had no prior
     const Image<std::uint8_t>* skin = frame_image_->skin.empty() ? nullptr : &frame_image_->skin;
-    seg_ = SegmentHand(frame_image_->depth_mm, skin, camera_, {}, options_.segmentation);
+    SegmentHand(frame_image_->depth_mm, skin, camera_, {}, options_.segmentation, {}, &seg_);
   }
   if (!seg_.found(options_.segmentation)) return std::nullopt;
   SetObservation(seg_, seg_.box);
@@ -275,7 +275,7 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const Image<std::uint8_t>* skin = frame.skin.empty() ? nullptr : &frame.skin;
-  seg_ = SegmentHand(frame.depth_mm, skin, camera_, previous, options_.segmentation, wrists);
+  SegmentHand(frame.depth_mm, skin, camera_, previous, options_.segmentation, wrists, &seg_);
   const auto t1 = Clock::now();
   result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   result.side = model().side();

@@ -431,8 +431,8 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
     wrists.push_back(WristPlaneOf(models_[h], *poses_[h]));
   }
   const auto t0 = Clock::now();
-  seg_ = SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin, camera_, previous,
-                     options_.search.segmentation, wrists);
+  SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin, camera_, previous,
+              options_.search.segmentation, wrists, &seg_);
   const auto t1 = Clock::now();
   const double segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   ++frame_;

@@ -71,6 +71,11 @@ struct WristPlane {
 HandSegmentation SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin, const Camera& camera,
                              std::span<const Eigen::Vector3d> previous_palms_mm, const HandSegmentationOptions& options,
                              std::span<const WristPlane> previous_wrists = {});
+/// The same into *out, reusing its images when they have the frame's size (a tracker's
+/// segmentation of every frame: fresh full-frame images would be fresh pages to fault in).
+void SegmentHand(const Image<float>& depth_mm, const Image<std::uint8_t>* skin, const Camera& camera,
+                 std::span<const Eigen::Vector3d> previous_palms_mm, const HandSegmentationOptions& options,
+                 std::span<const WristPlane> previous_wrists, HandSegmentation* out);
 
 /// A connected region of a segmentation's mask.
 struct MaskRegion {

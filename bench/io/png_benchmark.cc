@@ -51,6 +51,42 @@ void PngDecodeFast(benchmark::State& state) {
 }
 BENCHMARK(PngDecodeFast)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 
+// Into the tracker's own images, as SequenceReader reads a frame: colour to RGB, depth to float
+// mm (the fast path's direct decoders), against the OpenCV-layout image and the conversion
+// after it that they replaced.
+void PngDecodeToFrameImage(benchmark::State& state) {
+  const bool depth = state.range(0) == 1, direct = state.range(1) == 1;
+  const std::vector<std::uint8_t> png = Encoded(depth, false);
+  for (auto _ : state) {
+    Image<Rgb8> rgb;
+    Image<float> mm;
+    cv::Mat m;
+    if (direct) {
+      if (!(depth ? DecodeScaledPngFast(png, 1.0f, &mm) : DecodeRgbPngFast(png, &rgb))) {
+        state.SkipWithError("the fast path refused the file");
+      }
+    } else if (DecodePngFast(png, &m)) {
+      if (depth) {
+        mm = Image<float>(m.cols, m.rows);
+        for (int y = 0; y < m.rows; ++y) {
+          for (int x = 0; x < m.cols; ++x) mm(x, y) = static_cast<float>(m.at<std::uint16_t>(y, x)) * 1.0f;
+        }
+      } else {
+        rgb = Image<Rgb8>(m.cols, m.rows);
+        for (int y = 0; y < m.rows; ++y) {
+          const cv::Vec3b* src = m.ptr<cv::Vec3b>(y);
+          for (int x = 0; x < m.cols; ++x) rgb(x, y) = {src[x][2], src[x][1], src[x][0]};
+        }
+      }
+    }
+    benchmark::DoNotOptimize(rgb.pixels().data());
+    benchmark::DoNotOptimize(mm.pixels().data());
+  }
+  state.SetLabel(std::string(depth ? "depth 16-bit to float" : "colour 8-bit to RGB") +
+                 (direct ? ", direct" : ", through OpenCV's layout"));
+}
+BENCHMARK(PngDecodeToFrameImage)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+
 void PngDecodeOpenCv(benchmark::State& state) {
   const std::vector<std::uint8_t> png = Encoded(state.range(0) == 1, state.range(1) == 1);
   for (auto _ : state) benchmark::DoNotOptimize(cv::imdecode(png, cv::IMREAD_UNCHANGED).data);

@@ -130,31 +130,76 @@ void ConvertRow(const std::uint8_t* src, std::uint8_t* dst, int width, int chann
   ConvertRow<T, 4>(src, out, width);
 }
 
-// Undoes every row's filter in `raw` (the inflated image: a filter byte, then row_bytes) and
-// converts the rows into `image`. Cloned for AVX2 and AVX-512: the byte shuffles of the
-// conversion and the Up filter, most rows of camera frames, need more than SSE2.
-MBTRACK_SIMD_CLONES
-bool UnfilterAndConvert(std::uint8_t* raw, size_t row_bytes, int channels, int bytes_per_sample, cv::Mat* image) {
+// A PNG parsed and inflated by InflatePng: its rows in `raw`, each a filter byte and then
+// row_bytes of samples in the file's order (16-bit ones big-endian).
+struct InflatedPng {
+  std::uint8_t* raw = nullptr;
+  size_t row_bytes = 0;
+  int width = 0, height = 0, channels = 0, bytes_per_sample = 0;
+};
+
+// Undoes every row's filter in place and hands each row to convert(y, samples). Inlined into
+// the cloned functions below, so each compiles it for its own ISA: the byte shuffles of the
+// conversions and the Up filter, most rows of camera frames, need more than SSE2.
+template <typename Convert>
+inline bool UnfilterRows(const InflatedPng& png, Convert&& convert) {
   thread_local std::vector<std::uint8_t> zeros;
-  if (zeros.size() < row_bytes) zeros.assign(row_bytes, 0);
-  const size_t bpp = size_t(channels) * size_t(bytes_per_sample);
+  if (zeros.size() < png.row_bytes) zeros.assign(png.row_bytes, 0);
+  const size_t bpp = size_t(png.channels) * size_t(png.bytes_per_sample);
   const std::uint8_t* prior = zeros.data();
-  for (int y = 0; y < image->rows; ++y) {
-    std::uint8_t* row = raw + size_t(y) * (row_bytes + 1);
-    if (!Unfilter(row[0], row + 1, prior, row_bytes, bpp)) return false;
-    if (bytes_per_sample == 1) {
-      ConvertRow<std::uint8_t>(row + 1, image->ptr<std::uint8_t>(y), image->cols, channels);
-    } else {
-      ConvertRow<std::uint16_t>(row + 1, image->ptr<std::uint8_t>(y), image->cols, channels);
-    }
+  for (int y = 0; y < png.height; ++y) {
+    std::uint8_t* row = png.raw + size_t(y) * (png.row_bytes + 1);
+    if (!Unfilter(row[0], row + 1, prior, png.row_bytes, bpp)) return false;
+    convert(y, row + 1);
     prior = row + 1;
   }
   return true;
 }
 
-}  // namespace
+// Into OpenCV's layout (DecodePngFast).
+MBTRACK_SIMD_CLONES
+bool UnfilterToMat(const InflatedPng& png, cv::Mat* image) {
+  return UnfilterRows(png, [&](int y, const std::uint8_t* samples) {
+    if (png.bytes_per_sample == 1) {
+      ConvertRow<std::uint8_t>(samples, image->ptr<std::uint8_t>(y), png.width, png.channels);
+    } else {
+      ConvertRow<std::uint16_t>(samples, image->ptr<std::uint8_t>(y), png.width, png.channels);
+    }
+  });
+}
 
-bool DecodePngFast(std::span<const std::uint8_t> png, cv::Mat* out) {
+// 8-bit RGB or RGBA into RGB (DecodeRgbPngFast): the file's order is ours, alpha is dropped.
+MBTRACK_SIMD_CLONES
+bool UnfilterToRgb(const InflatedPng& png, Image<Rgb8>* image) {
+  static_assert(sizeof(Rgb8) == 3);
+  return UnfilterRows(png, [&](int y, const std::uint8_t* __restrict samples) {
+    std::uint8_t* __restrict out = image->row(y)->data();
+    if (png.channels == 3) {
+      std::memcpy(out, samples, png.row_bytes);
+      return;
+    }
+    for (int x = 0; x < png.width; ++x) {
+      out[3 * x] = samples[4 * x];
+      out[3 * x + 1] = samples[4 * x + 1];
+      out[3 * x + 2] = samples[4 * x + 2];
+    }
+  });
+}
+
+// 16-bit grey into float samples times `scale` (DecodeScaledPngFast).
+MBTRACK_SIMD_CLONES
+bool UnfilterToScaled(const InflatedPng& png, float scale, Image<float>* image) {
+  return UnfilterRows(png, [&](int y, const std::uint8_t* __restrict samples) {
+    float* __restrict out = image->row(y);
+    for (int x = 0; x < png.width; ++x) {
+      out[x] = static_cast<float>(std::uint16_t((samples[2 * x] << 8) | samples[2 * x + 1])) * scale;
+    }
+  });
+}
+
+// Parses the chunks and inflates the image data into a buffer kept per thread; false for
+// everything the fast path leaves to OpenCV (DecodePngFast's comment in the header).
+bool InflatePng(std::span<const std::uint8_t> png, InflatedPng* out) {
   const std::uint8_t* const data = png.data();
   const size_t size = png.size();
   if (size < 8 + 25 || std::memcmp(data, kSignature, 8) != 0) return false;
@@ -228,9 +273,35 @@ bool DecodePngFast(std::span<const std::uint8_t> png, cv::Mat* out) {
     return false;
   }
 
-  const int cv_depth = bytes_per_sample == 1 ? CV_8U : CV_16U;
-  cv::Mat image(int(height), int(width), CV_MAKETYPE(cv_depth, channels));
-  if (!UnfilterAndConvert(raw.data(), row_bytes, channels, bytes_per_sample, &image)) return false;
+  *out = {raw.data(), row_bytes, int(width), int(height), channels, bytes_per_sample};
+  return true;
+}
+
+}  // namespace
+
+bool DecodePngFast(std::span<const std::uint8_t> png, cv::Mat* out) {
+  InflatedPng p;
+  if (!InflatePng(png, &p)) return false;
+  cv::Mat image(p.height, p.width, CV_MAKETYPE(p.bytes_per_sample == 1 ? CV_8U : CV_16U, p.channels));
+  if (!UnfilterToMat(p, &image)) return false;
+  *out = std::move(image);
+  return true;
+}
+
+bool DecodeRgbPngFast(std::span<const std::uint8_t> png, Image<Rgb8>* out) {
+  InflatedPng p;
+  if (!InflatePng(png, &p) || p.bytes_per_sample != 1 || p.channels < 3) return false;
+  Image<Rgb8> image(p.width, p.height);
+  if (!UnfilterToRgb(p, &image)) return false;
+  *out = std::move(image);
+  return true;
+}
+
+bool DecodeScaledPngFast(std::span<const std::uint8_t> png, float scale, Image<float>* out) {
+  InflatedPng p;
+  if (!InflatePng(png, &p) || p.bytes_per_sample != 2 || p.channels != 1) return false;
+  Image<float> image(p.width, p.height);
+  if (!UnfilterToScaled(p, scale, &image)) return false;
   *out = std::move(image);
   return true;
 }
@@ -275,9 +346,8 @@ cv::Mat DecodePng(std::span<const std::uint8_t> png) {
   return DecodeRefused(png, &overrun);
 }
 
-cv::Mat ReadPng(const std::string& path) {
+std::span<const std::uint8_t> ReadPngBytes(const std::string& path) {
   CheckPngHeader(path);  // only PNGs reach OpenCV (io/image_io.h)
-  // The file's bytes, in a buffer kept per thread (as the inflated rows are).
   thread_local std::vector<std::uint8_t> bytes;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), std::fclose);
   if (!f) throw std::runtime_error(path + ": cannot open file");
@@ -285,6 +355,10 @@ cv::Mat ReadPng(const std::string& path) {
   std::uint8_t block[1 << 16];
   for (size_t n; (n = std::fread(block, 1, sizeof block, f.get())) > 0;) bytes.insert(bytes.end(), block, block + n);
   if (std::ferror(f.get())) throw std::runtime_error(path + ": cannot read file");
+  return bytes;
+}
+
+cv::Mat DecodePngFile(std::span<const std::uint8_t> bytes, const std::string& path) {
   cv::Mat m;
   if (DecodePngFast(bytes, &m)) return m;
   std::string overrun;
@@ -297,5 +371,7 @@ cv::Mat ReadPng(const std::string& path) {
   if (m.empty()) throw std::runtime_error(path + ": not a readable image (corrupt or unknown format)");
   return m;
 }
+
+cv::Mat ReadPng(const std::string& path) { return DecodePngFile(ReadPngBytes(path), path); }
 
 }  // namespace mbtrack

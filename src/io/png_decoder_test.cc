@@ -159,6 +159,65 @@ TEST(PngDecoder, MatchesOpenCvForEveryKindFilterAndChunkLayout) {
   EXPECT_EQ(decoded, 150);
 }
 
+// The direct decoders give what the OpenCV-layout image converts to (RGB from B, G, R and
+// alpha dropped; depth as samples times the scale), on random files of every kind, and refuse
+// the kinds they do not convert (the caller's general path then decides, with its errors).
+TEST(PngDecoder, DirectDecodersGiveTheConvertedImage) {
+  std::mt19937 rng(20261225);
+  int rgb = 0, scaled = 0;
+  for (const auto& [bit_depth, colour_type] : {std::pair{8, 0}, {16, 0}, {8, 2}, {16, 2}, {8, 6}, {16, 6}}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const int width = 1 + int(rng() % 70), height = 1 + int(rng() % 40);
+      const int channels = colour_type == 0 ? 1 : colour_type == 2 ? 3 : 4;
+      Encoding e;
+      e.bit_depth = bit_depth;
+      e.colour_type = colour_type;
+      e.idat_chunks = 1 + int(rng() % 3);
+      const Bytes png =
+          EncodePng(width, height, RandomSamples(size_t(width) * channels * bit_depth / 8, height, &rng), e, &rng);
+      const cv::Mat reference = OpenCvDecode(png);
+      ASSERT_FALSE(reference.empty());
+      Image<Rgb8> colour;
+      const bool is_rgb = DecodeRgbPngFast(png, &colour);
+      ASSERT_EQ(is_rgb, bit_depth == 8 && channels >= 3) << bit_depth << "-bit, colour type " << colour_type;
+      if (is_rgb) {
+        ASSERT_EQ(colour.width(), width);
+        ASSERT_EQ(colour.height(), height);
+        for (int y = 0; y < height; ++y) {
+          for (int x = 0; x < width; ++x) {
+            const std::uint8_t* bgr = reference.ptr<std::uint8_t>(y) + x * channels;
+            ASSERT_EQ(colour(x, y), (Rgb8{bgr[2], bgr[1], bgr[0]})) << x << "," << y << ", trial " << trial;
+          }
+        }
+        ++rgb;
+      }
+      const float scale = 0.25f + float(rng() % 8);
+      Image<float> depth;
+      const bool is_scaled = DecodeScaledPngFast(png, scale, &depth);
+      ASSERT_EQ(is_scaled, bit_depth == 16 && channels == 1);
+      if (is_scaled) {
+        for (int y = 0; y < height; ++y) {
+          for (int x = 0; x < width; ++x) {
+            ASSERT_EQ(depth(x, y), static_cast<float>(reference.at<std::uint16_t>(y, x)) * scale) << x << "," << y;
+          }
+        }
+        ++scaled;
+      }
+    }
+  }
+  EXPECT_EQ(rgb, 40);
+  EXPECT_EQ(scaled, 20);
+  // A damaged file is refused, as by DecodePngFast.
+  Encoding e;
+  Bytes png = EncodePng(4, 3, Bytes(4 * 3 * 3, 7), e, &rng);
+  png[png.size() / 2] ^= 0x55;
+  Image<Rgb8> colour(2, 2, Rgb8{1, 2, 3});
+  cv::Mat fast;
+  ASSERT_FALSE(DecodePngFast(png, &fast));  // a byte of the compressed data: a bad checksum
+  EXPECT_FALSE(DecodeRgbPngFast(png, &colour));
+  EXPECT_EQ(colour.width(), 2);  // left alone
+}
+
 TEST(PngDecoder, MatchesOpenCvOnOpenCvsOwnFiles) {
   std::mt19937 rng(7);
   for (const int type : {CV_8UC1, CV_16UC1, CV_8UC3, CV_16UC3, CV_8UC4}) {

@@ -113,6 +113,33 @@ Image<Rgb8> ToRgb(const cv::Mat& m, const std::string& path) {
   return out;
 }
 
+// A depth image in OpenCV's layout into mm: NYU's 8-bit RGB (G * 256 + B) or 16-bit samples
+// times `scale`.
+void ConvertDepth(const cv::Mat& d, SequenceFormat format, float scale, const std::string& depth_path,
+                  Image<float>* depth_mm) {
+  if (format == SequenceFormat::kNyu) {
+    if (d.depth() != CV_8U || d.channels() != 3) {
+      throw std::runtime_error(depth_path + ": NYU depth must be an 8-bit RGB PNG (mm = G * 256 + B)");
+    }
+    for (int y = 0; y < d.rows; ++y) {
+      const cv::Vec3b* src = d.ptr<cv::Vec3b>(y);  // OpenCV order: B, G, R
+      float* dst = depth_mm->row(y);
+      for (int x = 0; x < d.cols; ++x) dst[x] = static_cast<float>(src[x][1] * 256 + src[x][0]);
+    }
+  } else {
+    if (d.channels() != 1 || d.depth() != CV_16U) {
+      throw std::runtime_error(depth_path + ": depth must be a 16-bit single-channel PNG (got " +
+                               std::to_string(d.channels()) + " channel(s), " + (d.depth() == CV_8U ? "8" : "not 16") +
+                               "-bit)");
+    }
+    for (int y = 0; y < d.rows; ++y) {
+      const std::uint16_t* src = d.ptr<std::uint16_t>(y);
+      float* dst = depth_mm->row(y);
+      for (int x = 0; x < d.cols; ++x) dst[x] = static_cast<float>(src[x]) * scale;
+    }
+  }
+}
+
 }  // namespace
 
 SequenceFormat ParseSequenceFormat(const std::string& name) {
@@ -198,40 +225,29 @@ SequenceFrame SequenceReader::Read(int i) const {
   const Intrinsics& k = camera_.intrinsics;
   const std::string depth_path = DepthPath(i);
   CheckPngSize(depth_path, k);
-  const cv::Mat d = ReadPng(depth_path);
-  CheckSize(d, k, depth_path);
-  f.depth_mm = Image<float>(k.width, k.height);
-  if (format_ == SequenceFormat::kNyu) {
-    if (d.depth() != CV_8U || d.channels() != 3) {
-      throw std::runtime_error(depth_path + ": NYU depth must be an 8-bit RGB PNG (mm = G * 256 + B)");
-    }
-    for (int y = 0; y < d.rows; ++y) {
-      const cv::Vec3b* src = d.ptr<cv::Vec3b>(y);  // OpenCV order: B, G, R
-      float* dst = f.depth_mm.row(y);
-      for (int x = 0; x < d.cols; ++x) dst[x] = static_cast<float>(src[x][1] * 256 + src[x][0]);
-    }
-  } else {
-    if (d.channels() != 1 || d.depth() != CV_16U) {
-      throw std::runtime_error(depth_path + ": depth must be a 16-bit single-channel PNG (got " +
-                               std::to_string(d.channels()) + " channel(s), " + (d.depth() == CV_8U ? "8" : "not 16") +
-                               "-bit)");
-    }
-    const auto scale = static_cast<float>(depth_scale_mm_);
-    for (int y = 0; y < d.rows; ++y) {
-      const std::uint16_t* src = d.ptr<std::uint16_t>(y);
-      float* dst = f.depth_mm.row(y);
-      for (int x = 0; x < d.cols; ++x) dst[x] = static_cast<float>(src[x]) * scale;
-    }
+  const std::span<const std::uint8_t> depth_bytes = ReadPngBytes(depth_path);
+  // The usual frames straight into the frame's images; the rest through OpenCV's layout, with
+  // its checks and errors. (CheckPngSize checked the sizes.)
+  const auto scale = static_cast<float>(depth_scale_mm_);
+  if (format_ != SequenceFormat::kMbtrack || !DecodeScaledPngFast(depth_bytes, scale, &f.depth_mm)) {
+    const cv::Mat d = DecodePngFile(depth_bytes, depth_path);
+    CheckSize(d, k, depth_path);
+    f.depth_mm = Image<float>(k.width, k.height);
+    ConvertDepth(d, format_, scale, depth_path, &f.depth_mm);
   }
   if (has_color_) {
     const std::string color_path = ColorPath(i);
     CheckPngSize(color_path, k);
-    const cv::Mat c = ReadPng(color_path);
-    CheckSize(c, k, color_path);
-    f.rgb = ToRgb(c, color_path);
+    const std::span<const std::uint8_t> color_bytes = ReadPngBytes(color_path);
+    if (!DecodeRgbPngFast(color_bytes, &f.rgb)) {
+      const cv::Mat c = DecodePngFile(color_bytes, color_path);
+      CheckSize(c, k, color_path);
+      f.rgb = ToRgb(c, color_path);
+    }
   }
   return f;
 }
+
 
 void WriteSequenceCamera(const std::string& dir, const Intrinsics& k, double depth_scale_mm) {
   if (auto msg = k.Validate(); !msg.empty()) throw std::invalid_argument(msg);
@@ -277,7 +293,12 @@ void WriteSequenceFrame(const std::string& dir, const SequenceFrame& frame, doub
   }
 }
 
-Image<Rgb8> ReadRgbPng(const std::string& path) { return ToRgb(ReadPng(path), path); }
+Image<Rgb8> ReadRgbPng(const std::string& path) {
+  const std::span<const std::uint8_t> bytes = ReadPngBytes(path);
+  Image<Rgb8> rgb;
+  if (DecodeRgbPngFast(bytes, &rgb)) return rgb;
+  return ToRgb(DecodePngFile(bytes, path), path);
+}
 
 void WriteRgbPng(const std::string& path, const Image<Rgb8>& rgb) {
   thread_local cv::Mat m;  // reused, as in WriteSequenceFrame

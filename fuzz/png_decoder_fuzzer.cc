@@ -1,6 +1,7 @@
 // Differential fuzzing of the PNG decoder's fast path (io/png_decoder.h) against OpenCV: on any
 // file the fast path either refuses (OpenCV then decides) or gives exactly OpenCV's image. A
 // difference, or a crash or sanitizer report in either, aborts and libFuzzer keeps the input.
+// The direct decoders (RGB, scaled depth) must take exactly the kinds they convert and agree.
 //
 // Random bytes almost never carry valid checksums, so the input is read in one of two ways
 // (its first byte says which): a PNG file whose chunk checksums are recomputed before decoding,
@@ -109,6 +110,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   if (!same) {
     std::fprintf(stderr, "the fast path decoded a %dx%d image (type %d) that OpenCV decodes as %dx%d (type %d)\n",
                  fast.cols, fast.rows, fast.type(), reference.cols, reference.rows, reference.type());
+    std::abort();
+  }
+  // The direct decoders take the files they convert, and give the converted image.
+  mbtrack::Image<mbtrack::Rgb8> rgb;
+  const bool colour = fast.depth() == CV_8U && fast.channels() >= 3;
+  bool agrees = mbtrack::DecodeRgbPngFast(png, &rgb) == colour;
+  for (int y = 0; agrees && colour && y < fast.rows; ++y) {
+    const std::uint8_t* bgr = fast.ptr<std::uint8_t>(y);
+    for (int x = 0; agrees && x < fast.cols; ++x, bgr += fast.channels()) {
+      agrees = rgb(x, y) == mbtrack::Rgb8{bgr[2], bgr[1], bgr[0]};
+    }
+  }
+  mbtrack::Image<float> depth;
+  const bool grey16 = fast.type() == CV_16UC1;
+  agrees = agrees && mbtrack::DecodeScaledPngFast(png, 0.5f, &depth) == grey16;
+  for (int y = 0; agrees && grey16 && y < fast.rows; ++y) {
+    for (int x = 0; agrees && x < fast.cols; ++x) {
+      agrees = depth(x, y) == static_cast<float>(fast.at<std::uint16_t>(y, x)) * 0.5f;
+    }
+  }
+  if (!agrees) {
+    std::fprintf(stderr, "a direct decoder disagrees with the fast path on a %dx%d image (type %d)\n", fast.cols,
+                 fast.rows, fast.type());
     std::abort();
   }
   return 0;

@@ -248,7 +248,6 @@ SequenceFrame SequenceReader::Read(int i) const {
   return f;
 }
 
-
 void WriteSequenceCamera(const std::string& dir, const Intrinsics& k, double depth_scale_mm) {
   if (auto msg = k.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (!(depth_scale_mm > 0 && std::isfinite(depth_scale_mm))) {

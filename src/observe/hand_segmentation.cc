@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "mbtrack/observe/skin_detector.h"
 #include "mask_scan.h"
+#include "mbtrack/observe/skin_detector.h"
 
 namespace mbtrack {
 namespace {

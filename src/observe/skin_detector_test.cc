@@ -104,7 +104,9 @@ TEST(SkinDetector, KeepLargestBlobsIsOpenCvsLabellingWithRowMajorTies) {
       }
     } else {
       const double density = kind == 0 ? 0.02 : kind == 1 ? 0.3 : 0.6;
-      for (std::uint8_t& v : m.pixels()) v = rng.Uniform() < density ? static_cast<std::uint8_t>(1 + rng.UniformInt(255)) : 0;
+      for (std::uint8_t& v : m.pixels()) {
+        v = rng.Uniform() < density ? static_cast<std::uint8_t>(1 + rng.UniformInt(255)) : 0;
+      }
     }
     const int count = 1 + static_cast<int>(rng.UniformInt(4));
     const double min_fraction = trial % 2 ? 0.0 : 0.3;
@@ -112,8 +114,8 @@ TEST(SkinDetector, KeepLargestBlobsIsOpenCvsLabellingWithRowMajorTies) {
     const Image<std::uint8_t> reference = OpenCvLargestBlobs(m, count, min_fraction);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
-        ASSERT_EQ(ours(x, y), reference(x, y)) << "pixel " << x << "," << y << " of " << w << "x" << h << ", count "
-                                               << count << ", trial " << trial;
+        ASSERT_EQ(ours(x, y), reference(x, y))
+            << "pixel " << x << "," << y << " of " << w << "x" << h << ", count " << count << ", trial " << trial;
       }
     }
   }
@@ -129,7 +131,9 @@ TEST(SkinDetector, DilateDiscIsOpenCvsDilationByItsEllipse) {
     const int r = static_cast<int>(rng.UniformInt(10));
     const double density = trial % 3 == 0 ? 0.002 : trial % 3 == 1 ? 0.05 : 0.5;
     Image<std::uint8_t> m(w, h, 0);
-    for (std::uint8_t& v : m.pixels()) v = rng.Uniform() < density ? static_cast<std::uint8_t>(1 + rng.UniformInt(255)) : 0;
+    for (std::uint8_t& v : m.pixels()) {
+      v = rng.Uniform() < density ? static_cast<std::uint8_t>(1 + rng.UniformInt(255)) : 0;
+    }
     cv::Mat binary = cv::Mat(h, w, CV_8UC1, m.row(0)) != 0, dilated;
     cv::dilate(binary, dilated, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
     const Image<std::uint8_t> ours = DilateDisc(m, r);

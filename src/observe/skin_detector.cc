@@ -20,7 +20,8 @@ struct Run {
 // The 8-connected components of a mask's nonzero pixels, labelled by runs rather than pixels:
 // the masks are mostly empty (a hand's box: a few hundred runs; a frame's skin: a few
 // thousand), so finding the runs, eight zero bytes at a time, is most of the work, and
-// OpenCV's pixel labelling took 5-10 times longer on them (bench/segmentation_benchmark.cc).
+// OpenCV's pixel labelling took 10-14 times longer on them (bench/segmentation_benchmark.cc,
+// bench/skin_benchmark.cc).
 struct RunComponents {
   std::vector<Run> runs;       // row-major
   std::vector<int> component;  // per run; components numbered in row-major order of their first pixel

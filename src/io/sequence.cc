@@ -113,6 +113,16 @@ Image<Rgb8> ToRgb(const cv::Mat& m, const std::string& path) {
   return out;
 }
 
+// A colour PNG's bytes as RGB: the fast path straight into the image, every other kind through
+// OpenCV's layout, with its errors and, given the camera's size, the size check.
+Image<Rgb8> RgbOfPng(std::span<const std::uint8_t> bytes, const std::string& path, const Intrinsics* size) {
+  Image<Rgb8> rgb;
+  if (DecodeRgbPngFast(bytes, &rgb)) return rgb;
+  const cv::Mat m = DecodePngFile(bytes, path);
+  if (size) CheckSize(m, *size, path);
+  return ToRgb(m, path);
+}
+
 // A depth image in OpenCV's layout into mm: NYU's 8-bit RGB (G * 256 + B) or 16-bit samples
 // times `scale`.
 void ConvertDepth(const cv::Mat& d, SequenceFormat format, float scale, const std::string& depth_path,
@@ -238,12 +248,7 @@ SequenceFrame SequenceReader::Read(int i) const {
   if (has_color_) {
     const std::string color_path = ColorPath(i);
     CheckPngSize(color_path, k);
-    const std::span<const std::uint8_t> color_bytes = ReadPngBytes(color_path);
-    if (!DecodeRgbPngFast(color_bytes, &f.rgb)) {
-      const cv::Mat c = DecodePngFile(color_bytes, color_path);
-      CheckSize(c, k, color_path);
-      f.rgb = ToRgb(c, color_path);
-    }
+    f.rgb = RgbOfPng(ReadPngBytes(color_path), color_path, &k);
   }
   return f;
 }
@@ -292,12 +297,7 @@ void WriteSequenceFrame(const std::string& dir, const SequenceFrame& frame, doub
   }
 }
 
-Image<Rgb8> ReadRgbPng(const std::string& path) {
-  const std::span<const std::uint8_t> bytes = ReadPngBytes(path);
-  Image<Rgb8> rgb;
-  if (DecodeRgbPngFast(bytes, &rgb)) return rgb;
-  return ToRgb(DecodePngFile(bytes, path), path);
-}
+Image<Rgb8> ReadRgbPng(const std::string& path) { return RgbOfPng(ReadPngBytes(path), path, nullptr); }
 
 void WriteRgbPng(const std::string& path, const Image<Rgb8>& rgb) {
   thread_local cv::Mat m;  // reused, as in WriteSequenceFrame

@@ -30,12 +30,30 @@ HandSpec Scaled(const HandSpec& spec) {
   return s;
 }
 
-Primitive SphereAt(const Eigen::Vector3d& centre, double r) {
-  Primitive p;
-  p.kind = PrimitiveKind::kEllipsoid;
-  p.world_from_unit.linear() = Eigen::Matrix3d::Identity() * r;
-  p.world_from_unit.translation() = centre;
-  return p;
+// The in-place writers below set every field of a primitive where the decoder keeps it:
+// returning one by value and copying it cost a store-forwarding stall per primitive (the copy's
+// wide loads over the callee's narrow stores), 9% of `bench render`.
+void SetEllipsoid(const Eigen::Matrix3d& axes_frame, const Eigen::Vector3d& centre, const Eigen::Vector3d& semi_axes,
+                  Primitive* out) {
+  out->kind = PrimitiveKind::kEllipsoid;
+  out->capped = false;
+  out->label = 1;
+  out->taper = 1.0;
+  Eigen::Matrix4d& m = out->world_from_unit.matrix();
+  m.topLeftCorner<3, 3>() = axes_frame * semi_axes.asDiagonal();
+  m.row(3) << 0.0, 0.0, 0.0, 1.0;
+  m.topRightCorner<3, 1>() = centre;
+}
+
+void SetSphere(const Eigen::Vector3d& centre, double r, Primitive* out) {
+  out->kind = PrimitiveKind::kEllipsoid;
+  out->capped = false;
+  out->label = 1;
+  out->taper = 1.0;
+  Eigen::Matrix4d& m = out->world_from_unit.matrix();
+  m.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() * r;
+  m.row(3) << 0.0, 0.0, 0.0, 1.0;
+  m.topRightCorner<3, 1>() = centre;
 }
 
 // Quaternion parameters to a rotation; a (near) zero quaternion, which a search can propose,
@@ -90,15 +108,6 @@ void RotateZ(Eigen::Matrix3d* frame, double angle) {
   frame->col(1) = c * y - s * x;
 }
 
-Primitive EllipsoidAt(const Eigen::Matrix3d& axes_frame, const Eigen::Vector3d& centre,
-                      const Eigen::Vector3d& semi_axes) {
-  Primitive p;
-  p.kind = PrimitiveKind::kEllipsoid;
-  p.world_from_unit.linear() = axes_frame * semi_axes.asDiagonal();
-  p.world_from_unit.translation() = centre;
-  return p;
-}
-
 }  // namespace
 
 void HandModel::Compute(std::span<const double> params, HandKinematics* out) const {
@@ -142,10 +151,10 @@ void HandModel::Kinematics(std::span<const double> params, Eigen::Affine3d* worl
     const Eigen::Vector3d a = to_world({0, -palm.half_length_mm, 0});
     const Eigen::Vector3d b = to_world({0, palm.half_length_mm, 0});
     if (prims) {
-      prims[0] = MakeSegmentCone(a, b, 1.0, 1.0, hand_axes.col(0) * palm.half_width_mm,
-                                 hand_axes.col(2) * palm.half_thickness_mm);
-      prims[1] = EllipsoidAt(hand_axes, b, {palm.half_width_mm, palm.top_cap_mm, palm.half_thickness_mm});
-      prims[2] = EllipsoidAt(hand_axes, a, {palm.half_width_mm, palm.bottom_cap_mm, palm.half_thickness_mm});
+      SetSegmentCone(a, b, 1.0, 1.0, hand_axes.col(0) * palm.half_width_mm, hand_axes.col(2) * palm.half_thickness_mm,
+                     &prims[0]);
+      SetEllipsoid(hand_axes, b, {palm.half_width_mm, palm.top_cap_mm, palm.half_thickness_mm}, &prims[1]);
+      SetEllipsoid(hand_axes, a, {palm.half_width_mm, palm.bottom_cap_mm, palm.half_thickness_mm}, &prims[2]);
     }
     if (kp) kp[0] = to_world({0, -palm.half_length_mm - palm.bottom_cap_mm, 0});
     // Collision spheres across the palm: three near the knuckles, two near the wrist.
@@ -184,16 +193,16 @@ void HandModel::Kinematics(std::span<const double> params, Eigen::Affine3d* worl
     }
 
     auto cone = [&](int k, double ra, double rb) {
-      return MakeSegmentCone(joint[k], joint[k + 1], ra, rb, frame[k].col(0), frame[k].col(2));
+      SetSegmentCone(joint[k], joint[k + 1], ra, rb, frame[k].col(0), frame[k].col(2), &prims[prim++]);
     };
     const auto& r = g.radii_mm;
     auto lerp = [&](int k, double t) { return joint[k] + t * (joint[k + 1] - joint[k]); };
     if (d == 0) {  // thumb: metacarpal ellipsoid, 3 spheres, 2 cones
       if (prims) {
-        prims[prim++] = EllipsoidAt(frame[0], lerp(0, 0.5), {r[0], 0.5 * g.lengths_mm[0], r[0]});
-        for (int k = 1; k < 4; ++k) prims[prim++] = SphereAt(joint[k], r[k]);
-        prims[prim++] = cone(1, r[1], r[2]);
-        prims[prim++] = cone(2, r[2], r[3]);
+        SetEllipsoid(frame[0], lerp(0, 0.5), {r[0], 0.5 * g.lengths_mm[0], r[0]}, &prims[prim++]);
+        for (int k = 1; k < 4; ++k) SetSphere(joint[k], r[k], &prims[prim++]);
+        cone(1, r[1], r[2]);
+        cone(2, r[2], r[3]);
       }
       if (spheres) {
         spheres[21] = {lerp(0, 0.5), r[0]};
@@ -203,8 +212,8 @@ void HandModel::Kinematics(std::span<const double> params, Eigen::Affine3d* worl
       }
     } else {  // finger: 4 spheres, 3 cones
       if (prims) {
-        for (int k = 0; k < 4; ++k) prims[prim++] = SphereAt(joint[k], r[k]);
-        for (int k = 0; k < 3; ++k) prims[prim++] = cone(k, r[k], r[k + 1]);
+        for (int k = 0; k < 4; ++k) SetSphere(joint[k], r[k], &prims[prim++]);
+        for (int k = 0; k < 3; ++k) cone(k, r[k], r[k + 1]);
       }
       if (spheres) {
         const int s = 5 + 4 * (d - 1);

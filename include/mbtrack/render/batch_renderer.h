@@ -52,7 +52,9 @@ class BatchRenderer {
   std::int64_t last_pixel_tests() const { return last_pixel_tests_; }
 
  private:
-  struct Scratch {
+  // A cache line (or more) each: one thread's per-hypothesis count must not share a line with
+  // the vectors another thread reads for every hypothesis.
+  struct alignas(64) Scratch {
     std::vector<Primitive> primitives;
     std::vector<Sphere> spheres;
     std::vector<std::uint32_t> keys;

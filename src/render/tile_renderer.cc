@@ -81,67 +81,153 @@ inline int DrawSpan(std::uint32_t* __restrict tile_row, int tile_width, int x0, 
   return tests;
 }
 
-// Two narrow spans of consecutive rows in one 16-pixel chunk: pixels [lo_a, lo_a + 8) of row
-// `row_a` in its first 8 lanes, [lo_b, lo_b + 8) of the next row in the other 8 (box-relative,
-// origin x0; each span at most 8 pixels wide; tile_width >= 8). key(u, coefficients) takes the
-// row's coefficients per lane, so each lane computes what DrawSpan computes for that pixel, and
-// the tile stays the same bit for bit. Each half is shifted left to end inside its row, as in
-// DrawSpan. Returns the number of pixel tests.
+// Consecutive rows drawn together. A chunk's operations form one chain of about 90 cycles of
+// latency (roots, divisions, compares, packing, the min) and a row has one or two chunks, so a
+// chunk's chain must overlap the next rows' chains; a branch and a row's set-up between them
+// kept them apart. The drawers below compute every chunk of two or four rows before merging
+// any (the tile's rows are disjoint, so the order of the merges does not matter), which made
+// `RenderHandTile` at 64 x 64 about 8% faster (docs/performance.md, "Session 15"). Each lane
+// computes what DrawSpan computes for its pixel, so the tiles stay the same bit for bit.
+
+using Keys8 = std::uint32_t __attribute__((vector_size(32)));
+using Keys16 = std::uint32_t __attribute__((vector_size(64)));
+
+// out[0 .. kLanes) = min(out, drawn), in one vector (written as a loop, GCC stores pixel by
+// pixel).
+template <typename Keys>
+inline void MergeKeys(std::uint32_t* out, const Keys& drawn) {
+  Keys old;
+  std::memcpy(&old, out, sizeof old);
+  old = drawn < old ? drawn : old;
+  std::memcpy(out, &old, sizeof old);
+}
+
+// The keys of a chunk of 16 pixels of one row from box-relative u0, and of a chunk holding two
+// rows' 8-pixel halves (from u_a in lanes 0-7, u_b in lanes 8-15). key(u, coefficients) takes
+// the row's coefficients per lane.
 template <typename Row, typename KeyFn>
-inline int DrawSpanPair(std::uint32_t* __restrict row_a, std::uint32_t* __restrict row_b, int tile_width, int x0,
-                        int lo_a, int lo_b, const Row& a, const Row& b, const KeyFn& key) {
-  const int start_a = std::min(x0 + lo_a, tile_width - 8), start_b = std::min(x0 + lo_b, tile_width - 8);
-  const float u_a = float(start_a - x0), u_b = float(start_b - x0);
-  std::uint32_t hit[16];
+inline Keys16 ChunkKeys(float u0, const Row& w, const KeyFn& key) {
+  Keys16 hit;
+  for (int j = 0; j < 16; ++j) hit[j] = key(u0 + float(j), w);
+  return hit;
+}
+template <typename Row, typename KeyFn>
+inline Keys16 PairKeys(float u_a, float u_b, const Row& a, const Row& b, const KeyFn& key) {
+  Keys16 hit;
   for (int j = 0; j < 16; ++j) {
     const bool first = j < 8;
     hit[j] = key(first ? u_a + float(j) : u_b + float(j - 8), Row::Select(first, a, b));
   }
-  // The halves' minimum with the rows in explicit 8-lane vectors: written as loops, GCC
-  // stores them pixel by pixel. (A vector size that depends on a template parameter would be
-  // dropped by GCC without a word, so the width stays a constant.)
-  using Keys8 = std::uint32_t __attribute__((vector_size(32)));
-  const auto merge = [](std::uint32_t* row, const std::uint32_t* keys) {
-    Keys8 old, drawn;
-    std::memcpy(&old, row, sizeof old);
-    std::memcpy(&drawn, keys, sizeof drawn);
-    old = drawn < old ? drawn : old;
-    std::memcpy(row, &old, sizeof old);
-  };
-  merge(row_a + start_a, hit);
-  merge(row_b + start_b, hit + 8);
-  return 16;
+  return hit;
 }
 
-// Whether rows r and r + 1 of a block each have one span of at most 8 pixels, to be drawn as
-// a pair (DrawSpanPair) when the chunks are 16 pixels wide: 47% of one hand's row spans at
-// 64 x 64 (77% for two hands in one tile; docs/performance.md, "Session 13") are that narrow
-// and would otherwise fill half a chunk each.
+// A pair's chunk merged into its two rows: lanes 0-7 at `a`, lanes 8-15 at `b`.
+inline void MergePair(std::uint32_t* a, std::uint32_t* b, const Keys16& hit) {
+  MergeKeys(a, Keys8(__builtin_shufflevector(hit, hit, 0, 1, 2, 3, 4, 5, 6, 7)));
+  MergeKeys(b, Keys8(__builtin_shufflevector(hit, hit, 8, 9, 10, 11, 12, 13, 14, 15)));
+}
+
+// kPairs (1 or 2) pairs of consecutive rows with narrow spans, from row `row`: lo[i] is row i's
+// first pixel (box-relative, origin x0; each span at most 8 pixels wide; tile_width >= 8), w[i]
+// its coefficients. Each half is shifted left to end inside its row, as in DrawSpan. Returns
+// the number of pixel tests.
+template <int kPairs, typename Row, typename KeyFn>
+inline int DrawNarrowPairs(std::uint32_t* row, int tile_width, int x0, const int* lo, const Row* w, const KeyFn& key) {
+  const auto start = [&](int i) { return std::min(x0 + lo[i], tile_width - 8); };
+  const int s0 = start(0), s1 = start(1);
+  const Keys16 h0 = PairKeys(float(s0 - x0), float(s1 - x0), w[0], w[1], key);
+  if constexpr (kPairs == 2) {
+    const int s2 = start(2), s3 = start(3);
+    const Keys16 h1 = PairKeys(float(s2 - x0), float(s3 - x0), w[2], w[3], key);
+    MergePair(row + 2 * tile_width + s2, row + 3 * tile_width + s3, h1);
+  }
+  MergePair(row + s0, row + tile_width + s1, h0);
+  return 16 * kPairs;
+}
+
+// Rows `row` and the next, each one span of kChunks (1 or 2) 16-pixel chunks from lo[i]
+// (box-relative, origin x0; tile_width >= 16), the chunks placed as DrawSpan places them.
+// Returns the number of pixel tests.
+template <int kChunks, typename Row, typename KeyFn>
+inline int DrawTwoRows(std::uint32_t* row, int tile_width, int x0, const int* lo, const Row* w, const KeyFn& key) {
+  const auto start = [&](int i, int k) { return std::min(x0 + lo[i] + 16 * k, tile_width - 16); };
+  const int s0 = start(0, 0), s1 = start(1, 0);
+  const Keys16 h0 = ChunkKeys(float(s0 - x0), w[0], key), h1 = ChunkKeys(float(s1 - x0), w[1], key);
+  if constexpr (kChunks == 2) {
+    const int s2 = start(0, 1), s3 = start(1, 1);
+    const Keys16 h2 = ChunkKeys(float(s2 - x0), w[0], key), h3 = ChunkKeys(float(s3 - x0), w[1], key);
+    MergeKeys(row + s2, h2);
+    MergeKeys(row + tile_width + s3, h3);
+  }
+  MergeKeys(row + s0, h0);
+  MergeKeys(row + tile_width + s1, h1);
+  return 32 * kChunks;
+}
+
+// How rows r, r + 1, ... of a block are drawn (by DrawRows).
+enum class RowGroup {
+  kOne,               // row r alone, by DrawSpan
+  kNarrowPair,        // rows r, r + 1: single spans of at most 8 pixels, one chunk
+  kTwoNarrowPairs,    // rows r .. r + 3: two such pairs
+  kTwoRowsOneChunk,   // rows r, r + 1: single spans of at most 16 pixels (not both narrow)
+  kTwoRowsTwoChunks,  // rows r, r + 1: single spans of 17-32 pixels
+};
+
+// 47% of one hand's row spans at 64 x 64 (77% for two hands in one tile; docs/performance.md,
+// "Session 13") are at most 8 pixels wide and would fill half a chunk each, so two of them
+// share one. Only with 16-pixel chunks.
 template <int kLanes>
-inline bool NarrowPair(const RowSpanBlock& spans, int r, int rows, int tile_width) {
-  return kLanes == 16 && tile_width >= 8 && r + 1 < rows && spans.count[r] == 1 && spans.count[r + 1] == 1 &&
-         spans.hi0[r] - spans.lo0[r] < 8 && spans.hi0[r + 1] - spans.lo0[r + 1] < 8;
+inline RowGroup GroupAt(const RowSpanBlock& spans, int r, int rows, int tile_width) {
+  if (kLanes != 16 || tile_width < 8 || r + 1 >= rows || spans.count[r] != 1 || spans.count[r + 1] != 1) {
+    return RowGroup::kOne;
+  }
+  const int a = spans.hi0[r] - spans.lo0[r], b = spans.hi0[r + 1] - spans.lo0[r + 1];  // widths - 1
+  if (a < 8 && b < 8) {
+    const bool four = r + 3 < rows && spans.count[r + 2] == 1 && spans.count[r + 3] == 1 &&
+                      spans.hi0[r + 2] - spans.lo0[r + 2] < 8 && spans.hi0[r + 3] - spans.lo0[r + 3] < 8;
+    return four ? RowGroup::kTwoNarrowPairs : RowGroup::kNarrowPair;
+  }
+  if (tile_width < 16) return RowGroup::kOne;
+  if (a < 16 && b < 16) return RowGroup::kTwoRowsOneChunk;
+  if (a >= 16 && a < 32 && b >= 16 && b < 32) return RowGroup::kTwoRowsTwoChunks;
+  return RowGroup::kOne;
 }
 
-// Draws row r's spans (the second only if kTwoSpans: an ellipse has one), or rows r and r + 1
-// as a pair (NarrowPair); returns the rows drawn and adds the pixel tests to *tests. row_at(y)
-// gives a row's coefficients, key(u, row) a pixel's key.
+// Draws row r's spans (the second only if kTwoSpans: an ellipse has one), or the group of rows
+// GroupAt gives; returns the rows drawn and adds the pixel tests to *tests. row_at(y) gives a
+// row's coefficients, key(u, row) a pixel's key.
 template <int kLanes, bool kTwoSpans, typename RowAt, typename KeyFn>
 inline int DrawRows(const PreparedPrimitive& p, const RowSpanBlock& spans, int first, int r, int rows, int tile_width,
                     std::uint32_t* keys, const RowAt& row_at, const KeyFn& key, int* tests) {
   const int y = first + r;
-  const auto w = row_at(y);
-  if (NarrowPair<kLanes>(spans, r, rows, tile_width)) {
-    *tests += DrawSpanPair(keys + y * tile_width, keys + (y + 1) * tile_width, tile_width, p.x0, spans.lo0[r],
-                           spans.lo0[r + 1], w, row_at(y + 1), key);
-    return 2;
+  std::uint32_t* row = keys + y * tile_width;
+  const RowGroup group = GroupAt<kLanes>(spans, r, rows, tile_width);
+  if (group == RowGroup::kOne) {
+    const auto w = row_at(y);
+    const auto row_key = [&](float u) { return key(u, w); };
+    *tests += DrawSpan<kLanes>(row, tile_width, p.x0, spans.lo0[r], spans.hi0[r], row_key);
+    if (kTwoSpans && spans.count[r] == 2) {
+      *tests += DrawSpan<kLanes>(row, tile_width, p.x0, spans.lo1[r], spans.hi1[r], row_key);
+    }
+    return 1;
   }
-  const auto row_key = [&](float u) { return key(u, w); };
-  *tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo0[r], spans.hi0[r], row_key);
-  if (kTwoSpans && spans.count[r] == 2) {
-    *tests += DrawSpan<kLanes>(keys + y * tile_width, tile_width, p.x0, spans.lo1[r], spans.hi1[r], row_key);
+  if (group == RowGroup::kTwoNarrowPairs) {
+    const decltype(row_at(y)) w[4] = {row_at(y), row_at(y + 1), row_at(y + 2), row_at(y + 3)};
+    *tests += DrawNarrowPairs<2>(row, tile_width, p.x0, spans.lo0 + r, w, key);
+    return 4;
   }
-  return 1;
+  const decltype(row_at(y)) w[2] = {row_at(y), row_at(y + 1)};
+  switch (group) {
+    case RowGroup::kNarrowPair:
+      *tests += DrawNarrowPairs<1>(row, tile_width, p.x0, spans.lo0 + r, w, key);
+      break;
+    case RowGroup::kTwoRowsOneChunk:
+      *tests += DrawTwoRows<1>(row, tile_width, p.x0, spans.lo0 + r, w, key);
+      break;
+    default:  // kTwoRowsTwoChunks
+      *tests += DrawTwoRows<2>(row, tile_width, p.x0, spans.lo0 + r, w, key);
+  }
+  return 2;
 }
 
 // Every row of a primitive's box, its spans computed kSpanRows rows at a time (BlockRowSpans),

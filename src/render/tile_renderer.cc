@@ -230,24 +230,37 @@ inline int DrawRows(const PreparedPrimitive& p, const RowSpanBlock& spans, int f
   return 2;
 }
 
-// Every row of a primitive's box, its spans computed kSpanRows rows at a time (BlockRowSpans),
-// each row or pair of rows drawn by DrawRows. Returns the number of pixel tests.
+// Every row of a primitive's box, its spans computed kSpanRows rows at a time (BlockRowSpans;
+// the first block's given as `first_spans` when not null), each row or group of rows drawn by
+// DrawRows. Returns the number of pixel tests.
 template <int kLanes, bool kTwoSpans, typename RowAt, typename KeyFn>
 inline int DrawPrimitiveRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys, const RowAt& row_at,
-                             const KeyFn& key) {
+                             const KeyFn& key, const RowSpanBlock* first_spans) {
   int tests = 0;
   const int n = p.x1 - p.x0 + 1;
-  RowSpanBlock spans;
+  RowSpanBlock block;
   for (int first = p.y0; first <= p.y1; first += kSpanRows) {
     const int rows = std::min(kSpanRows, p.y1 - first + 1);
-    BlockRowSpans(p.disc, first - p.y0, rows, n, &spans);
+    const RowSpanBlock* spans = &block;
+    if (first == p.y0 && first_spans) {
+      spans = first_spans;
+    } else {
+      BlockRowSpans(p.disc, first - p.y0, rows, n, &block);
+    }
     for (int r = 0; r < rows;) {
-      r += spans.count[r] == 0
+      r += spans->count[r] == 0
                ? 1
-               : DrawRows<kLanes, kTwoSpans>(p, spans, first, r, rows, tile_width, keys, row_at, key, &tests);
+               : DrawRows<kLanes, kTwoSpans>(p, *spans, first, r, rows, tile_width, keys, row_at, key, &tests);
     }
   }
   return tests;
+}
+
+// The spans of a primitive's first kSpanRows rows, as DrawPrimitiveRows computes them (a box
+// has none), so that a tile's next primitive's can be computed while this one is drawn.
+inline void FirstSpans(const PreparedPrimitive& p, RowSpanBlock* out) {
+  if (p.kind == PrimitiveKind::kBox) return;
+  BlockRowSpans(p.disc, 0, std::min(kSpanRows, p.y1 - p.y0 + 1), p.x1 - p.x0 + 1, out);
 }
 
 // The row-dependent coefficients of an ellipsoid's ray-hit test at row v (box-relative).
@@ -262,7 +275,8 @@ struct EllipsoidRow {
 };
 
 template <int kLanes>
-inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys,
+                                  const RowSpanBlock* first_spans) {
   const std::uint32_t label = p.label;
   const float c = p.c, d2 = p.disc.xx, b1 = p.b.x;
   const auto key = [&](float u, const EllipsoidRow& w) {
@@ -273,7 +287,7 @@ inline int RasterizeEllipsoidRows(const PreparedPrimitive& p, int tile_width, st
     return HitKey(disc >= 0.0f, t, label);
   };
   const auto row_at = [&](int y) { return EllipsoidRow::At(p, float(y - p.y0)); };
-  return DrawPrimitiveRows<kLanes, false>(p, tile_width, keys, row_at, key);
+  return DrawPrimitiveRows<kLanes, false>(p, tile_width, keys, row_at, key, first_spans);
 }
 
 // The row-dependent coefficients of a cone's ray-hit test at row v (box-relative).
@@ -294,7 +308,8 @@ struct ConeRow {
 // Lateral surface (and, if kCapped, end disks) of a unit truncated cone. Boolean logic uses
 // & and | rather than && and ||: no branches, so the loop vectorises.
 template <int kLanes, bool kCapped>
-inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys,
+                             const RowSpanBlock* first_spans) {
   const std::uint32_t label = p.label;
   const float c = p.c, ox = p.origin[0], oy = p.origin[1], oz = p.origin[2];
   const float taper_sq = p.taper_sq;
@@ -326,7 +341,7 @@ inline int RasterizeConeRows(const PreparedPrimitive& p, int tile_width, std::ui
     return HitKey(t < big, t, label);
   };
   const auto row_at = [&](int y) { return ConeRow::At(p, float(y - p.y0)); };
-  return DrawPrimitiveRows<kLanes, true>(p, tile_width, keys, row_at, key);
+  return DrawPrimitiveRows<kLanes, true>(p, tile_width, keys, row_at, key, first_spans);
 }
 
 template <int kLanes>
@@ -357,22 +372,44 @@ inline int RasterizeBoxRows(const PreparedPrimitive& p, int tile_width, std::uin
 }
 
 template <int kLanes>
-inline int RasterizeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
+inline int RasterizeRows(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys,
+                         const RowSpanBlock* first_spans = nullptr) {
   switch (p.kind) {
     case PrimitiveKind::kEllipsoid:
-      return RasterizeEllipsoidRows<kLanes>(p, tile_width, keys);
+      return RasterizeEllipsoidRows<kLanes>(p, tile_width, keys, first_spans);
     case PrimitiveKind::kCone:
-      return p.capped ? RasterizeConeRows<kLanes, true>(p, tile_width, keys)
-                      : RasterizeConeRows<kLanes, false>(p, tile_width, keys);
+      return p.capped ? RasterizeConeRows<kLanes, true>(p, tile_width, keys, first_spans)
+                      : RasterizeConeRows<kLanes, false>(p, tile_width, keys, first_spans);
     case PrimitiveKind::kBox:
       return RasterizeBoxRows<kLanes>(p, tile_width, keys);
   }
   return 0;
 }
 
+// A tile's primitives, each one's first spans computed before the previous one is drawn: the
+// spans' square roots and divisions then overlap the drawing instead of delaying the rows that
+// need them.
+template <int kLanes>
+inline std::int64_t RasterizePipelined(const PreparedPrimitive* p, int n, int tile_width, std::uint32_t* keys) {
+  std::int64_t tests = 0;
+  RowSpanBlock spans[2];
+  if (n > 0) FirstSpans(p[0], &spans[0]);
+  for (int i = 0; i < n; ++i) {
+    if (i + 1 < n) FirstSpans(p[i + 1], &spans[(i + 1) & 1]);
+    tests += RasterizeRows<kLanes>(p[i], tile_width, keys, &spans[i & 1]);
+  }
+  return tests;
+}
+
 MBTRACK_SIMD_CLONES
 int Rasterize8(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   return RasterizeRows<8>(p, tile_width, keys);
+}
+
+// A tile's primitives in one call (no dispatch per primitive).
+MBTRACK_SIMD_CLONES
+std::int64_t RasterizeAll8(const PreparedPrimitive* p, int n, int tile_width, std::uint32_t* keys) {
+  return RasterizePipelined<8>(p, n, tile_width, keys);
 }
 
 #if MBTRACK_HAS_WIDE_SIMD
@@ -382,6 +419,11 @@ int Rasterize8(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) 
 MBTRACK_WIDE_SIMD
 int Rasterize16(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys) {
   return RasterizeRows<16>(p, tile_width, keys);
+}
+
+MBTRACK_WIDE_SIMD
+std::int64_t RasterizeAll16(const PreparedPrimitive* p, int n, int tile_width, std::uint32_t* keys) {
+  return RasterizePipelined<16>(p, n, tile_width, keys);
 }
 #endif
 
@@ -853,14 +895,22 @@ int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t
 
 std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera, std::span<std::uint32_t> keys,
                         RasterChunk chunk) {
+  if (chunk == RasterChunk::kAuto) chunk = RasterChunkAvailable(RasterChunk::k16) ? RasterChunk::k16 : RasterChunk::k8;
+  if (!RasterChunkAvailable(chunk)) throw std::invalid_argument("16-pixel raster chunks need AVX-512 (x86-64-v4)");
   std::fill(keys.begin(), keys.end(), kBackgroundKey);
   std::int64_t tests = 0;
+  const int width = tile_camera.intrinsics.width;
   PreparedPrimitive prepared[kSetUpBatch];
   for (size_t first = 0; first < primitives.size(); first += kSetUpBatch) {
     const int n = PreparePrimitives(primitives.subspan(first, std::min(kSetUpBatch, primitives.size() - first)),
                                     tile_camera, prepared);
-    for (int i = 0; i < n; ++i)
-      tests += RasterizePrimitive(prepared[i], tile_camera.intrinsics.width, keys.data(), chunk);
+#if MBTRACK_HAS_WIDE_SIMD
+    if (chunk == RasterChunk::k16) {
+      tests += RasterizeAll16(prepared, n, width, keys.data());
+      continue;
+    }
+#endif
+    tests += RasterizeAll8(prepared, n, width, keys.data());
   }
   return tests;
 }

@@ -2,8 +2,8 @@
 
 namespace mbtrack {
 
-void SetSegmentCone(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb,
-                    const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, Primitive* out) {
+void SetSegmentCone(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb, const Eigen::Vector3d& e1,
+                    const Eigen::Vector3d& e2, Primitive* out) {
   out->kind = PrimitiveKind::kCone;
   out->capped = false;
   out->label = 1;

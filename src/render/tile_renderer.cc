@@ -884,9 +884,19 @@ int PreparePrimitives(std::span<const Primitive> primitives, const Camera& tile_
 
 bool RasterChunkAvailable(RasterChunk chunk) { return chunk != RasterChunk::k16 || WideSimdAvailable(); }
 
-int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys, RasterChunk chunk) {
+namespace {
+
+// kAuto as the widest chunk this CPU runs; std::invalid_argument for one it does not run.
+RasterChunk ResolveChunk(RasterChunk chunk) {
   if (chunk == RasterChunk::kAuto) chunk = RasterChunkAvailable(RasterChunk::k16) ? RasterChunk::k16 : RasterChunk::k8;
   if (!RasterChunkAvailable(chunk)) throw std::invalid_argument("16-pixel raster chunks need AVX-512 (x86-64-v4)");
+  return chunk;
+}
+
+}  // namespace
+
+int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t* keys, RasterChunk chunk) {
+  chunk = ResolveChunk(chunk);
 #if MBTRACK_HAS_WIDE_SIMD
   if (chunk == RasterChunk::k16) return Rasterize16(p, tile_width, keys);
 #endif
@@ -895,8 +905,7 @@ int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t
 
 std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera, std::span<std::uint32_t> keys,
                         RasterChunk chunk) {
-  if (chunk == RasterChunk::kAuto) chunk = RasterChunkAvailable(RasterChunk::k16) ? RasterChunk::k16 : RasterChunk::k8;
-  if (!RasterChunkAvailable(chunk)) throw std::invalid_argument("16-pixel raster chunks need AVX-512 (x86-64-v4)");
+  chunk = ResolveChunk(chunk);
   std::fill(keys.begin(), keys.end(), kBackgroundKey);
   std::int64_t tests = 0;
   const int width = tile_camera.intrinsics.width;

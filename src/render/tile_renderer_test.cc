@@ -282,6 +282,42 @@ bool SameBits(const PreparedPrimitive& a, const PreparedPrimitive& b) {
 // exactly PreparePrimitive's result, bit for bit, whatever the lane it lands in: hands with and
 // without objects, random extrinsics, primitives behind the camera, across the near plane and
 // off the tile among them.
+// RenderTile draws a tile's primitives in one pass, each one's first row spans computed while
+// the previous one is drawn; RasterizePrimitive draws one alone. Same tiles, bit for bit, with
+// either chunk width, also for primitives taller than one block of spans (kSpanRows rows).
+TEST(TileRenderer, RenderTileDrawsWhatItsPrimitivesDrawOneByOne) {
+  Rng rng(31);
+  int tall = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    HandDecoder decoder{HandModel(HandSpec::Default(), trial % 2 ? Side::kLeft : Side::kRight)};
+    const double z = rng.Uniform(300, 1200);
+    const auto params = RandomHandPose(rng, {rng.Uniform(-0.2, 0.2) * z, rng.Uniform(-0.2, 0.2) * z, z});
+    std::vector<Primitive> prims(kHandPrimitives);
+    decoder.Decode(params, prims);
+    prims.push_back(RandomObjectNear(rng, static_cast<ObjectShape>(trial % 3), params, 50));
+    double box[4];
+    ASSERT_TRUE(ProjectedBox(prims, TestCamera(480), box));
+    const int tile = std::vector<int>{16, 40, 64, 160, 250}[trial % 5];
+    const Camera tile_camera =
+        ZoomToRoi(TestCamera(480), SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    std::vector<PreparedPrimitive> prepared(prims.size());
+    const int n = PreparePrimitives(prims, tile_camera, prepared);
+    for (const RasterChunk chunk : {RasterChunk::k8, RasterChunk::k16}) {
+      if (!RasterChunkAvailable(chunk)) continue;
+      std::vector<std::uint32_t> together(tile * tile), one_by_one(tile * tile, kBackgroundKey);
+      const std::int64_t tests = RenderTile(prims, tile_camera, together, chunk);
+      std::int64_t tests_one_by_one = 0;
+      for (int i = 0; i < n; ++i) {
+        tests_one_by_one += RasterizePrimitive(prepared[i], tile, one_by_one.data(), chunk);
+        tall += chunk == RasterChunk::k8 && prepared[i].y1 - prepared[i].y0 + 1 > render_internal::kSpanRows;
+      }
+      ASSERT_EQ(together, one_by_one) << "trial " << trial << ", tile " << tile;
+      EXPECT_EQ(tests, tests_one_by_one);
+    }
+  }
+  EXPECT_GT(tall, 10);  // primitives over several blocks of spans
+}
+
 TEST(TileRenderer, BatchedSetUpIsBitIdenticalToOneAtATime) {
   Rng rng(5);
   int drawn = 0, skipped = 0;

@@ -50,8 +50,8 @@ struct LabelInfo {
 /// cross-section axes along unit vectors e1, e2 (orthogonal to b - a): the affine map taking the
 /// unit cone onto it, uncapped, label 1. Written in place (a model's decoder fills its
 /// primitives where they are), every field set.
-void SetSegmentCone(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb,
-                    const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, Primitive* out);
+void SetSegmentCone(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb, const Eigen::Vector3d& e1,
+                    const Eigen::Vector3d& e2, Primitive* out);
 /// The same cone, returned (for building scenes; decoders write in place).
 Primitive MakeSegmentCone(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb,
                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2);

@@ -233,6 +233,26 @@ TEST(TileRenderer, MatchesTheReferenceWithRandomExtrinsicsAndNearTheNearPlane) {
   EXPECT_LE(near.max_depth_err, 0.005);
 }
 
+// A random hand (left on odd trials) 300-1500 mm from TestCamera(480), with an object on even
+// trials (for the box kernel and the occlusions), and a tile x tile camera zoomed on it.
+struct TileScene {
+  std::vector<Primitive> prims;
+  Camera tile_camera;
+};
+TileScene RandomHandTileScene(Rng& rng, int trial, int tile) {
+  HandDecoder decoder{HandModel(HandSpec::Default(), trial % 2 ? Side::kLeft : Side::kRight)};
+  const double z = rng.Uniform(300, 1500);
+  const auto params = RandomHandPose(rng, {rng.Uniform(-0.3, 0.3) * z, rng.Uniform(-0.3, 0.3) * z, z});
+  TileScene scene{std::vector<Primitive>(kHandPrimitives), {}};
+  decoder.Decode(params, scene.prims);
+  if (trial % 2 == 0) scene.prims.push_back(RandomObjectNear(rng, static_cast<ObjectShape>(trial / 2 % 3), params, 50));
+  const Camera camera = TestCamera(480);
+  double box[4];
+  EXPECT_TRUE(ProjectedBox(scene.prims, camera, box));
+  scene.tile_camera = ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+  return scene;
+}
+
 // The 16-pixel chunks (AVX-512) test more pixels per row than the 8-pixel ones but must draw
 // the same tile bit for bit: the trackers' poses may not depend on the CPU they run on.
 TEST(TileRenderer, SixteenPixelChunksDrawTheSameTilesAsEight) {
@@ -247,19 +267,9 @@ TEST(TileRenderer, SixteenPixelChunksDrawTheSameTilesAsEight) {
   Rng rng(77);
   std::int64_t tests8 = 0, tests16 = 0, hand_pixels = 0;
   for (int trial = 0; trial < 80; ++trial) {
-    HandDecoder decoder{HandModel(HandSpec::Default(), trial % 2 ? Side::kLeft : Side::kRight)};
-    const double z = rng.Uniform(300, 1500);
-    const auto params = RandomHandPose(rng, {rng.Uniform(-0.3, 0.3) * z, rng.Uniform(-0.3, 0.3) * z, z});
-    std::vector<Primitive> prims(kHandPrimitives);
-    decoder.Decode(params, prims);
-    if (trial % 2 == 0) {  // an object, for the box kernel and the occlusions
-      prims.push_back(RandomObjectNear(rng, static_cast<ObjectShape>(trial / 2 % 3), params, 50));
-    }
-    Camera camera = TestCamera(480);
-    double box[4];
-    ASSERT_TRUE(ProjectedBox(prims, camera, box));
     const int tile = std::vector<int>{12, 16, 20, 32, 45, 64, 96}[trial % 7];
-    const Camera tile_camera = ZoomToRoi(camera, SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    const TileScene scene = RandomHandTileScene(rng, trial, tile);
+    const auto& [prims, tile_camera] = scene;
     std::vector<std::uint32_t> keys8(tile * tile), keys16(tile * tile);
     tests8 += RenderTile(prims, tile_camera, keys8, RasterChunk::k8);
     tests16 += RenderTile(prims, tile_camera, keys16, RasterChunk::k16);
@@ -270,18 +280,6 @@ TEST(TileRenderer, SixteenPixelChunksDrawTheSameTilesAsEight) {
   EXPECT_GT(tests16, tests8);  // whole 16-pixel chunks
 }
 
-// Field by field (the struct has padding), floats compared as bits.
-bool SameBits(const PreparedPrimitive& a, const PreparedPrimitive& b) {
-  auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof(x)) == 0; };
-  return a.kind == b.kind && a.capped == b.capped && a.label == b.label && a.x0 == b.x0 && a.y0 == b.y0 &&
-         a.x1 == b.x1 && a.y1 == b.y1 && same(a.disc, b.disc) && same(a.a, b.a) && same(a.b, b.b) &&
-         same(a.dir, b.dir) && same(a.c, b.c) && same(a.origin, b.origin) && same(a.taper_sq, b.taper_sq);
-}
-
-// The batched set-up (eight primitives of a kind per vector register) gives every primitive
-// exactly PreparePrimitive's result, bit for bit, whatever the lane it lands in: hands with and
-// without objects, random extrinsics, primitives behind the camera, across the near plane and
-// off the tile among them.
 // RenderTile draws a tile's primitives in one pass, each one's first row spans computed while
 // the previous one is drawn; RasterizePrimitive draws one alone. Same tiles, bit for bit, with
 // either chunk width, also for primitives taller than one block of spans (kSpanRows rows).
@@ -289,17 +287,9 @@ TEST(TileRenderer, RenderTileDrawsWhatItsPrimitivesDrawOneByOne) {
   Rng rng(31);
   int tall = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    HandDecoder decoder{HandModel(HandSpec::Default(), trial % 2 ? Side::kLeft : Side::kRight)};
-    const double z = rng.Uniform(300, 1200);
-    const auto params = RandomHandPose(rng, {rng.Uniform(-0.2, 0.2) * z, rng.Uniform(-0.2, 0.2) * z, z});
-    std::vector<Primitive> prims(kHandPrimitives);
-    decoder.Decode(params, prims);
-    prims.push_back(RandomObjectNear(rng, static_cast<ObjectShape>(trial % 3), params, 50));
-    double box[4];
-    ASSERT_TRUE(ProjectedBox(prims, TestCamera(480), box));
     const int tile = std::vector<int>{16, 40, 64, 160, 250}[trial % 5];
-    const Camera tile_camera =
-        ZoomToRoi(TestCamera(480), SquareRoiAround(box[0], box[1], box[2], box[3], 0.05), tile, tile);
+    const TileScene scene = RandomHandTileScene(rng, trial, tile);
+    const auto& [prims, tile_camera] = scene;
     std::vector<PreparedPrimitive> prepared(prims.size());
     const int n = PreparePrimitives(prims, tile_camera, prepared);
     for (const RasterChunk chunk : {RasterChunk::k8, RasterChunk::k16}) {
@@ -318,6 +308,18 @@ TEST(TileRenderer, RenderTileDrawsWhatItsPrimitivesDrawOneByOne) {
   EXPECT_GT(tall, 10);  // primitives over several blocks of spans
 }
 
+// Field by field (the struct has padding), floats compared as bits.
+bool SameBits(const PreparedPrimitive& a, const PreparedPrimitive& b) {
+  auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof(x)) == 0; };
+  return a.kind == b.kind && a.capped == b.capped && a.label == b.label && a.x0 == b.x0 && a.y0 == b.y0 &&
+         a.x1 == b.x1 && a.y1 == b.y1 && same(a.disc, b.disc) && same(a.a, b.a) && same(a.b, b.b) &&
+         same(a.dir, b.dir) && same(a.c, b.c) && same(a.origin, b.origin) && same(a.taper_sq, b.taper_sq);
+}
+
+// The batched set-up (eight primitives of a kind per vector register) gives every primitive
+// exactly PreparePrimitive's result, bit for bit, whatever the lane it lands in: hands with and
+// without objects, random extrinsics, primitives behind the camera, across the near plane and
+// off the tile among them.
 TEST(TileRenderer, BatchedSetUpIsBitIdenticalToOneAtATime) {
   Rng rng(5);
   int drawn = 0, skipped = 0;

@@ -92,7 +92,7 @@ void EdgeSkinCompare(benchmark::State& state) {
   scene.decoder->Decode(scene.batches[0], prims);
   std::vector<std::uint32_t> keys(64 * 64);
   RenderTile(prims, scene.tile_cameras[0], keys);
-  const TileView tile{64, 64, keys};
+  const TileView tile{64, 64, keys, std::nullopt};
   for (auto _ : state) benchmark::DoNotOptimize(CompareEdgeSkinTile(tile, scene.observations[0], 20.0f));
   state.SetItemsProcessed(state.iterations());
 }

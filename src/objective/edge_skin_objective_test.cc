@@ -152,7 +152,7 @@ TEST(EdgeSkinObjective, VectorisedComparisonMatchesThePlainRuleOnRandomTiles) {
       o.skin.push_back(rng() % 2);
       o.edge_distance.push_back(rng() % 5000);
     }
-    const TileView tile{w, h, keys};
+    const TileView tile{w, h, keys, std::nullopt};
     const EdgeSkinSums a = CompareEdgeSkinTile(tile, o, 20.0f), b = ReferenceSums(tile, o, 20.0f);
     EXPECT_EQ(a.skin_and, b.skin_and);
     EXPECT_EQ(a.skin_or, b.skin_or);

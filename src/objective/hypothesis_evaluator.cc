@@ -27,6 +27,8 @@ void HypothesisEvaluator::SetObservations(std::vector<Camera> tile_cameras, std:
   }
   views_ = std::move(tile_cameras);
   observations_ = std::move(observations);
+  backgrounds_.clear();
+  for (const ObservationTile& o : observations_) backgrounds_.emplace_back(o, options_);
 }
 
 void HypothesisEvaluator::ComputeSums(std::span<const double> params, std::span<TileSums> sums,
@@ -39,7 +41,8 @@ void HypothesisEvaluator::ComputeSums(std::span<const double> params, std::span<
   renderer_.Render(
       params, views_,
       [&](int i, int j, const TileView& tile, int) {
-        sums[static_cast<size_t>(i) * views_.size() + j] = CompareTile(tile, observations_[j], options_);
+        sums[static_cast<size_t>(i) * views_.size() + j] =
+            CompareTile(tile, observations_[j], options_, &backgrounds_[j]);
       },
       per_hypothesis);
 }

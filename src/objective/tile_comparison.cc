@@ -84,16 +84,49 @@ TileSums& TileSums::operator+=(const TileSums& o) {
   return *this;
 }
 
-TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, const TileComparisonOptions& options) {
+BackgroundRows::BackgroundRows(const ObservationTile& observed, const TileComparisonOptions& options) {
+  const auto clamp = static_cast<std::int32_t>(options.clamp_mm * kKeyStepsPerMm);
+  const size_t w = static_cast<size_t>(observed.width);
+  depth_.assign(static_cast<size_t>(observed.height) + 1, 0);
+  skin_.assign(depth_.size(), 0);
+  for (int y = 0; y < observed.height; ++y) {
+    std::int64_t depth = 0, skin = 0;
+    for (size_t i = y * w; i < (y + 1) * w; ++i) {  // ComparePixels' terms under a background key
+      const bool unknown = options.skin_without_depth_unknown && observed.depth_unknown[i] != 0;
+      depth += unknown ? 0 : std::min(observed.depth[i], clamp);
+      skin += observed.skin[i];
+    }
+    depth_[y + 1] = depth_[y] + depth;
+    skin_[y + 1] = skin_[y] + skin;
+  }
+}
+
+TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, const TileComparisonOptions& options,
+                     const BackgroundRows* background) {
   if (rendered.width != observed.width || rendered.height != observed.height) {
     throw std::invalid_argument("rendered tile and observation tile differ in size");
+  }
+  if (background && background->height() != observed.height) {
+    throw std::invalid_argument("background rows were summed over a tile of another height");
   }
   const auto match = static_cast<std::int32_t>(options.match_mm * kKeyStepsPerMm);
   const auto clamp = static_cast<std::int32_t>(options.clamp_mm * kKeyStepsPerMm);
   TileSums sums;
   std::int64_t diff = 0;
-  const size_t pixels = static_cast<size_t>(rendered.width) * rendered.height;
-  for (size_t offset = 0; offset < pixels; offset += kMaxPixelsPerRun) {
+  // Rows [first, end) are visited; the others' sums come from the background.
+  int first = 0, end = rendered.height;
+  if (background && rendered.drawn_rows) {
+    first = std::max(0, rendered.drawn_rows->first);
+    end = std::max(first, std::min(rendered.height, rendered.drawn_rows->last + 1));
+    const int h = rendered.height;
+    const std::int64_t skin =
+        background->skin_before(first) + background->skin_before(h) - background->skin_before(end);
+    diff = background->depth_before(first) + background->depth_before(h) - background->depth_before(end);
+    sums.skin_or_matched = skin;
+    sums.observed_skin = skin;
+  }
+  const size_t pixels = static_cast<size_t>(end) * rendered.width;
+  for (size_t offset = static_cast<size_t>(first) * rendered.width; offset < pixels; offset += kMaxPixelsPerRun) {
     const int n = static_cast<int>(std::min(kMaxPixelsPerRun, pixels - offset));
     const RunSums r = ComparePixels(rendered.keys.data() + offset, observed.depth.data() + offset,
                                     observed.skin.data() + offset, observed.depth_unknown.data() + offset, n, match,

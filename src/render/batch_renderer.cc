@@ -54,8 +54,9 @@ void BatchRenderer::Render(std::span<const double> params, std::span<const Camer
       for (int j = 0; j < static_cast<int>(views.size()); ++j) {
         const Intrinsics& k = views[j].intrinsics;
         const auto keys = std::span(s.keys).first(static_cast<size_t>(k.width) * k.height);
-        s.pixel_tests += RenderTile(s.primitives, views[j], keys);
-        sink(i, j, TileView{k.width, k.height, keys}, slot);
+        TileRows drawn;
+        s.pixel_tests += RenderTile(s.primitives, views[j], keys, RasterChunk::kAuto, &drawn);
+        sink(i, j, TileView{k.width, k.height, keys, drawn}, slot);
       }
     }
   });

@@ -904,15 +904,20 @@ int RasterizePrimitive(const PreparedPrimitive& p, int tile_width, std::uint32_t
 }
 
 std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera, std::span<std::uint32_t> keys,
-                        RasterChunk chunk) {
+                        RasterChunk chunk, TileRows* drawn_rows) {
   chunk = ResolveChunk(chunk);
   std::fill(keys.begin(), keys.end(), kBackgroundKey);
   std::int64_t tests = 0;
   const int width = tile_camera.intrinsics.width;
+  TileRows rows{tile_camera.intrinsics.height, -1};
   PreparedPrimitive prepared[kSetUpBatch];
   for (size_t first = 0; first < primitives.size(); first += kSetUpBatch) {
     const int n = PreparePrimitives(primitives.subspan(first, std::min(kSetUpBatch, primitives.size() - first)),
                                     tile_camera, prepared);
+    for (int i = 0; i < n; ++i) {  // every rasterizer writes only its box's rows
+      rows.first = std::min(rows.first, prepared[i].y0);
+      rows.last = std::max(rows.last, prepared[i].y1);
+    }
 #if MBTRACK_HAS_WIDE_SIMD
     if (chunk == RasterChunk::k16) {
       tests += RasterizeAll16(prepared, n, width, keys.data());
@@ -921,6 +926,7 @@ std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& til
 #endif
     tests += RasterizeAll8(prepared, n, width, keys.data());
   }
+  if (drawn_rows) *drawn_rows = rows;
   return tests;
 }
 

@@ -308,6 +308,47 @@ TEST(TileRenderer, RenderTileDrawsWhatItsPrimitivesDrawOneByOne) {
   EXPECT_GT(tall, 10);  // primitives over several blocks of spans
 }
 
+// The rows RenderTile says it drew in hold every key it drew (a comparison skips the others),
+// and are the union of the primitives' boxes' rows: hands filling a part of the tile, cut by
+// its edges, or out of view.
+TEST(TileRenderer, DrawnRowsHoldEveryDrawnKey) {
+  Rng rng(5);
+  int partial = 0, empty = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int tile = std::vector<int>{16, 40, 64, 100}[trial % 4];
+    TileScene scene = RandomHandTileScene(rng, trial, tile);
+    // Zoom out and shift the view: the hand covers some rows, is cut, or leaves the tile.
+    Roi roi;
+    roi.width = roi.height = tile * rng.Uniform(0.5, 4);
+    roi.x0 = 0.5 * (tile - roi.width) + rng.Uniform(-0.7, 0.7) * roi.width;
+    roi.y0 = 0.5 * (tile - roi.height) + rng.Uniform(-0.7, 0.7) * roi.height;
+    const Camera wide = ZoomToRoi(scene.tile_camera, roi, tile, tile);
+    for (const RasterChunk chunk : {RasterChunk::k8, RasterChunk::k16}) {
+      if (!RasterChunkAvailable(chunk)) continue;
+      std::vector<std::uint32_t> keys(tile * tile);
+      TileRows rows;
+      RenderTile(scene.prims, wide, keys, chunk, &rows);
+      std::vector<PreparedPrimitive> prepared(scene.prims.size());
+      const int n = PreparePrimitives(scene.prims, wide, prepared);
+      TileRows boxes{tile, -1};
+      for (int i = 0; i < n; ++i) {
+        boxes.first = std::min(boxes.first, prepared[i].y0);
+        boxes.last = std::max(boxes.last, prepared[i].y1);
+      }
+      EXPECT_EQ(rows.first, boxes.first);
+      EXPECT_EQ(rows.last, boxes.last);
+      for (int y = 0; y < tile; ++y) {
+        if (y >= rows.first && y <= rows.last) continue;
+        for (int x = 0; x < tile; ++x) ASSERT_EQ(keys[y * tile + x], kBackgroundKey) << trial << " " << y;
+      }
+      partial += !rows.empty() && (rows.first > 0 || rows.last < tile - 1);
+      empty += rows.empty();
+    }
+  }
+  EXPECT_GT(partial, 10);
+  EXPECT_GT(empty, 0);
+}
+
 // Field by field (the struct has padding), floats compared as bits.
 bool SameBits(const PreparedPrimitive& a, const PreparedPrimitive& b) {
   auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof(x)) == 0; };

@@ -35,6 +35,7 @@ class HypothesisEvaluator {
   TileComparisonOptions options_;
   std::vector<Camera> views_;
   std::vector<ObservationTile> observations_;
+  std::vector<BackgroundRows> backgrounds_;  // one per view, from its observation
 };
 
 }  // namespace mbtrack

@@ -57,8 +57,29 @@ struct TileSums {
   TileSums& operator+=(const TileSums& o);
 };
 
-/// Compares a rendered tile with an observation tile of the same size.
-TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, const TileComparisonOptions& options);
+/// What an observation tile's rows give under a rendered tile with nothing drawn there, summed
+/// row by row, so that a comparison visits only the rows a hypothesis drew in (a hand covers
+/// about 70% of a 64 x 64 tile's rows) and takes the others' sums from here: exactly the sums a
+/// visit would give, since they are integers.
+class BackgroundRows {
+ public:
+  BackgroundRows() = default;
+  BackgroundRows(const ObservationTile& observed, const TileComparisonOptions& options);
+
+  int height() const { return static_cast<int>(depth_.size()) - 1; }
+  /// Over rows [0, y): sum min(o_d, d_M) (key fixed point; none for an unknown pixel) and sum o_s.
+  std::int64_t depth_before(int y) const { return depth_[y]; }
+  std::int64_t skin_before(int y) const { return skin_[y]; }
+
+ private:
+  std::vector<std::int64_t> depth_{0}, skin_{0};
+};
+
+/// Compares a rendered tile with an observation tile of the same size. With `background` (built
+/// from `observed` and `options`) and a tile that says which rows it drew in, only those rows are
+/// visited; the sums are the same.
+TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, const TileComparisonOptions& options,
+                     const BackgroundRows* background = nullptr);
 
 /// The first term of Eq. 2: clamped depth differences normalised by the union area, mm.
 double DepthTerm(const TileSums& s, double epsilon = 1e-6);

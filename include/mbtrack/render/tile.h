@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 namespace mbtrack {
@@ -32,11 +33,21 @@ inline std::uint8_t KeyLabel(std::uint32_t key) {
   return key == kBackgroundKey ? 0 : static_cast<std::uint8_t>(key & 0xFFu);
 }
 
+/// Rows [first, last] of a tile; none when last < first.
+struct TileRows {
+  int first = 0;
+  int last = -1;
+  bool empty() const { return last < first; }
+};
+
 /// Keys of one width x height tile, row-major.
 struct TileView {
   int width = 0;
   int height = 0;
   std::span<const std::uint32_t> keys;
+  /// When set, every key outside these rows is background (the rows the renderer drew in), so
+  /// a comparison may take the other rows' sums from its observation alone. Unset: any row.
+  std::optional<TileRows> drawn_rows;
 };
 
 }  // namespace mbtrack

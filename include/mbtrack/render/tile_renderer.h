@@ -88,8 +88,10 @@ bool EntirelyInFront(const Primitive& primitive, const Camera& camera);
 
 /// Clears `keys` (tile_camera width x height) to background and draws all primitives. Returns
 /// the number of pixel-primitive tests (the work done; benchmarks report it). Allocates nothing.
+/// `drawn_rows`, when given, gets the rows drawn in (the union of the primitives' boxes' rows:
+/// no key outside them is written).
 std::int64_t RenderTile(std::span<const Primitive> primitives, const Camera& tile_camera, std::span<std::uint32_t> keys,
-                        RasterChunk chunk = RasterChunk::kAuto);
+                        RasterChunk chunk = RasterChunk::kAuto, TileRows* drawn_rows = nullptr);
 
 /// Depth (mm, 0 = background) and label (0 = background) images of a rendering.
 struct RenderedImages {

@@ -93,9 +93,24 @@ EdgeSkinSums CompareEdgeSkinTile(const TileView& rendered, const EdgeSkinObserva
     c[w] = c[w - 1];  // no neighbour beyond the last column: no edge there
     d[w] = d[w - 1];
   };
-  load(0, cls[0], dep[0]);
+  // Rows [y0, y1) are visited: those a tile that says where it drew in drew in, and the row
+  // above them (its lower neighbour may differ). The others hold background over background:
+  // no skin, no edge; only their observed skin counts, in the OR.
+  int y0 = 0, y1 = h;
+  if (rendered.drawn_rows) {
+    y0 = std::clamp(rendered.drawn_rows->first - 1, 0, h);
+    y1 = std::clamp(rendered.drawn_rows->last + 1, y0, h);
+  }
   std::int64_t skin_and = 0, skin_or = 0, rendered_skin = 0, edges = 0, distance = 0;
-  for (int y = 0; y < h; ++y) {
+  auto count_skin = [&](int from, int to) {
+    std::int32_t n = 0;
+    for (size_t i = static_cast<size_t>(from) * w; i < static_cast<size_t>(to) * w; ++i) n += observed.skin[i];
+    skin_or += n;
+  };
+  count_skin(0, y0);
+  count_skin(y1, h);
+  if (y0 < y1) load(y0, cls[y0 & 1], dep[y0 & 1]);
+  for (int y = y0; y < y1; ++y) {
     const std::int32_t* c = cls[y & 1];
     const std::int32_t* d = dep[y & 1];
     std::int32_t* cb = cls[(y + 1) & 1];
@@ -169,6 +184,10 @@ void EdgeSkinObjective::SetObservations(std::vector<Camera> tile_cameras,
   }
   views_ = std::move(tile_cameras);
   observations_ = std::move(observations);
+  depth_backgrounds_.clear();
+  for (const EdgeSkinObservationTile& o : observations_) {
+    depth_backgrounds_.push_back(o.depth.width > 0 ? BackgroundRows(o.depth, options_.depth) : BackgroundRows());
+  }
 }
 
 void EdgeSkinObjective::EvaluateTerms(std::span<const double> params, std::span<EdgeSkinTerms> terms) {
@@ -198,7 +217,7 @@ void EdgeSkinObjective::EvaluateTerms(std::span<const double> params, std::span<
         const size_t k = static_cast<size_t>(i) * views + j;
         sums_[k] = CompareEdgeSkinTile(tile, observations_[j], depth_edge);
         if (observations_[j].depth.width > 0)
-          depth_sums_[k] = CompareTile(tile, observations_[j].depth, options_.depth);
+          depth_sums_[k] = CompareTile(tile, observations_[j].depth, options_.depth, &depth_backgrounds_[j]);
       },
       penalty);
   const double eps = options_.epsilon;

@@ -159,6 +159,22 @@ TEST(EdgeSkinObjective, VectorisedComparisonMatchesThePlainRuleOnRandomTiles) {
     EXPECT_EQ(a.rendered_skin, b.rendered_skin);
     EXPECT_EQ(a.rendered_edges, b.rendered_edges);
     EXPECT_EQ(a.edge_distance, b.edge_distance);
+    // The same tile with only some rows drawn (at the edges, inside, none), saying so: the rows
+    // it skips, and the one above them, must not change the sums.
+    TileRows rows;
+    rows.first = static_cast<int>(rng() % h);
+    rows.last = trial % 5 == 0 ? rows.first - 1 : rows.first + static_cast<int>(rng() % (h - rows.first));
+    std::vector<std::uint32_t> some = keys;
+    for (int i = 0; i < w * h; ++i) {
+      if (i / w < rows.first || i / w > rows.last) some[i] = kBackgroundKey;
+    }
+    const EdgeSkinSums c = CompareEdgeSkinTile({w, h, some, rows}, o, 20.0f);
+    const EdgeSkinSums d = ReferenceSums({w, h, some, std::nullopt}, o, 20.0f);
+    EXPECT_EQ(c.skin_and, d.skin_and) << trial;
+    EXPECT_EQ(c.skin_or, d.skin_or) << trial;
+    EXPECT_EQ(c.rendered_skin, d.rendered_skin) << trial;
+    EXPECT_EQ(c.rendered_edges, d.rendered_edges) << trial;
+    EXPECT_EQ(c.edge_distance, d.edge_distance) << trial;
   }
 }
 

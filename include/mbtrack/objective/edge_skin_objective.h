@@ -127,6 +127,7 @@ class EdgeSkinObjective final : public BatchObjective {
   Penalty penalty_;
   std::vector<Camera> views_;
   std::vector<EdgeSkinObservationTile> observations_;
+  std::vector<BackgroundRows> depth_backgrounds_;  // per view with depth, from its depth tile
   std::vector<EdgeSkinSums> sums_;
   std::vector<TileSums> depth_sums_;
   std::vector<double> penalties_;  // per candidate, computed by the worker that renders it

@@ -74,6 +74,37 @@ BENCHMARK(RenderHandTile)
     ->ArgNames({"tile", "chunk"})
     ->Unit(benchmark::kMicrosecond);
 
+// The comparison alone (Eq. 2's sums) of rendered 64 x 64 hand tiles with the scene's
+// observation, one thread: over every row (rows 0), or only over the rows each tile was drawn
+// in, the others' sums from the observation's BackgroundRows (rows 1; what the trackers run).
+// items/s = tiles compared per second.
+void CompareHandTile(benchmark::State& state) {
+  const bool rows_only = state.range(0) != 0;
+  const HandBenchmarkScene scene = MakeHandBenchmarkScene(64, 64, 1, 600, 1, 1, 1);
+  const Decoder& decoder = *scene.decoder;
+  const int n = decoder.num_params(), batch = static_cast<int>(scene.batches[0].size()) / n;
+  const Camera& camera = scene.tile_cameras[0];
+  const int pixels = camera.intrinsics.width * camera.intrinsics.height;
+  std::vector<std::vector<std::uint32_t>> keys(batch, std::vector<std::uint32_t>(pixels));
+  std::vector<TileRows> rows(batch);
+  std::vector<Primitive> primitives(decoder.num_primitives());
+  for (int h = 0; h < batch; ++h) {
+    decoder.Decode({scene.batches[0].data() + h * n, size_t(n)}, primitives);
+    RenderTile(primitives, camera, keys[h], RasterChunk::kAuto, &rows[h]);
+  }
+  const TileComparisonOptions options;
+  const BackgroundRows background(scene.observations[0], options);
+  int h = 0;
+  for (auto _ : state) {
+    const TileView tile{camera.intrinsics.width, camera.intrinsics.height, keys[h],
+                        rows_only ? std::optional(rows[h]) : std::nullopt};
+    benchmark::DoNotOptimize(CompareTile(tile, scene.observations[0], options, &background));
+    h = (h + 1) % batch;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(CompareHandTile)->Arg(0)->Arg(1)->ArgName("rows")->Unit(benchmark::kMicrosecond);
+
 // Decoding alone: forward kinematics and the primitives of a batch of hypotheses (one thread).
 // Args: hands (1, or 2 for the composite). items/s = hypotheses decoded per second.
 void DecodeHands(benchmark::State& state) {

@@ -56,7 +56,9 @@ else
   # Ctrl-C ends a live run cleanly, the poses so far committed.
   "$MBTRACK" track --input openni:Dummy --out "$oni/interrupted.jsonl" --threads 2 >"$oni/interrupted.out" 2>&1 &
   pid=$!
-  sleep 2
+  # Interrupted once frames flow (poses go to a temporary file until the run ends), not after a
+  # fixed sleep, which a loaded machine may spend starting up.
+  for _ in $(seq 600); do [ -n "$(find "$oni" -maxdepth 1 -name '.interrupted.tmp-*' -size +0c)" ] && break; sleep 0.05; done
   kill -INT $pid
   wait $pid; rc=$?
   if [ $rc -eq 0 ] && [ -s "$oni/interrupted.jsonl" ] && grep -qE '^frames: [1-9][0-9]*$' "$oni/interrupted.out"; then

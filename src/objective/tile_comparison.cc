@@ -43,6 +43,16 @@ RunSums ComparePixels(const std::uint32_t* __restrict keys, const std::int32_t* 
   return {diff_sum, or_sum, and_sum, rendered_sum, observed_sum};
 }
 
+// ComparePixels of n keys with the observation's pixels [offset, offset + n), with the
+// options' thresholds in the keys' fixed point.
+RunSums CompareRun(const std::uint32_t* keys, const ObservationTile& observed, size_t offset, int n,
+                   const TileComparisonOptions& options) {
+  return ComparePixels(
+      keys, observed.depth.data() + offset, observed.skin.data() + offset, observed.depth_unknown.data() + offset, n,
+      static_cast<std::int32_t>(options.match_mm * kKeyStepsPerMm),
+      static_cast<std::int32_t>(options.clamp_mm * kKeyStepsPerMm), options.skin_without_depth_unknown ? 1 : 0);
+}
+
 }  // namespace
 
 ObservationTile ObservationTile::FromImages(const Image<float>& depth_mm, const Image<std::uint8_t>& skin) {
@@ -85,16 +95,19 @@ TileSums& TileSums::operator+=(const TileSums& o) {
 }
 
 BackgroundRows::BackgroundRows(const ObservationTile& observed, const TileComparisonOptions& options) {
-  const auto clamp = static_cast<std::int32_t>(options.clamp_mm * kKeyStepsPerMm);
+  // Each row compared with a row of background keys, by the comparison's own kernel.
+  const std::vector<std::uint32_t> background(std::min(static_cast<size_t>(observed.width), kMaxPixelsPerRun),
+                                              kBackgroundKey);
   const size_t w = static_cast<size_t>(observed.width);
   depth_.assign(static_cast<size_t>(observed.height) + 1, 0);
   skin_.assign(depth_.size(), 0);
   for (int y = 0; y < observed.height; ++y) {
     std::int64_t depth = 0, skin = 0;
-    for (size_t i = y * w; i < (y + 1) * w; ++i) {  // ComparePixels' terms under a background key
-      const bool unknown = options.skin_without_depth_unknown && observed.depth_unknown[i] != 0;
-      depth += unknown ? 0 : std::min(observed.depth[i], clamp);
-      skin += observed.skin[i];
+    for (size_t x = 0; x < w; x += kMaxPixelsPerRun) {
+      const int n = static_cast<int>(std::min(kMaxPixelsPerRun, w - x));
+      const RunSums r = CompareRun(background.data(), observed, y * w + x, n, options);
+      depth += r.diff;
+      skin += r.observed;
     }
     depth_[y + 1] = depth_[y] + depth;
     skin_[y + 1] = skin_[y] + skin;
@@ -109,8 +122,6 @@ TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, 
   if (background && background->height() != observed.height) {
     throw std::invalid_argument("background rows were summed over a tile of another height");
   }
-  const auto match = static_cast<std::int32_t>(options.match_mm * kKeyStepsPerMm);
-  const auto clamp = static_cast<std::int32_t>(options.clamp_mm * kKeyStepsPerMm);
   TileSums sums;
   std::int64_t diff = 0;
   // Rows [first, end) are visited; the others' sums come from the background.
@@ -128,9 +139,7 @@ TileSums CompareTile(const TileView& rendered, const ObservationTile& observed, 
   const size_t pixels = static_cast<size_t>(end) * rendered.width;
   for (size_t offset = static_cast<size_t>(first) * rendered.width; offset < pixels; offset += kMaxPixelsPerRun) {
     const int n = static_cast<int>(std::min(kMaxPixelsPerRun, pixels - offset));
-    const RunSums r = ComparePixels(rendered.keys.data() + offset, observed.depth.data() + offset,
-                                    observed.skin.data() + offset, observed.depth_unknown.data() + offset, n, match,
-                                    clamp, options.skin_without_depth_unknown ? 1 : 0);
+    const RunSums r = CompareRun(rendered.keys.data() + offset, observed, offset, n, options);
     diff += r.diff;
     sums.skin_or_matched += r.or_;
     sums.skin_and_matched += r.and_;

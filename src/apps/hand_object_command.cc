@@ -8,11 +8,11 @@
 #include <memory>
 #include <stdexcept>
 
-#include "mbtrack/io/hand_object_records.h"
 #include "mbtrack/io/image_io.h"
 #include "mbtrack/io/json_io.h"
 #include "mbtrack/io/multiview.h"
 #include "mbtrack/io/overlay.h"
+#include "mbtrack/io/pose_records.h"
 #include "mbtrack/io/read_ahead.h"
 #include "mbtrack/io/skin_model_io.h"
 #include "mbtrack/model/keypoint_fit.h"
@@ -146,33 +146,31 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
   for (size_t t = 0; t < types.size(); ++t) {
     Run run;
     run.type = types[t] ? ObjectShapeName(*types[t]) : "none";
-    HandObjectTracker tracker(cameras, hand, types[t], o.tracker, skin, team);
-    run.labels = tracker.decoder().Labels();
+    Tracker tracker(std::make_unique<HandObjectMode>(cameras, hand, types[t], o.tracker, skin, team));
+    run.labels = tracker.Labels();
     std::vector<double> start = hand_start;
     if (types[t] && o.init_groundtruth) {
       const auto object_start = ObjectStartParams(first.objects[0], *types[t]);
       start.insert(start.end(), object_start.begin(), object_start.end());
     }
-    if (o.init_groundtruth) tracker.SetPose(start);
+    if (o.init_groundtruth) tracker.SetPose(start);  // else the first frame is the automatic start
     // The next multiframe's PNGs are decoded on the team while this one is tracked
     // (io/read_ahead.h); a read error surfaces at its frame.
     ReadAhead<MultiViewFrame> frames(
         n, [&reader](int i) { return reader.Read(i); }, team);
     for (int i = 0; i < n; ++i) {
-      const MultiViewFrame frame = frames.Next();
-      const HandObjectTrackResult r = i == 0 && !o.init_groundtruth ? tracker.Initialize(frame.color, frame.depth_mm)
-                                                                    : tracker.Track(frame.color, frame.depth_mm);
-      run.cues_seconds += r.cues_ms / 1000;
+      MultiViewFrame frame = frames.Next();
+      const int index = frame.index;
+      const TrackResult r = tracker.Track(ToMultiFrame(std::move(frame)));
+      run.cues_seconds += r.observe_ms / 1000;
       run.search_seconds += r.search_ms / 1000;
-      run.records.push_back(HandObjectPoseRecord(tracker, r, frame.index));
-      run.lost += r.lost;
-      run.reinitialized += r.reinitialized && !(i == 0 && !o.init_groundtruth);  // not the automatic start
-      run.objective.push_back(r.terms.total);
-      if (!o.overlay_dir.empty()) {
-        std::vector<Primitive> prims(tracker.decoder().num_primitives());
-        tracker.decoder().Decode(r.params, prims);
-        run.primitives.push_back(std::move(prims));
-      }
+      run.records.push_back(TrackRecord(r, index));
+      run.records.back().ms = r.observe_ms + r.search_ms;
+      run.lost += r.lost();
+      run.reinitialized += r.started && !(i == 0 && !o.init_groundtruth);  // not the automatic start
+      run.objective.push_back(r.objective);
+      if (!o.overlay_dir.empty())
+        run.primitives.push_back(r.has_pose() ? tracker.Primitives(r.params) : std::vector<Primitive>{});
       if (progress) progress(static_cast<int>(t) * n + i + 1, static_cast<int>(types.size()) * n);
     }
     runs.push_back(std::move(run));
@@ -217,9 +215,10 @@ HandObjectTrackSummary RunHandObjectTrack(const HandObjectTrackOptions& o,
     for (int i = 0; i < n; ++i) {
       const MultiViewFrame frame = reader.Read(i);
       for (size_t v = 0; v < cameras.size(); ++v) {
-        std::array<Eigen::Vector3d, kHandKeypoints> kp;
-        for (int k = 0; k < kHandKeypoints; ++k)
-          kp[k] = cameras[v].cam_from_world * kept.records[i].hands[0].keypoints_mm[k];
+        std::vector<Eigen::Vector3d> kp;  // none for a frame without a pose
+        for (const HandPoseRecord& fitted : kept.records[i].hands) {
+          for (const Eigen::Vector3d& k : fitted.keypoints_mm) kp.push_back(cameras[v].cam_from_world * k);
+        }
         char caption[128];
         std::snprintf(caption, sizeof caption, "frame %d  %s  %s  O=%.3f", frame.index, reader.rig().names[v].c_str(),
                       kept.type.c_str(), kept.objective[i]);

@@ -6,7 +6,7 @@
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/observe/skin_model.h"
 #include "mbtrack/synth/sequence_synthesizer.h"
-#include "mbtrack/track/hand_tracker.h"
+#include "mbtrack/track/hand_mode.h"
 
 namespace mbtrack {
 namespace {
@@ -19,7 +19,7 @@ TEST(PersonScene, TheTrackerStartsOnTheHandNotTheFaceAndKeepsIt) {
     o.seed = seed;
     o.threads = 2;
     const SequenceSynthesizer synth(o);
-    HandTracker tracker(synth.camera(), synth.model(), HandTrackerOptions{}, 2);
+    Tracker tracker(std::make_unique<HandMode>(synth.camera(), synth.model(), HandTrackerOptions{}, 2));
     SkinDetectorOptions skin;  // the raw mask, as the track command passes it
     skin.keep_largest_blob = false;
     skin.dilation_radius_px = 0;
@@ -27,11 +27,11 @@ TEST(PersonScene, TheTrackerStartsOnTheHandNotTheFaceAndKeepsIt) {
     double worst = 0;
     for (int i = 0; i < synth.num_frames(); ++i) {
       const SynthFrame f = synth.Render(i);
-      const HandTrackResult r = tracker.Track({f.depth_mm, DetectSkin(DefaultSkinModel(), f.rgb, skin)});
-      ASSERT_TRUE(r.has_pose) << "seed " << seed << " frame " << i;
+      const TrackResult r = tracker.Track(DepthFrame(f.depth_mm, DetectSkin(DefaultSkinModel(), f.rgb, skin)));
+      ASSERT_TRUE(r.has_pose()) << "seed " << seed << " frame " << i;
       const auto truth = synth.model().Keypoints(synth.params(i));
       double error = 0;
-      for (int k = 2; k < kHandKeypoints; ++k) error += (r.keypoints_mm[k] - truth[k]).norm();
+      for (int k = 2; k < kHandKeypoints; ++k) error += (r.parts[0].keypoints_mm[k] - truth[k]).norm();
       error /= kHandKeypoints - 2;
       worst = std::max(worst, error);
       verified += r.status != TrackStatus::kLost;

@@ -15,8 +15,8 @@
 #include "mbtrack/io/plot.h"
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/synth/sequence_synthesizer.h"
-#include "mbtrack/track/hand_tracker.h"
-#include "mbtrack/track/two_hand_tracker.h"
+#include "mbtrack/track/hand_mode.h"
+#include "mbtrack/track/two_hand_mode.h"
 
 namespace mbtrack {
 namespace {
@@ -27,7 +27,7 @@ using Clock = std::chrono::steady_clock;
 struct Sequence {
   Camera camera;
   std::vector<HandModel> models;  // one hand, or left and right
-  std::vector<HandFrame> frames;
+  std::vector<MultiFrame> frames;
   std::vector<std::vector<double>> truth;  // 27 per hand per frame
 };
 
@@ -40,9 +40,8 @@ Sequence Synthesize(const SynthOptions& synth_options, bool depth_only) {
   detector.dilation_radius_px = 0;
   for (int i = 0; i < synth.num_frames(); ++i) {
     SynthFrame f = synth.Render(i);
-    HandFrame h{std::move(f.depth_mm), {}};
-    if (!depth_only) h.skin = DetectSkin(skin, f.rgb, detector);
-    s.frames.push_back(std::move(h));
+    s.frames.push_back(
+        DepthFrame(std::move(f.depth_mm), depth_only ? Image<std::uint8_t>() : DetectSkin(skin, f.rgb, detector)));
     s.truth.emplace_back(synth.params(i).begin(), synth.params(i).end());
   }
   return s;
@@ -66,14 +65,14 @@ constexpr double kNoPoseErrorMm = 100.0;
 
 // How two hands are tracked: attachment C's joint model, or the baseline of two independent
 // single-hand trackers (each sees the whole observation and explains it with one hand).
-struct TwoHandMode {
+struct TwoHandMethod {
   bool independent = false;
   double collision_weight = TwoHandTrackerOptions{}.collision_weight;
 };
 
 // Tracks a sequence from its ground-truth first pose.
 RunResult TrackSequence(const Sequence& s, const HandTrackerOptions& options, int threads,
-                        const TwoHandMode& mode = {}) {
+                        const TwoHandMethod& mode = {}) {
   RunResult r;
   double sum = 0;
   const int hands = static_cast<int>(s.models.size());
@@ -86,27 +85,27 @@ RunResult TrackSequence(const Sequence& s, const HandTrackerOptions& options, in
     TwoHandTrackerOptions t;
     t.search = options;
     t.collision_weight = mode.collision_weight;
-    TwoHandTracker tracker(s.camera, s.models[0], s.models[1], t, threads);
+    Tracker tracker(std::make_unique<TwoHandMode>(s.camera, s.models[0], s.models[1], t, threads));
     tracker.SetPose(s.truth[0]);
     for (size_t i = 1; i < s.frames.size(); ++i) {
-      TwoHandTrackResult res;
+      TrackResult res;
       timed([&] { res = tracker.Track(s.frames[i]); });
       for (int h = 0; h < 2; ++h) {
-        sum += res.hands[h].has_pose ? KeypointError(s, i, h, res.hands[h].keypoints_mm) : kNoPoseErrorMm;
+        sum += res.parts[h].has_pose ? KeypointError(s, i, h, res.parts[h].keypoints_mm) : kNoPoseErrorMm;
       }
       ++r.frames;
     }
   } else {
-    std::vector<std::unique_ptr<HandTracker>> trackers;
+    std::vector<Tracker> trackers;
     for (int h = 0; h < hands; ++h) {
-      trackers.push_back(std::make_unique<HandTracker>(s.camera, s.models[h], options, threads));
-      trackers.back()->SetPose(std::span<const double>(s.truth[0]).subspan(h * kHandParams, kHandParams));
+      trackers.emplace_back(std::make_unique<HandMode>(s.camera, s.models[h], options, threads));
+      trackers.back().SetPose(std::span<const double>(s.truth[0]).subspan(h * kHandParams, kHandParams));
     }
     for (size_t i = 1; i < s.frames.size(); ++i) {
       for (int h = 0; h < hands; ++h) {
-        HandTrackResult res;
-        timed([&] { res = trackers[h]->Track(s.frames[i]); });
-        sum += res.has_pose ? KeypointError(s, i, h, res.keypoints_mm) : kNoPoseErrorMm;
+        TrackResult res;
+        timed([&] { res = trackers[h].Track(s.frames[i]); });
+        sum += res.has_pose() ? KeypointError(s, i, h, res.parts[0].keypoints_mm) : kNoPoseErrorMm;
       }
       ++r.frames;
     }
@@ -325,16 +324,17 @@ void Init(const TrackingExperimentOptions& o, Report* rep) {
     for (size_t i = 0; i < s.frames.size(); i += std::max<size_t>(1, s.frames.size() / 10)) {
       const auto t0 = Clock::now();
       if (o.hands == 2) {
-        TwoHandTracker tracker(s.camera, s.models[0], s.models[1], TwoHandTrackerOptions{}, o.threads);
-        const TwoHandTrackResult t = tracker.Track(s.frames[i]);
+        Tracker tracker(
+            std::make_unique<TwoHandMode>(s.camera, s.models[0], s.models[1], TwoHandTrackerOptions{}, o.threads));
+        const TrackResult t = tracker.Track(s.frames[i]);
         double e = 0;
         for (int h = 0; h < 2; ++h)
-          e += t.hands[h].has_pose ? KeypointError(s, i, h, t.hands[h].keypoints_mm) : kNoPoseErrorMm;
+          e += t.parts[h].has_pose ? KeypointError(s, i, h, t.parts[h].keypoints_mm) : kNoPoseErrorMm;
         errors.push_back(e / 2);
       } else {
-        HandTracker tracker(s.camera, s.models[0], HandTrackerOptions{}, o.threads);
-        const HandTrackResult t = tracker.Track(s.frames[i]);
-        errors.push_back(t.has_pose ? KeypointError(s, i, 0, t.keypoints_mm) : kNoPoseErrorMm);
+        Tracker tracker(std::make_unique<HandMode>(s.camera, s.models[0], HandTrackerOptions{}, o.threads));
+        const TrackResult t = tracker.Track(s.frames[i]);
+        errors.push_back(t.has_pose() ? KeypointError(s, i, 0, t.parts[0].keypoints_mm) : kNoPoseErrorMm);
       }
       seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     }
@@ -376,7 +376,7 @@ void Init(const TrackingExperimentOptions& o, Report* rep) {
 void Models(const TrackingExperimentOptions& o, Report* rep, bool baseline) {
   struct Variant {
     std::string name;
-    TwoHandMode mode;
+    TwoHandMethod mode;
   };
   std::vector<Variant> variants;
   if (baseline) {

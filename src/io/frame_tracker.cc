@@ -24,152 +24,53 @@ std::string FrameTrackerOptions::Validate() const {
   return {};
 }
 
-class FrameTracker::Hands {
- public:
-  virtual ~Hands() = default;
-  virtual void SetPose(std::span<const double> params) = 0;
-  virtual FrameOutcome Track(int frame_index, const HandFrame& frame) = 0;
-  virtual std::vector<LabelInfo> Labels() const = 0;
-  virtual std::optional<HandSize> HandSizeEstimate() const { return std::nullopt; }
-};
-
 namespace {
 
-// The fields every tracker's result has.
-template <typename Result>
-FrameOutcome Outcome(const Result& r) {
-  FrameOutcome out;
-  out.status = r.status;
-  out.objective = r.objective;
-  out.segmentation_ms = r.segmentation_ms;
-  out.search_ms = r.search_ms;
-  return out;
-}
-
-class OneHand final : public FrameTracker::Hands {
- public:
-  OneHand(const Camera& camera, const HandModel& model, const HandTrackerOptions& o, std::shared_ptr<ThreadTeam> team)
-      : tracker_(camera, model, o, std::move(team)) {}
-  void SetPose(std::span<const double> p) override {
-    if (p.size() != kHandParams) throw std::invalid_argument("a one-hand pose has 27 parameters");
-    tracker_.SetPose(p);
-  }
-  std::vector<LabelInfo> Labels() const override { return HandDecoder(tracker_.model()).Labels(); }
-  std::optional<HandSize> HandSizeEstimate() const override {
-    if (!tracker_.size_estimate()) return std::nullopt;
-    return tracker_.size_estimate()->size;
-  }
-  FrameOutcome Track(int frame_index, const HandFrame& frame) override {
-    const HandTrackResult r = tracker_.Track(frame);
-    FrameOutcome out = Outcome(r);
-    out.has_pose = r.has_pose;
-    if (r.has_pose) {  // the model's side may have been chosen by the start (--side auto)
-      out.record = MakePoseRecord(frame_index, tracker_.model(), r.params);
-      out.record.objective = r.objective;
-      HandPoseRecord& hand = out.record.hands[0];
-      hand.fit_explained = r.quality.explained();
-      hand.fit_confirmed = r.quality.parts[0].precision();
-      hand.fit_unexplained_core = r.quality.unexplained_core_fraction();
-      out.primitives.resize(kHandPrimitives);
-      HandDecoder(tracker_.model()).Decode(r.params, out.primitives);
-      out.keypoints.assign(r.keypoints_mm.begin(), r.keypoints_mm.end());
-    } else {
-      out.record.frame = frame_index;
-    }
-    out.record.status = TrackStatusName(r.status);
-    return out;
-  }
-
- private:
-  HandTracker tracker_;
-};
-
-class TwoHands final : public FrameTracker::Hands {
- public:
-  TwoHands(const Camera& camera, const FrameTrackerOptions& o, std::shared_ptr<ThreadTeam> team)
-      : tracker_(camera, HandModel(o.spec, Side::kLeft), HandModel(o.spec, Side::kRight), Options(o), std::move(team)) {
-  }
-  static TwoHandTrackerOptions Options(const FrameTrackerOptions& o) {
+std::unique_ptr<Tracker> MakeTracker(const Camera& camera, const FrameTrackerOptions& o,
+                                     std::shared_ptr<ThreadTeam> team) {
+  if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  if (!team) team = std::make_shared<ThreadTeam>(o.threads);
+  if (o.hands == 2) {
     TwoHandTrackerOptions t;
     t.search = o.tracker;
     t.search.segmentation.max_regions = 2;
     t.collision_weight = o.collision_weight;
     t.view = o.view == "egocentric" ? CameraView::kEgocentric : CameraView::kFacing;
-    return t;
+    return std::make_unique<Tracker>(std::make_unique<TwoHandMode>(
+        camera, HandModel(o.spec, Side::kLeft), HandModel(o.spec, Side::kRight), t, std::move(team)));
   }
-  void SetPose(std::span<const double> p) override {
-    if (p.size() != kTwoHandParams) throw std::invalid_argument("a two-hand pose has 54 parameters");
-    tracker_.SetPose(p);
-  }
-  std::vector<LabelInfo> Labels() const override { return tracker_.decoder().Labels(); }
-  FrameOutcome Track(int frame_index, const HandFrame& frame) override {
-    const TwoHandTrackResult r = tracker_.Track(frame);
-    FrameOutcome out = Outcome(r);
-    std::vector<HandModel> kept;
-    std::vector<double> params, both;
-    for (int h = 0; h < 2; ++h) {
-      const TrackedHand& hand = r.hands[h];
-      if (!hand.has_pose) {  // out of view: drawn nowhere
-        const auto parked = ParkedHandPose(tracker_.model(h).side());
-        both.insert(both.end(), parked.begin(), parked.end());
-        continue;
-      }
-      out.has_pose = true;
-      both.insert(both.end(), hand.params.begin(), hand.params.end());
-      out.keypoints.insert(out.keypoints.end(), hand.keypoints_mm.begin(), hand.keypoints_mm.end());
-      kept.push_back(tracker_.model(h));
-      params.insert(params.end(), hand.params.begin(), hand.params.end());
-    }
-    if (out.has_pose) {  // the overlay colours each hand with the joint model's labels
-      out.primitives.resize(2 * kHandPrimitives);
-      tracker_.decoder().Decode(both, out.primitives);
-      out.record = MakePoseRecord(frame_index, kept, params);
-      out.record.objective = r.objective;
-      // Every hand with a pose is written with its own status (a lost one for inspection: the
-      // evaluation does not count it).
-      for (HandPoseRecord& rec : out.record.hands) {
-        const int h = rec.side == Side::kLeft ? 0 : 1;
-        rec.status = TrackStatusName(r.hands[h].status);
-        rec.fit_explained = r.quality.explained();
-        rec.fit_confirmed = r.quality.parts[h].precision();
-        rec.fit_unexplained_core = r.quality.unexplained_core_fraction();
-      }
-    }
-    out.record.frame = frame_index;
-    out.record.status = TrackStatusName(r.status);
-    return out;
-  }
-
- private:
-  TwoHandTracker tracker_;
-};
-
-std::unique_ptr<FrameTracker::Hands> MakeHands(const Camera& camera, const FrameTrackerOptions& o,
-                                               std::shared_ptr<ThreadTeam> team) {
-  if (auto msg = o.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  if (!team) team = std::make_shared<ThreadTeam>(o.threads);
-  if (o.hands == 2) return std::make_unique<TwoHands>(camera, o, std::move(team));
   // --side auto: start from a right hand, and let the start decide.
   HandTrackerOptions one_hand = o.tracker;
   one_hand.side_auto = o.side == "auto";
   const Side side = one_hand.side_auto ? Side::kRight : ParseSideName(o.side, "--side");
-  return std::make_unique<OneHand>(camera, HandModel(o.spec, side), one_hand, std::move(team));
+  return std::make_unique<Tracker>(
+      std::make_unique<HandMode>(camera, HandModel(o.spec, side), one_hand, std::move(team)));
 }
 
 }  // namespace
 
 FrameTracker::FrameTracker(const Camera& camera, const FrameTrackerOptions& options, std::shared_ptr<ThreadTeam> team)
-    : options_(options), hands_(MakeHands(camera, options, std::move(team))) {}
+    : options_(options), tracker_(MakeTracker(camera, options, std::move(team))) {}
 
 FrameTracker::~FrameTracker() = default;
 FrameTracker::FrameTracker(FrameTracker&&) noexcept = default;
 FrameTracker& FrameTracker::operator=(FrameTracker&&) noexcept = default;
 
-void FrameTracker::SetPose(std::span<const double> params) { hands_->SetPose(params); }
+void FrameTracker::SetPose(std::span<const double> params) {
+  if (static_cast<int>(params.size()) != tracker_->num_params()) {
+    throw std::invalid_argument(options_.hands == 2 ? "a two-hand pose has 54 parameters"
+                                                    : "a one-hand pose has 27 parameters");
+  }
+  tracker_->SetPose(params);
+}
 
-std::vector<LabelInfo> FrameTracker::Labels() const { return hands_->Labels(); }
+std::vector<LabelInfo> FrameTracker::Labels() const { return tracker_->Labels(); }
 
-std::optional<HandSize> FrameTracker::HandSizeEstimate() const { return hands_->HandSizeEstimate(); }
+std::optional<HandSize> FrameTracker::HandSizeEstimate() const {
+  const auto* one = dynamic_cast<const HandMode*>(&tracker_->mode());
+  if (one == nullptr || !one->size_estimate()) return std::nullopt;
+  return one->size_estimate()->size;
+}
 
 TimedSkinMap FrameSkinMap(const FrameTrackerOptions& options, const Image<Rgb8>& rgb, int width, int height) {
   // Colour gives the skin map o_s; without it (or with depth_only) depth alone segments.
@@ -201,7 +102,20 @@ FrameOutcome FrameTracker::Track(int frame_index, Image<float> depth_mm, Image<s
                                 std::to_string(skin.height()) + ", the depth image " +
                                 std::to_string(depth_mm.width()) + "x" + std::to_string(depth_mm.height()));
   }
-  FrameOutcome out = hands_->Track(frame_index, HandFrame{std::move(depth_mm), std::move(skin)});
+  const TrackResult r = tracker_->Track(DepthFrame(std::move(depth_mm), std::move(skin)));
+  FrameOutcome out;
+  out.record = TrackRecord(r, frame_index);
+  out.status = r.status;
+  out.has_pose = r.has_pose();
+  out.objective = r.objective;
+  out.segmentation_ms = r.observe_ms;
+  out.search_ms = r.search_ms;
+  if (out.has_pose) {  // the overlay draws every hand with a pose, in the model's colours
+    out.primitives = tracker_->Primitives(r.params);
+    for (const TrackedPart& part : r.parts) {
+      if (part.has_pose) out.keypoints.insert(out.keypoints.end(), part.keypoints_mm.begin(), part.keypoints_mm.end());
+    }
+  }
   out.skin_ms = skin_ms;
   return out;
 }

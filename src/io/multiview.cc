@@ -292,6 +292,16 @@ std::string MultiViewReader::DepthPath(int v, int i) const {
   return SequenceFramePath(ViewFolder(dir_, view_indices_.at(v)), "depth", i);
 }
 
+MultiFrame ToMultiFrame(MultiViewFrame frame) {
+  MultiFrame out;
+  out.views.resize(frame.color.size());
+  for (size_t v = 0; v < frame.color.size(); ++v) {
+    out.views[v].colour = std::move(frame.color[v]);
+    if (v < frame.depth_mm.size()) out.views[v].depth_mm = std::move(frame.depth_mm[v]);
+  }
+  return out;
+}
+
 MultiViewFrame MultiViewReader::Read(int i) const {
   if (i < 0 || i >= num_frames_) {
     throw std::out_of_range("frame " + std::to_string(i) + " out of range [0, " + std::to_string(num_frames_) + ")");

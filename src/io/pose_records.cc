@@ -284,4 +284,36 @@ PoseRecord MakePoseRecord(int frame, std::span<const HandModel> models, std::spa
   return r;
 }
 
+PoseRecord TrackRecord(const TrackResult& result, int frame) {
+  PoseRecord r;
+  r.frame = frame;
+  r.status = TrackStatusName(result.status);
+  int hand_index = 0;  // the part's index among the hands (FitQuality's parts)
+  for (const TrackedPart& part : result.parts) {
+    const int h = part.kind == PartKind::kHand ? hand_index++ : -1;
+    if (!part.has_pose) continue;
+    if (part.kind == PartKind::kObject) {
+      ObjectPoseRecord object;
+      object.type = ObjectShapeName(part.object->shape);
+      object.world_from_object = part.object->world_from_object;
+      object.size_mm.assign(part.params.begin() + 7, part.params.end());
+      r.objects.push_back(std::move(object));
+      continue;
+    }
+    HandPoseRecord hand;
+    hand.side = part.side;
+    hand.keypoints_mm = part.keypoints_mm;
+    hand.params = part.params;
+    hand.status = TrackStatusName(part.status);
+    if (h < static_cast<int>(result.quality.parts.size())) {
+      hand.fit_explained = result.quality.explained();
+      hand.fit_confirmed = result.quality.parts[h].precision();
+      hand.fit_unexplained_core = result.quality.unexplained_core_fraction();
+    }
+    r.hands.push_back(std::move(hand));
+  }
+  if (result.has_pose()) r.objective = result.objective;
+  return r;
+}
+
 }  // namespace mbtrack

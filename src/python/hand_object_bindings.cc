@@ -1,6 +1,6 @@
 // read_multiview, MultiViewSequence, HandObjectTracker and HandObjectResult: the multi-view
-// hand-object tracker (attachment A) frame by frame, with the records `mbtrack track` writes for
-// a multi-view folder (io/hand_object_records.h).
+// hand-object mode (attachment A) frame by frame, with the records `mbtrack track` writes for
+// a multi-view folder (io/pose_records.h, TrackRecord).
 #include <pybind11/stl.h>
 
 #include <Eigen/Geometry>
@@ -10,9 +10,9 @@
 
 #include "arrays.h"
 #include "bindings.h"
-#include "mbtrack/io/hand_object_records.h"
 #include "mbtrack/io/multiview.h"
 #include "mbtrack/io/pose_records.h"
+#include "mbtrack/track/hand_object_mode.h"
 
 namespace mbtrack::python {
 namespace {
@@ -20,12 +20,13 @@ namespace {
 using namespace pybind11::literals;
 
 struct PyHandObjectTracker {
-  std::unique_ptr<HandObjectTracker> tracker;
+  std::unique_ptr<Tracker> tracker;
+  const HandObjectMode* mode = nullptr;  // the tracker's
   int next_frame = 0;
 };
 
 struct PyHandObjectResult {
-  HandObjectTrackResult result;
+  TrackResult result;
   PoseRecord record;
 };
 
@@ -92,21 +93,30 @@ PyHandObjectTracker MakeTracker(const py::object& cameras, const py::object& obj
   o.particles = particles;
   o.generations = generations;
   const HandModel hand(HandSpecFromPython(hand_spec), ParseSideName(side, "side"));
-  return PyHandObjectTracker{
-      std::make_unique<HandObjectTracker>(CamerasFromPython(cameras), hand, shape, o, DefaultSkinModel(), threads)};
+  auto mode = std::make_unique<HandObjectMode>(CamerasFromPython(cameras), hand, shape, o, DefaultSkinModel(), threads);
+  const HandObjectMode* m = mode.get();
+  return PyHandObjectTracker{std::make_unique<Tracker>(std::move(mode)), m};
 }
 
 PyHandObjectResult Step(PyHandObjectTracker& t, const py::sequence& colors, const py::object& depths,
                         std::optional<int> frame, bool initialize) {
-  const std::vector<Image<Rgb8>> colour = ColorsFromPython(colors);
-  const std::vector<Image<float>> depth = DepthsFromPython(depths);
+  MultiViewFrame images{0, ColorsFromPython(colors), DepthsFromPython(depths)};
+  if (!images.depth_mm.empty() && images.depth_mm.size() != images.color.size()) {
+    throw py::value_error("depths: " + std::to_string(images.depth_mm.size()) + " images for " +
+                          std::to_string(images.color.size()) + " colour images");
+  }
+  const MultiFrame multiframe = ToMultiFrame(std::move(images));
   const int index = frame.value_or(t.next_frame);
   PyHandObjectResult out;
   {
     py::gil_scoped_release release;
-    out.result = initialize ? t.tracker->Initialize(colour, depth) : t.tracker->Track(colour, depth);
+    if (initialize) t.tracker->Reset();
+    out.result = t.tracker->Track(multiframe);
   }
-  out.record = HandObjectPoseRecord(*t.tracker, out.result, index);
+  if (initialize && !out.result.has_pose()) {
+    throw std::runtime_error("initialize: the hand's skin is visible in fewer than two views");
+  }
+  out.record = TrackRecord(out.result, index);
   t.next_frame = index + 1;
   return out;
 }
@@ -118,7 +128,7 @@ void SetPose(PyHandObjectTracker& t, const std::vector<double>& hand, const py::
     throw py::value_error("hand_params: expected " + std::to_string(kHandParams) + " values, got " +
                           std::to_string(params.size()));
   }
-  const bool has_object = t.tracker->object_shape().has_value();
+  const bool has_object = t.mode->object_shape().has_value();
   if (has_object != !world_from_object.is_none() || has_object != !size_mm.is_none()) {
     throw py::value_error(has_object ? "set_pose: this tracker has an object: give world_from_object and size_mm"
                                      : "set_pose: this tracker has no object: give the hand's parameters only");
@@ -130,7 +140,7 @@ void SetPose(PyHandObjectTracker& t, const std::vector<double>& hand, const py::
   }
   if (params.size() != static_cast<size_t>(t.tracker->num_params())) {
     throw py::value_error("size_mm: expected " + std::to_string(t.tracker->num_params() - kHandParams - 7) +
-                          " values for a " + ObjectShapeName(*t.tracker->object_shape()));
+                          " values for a " + ObjectShapeName(*t.mode->object_shape()));
   }
   for (double v : params) {
     if (!std::isfinite(v)) throw py::value_error("set_pose: the pose has a value that is not finite");
@@ -210,15 +220,16 @@ void BindHandObject(py::module_& m) {
           "frame", [](const PyHandObjectResult& r) { return r.record.frame; }, "The frame index.")
       .def_property_readonly(
           "status", [](const PyHandObjectResult& r) { return r.record.status; },
-          "'tracking', 'reinitialized' (from initialize, or a lost fit replaced by the automatic "
-          "start) or 'lost' (the verdict: not to be trusted).")
+          "'tracking', 'reinitialized' (the automatic start, or a lost fit replaced by it), 'lost' "
+          "(the verdict: not to be trusted) or 'no_hand' (a start that found no hand: no pose).")
       .def_property_readonly(
           "keypoints_mm",
           [](const py::object& self) {
             const auto& r = self.cast<const PyHandObjectResult&>();
-            return ViewArray<double>({kHandKeypoints, 3}, r.result.keypoints_mm[0].data(), self);
+            if (!r.result.has_pose()) return py::object(py::none());
+            return py::object(ViewArray<double>({kHandKeypoints, 3}, r.result.parts[0].keypoints_mm[0].data(), self));
           },
-          "np.float64[21, 3]: the hand's keypoints in the world frame, mm.")
+          "np.float64[21, 3]: the hand's keypoints in the world frame, mm (None without a pose).")
       .def_property_readonly(
           "params",
           [](const py::object& self) {
@@ -237,8 +248,7 @@ void BindHandObject(py::module_& m) {
           "None (hand only) or a dict: type, world_from_object (np.float64[4, 4], mm), size_mm "
           "(an ellipsoid's radii, a cuboid's edges, a cylinder's radius and height).")
       .def_property_readonly(
-          "objective", [](const PyHandObjectResult& r) { return r.result.terms.total; },
-          "E of Eq. 1 (lower is better).")
+          "objective", [](const PyHandObjectResult& r) { return r.result.objective; }, "E of Eq. 1 (lower is better).")
       .def_property_readonly(
           "terms",
           [](const PyHandObjectResult& r) {
@@ -249,7 +259,7 @@ void BindHandObject(py::module_& m) {
           "The terms of E, summed over the views: skin, edge (reference pixels), depth (mm, depth cues), "
           "the penetration W (mm, before its weight) and the total; skin_per_view: the skin term of each "
           "view (0 = model and skin coincide, 1 = no overlap).")
-      .def_property_readonly("cues_ms", [](const PyHandObjectResult& r) { return r.result.cues_ms; })
+      .def_property_readonly("cues_ms", [](const PyHandObjectResult& r) { return r.result.observe_ms; })
       .def_property_readonly("search_ms", [](const PyHandObjectResult& r) { return r.result.search_ms; })
       .def(
           "to_json",
@@ -290,26 +300,26 @@ void BindHandObject(py::module_& m) {
             return Step(t, colors, depths, frame, true);
           },
           "colors"_a, "depths"_a = py::none(), "frame"_a = py::none(),
-          "Finds the hand and the object from this multiframe alone (the automatic start) and returns "
-          "it as a result with status 'reinitialized'. Raises RuntimeError when fewer than two views "
-          "show skin.")
+          "Forgets the pose and finds the hand and the object from this multiframe alone (the automatic "
+          "start); returns it as a result with status 'reinitialized' (or 'lost' when the verdict "
+          "rejects it). Raises RuntimeError when fewer than two views show skin.")
       .def(
           "track",
           [](PyHandObjectTracker& t, const py::sequence& colors, const py::object& depths, std::optional<int> frame) {
             return Step(t, colors, depths, frame, false);
           },
           "colors"_a, "depths"_a = py::none(), "frame"_a = py::none(),
-          "Tracks one multiframe from the last pose: colors, one np.uint8[H, W, 3] RGB image per "
-          "camera; depths (depth cues), one np.uint16[H, W] or np.float32[H, W] in mm per camera. "
-          "frame: the index written in the result (default: the previous one + 1, from 0). Releases "
-          "the GIL while it runs. Raises ValueError for a wrong count or size, RuntimeError before "
-          "set_pose or initialize.")
+          "Tracks one multiframe from the last pose, or without one (before set_pose, or after a "
+          "start that found no hand) runs the automatic start: colors, one np.uint8[H, W, 3] RGB "
+          "image per camera; depths (depth cues), one np.uint16[H, W] or np.float32[H, W] in mm per "
+          "camera. frame: the index written in the result (default: the previous one + 1, from 0). "
+          "Releases the GIL while it runs. Raises ValueError for a wrong count or size.")
       .def_property_readonly(
           "num_params", [](const PyHandObjectTracker& t) { return t.tracker->num_params(); },
           "27 for the hand, plus 7 and the sizes for the object.")
       .def_property_readonly("object", [](const PyHandObjectTracker& t) -> py::object {
-        if (!t.tracker->object_shape()) return py::none();
-        return py::str(ObjectShapeName(*t.tracker->object_shape()));
+        if (!t.mode->object_shape()) return py::none();
+        return py::str(ObjectShapeName(*t.mode->object_shape()));
       });
 }
 

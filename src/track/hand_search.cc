@@ -8,7 +8,7 @@
 
 #include "mbtrack/model/hand_model.h"
 #include "mbtrack/optimize/population.h"
-#include "mbtrack/track/hand_tracker.h"
+#include "mbtrack/track/hand_mode.h"
 
 namespace mbtrack {
 

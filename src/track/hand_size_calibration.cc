@@ -7,8 +7,8 @@
 
 #include "mbtrack/objective/depth_skin_objective.h"
 #include "mbtrack/objective/hand_priors.h"
+#include "mbtrack/track/hand_mode.h"
 #include "mbtrack/track/hand_search.h"
-#include "mbtrack/track/hand_tracker.h"
 
 namespace mbtrack {
 namespace {

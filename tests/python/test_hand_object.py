@@ -99,8 +99,11 @@ def test_bad_input_gives_clear_errors(multiview):
     colors, _ = seq[0]
     tracker = mbtrack.HandObjectTracker(str(multiview / "cameras.json"), object=None, threads=1)
     assert tracker.object is None and tracker.num_params == 27
-    with pytest.raises(RuntimeError):
-        tracker.track(colors)  # no pose yet
+    blank = [np.zeros_like(c) for c in colors]
+    none = tracker.track(blank)  # no pose yet: the automatic start, which finds no hand
+    assert none.status == "no_hand" and none.keypoints_mm is None and len(none.params) == 0
+    with pytest.raises(RuntimeError, match="fewer than two views"):
+        tracker.initialize(blank)
     with pytest.raises(ValueError, match="hand_params"):
         tracker.set_pose([0.0] * 5)
     with pytest.raises(ValueError, match="no object"):

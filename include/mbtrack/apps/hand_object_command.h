@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "mbtrack/io/pose_records.h"
-#include "mbtrack/track/hand_object_tracker.h"
+#include "mbtrack/track/hand_object_mode.h"
 
 namespace mbtrack {
 
@@ -22,7 +22,7 @@ struct HandObjectTrackOptions {
                                  // truth's type when there is one, else auto
   std::string hand_spec_path;    // optional hand dimensions
   std::string skin_model_path;   // optional skin colour model
-  bool init_groundtruth = true;  // false: found from the first multiframe (HandObjectTracker::Initialize)
+  bool init_groundtruth = true;  // false: found from the first multiframe (the automatic start)
   Side side = Side::kRight;      // of the hand when not starting from the ground truth
   int threads = 0;
   int max_frames = 0;

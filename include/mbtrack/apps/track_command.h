@@ -11,8 +11,8 @@
 
 #include "mbtrack/io/frame_source.h"  // RunTrack reads any frame source
 #include "mbtrack/observe/skin_detector.h"
-#include "mbtrack/track/hand_tracker.h"
-#include "mbtrack/track/two_hand_tracker.h"
+#include "mbtrack/track/hand_mode.h"
+#include "mbtrack/track/two_hand_mode.h"
 
 namespace mbtrack {
 

@@ -1,7 +1,8 @@
-// The per-frame driver behind `mbtrack track` and the Python module: one hand or two tracked
-// with the command line's defaults (automatic start), skin detected in the colour frame, and
-// each frame's outcome as a pose record (io/pose_records.h), so every caller gets the same
-// poses for the same frames and seed.
+// The per-frame driver behind `mbtrack track` on depth sequences and the Python module: a
+// Tracker (track/tracker.h) in the one-hand or two-hand mode with the command line's defaults
+// (automatic start), skin detected in the colour frame, and each frame's outcome as a pose
+// record (io/pose_records.h, TrackRecord), so every caller gets the same poses for the same
+// frames and seed.
 #pragma once
 
 #include <memory>
@@ -18,8 +19,9 @@
 #include "mbtrack/model/primitive.h"
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/observe/skin_model.h"
-#include "mbtrack/track/hand_tracker.h"
-#include "mbtrack/track/two_hand_tracker.h"
+#include "mbtrack/track/hand_mode.h"
+#include "mbtrack/track/tracker.h"
+#include "mbtrack/track/two_hand_mode.h"
 
 namespace mbtrack {
 
@@ -65,7 +67,9 @@ struct FrameOutcome {
   TrackStatus status = TrackStatus::kNoHand;
   bool has_pose = false;
   double objective = 0;
-  double skin_ms = 0, segmentation_ms = 0, search_ms = 0;
+  double skin_ms = 0;
+  double segmentation_ms = 0;  // the tracker's observation: segmentation and the tile
+  double search_ms = 0;
   std::vector<Primitive> primitives;       // for an overlay: every hand with a pose
   std::vector<Eigen::Vector3d> keypoints;  // (21 per hand with a pose), as in `record`
 };
@@ -96,11 +100,9 @@ class FrameTracker {
   /// The hand's size once the tracker estimated it (one hand, tracker.calibrate_size).
   std::optional<HandSize> HandSizeEstimate() const;
 
-  class Hands;  // one hand or two behind one interface
-
  private:
   FrameTrackerOptions options_;
-  std::unique_ptr<Hands> hands_;
+  std::unique_ptr<Tracker> tracker_;
 };
 
 }  // namespace mbtrack

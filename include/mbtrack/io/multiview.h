@@ -23,6 +23,7 @@
 #include "mbtrack/core/camera.h"
 #include "mbtrack/core/image.h"
 #include "mbtrack/observe/skin_model.h"  // Rgb8
+#include "mbtrack/track/multi_frame.h"
 
 namespace mbtrack {
 
@@ -58,6 +59,9 @@ struct MultiViewFrame {
   std::vector<Image<Rgb8>> color;
   std::vector<Image<float>> depth_mm;  // empty when the folder has no depth; 0 = no depth
 };
+
+/// The frame as the tracker takes it (track/multi_frame.h): its images moved into one view each.
+MultiFrame ToMultiFrame(MultiViewFrame frame);
 
 /// Reads a multi-view folder. Open() checks the layout; Read() each frame's files. Thread-safe:
 /// Read() is const and only reads files.

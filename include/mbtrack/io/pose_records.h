@@ -36,6 +36,7 @@
 
 #include "mbtrack/io/file_output.h"
 #include "mbtrack/model/hand_model.h"
+#include "mbtrack/track/track_result.h"
 
 namespace mbtrack {
 
@@ -129,5 +130,12 @@ PoseRecord MakePoseRecord(int frame, const HandModel& model, std::span<const dou
 /// A record of one or two hands: `params` holds kHandParams values per model, in the models'
 /// order (two hands: left then right, as CompositeDecoder's children).
 PoseRecord MakePoseRecord(int frame, std::span<const HandModel> models, std::span<const double> params);
+
+/// The record of a tracker's frame (track/tracker.h), the same for every mode and caller: its
+/// status; every part with a pose (a lost one too, for inspection, with its status), hands
+/// with their keypoints, parameters and, in the depth modes, the verdict's pixel shares
+/// ("fit"), objects with their type, pose and sizes; the objective when there is a pose. `ms`
+/// is left for the caller.
+PoseRecord TrackRecord(const TrackResult& result, int frame);
 
 }  // namespace mbtrack

@@ -110,9 +110,9 @@ class HandObjectResult:
     @property
     def status(self) -> str: ...
     @property
-    def keypoints_mm(self) -> npt.NDArray[np.float64]: ...  # (21, 3)
+    def keypoints_mm(self) -> Optional[npt.NDArray[np.float64]]: ...  # (21, 3); None without a pose
     @property
-    def params(self) -> npt.NDArray[np.float64]: ...  # (27 + 7 + sizes,)
+    def params(self) -> npt.NDArray[np.float64]: ...  # (27 + 7 + sizes,); empty without a pose
     @property
     def object(self) -> Optional[dict[str, Any]]: ...  # type, world_from_object (4, 4), size_mm
     @property

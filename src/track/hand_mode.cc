@@ -1,4 +1,4 @@
-#include "mbtrack/track/hand_tracker.h"
+#include "mbtrack/track/hand_mode.h"
 
 #include <chrono>
 #include <cmath>
@@ -29,22 +29,6 @@ constexpr int kSizeCalibrationSearch = 2000;
 
 }  // namespace
 
-const char* TrackStatusName(TrackStatus status) {
-  switch (status) {
-    case TrackStatus::kTracked:
-      return "tracking";
-    case TrackStatus::kInitialized:
-      return "reinitialized";
-    case TrackStatus::kLost:
-      return "lost";
-    case TrackStatus::kNoHand:
-      return "no_hand";
-    case TrackStatus::kNoDepth:
-      return "no_depth";
-  }
-  return "?";
-}
-
 std::string HandTrackerOptions::Validate() const {
   if (particles < 2 || particles > 4096) return "particles must be in [2, 4096]";
   if (generations < 1 || generations > 10000) return "generations must be in [1, 10000]";
@@ -69,15 +53,14 @@ std::string HandTrackerOptions::Validate() const {
   return segmentation.Validate();
 }
 
-HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads)
-    : HandTracker(camera, std::move(model), options, std::make_shared<ThreadTeam>(num_threads)) {}
+HandMode::HandMode(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads)
+    : HandMode(camera, std::move(model), options, std::make_shared<ThreadTeam>(num_threads)) {}
 
-HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options,
-                         std::shared_ptr<ThreadTeam> team)
+HandMode::HandMode(const Camera& camera, HandModel model, const HandTrackerOptions& options,
+                   std::shared_ptr<ThreadTeam> team)
     : camera_(camera), options_(options), team_(std::move(team)) {
-  if (!team_) throw std::invalid_argument("HandTracker: no thread team");
+  if (!team_) throw std::invalid_argument("HandMode: no thread team");
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  loop_ = TrackingLoop<HandFit>(options_.reinit_after);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   camera_.cam_from_world = Eigen::Isometry3d::Identity();  // poses live in the camera frame
   const Side other = model.side() == Side::kRight ? Side::kLeft : Side::kRight;
@@ -87,9 +70,9 @@ HandTracker::HandTracker(const Camera& camera, HandModel model, const HandTracke
   if (options_.side_auto) models_.push_back(MakeSideModel(HandModel(spec, other)));
 }
 
-HandTracker::~HandTracker() = default;
+HandMode::~HandMode() = default;
 
-HandTracker::SideModel HandTracker::MakeSideModel(HandModel model) {
+HandMode::SideModel HandMode::MakeSideModel(HandModel model) {
   SideModel m;
   auto decoder = std::make_shared<const HandDecoder>(std::move(model));
   m.decoder = decoder;
@@ -104,15 +87,15 @@ HandTracker::SideModel HandTracker::MakeSideModel(HandModel model) {
   return m;
 }
 
-std::int64_t HandTracker::Evaluations() const {
-  std::int64_t n = 0;
+std::int64_t HandMode::evaluations() const {
+  std::int64_t n = retired_evaluations_;
   for (const SideModel& m : models_) {
     n += m.objective->evaluations() + (m.coarse_objective ? m.coarse_objective->evaluations() : 0);
   }
   return n;
 }
 
-void HandTracker::SetPose(std::span<const double> params) {
+std::vector<double> HandMode::CheckPose(std::span<const double> params) const {
   if (params.size() != kHandParams) throw std::invalid_argument("SetPose: need 27 parameters");
   Params p;
   std::copy(params.begin(), params.end(), p.begin());
@@ -120,16 +103,31 @@ void HandTracker::SetPose(std::span<const double> params) {
     if (!std::isfinite(v)) throw std::invalid_argument("SetPose: parameters must be finite");
   }
   NormalizeHandQuaternion(p);
-  Reset();
-  loop_.SetPose(std::vector<double>(p.begin(), p.end()));
+  return std::vector<double>(p.begin(), p.end());
 }
 
-void HandTracker::Reset() {
-  loop_.Reset();
-  suspect_checked_ = false;
+std::vector<LabelInfo> HandMode::Labels() const { return active().decoder->Labels(); }
+
+std::vector<Primitive> HandMode::Primitives(std::span<const double> params) const {
+  std::vector<Primitive> prims(kHandPrimitives);
+  active().decoder->Decode(params, prims);
+  return prims;
 }
 
-void HandTracker::SetObservation(const HandSegmentation& seg, const double box[4]) {
+int HandMode::ModelOf(const TrackResult& fit) const {
+  return fit.parts[0].side == models_[0].decoder->model().side() ? 0 : 1;
+}
+
+TrackResult HandMode::MakeFit(int m, std::span<const double> params, double objective) const {
+  TrackResult fit;
+  fit.params.assign(params.begin(), params.end());
+  fit.objective = objective;
+  fit.parts.resize(1);
+  fit.parts[0].side = models_[m].decoder->model().side();
+  return fit;
+}
+
+void HandMode::SetObservation(const HandSegmentation& seg, const double box[4]) {
   const Roi roi = SquareRoiAround(box[0], box[1], box[2], box[3], options_.roi_margin);
   const int t = options_.tile;
   tile_camera_ = ZoomToRoi(camera_, roi, t, t);
@@ -144,7 +142,7 @@ void HandTracker::SetObservation(const HandSegmentation& seg, const double box[4
   for (SideModel& m : models_) m.coarse_objective->SetObservations({ZoomToRoi(camera_, roi, c, c)}, {coarse});
 }
 
-FitQuality HandTracker::Measure(const SideModel& m, std::span<const double> params) const {
+FitQuality HandMode::Measure(const SideModel& m, std::span<const double> params) const {
   std::vector<Primitive> prims(kHandPrimitives);
   m.decoder->Decode(params, prims);
   std::array<std::uint8_t, 256> label_part{};
@@ -164,8 +162,8 @@ FitQuality HandTracker::Measure(const SideModel& m, std::span<const double> para
                     options_.objective.depth.clamp_mm);
 }
 
-HandTracker::Params HandTracker::Optimize(SideModel& m, std::span<const double> center, double spread_scale,
-                                          int generations, int search, double* best_score) {
+HandMode::Params HandMode::Optimize(SideModel& m, std::span<const double> center, double spread_scale, int generations,
+                                    int search, double* best_score) {
   const bool free_hand[1] = {true};
   const std::vector<double> best =
       SearchHands(*m.objective, HandModel::ParamBounds(), options_, center, HandSpreads(options_, 1, spread_scale),
@@ -176,7 +174,7 @@ HandTracker::Params HandTracker::Optimize(SideModel& m, std::span<const double> 
   return p;
 }
 
-HandFit HandTracker::Initialize(const HandSegmentation& seg) {
+TrackResult HandMode::Initialize(const HandSegmentation& seg) {
   const Bounds bounds = HandModel::ParamBounds();
   const std::uint64_t seed = SearchSeed(options_.seed, frame_, kStartSearch);
   std::vector<HandStart> starts;
@@ -196,30 +194,27 @@ HandFit HandTracker::Initialize(const HandSegmentation& seg) {
   const HandStart best = RefineHandStarts(
       std::move(starts), [this](int model) -> BatchObjective& { return *models_[model].objective; }, bounds, options_,
       seed, kStartSearch, free_hand);
-  HandFit fit;
-  std::copy(best.params.begin(), best.params.end(), fit.params.begin());
-  fit.objective = best.score;
-  fit.model = best.model;
-  return fit;
+  return MakeFit(best.model, best.params, best.score);
 }
 
-void HandTracker::CalibrateSize(HandTrackResult* result) {
+void HandMode::CalibrateSize(TrackResult* result) {
   const HandSizeCalibrationOptions& o = options_.size_calibration;
   if (calibration_seen_++ % o.spacing != 0) return;
-  calibration_frames_.push_back(
-      {tile_camera_, ObservationTile::FromImages(tile_depth_mm_, tile_skin_), result->params});
+  CalibrationFrame kept{tile_camera_, ObservationTile::FromImages(tile_depth_mm_, tile_skin_), {}};
+  std::copy(result->params.begin(), result->params.end(), kept.params.begin());
+  calibration_frames_.push_back(std::move(kept));
   if (static_cast<int>(calibration_frames_.size()) < o.frames) return;
   const HandSizeEstimate estimate =
       EstimateHandSize(base_spec_, model().side(), calibration_frames_, options_, o, team_.get(),
                        SearchSeed(options_.seed, frame_, kSizeCalibrationSearch));
   const HandSpec spec = ResizeHandSpec(base_spec_, estimate.size);
+  retired_evaluations_ = evaluations();  // the count goes on over the resized models
   for (SideModel& m : models_) m = MakeSideModel(HandModel(spec, m.decoder->model().side()));
   // This frame's refit at the new size (the kept frames' last) is its pose, on its tile.
   const CalibrationFrame& last = calibration_frames_.back();
   for (SideModel& m : models_) m.objective->SetObservations({last.tile_camera}, {last.observation});
-  result->params = estimate.params.back();
-  std::vector<double> p(result->params.begin(), result->params.end());
-  active().objective->Evaluate(p, std::span<double>(&result->objective, 1));
+  result->params.assign(estimate.params.back().begin(), estimate.params.back().end());
+  active().objective->Evaluate(result->params, std::span<double>(&result->objective, 1));
   result->quality = Measure(active(), result->params);
   result->evaluations += estimate.evaluations;
   result->size_calibrated = true;
@@ -227,7 +222,7 @@ void HandTracker::CalibrateSize(HandTrackResult* result) {
   size_estimate_ = estimate;
 }
 
-void HandTracker::Observe(std::span<const double> pose) {
+void HandMode::Observe(std::span<const double> pose) {
   // Zoom on the previous solution (the motion between frames stays inside the margin).
   std::vector<Primitive> prims(kHandPrimitives);
   active().decoder->Decode(pose, prims);
@@ -236,14 +231,13 @@ void HandTracker::Observe(std::span<const double> pose) {
   SetObservation(seg_, box);
 }
 
-HandFit HandTracker::Search(std::span<const double> pose) {
-  HandFit fit;
-  fit.model = active_;
-  fit.params = Optimize(models_[active_], pose, 1.0, options_.generations, kTrackSearch, &fit.objective);
-  return fit;
+TrackResult HandMode::Search(std::span<const double> pose) {
+  double objective = 0;
+  const Params p = Optimize(models_[active_], pose, 1.0, options_.generations, kTrackSearch, &objective);
+  return MakeFit(active_, p, objective);
 }
 
-std::optional<HandFit> HandTracker::Start(std::span<const double> tracked) {
+std::optional<TrackResult> HandMode::Start(std::span<const double> tracked) {
   if (!tracked.empty()) {  // without a pose, the frame's segmentation had no prior
     const Image<std::uint8_t>* skin = frame_image_->skin.empty() ? nullptr : &frame_image_->skin;
     SegmentHand(frame_image_->depth_mm, skin, camera_, {}, options_.segmentation, {}, &seg_);
@@ -253,46 +247,40 @@ std::optional<HandFit> HandTracker::Start(std::span<const double> tracked) {
   return Initialize(seg_);
 }
 
-void HandTracker::Rescore(HandFit* tracked) {
-  std::vector<double> p(tracked->params.begin(), tracked->params.end());
-  models_[tracked->model].objective->Evaluate(p, std::span<double>(&tracked->objective, 1));
+void HandMode::Rescore(TrackResult* tracked) {
+  models_[ModelOf(*tracked)].objective->Evaluate(tracked->params, std::span<double>(&tracked->objective, 1));
 }
 
-LoopVerdict HandTracker::Judge(HandFit* fit) {
-  fit->quality = Measure(models_[fit->model], fit->params);
+LoopVerdict HandMode::Judge(TrackResult* fit) {
+  fit->quality = Measure(models_[ModelOf(*fit)], fit->params);
   return JudgeFit(fit->quality, options_.verdict) == FitVerdict::kGood ? LoopVerdict::kGood : LoopVerdict::kDoubtful;
 }
 
-HandTrackResult HandTracker::Track(const HandFrame& frame) {
-  HandTrackResult result;
-  const std::int64_t evaluations_before = Evaluations();
+std::optional<TrackStatus> HandMode::Begin(const MultiFrame& frame, std::int64_t index,
+                                           const std::optional<std::vector<double>>& pose) {
+  if (frame.views.size() != 1) {
+    throw std::invalid_argument("Track: one hand is tracked in one view, got " + std::to_string(frame.views.size()));
+  }
+  const FrameView& view = frame.views[0];
   std::vector<Eigen::Vector3d> previous;
   std::vector<WristPlane> wrists;
-  if (const auto& pose = loop_.pose()) {
+  if (pose) {
     previous.emplace_back((*pose)[0], (*pose)[1], (*pose)[2]);
     wrists.push_back(WristPlaneOf(model(), *pose));
   }
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  const Image<std::uint8_t>* skin = frame.skin.empty() ? nullptr : &frame.skin;
-  SegmentHand(frame.depth_mm, skin, camera_, previous, options_.segmentation, wrists, &seg_);
-  const auto t1 = Clock::now();
-  result.segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  result.side = model().side();
-  ++frame_;
-  if (seg_.valid_depth_pixels == 0 || !seg_.found(options_.segmentation)) {
-    result.status = seg_.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
-    Reset();  // when the hand comes back, start afresh
-    return result;
-  }
-  frame_image_ = &frame;
-  // A hand was found, so a start always gives a fit.
-  TrackingStep<HandFit> step = loop_.pose() ? loop_.Track(*this) : *loop_.Start(*this);
+  SegmentHand(view.depth_mm, view.skin.empty() ? nullptr : &view.skin, camera_, previous, options_.segmentation, wrists,
+              &seg_);
+  frame_ = index + 1;
+  if (seg_.valid_depth_pixels == 0) return TrackStatus::kNoDepth;
+  if (!seg_.found(options_.segmentation)) return TrackStatus::kNoHand;
+  frame_image_ = &view;
+  return std::nullopt;
+}
+
+void HandMode::End(TrackingStep<TrackResult>& step, bool, TrackingLoop<TrackResult>& loop) {
   frame_image_ = nullptr;
-  active_ = step.fit.model;
-  result.params = step.fit.params;
-  result.objective = step.fit.objective;
-  result.quality = step.fit.quality;
+  TrackResult& result = step.fit;
+  active_ = ModelOf(result);
   const FitVerdict verdict =
       result.objective > options_.lost_objective ? FitVerdict::kBad : JudgeFit(result.quality, options_.verdict);
   // A suspect fit is trusted once a fresh start has failed to explain the frame better.
@@ -305,28 +293,36 @@ HandTrackResult HandTracker::Track(const HandFrame& frame) {
   }
   result.verified = verdict == FitVerdict::kGood || (verdict == FitVerdict::kSuspect && suspect_checked_);
   if (verdict == FitVerdict::kGood && options_.side_auto) side_decided_ = true;
-  result.evaluations = Evaluations() - evaluations_before;
   // The size is estimated on verified fits of the decided side only (a model of the wrong size
   // may leave a suspect fit that a fresh start cannot beat).
   if (options_.calibrate_size && !size_estimate_ && result.verified && (side_decided_ || !options_.side_auto)) {
     CalibrateSize(&result);
   }
-  result.side = model().side();
-  result.has_pose = true;
-  result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  TrackedPart& hand = result.parts[0];
+  hand.side = model().side();
+  hand.has_pose = true;
+  hand.params = result.params;
   const auto kp = model().Keypoints(result.params);
-  std::copy(kp.begin(), kp.end(), result.keypoints_mm.begin());
+  std::copy(kp.begin(), kp.end(), hand.keypoints_mm.begin());
   if (result.objective > options_.lost_objective) {
     result.status = TrackStatus::kLost;
-    Reset();  // nothing to track from: the next frame starts afresh
-    return result;
+    loop.Reset();  // nothing to track from: the next frame starts afresh
+    Reset();
+  } else {
+    if (result.size_calibrated) loop.SetPose(result.params);  // the refit at the new size replaces the fit
+    result.status = !result.verified ? TrackStatus::kLost
+                    : step.started   ? TrackStatus::kInitialized
+                                     : TrackStatus::kTracked;
   }
-  if (result.size_calibrated) {  // the loop's pose is the frame's fit; the refit at the new size replaces it
-    loop_.SetPose(std::vector<double>(result.params.begin(), result.params.end()));
-  }
-  result.status = !result.verified ? TrackStatus::kLost
-                  : step.started   ? TrackStatus::kInitialized
-                                   : TrackStatus::kTracked;
+  hand.status = result.status;
+}
+
+TrackResult HandMode::Empty(TrackStatus status) const {
+  TrackResult result;
+  result.status = status;
+  result.parts.resize(1);
+  result.parts[0].side = model().side();
+  result.parts[0].status = status;
   return result;
 }
 

@@ -1,4 +1,4 @@
-#include "mbtrack/track/hand_object_tracker.h"
+#include "mbtrack/track/hand_object_mode.h"
 
 #include <gtest/gtest.h>
 
@@ -74,6 +74,36 @@ double MeanKeypointError(const HandModel& model, std::span<const double> a, std:
   return sum / kHandKeypoints;
 }
 
+// A Tracker over the hand-object mode, with the mode's accessors, taking the tests' image lists.
+class TestTracker {
+ public:
+  TestTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
+              const HandObjectTrackerOptions& options, SkinModel skin = DefaultSkinModel(), int threads = 0)
+      : mode_(new HandObjectMode(std::move(cameras), std::move(hand), object, options, std::move(skin), threads)),
+        tracker_(std::unique_ptr<TrackingMode>(mode_)) {}
+  const CompositeDecoder& decoder() const { return mode_->decoder(); }
+  const HandModel& hand_model() const { return mode_->hand_model(); }
+  int num_params() const { return tracker_.num_params(); }
+  const std::optional<std::vector<double>>& pose() const { return tracker_.pose(); }
+  void SetPose(std::span<const double> params) { tracker_.SetPose(params); }
+  TrackResult Track(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth = {}) {
+    MultiFrame frame;
+    for (size_t v = 0; v < colour.size(); ++v) {
+      frame.views.push_back({v < depth.size() ? depth[v] : Image<float>(), colour[v], {}});
+    }
+    return tracker_.Track(frame);
+  }
+  // The automatic start: the pose forgotten, the frame tracked.
+  TrackResult Initialize(const std::vector<Image<Rgb8>>& colour) {
+    tracker_.Reset();
+    return Track(colour);
+  }
+
+ private:
+  HandObjectMode* mode_;  // owned by tracker_
+  Tracker tracker_;
+};
+
 HandObjectTrackerOptions FastOptions() {
   HandObjectTrackerOptions o;
   o.particles = 32;
@@ -82,9 +112,9 @@ HandObjectTrackerOptions FastOptions() {
   return o;
 }
 
-TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
+TEST(HandObjectMode, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
   const Scene s = MakeScene(4);
-  HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), 2);
+  TestTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), 2);
   std::vector<Image<Rgb8>> images;
   for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
 
@@ -96,12 +126,12 @@ TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
   for (int d = 1; d < kNumDigits; ++d) start[DigitParam(d) + 1] -= 0.2;
   tracker.SetPose(start);
   const double start_error = MeanKeypointError(tracker.hand_model(), start, s.truth);
-  HandObjectTrackResult r;
+  TrackResult r;
   for (int f = 0; f < 6; ++f) r = tracker.Track(images);
   const double error = MeanKeypointError(tracker.hand_model(), r.params, s.truth);
   EXPECT_LT(error, 0.5 * start_error) << "start " << start_error;
-  ASSERT_TRUE(r.object.has_value());
-  EXPECT_LT((r.object->world_from_object.translation() -
+  ASSERT_TRUE(r.parts[1].object.has_value());
+  EXPECT_LT((r.parts[1].object->world_from_object.translation() -
              Eigen::Vector3d(s.truth[kHandParams], s.truth[kHandParams + 1], s.truth[kHandParams + 2]))
                 .norm(),
             6.0);
@@ -120,12 +150,12 @@ TEST(HandObjectTracker, TruthScoresBetterThanAnOffsetAndTrackingConverges) {
 
 // Coarse to fine over the views: the first generations scored on 2 of the 4 cameras still
 // converge, and a search spends its budget plus the rescoring batch.
-TEST(HandObjectTracker, CoarseViewsTrackToo) {
+TEST(HandObjectMode, CoarseViewsTrackToo) {
   const Scene s = MakeScene(4);
   HandObjectTrackerOptions o = FastOptions();
   o.coarse_generations = 10;
   o.coarse_views = 2;
-  HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
+  TestTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
   std::vector<Image<Rgb8>> images;
   for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
   std::vector<double> start = s.truth;
@@ -134,7 +164,7 @@ TEST(HandObjectTracker, CoarseViewsTrackToo) {
   start[kHandParams + 1] += 10;
   tracker.SetPose(start);
   const double start_error = MeanKeypointError(tracker.hand_model(), start, s.truth);
-  HandObjectTrackResult r;
+  TrackResult r;
   for (int f = 0; f < 6; ++f) r = tracker.Track(images);
   EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 0.5 * start_error);
   EXPECT_EQ(r.evaluations, 32 * 21 + 1);
@@ -143,33 +173,35 @@ TEST(HandObjectTracker, CoarseViewsTrackToo) {
   EXPECT_EQ(o.Validate(), "coarse generations must be in [0, generations)");
 }
 
-TEST(HandObjectTracker, AutomaticStartFindsHandAndObjectFromOneMultiframe) {
+TEST(HandObjectMode, AutomaticStartFindsHandAndObjectFromOneMultiframe) {
   const Scene s = MakeScene(4);
-  HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), 2);
+  TestTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), 2);
   std::vector<Image<Rgb8>> images;
   for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
-  const HandObjectTrackResult r = tracker.Initialize(images);
+  const TrackResult r = tracker.Initialize(images);
   EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 10.0);
-  ASSERT_TRUE(r.object.has_value());
+  ASSERT_TRUE(r.parts[1].object.has_value());
   const Eigen::Vector3d truth_centre(s.truth[kHandParams], s.truth[kHandParams + 1], s.truth[kHandParams + 2]);
-  EXPECT_LT((r.object->world_from_object.translation() - truth_centre).norm(), 10.0);
+  EXPECT_LT((r.parts[1].object->world_from_object.translation() - truth_centre).norm(), 10.0);
   EXPECT_EQ(tracker.pose(), r.params);
-  EXPECT_FALSE(r.lost);
-  // Nothing skin-coloured in view: tracking reports the hand lost, a start is a clear error.
+  EXPECT_FALSE(r.lost());
+  // Nothing skin-coloured in view: tracking reports the hand lost; a start finds no hand, gives
+  // no pose, and the next frame starts again.
   std::vector<Image<Rgb8>> empty(4, Image<Rgb8>(320, 240, Rgb8{25, 25, 28}));
-  EXPECT_TRUE(tracker.Track(empty).lost);
-  try {
-    tracker.Initialize(empty);
-    ADD_FAILURE();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("at least two"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(tracker.Track(empty).lost());
+  const TrackResult none = tracker.Initialize(empty);
+  EXPECT_EQ(none.status, TrackStatus::kNoHand);
+  EXPECT_FALSE(none.has_pose());
+  ASSERT_EQ(none.parts.size(), 2u);  // the hand and the object, without poses
+  EXPECT_EQ(none.parts[1].kind, PartKind::kObject);
+  EXPECT_FALSE(tracker.pose().has_value());
+  EXPECT_TRUE(tracker.Track(images).started);
 }
 
 // A start 200 mm off: the windows miss the hand, the verdict says lost. With reinit_after = 1 the
 // automatic start on the same multiframe replaces it; with 0 the fit stays lost; without skin
 // in view the failed start leaves the lost fit (no exception).
-TEST(HandObjectTracker, ALostFitIsReinitialized) {
+TEST(HandObjectMode, ALostFitIsReinitialized) {
   const Scene s = MakeScene(4);
   std::vector<double> far = s.truth;
   far[0] += 200;
@@ -177,39 +209,39 @@ TEST(HandObjectTracker, ALostFitIsReinitialized) {
   for (int after : {1, 0}) {
     HandObjectTrackerOptions o = FastOptions();
     o.reinit_after = after;
-    HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
+    TestTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
     std::vector<Image<Rgb8>> images;
     for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
     tracker.SetPose(far);
-    const HandObjectTrackResult r = tracker.Track(images);
+    const TrackResult r = tracker.Track(images);
     if (after == 0) {
-      EXPECT_TRUE(r.lost);
-      EXPECT_FALSE(r.reinitialized);
+      EXPECT_TRUE(r.lost());
+      EXPECT_FALSE(r.started);
       continue;
     }
-    EXPECT_TRUE(r.reinitialized);
-    EXPECT_FALSE(r.lost);
+    EXPECT_TRUE(r.started);
+    EXPECT_FALSE(r.lost());
     EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 10.0);
     EXPECT_EQ(tracker.pose(), r.params);
     EXPECT_GT(r.evaluations, 0);
     // The next frame tracks from the new pose.
-    const HandObjectTrackResult next = tracker.Track(images);
-    EXPECT_FALSE(next.reinitialized);
-    EXPECT_FALSE(next.lost);
+    const TrackResult next = tracker.Track(images);
+    EXPECT_FALSE(next.started);
+    EXPECT_FALSE(next.lost());
     std::vector<Image<Rgb8>> empty(4, Image<Rgb8>(320, 240, Rgb8{25, 25, 28}));
     for (int f = 0; f < 3; ++f) {
-      const HandObjectTrackResult gone = tracker.Track(empty);
-      EXPECT_TRUE(gone.lost);
-      EXPECT_FALSE(gone.reinitialized);
+      const TrackResult gone = tracker.Track(empty);
+      EXPECT_TRUE(gone.lost());
+      EXPECT_FALSE(gone.started);
     }
   }
 }
 
-TEST(HandObjectTracker, DepthCuesNeedDepthAndTrack) {
+TEST(HandObjectMode, DepthCuesNeedDepthAndTrack) {
   const Scene s = MakeScene(2);
   HandObjectTrackerOptions o = FastOptions();
   o.cues = HandObjectCues::kBoth;
-  HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
+  TestTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
   std::vector<Image<Rgb8>> images;
   std::vector<Image<float>> depth;
   for (const Camera& c : s.cameras) {
@@ -222,7 +254,7 @@ TEST(HandObjectTracker, DepthCuesNeedDepthAndTrack) {
   start[0] += 10;
   tracker.SetPose(start);
   EXPECT_THROW(tracker.Track(images), std::invalid_argument);  // no depth images
-  HandObjectTrackResult r;
+  TrackResult r;
   for (int f = 0; f < 4; ++f) r = tracker.Track(images, depth);
   EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 5.0);
   EXPECT_GT(r.terms.depth, 0.0);
@@ -231,13 +263,13 @@ TEST(HandObjectTracker, DepthCuesNeedDepthAndTrack) {
   EXPECT_THROW(ParseHandObjectCues("rgb"), std::invalid_argument);
 }
 
-TEST(HandObjectTracker, ResultsAreIdenticalForOneAndTwoThreads) {
+TEST(HandObjectMode, ResultsAreIdenticalForOneAndTwoThreads) {
   const Scene s = MakeScene(2);
   std::vector<double> start = s.truth;
   start[1] += 9;
   std::vector<std::vector<double>> results;
   for (int threads : {1, 2}) {
-    HandObjectTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), threads);
+    TestTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, FastOptions(), DefaultSkinModel(), threads);
     std::vector<Image<Rgb8>> images;
     for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
     tracker.SetPose(start);
@@ -247,11 +279,11 @@ TEST(HandObjectTracker, ResultsAreIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(results[0], results[1]);
 }
 
-TEST(HandObjectTracker, BadInputIsRejectedWithClearErrors) {
+TEST(HandObjectMode, BadInputIsRejectedWithClearErrors) {
   const Scene s = MakeScene(2);
-  HandObjectTracker tracker(s.cameras, HandModel(), std::nullopt, FastOptions(), DefaultSkinModel(), 1);
+  TestTracker tracker(s.cameras, HandModel(), std::nullopt, FastOptions(), DefaultSkinModel(), 1);
   EXPECT_EQ(tracker.num_params(), kHandParams);
-  EXPECT_THROW(tracker.Track({}), std::logic_error);
+  EXPECT_THROW(tracker.Track({}), std::invalid_argument);         // no views for two cameras
   EXPECT_THROW(tracker.SetPose(s.truth), std::invalid_argument);  // 37 values for a hand-only model
   tracker.SetPose(std::span<const double>(s.truth).first(kHandParams));
   try {
@@ -262,7 +294,7 @@ TEST(HandObjectTracker, BadInputIsRejectedWithClearErrors) {
   }
   HandObjectTrackerOptions bad = FastOptions();
   bad.tile = 2;
-  EXPECT_THROW(HandObjectTracker(s.cameras, HandModel(), std::nullopt, bad), std::invalid_argument);
+  EXPECT_THROW(HandObjectMode(s.cameras, HandModel(), std::nullopt, bad), std::invalid_argument);
 }
 
 }  // namespace
@@ -273,7 +305,7 @@ namespace {
 
 // Eight cameras on a ring (the shared data's layout, opposite pairs first): two spread views are
 // a quarter turn apart (an opposite pair sees mirrored silhouettes), four an eighth.
-TEST(HandObjectTracker, SpreadViewsAreNearOrthogonal) {
+TEST(HandObjectMode, SpreadViewsAreNearOrthogonal) {
   std::vector<Camera> ring;
   const double azimuths[8] = {0, 180, 90, 270, 45, 225, 135, 315};
   for (double a : azimuths) ring.push_back(RingCamera({0, 0, 480}, a, 0, 600));

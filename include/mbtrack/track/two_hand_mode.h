@@ -31,9 +31,8 @@
 #include "mbtrack/model/hand_model.h"
 #include "mbtrack/objective/depth_skin_objective.h"
 #include "mbtrack/objective/fit_quality.h"
+#include "mbtrack/track/hand_mode.h"
 #include "mbtrack/track/hand_search.h"
-#include "mbtrack/track/hand_tracker.h"
-#include "mbtrack/track/tracking_loop.h"
 
 namespace mbtrack {
 
@@ -71,80 +70,64 @@ struct TwoHandTrackerOptions {
   std::string Validate() const;
 };
 
-/// One hand's outcome in a frame.
-struct TrackedHand {
-  Side side = Side::kRight;
-  TrackStatus status = TrackStatus::kNoHand;
-  bool has_pose = false;
-  std::array<double, kHandParams> params{};
-  std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
-  double match = 0;        // fraction of its visible pixels that match the observation
-  int visible_pixels = 0;  // tile pixels where it is the front surface
-};
-
-struct TwoHandTrackResult {
-  /// The frame as a whole: kNoDepth / kNoHand without a pose; kInitialized when any hand was
-  /// (re-)initialized; kLost when any hand is lost; else kTracked.
-  TrackStatus status = TrackStatus::kNoHand;
-  std::array<TrackedHand, 2> hands;  // left, right
-  double objective = 0;
-  FitQuality quality;  // of the reported poses against this frame's observation (parts: left, right)
-  std::int64_t evaluations = 0;
-  double segmentation_ms = 0;
-  double search_ms = 0;
-};
-
-// The per-frame solution of the two-hand mode: both hands' parameters (left, right) and the
-// per-hand result.
-struct TwoHandFit {
-  std::array<double, kTwoHandParams> params{};
-  TwoHandTrackResult result;
-};
-
-/// Tracks a left and a right hand through a sequence: the mode's segmentation, search, starts
-/// (both hands, or a lost one with the other held) and verdict run by the shared TrackingLoop
-/// (track/tracking_loop.h). Not thread-safe; uses `num_threads` workers internally. Results
-/// depend only on the seed, not the thread count.
-class TwoHandTracker : private TrackingProblem<TwoHandFit> {
+/// The two-hand mode of Tracker (track/tracker.h): a left and a right hand through frames of
+/// one RGB-D camera (MultiFrame with one view), the search, starts (both hands, or a lost one
+/// with the other held) and verdict run by the tracker's loop. The result's parts: left, right,
+/// in the camera frame, each with its status (kNoHand: out of view, no pose) and the pixel
+/// counts of the verdict (match, visible_pixels); the frame's status is kLost when any hand is
+/// lost, kInitialized when any was (re-)started. Results depend only on the seed, not the
+/// thread count.
+class TwoHandMode final : public TrackingMode {
  public:
   /// `left` and `right` must be models of those sides. Throws std::invalid_argument for invalid
   /// options, camera or sides.
-  TwoHandTracker(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
-                 int num_threads = 0);
+  TwoHandMode(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
+              int num_threads = 0);
   /// The same on a team shared with others (a frame source reading ahead on it, io/read_ahead.h).
-  TwoHandTracker(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
-                 std::shared_ptr<ThreadTeam> team);
-  ~TwoHandTracker();
-
-  /// Sets both poses (54 parameters: left then right), e.g. ground truth of the first frame.
-  void SetPose(std::span<const double> params);
-  /// Forgets both poses (the next frame initializes them) or one (hand 0 left, 1 right).
-  void Reset();
-  void ResetHand(int hand);
-  /// Processes one frame. Throws std::invalid_argument if its size does not match the camera.
-  TwoHandTrackResult Track(const HandFrame& frame);
+  TwoHandMode(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
+              std::shared_ptr<ThreadTeam> team);
+  ~TwoHandMode() override;
 
   const HandModel& model(int hand) const { return hand_decoders_[hand]->model(); }
   /// Both hands' models, left then right (for pose records).
   std::span<const HandModel> models() const { return models_; }
   const CompositeDecoder& decoder() const { return *decoder_; }
 
+  // TrackingMode.
+  int num_params() const override { return kTwoHandParams; }
+  int reinit_after() const override { return options_.search.reinit_after; }
+  std::vector<LabelInfo> Labels() const override { return decoder_->Labels(); }
+  std::vector<Primitive> Primitives(std::span<const double> params) const override;
+  /// 54 parameters, left then right; the quaternions normalised.
+  std::vector<double> CheckPose(std::span<const double> params) const override;
+  /// Segments both hands around their poses; throws std::invalid_argument unless the frame has
+  /// one view whose depth (and skin map, when given) is of the camera's size.
+  std::optional<TrackStatus> Begin(const MultiFrame& frame, std::int64_t index,
+                                   const std::optional<std::vector<double>>& pose) override;
+  /// Per-hand poses (the loop tracks from the pair only while both have one), the E trend and
+  /// the statuses.
+  void End(TrackingStep<TrackResult>& step, bool tracking, TrackingLoop<TrackResult>& loop) override;
+  TrackResult Empty(TrackStatus status) const override;
+  void Reset() override;
+  std::int64_t evaluations() const override;
+
  private:
   using Params = std::array<double, kTwoHandParams>;
   // TrackingProblem, over the frame's segmentation seg_.
   void Observe(std::span<const double> pose) override;
-  TwoHandFit Search(std::span<const double> pose) override;
+  TrackResult Search(std::span<const double> pose) override;
   // Compared with a tracked pair: both hands, the tracked sides kept. Without a pose: both
   // hands, or the one without a pose (the other held). Always gives a fit.
-  std::optional<TwoHandFit> Start(std::span<const double> tracked) override;
-  void Rescore(TwoHandFit* tracked) override;  // on the start's (whole-region) tile
-  double Objective(const TwoHandFit& fit) const override { return fit.result.objective; }
-  std::span<const double> ParamsOf(const TwoHandFit& fit) const override { return fit.params; }
+  std::optional<TrackResult> Start(std::span<const double> tracked) override;
+  void Rescore(TrackResult* tracked) override;  // on the start's (whole-region) tile
+  double Objective(const TrackResult& fit) const override { return fit.objective; }
+  std::span<const double> ParamsOf(const TrackResult& fit) const override { return fit.params; }
   // Per-hand pixel counts (a hand that fails them is lost) and the E trend.
-  LoopVerdict Judge(TwoHandFit* fit) override;
+  LoopVerdict Judge(TrackResult* fit) override;
   // The loop tracks from the pair only while both hands have a pose.
-  void SyncLoopPose();
-  std::int64_t Evaluations() const;  // of both objectives
+  void SyncLoopPose(TrackingLoop<TrackResult>& loop) const;
+  // A fit with both hands' parts (sides set, no pose yet).
+  TrackResult NewFit() const;
   // `coarse`: the first generations on the coarse tile (the per-frame tracking search).
   Params Search(const Params& center, const Bounds& bounds, double spread_scale, int generations, int search,
                 std::span<const bool> free_hands, double* score, bool coarse = false);
@@ -153,12 +136,12 @@ class TwoHandTracker : private TrackingProblem<TwoHandFit> {
   bool HandsBox(const Params& p, int first_hand, int hands, double box[4]) const;
   // `tracked`: both hands' current poses, when a fresh start is compared with them: their side
   // assignment replaces the view's convention as the prior, and is the only one tried unless
-  // `swap`.
-  void InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result, const Params* tracked = nullptr,
+  // `swap`. These three fill the fit's parts (params, statuses) and E.
+  void InitializeBoth(const HandSegmentation& seg, TrackResult* result, const Params* tracked = nullptr,
                       bool swap = true);
-  void RecoverHand(int hand, const HandSegmentation& seg, TwoHandTrackResult* result);
+  void RecoverHand(int hand, const HandSegmentation& seg, TrackResult* result);
   Params InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre, int search_base, double* score);
-  void Verify(const Params& p, TwoHandTrackResult* result);
+  void Verify(std::span<const double> p, TrackResult* result);
 
   Camera camera_;
   TwoHandTrackerOptions options_;
@@ -173,11 +156,11 @@ class TwoHandTracker : private TrackingProblem<TwoHandFit> {
   Camera tile_camera_;
   Image<float> tile_depth_mm_;
   Image<std::uint8_t> tile_skin_;
-  std::array<std::optional<std::array<double, kHandParams>>, 2> poses_;  // per hand
-  TrackingLoop<TwoHandFit> loop_;                                        // its pose: both hands', while both have one
-  HandSegmentation seg_;                                                 // the frame's
-  ObjectiveTrend trend_;                                                 // E of the recent good frames
-  std::int64_t frame_ = 0;
+  // Per hand; both equal to the loop's pose while it has one.
+  std::array<std::optional<std::array<double, kHandParams>>, 2> poses_;
+  HandSegmentation seg_;    // the frame's
+  ObjectiveTrend trend_;    // E of the recent good frames
+  std::int64_t frame_ = 0;  // frames so far, this one included (for the seeds)
 };
 
 /// The pose far outside any camera's view where a hand waits while the other is initialized.

@@ -35,19 +35,9 @@
 #include "mbtrack/observe/hand_segmentation.h"
 #include "mbtrack/track/hand_search.h"
 #include "mbtrack/track/hand_size_calibration.h"
-#include "mbtrack/track/tracking_loop.h"
+#include "mbtrack/track/tracker.h"
 
 namespace mbtrack {
-
-enum class TrackStatus {
-  kTracked,      // pose estimated from the previous one, verified
-  kInitialized,  // pose estimated from scratch (start, or re-initialization), verified
-  kLost,         // a pose was estimated but the verdict rejects it (not trustworthy)
-  kNoHand,       // too few hand pixels; no pose
-  kNoDepth,      // the frame has no valid depth; no pose
-};
-/// "tracking", "reinitialized", "lost", "no_hand", "no_depth" (the poses file's statuses).
-const char* TrackStatusName(TrackStatus status);
 
 struct HandTrackerOptions {
   int particles = 64;
@@ -92,63 +82,40 @@ struct HandTrackerOptions {
   std::string Validate() const;
 };
 
-/// What the tracker saw in a frame: depth in mm (0 = none) and, when colour is available, the
-/// skin mask (nonzero = skin; the skin detector's raw mask, every blob, undilated: the
-/// segmentation chooses the hand and dilates). Empty skin = depth only.
-struct HandFrame {
-  Image<float> depth_mm;
-  Image<std::uint8_t> skin;
-};
-
-struct HandTrackResult {
-  TrackStatus status = TrackStatus::kNoHand;
-  bool has_pose = false;  // false for kNoHand / kNoDepth
-  std::array<double, kHandParams> params{};
-  std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // camera frame
-  double objective = 0;
-  FitQuality quality;  // of the reported pose against this frame's observation
-  /// The verdict on it: good, or suspect but better than a fresh start (objective/fit_quality.h).
-  bool verified = false;
-  Side side = Side::kRight;      // of the model the pose belongs to (side_auto may change it)
-  bool size_calibrated = false;  // this frame estimated the hand's size (calibrate_size)
-  std::int64_t evaluations = 0;
-  double segmentation_ms = 0;  // time spent isolating the hand
-  double search_ms = 0;        // time spent in the PSO searches (rendering + comparison)
-};
-
-// The per-frame solution of the one-hand mode: its pose, E, quality and model (one per side
-// with side_auto).
-struct HandFit {
-  std::array<double, kHandParams> params{};
-  double objective = 0;
-  FitQuality quality;
-  int model = 0;
-};
-
-/// Tracks one hand through a sequence: the mode's segmentation, search, start and verdict run
-/// by the shared TrackingLoop (track/tracking_loop.h). Not thread-safe; uses `num_threads`
-/// workers internally.
-class HandTracker : private TrackingProblem<HandFit> {
+/// The one-hand mode of Tracker (track/tracker.h): one hand through frames of one RGB-D camera
+/// (MultiFrame with one view: depth, and the skin map when colour gives one). The result has
+/// one part, the hand, in the camera frame; `verified` and `quality` say what the verdict made
+/// of it. Frames without valid depth or without a hand give kNoDepth / kNoHand and no pose.
+class HandMode final : public TrackingMode {
  public:
   /// Throws std::invalid_argument for invalid options or camera. With options.side_auto the
   /// model's side is only the first guess.
-  HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads = 0);
+  HandMode(const Camera& camera, HandModel model, const HandTrackerOptions& options, int num_threads = 0);
   /// The same on a team shared with others (a frame source reading ahead on it, io/read_ahead.h).
-  HandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options,
-              std::shared_ptr<ThreadTeam> team);
-  ~HandTracker();
-
-  /// Sets the pose to track from (e.g. ground truth of the first frame).
-  void SetPose(std::span<const double> params);
-  /// Forgets the pose: the next frame initializes automatically.
-  void Reset();
-  /// Processes one frame. Throws std::invalid_argument if its size does not match the camera.
-  HandTrackResult Track(const HandFrame& frame);
+  HandMode(const Camera& camera, HandModel model, const HandTrackerOptions& options, std::shared_ptr<ThreadTeam> team);
+  ~HandMode() override;
 
   /// The model the current pose belongs to.
   const HandModel& model() const { return active().decoder->model(); }
   /// The hand's estimated size, once calibrate_size has estimated it.
   const std::optional<HandSizeEstimate>& size_estimate() const { return size_estimate_; }
+
+  // TrackingMode.
+  int num_params() const override { return kHandParams; }
+  int reinit_after() const override { return options_.reinit_after; }
+  std::vector<LabelInfo> Labels() const override;
+  std::vector<Primitive> Primitives(std::span<const double> params) const override;
+  std::vector<double> CheckPose(std::span<const double> params) const override;  // the quaternion normalised
+  /// Segments the hand around the pose; throws std::invalid_argument unless the frame has one
+  /// view whose depth (and skin map, when given) is of the camera's size.
+  std::optional<TrackStatus> Begin(const MultiFrame& frame, std::int64_t index,
+                                   const std::optional<std::vector<double>>& pose) override;
+  /// The statuses (lost_objective, the suspect-but-checked rule), the side choice and the size
+  /// calibration.
+  void End(TrackingStep<TrackResult>& step, bool tracking, TrackingLoop<TrackResult>& loop) override;
+  TrackResult Empty(TrackStatus status) const override;
+  void Reset() override { suspect_checked_ = false; }
+  std::int64_t evaluations() const override;
 
  private:
   using Params = std::array<double, kHandParams>;
@@ -160,46 +127,49 @@ class HandTracker : private TrackingProblem<HandFit> {
   };
   // TrackingProblem, over the frame in frame_image_ and its segmentation seg_.
   void Observe(std::span<const double> pose) override;
-  HandFit Search(std::span<const double> pose) override;
+  TrackResult Search(std::span<const double> pose) override;
   // A start on the whole hand region; compared with a tracked fit, on a segmentation made
   // afresh without the previous pose (the tracked pose's own may be wrong), and empty when no
   // hand is found that way.
-  std::optional<HandFit> Start(std::span<const double> tracked) override;
-  void Rescore(HandFit* tracked) override;  // on the start's (whole-region) tile
-  double Objective(const HandFit& fit) const override { return fit.objective; }
-  std::span<const double> ParamsOf(const HandFit& fit) const override { return fit.params; }
-  LoopVerdict Judge(HandFit* fit) override;  // the pixel-count verdict (lost_objective is the mode's)
+  std::optional<TrackResult> Start(std::span<const double> tracked) override;
+  void Rescore(TrackResult* tracked) override;  // on the start's (whole-region) tile
+  double Objective(const TrackResult& fit) const override { return fit.objective; }
+  std::span<const double> ParamsOf(const TrackResult& fit) const override { return fit.params; }
+  LoopVerdict Judge(TrackResult* fit) override;  // the pixel-count verdict (lost_objective is End's)
 
   SideModel MakeSideModel(HandModel model);
   const SideModel& active() const { return models_[active_]; }
+  // The index of the model a fit belongs to (its side).
+  int ModelOf(const TrackResult& fit) const;
+  // A fit of model m: its parameters and E, the hand part of that side.
+  TrackResult MakeFit(int m, std::span<const double> params, double objective) const;
   // A tracking search of model m around `center`.
   Params Optimize(SideModel& m, std::span<const double> center, double spread_scale, int generations, int search,
                   double* best_score);
   void SetObservation(const HandSegmentation& seg, const double box[4]);
-  // The lowest-E start over orientations (and sides): its pose, E and model index.
-  HandFit Initialize(const HandSegmentation& seg);
+  // The lowest-E start over orientations (and sides).
+  TrackResult Initialize(const HandSegmentation& seg);
   FitQuality Measure(const SideModel& m, std::span<const double> params) const;
   // calibrate_size: keeps a verified frame; with enough kept, resizes the models and refits
   // the result at the estimated size.
-  void CalibrateSize(HandTrackResult* result);
-  std::int64_t Evaluations() const;
+  void CalibrateSize(TrackResult* result);
 
   Camera camera_;
   HandTrackerOptions options_;
   HandSpec base_spec_;  // the given model's, before any size calibration
   std::shared_ptr<ThreadTeam> team_;
-  std::vector<SideModel> models_;  // the given side first, then the other with side_auto
+  std::vector<SideModel> models_;         // the given side first, then the other with side_auto
+  std::int64_t retired_evaluations_ = 0;  // of the models the size calibration replaced
   int active_ = 0;
   bool side_decided_ = false;  // side_auto: a verified start chose the side
   // The current observation tile (kept for the verdict).
   Camera tile_camera_;
   Image<float> tile_depth_mm_;
   Image<std::uint8_t> tile_skin_;
-  TrackingLoop<HandFit> loop_;
-  const HandFrame* frame_image_ = nullptr;  // the frame being tracked
+  const FrameView* frame_image_ = nullptr;  // the frame being tracked (set by Begin)
   HandSegmentation seg_;                    // its segmentation
   bool suspect_checked_ = false;            // since the fit became suspect, a fresh start did not beat it
-  std::int64_t frame_ = 0;
+  std::int64_t frame_ = 0;                  // frames so far, this one included (for the seeds)
   std::vector<CalibrationFrame> calibration_frames_;
   int calibration_seen_ = 0;  // verified frames offered to the calibration
   std::optional<HandSizeEstimate> size_estimate_;

@@ -1,4 +1,5 @@
-// Hand-object tracking from several calibrated colour cameras: attachment A ("HOPE") end to end.
+// Hand-object tracking from several calibrated colour cameras: attachment A ("HOPE") end to end,
+// as a mode of Tracker (track/tracker.h).
 //
 // The model is a hand (27 parameters) composed with a parametric object (7 pose parameters and
 // its 2-3 sizes, model/object_model.h), or the hand alone (the paper's hand-only baseline,
@@ -16,7 +17,7 @@
 //   5. the verdict (the skin term): a fit lost for `reinit_after` frames in a row is compared
 //      with the automatic start on the same multiframe and the lower E kept; while it stays
 //      lost the comparison comes less and less often (track/hand_search.h, ReinitSchedule, as
-//      the one-hand tracker's).
+//      the one-hand mode's).
 // All geometry is in the cameras' common world frame (mm).
 #pragma once
 
@@ -39,7 +40,7 @@
 #include "mbtrack/observe/skin_detector.h"
 #include "mbtrack/observe/skin_model.h"
 #include "mbtrack/track/hand_search.h"
-#include "mbtrack/track/tracking_loop.h"
+#include "mbtrack/track/tracker.h"
 
 namespace mbtrack {
 
@@ -107,83 +108,68 @@ struct ViewCues {
   Image<float> depth_mm;  // with depth cues: the window of the view's depth (0 = none)
 };
 
-struct HandObjectTrackResult {
-  std::vector<double> params;                                // hand (27) then object (7 + sizes), world frame
-  std::array<Eigen::Vector3d, kHandKeypoints> keypoints_mm;  // world frame
-  std::optional<ObjectGeometry> object;
-  EdgeSkinTerms terms;            // of the solution
-  std::vector<double> view_skin;  // its skin term in each view (terms.skin is their sum)
-  bool lost = false;              // the verdict (lost_skin_term): not to be trusted
-  /// The pose comes from the automatic start: Initialize, or a lost fit re-initialized.
-  bool reinitialized = false;
-  std::int64_t evaluations = 0;
-  double cues_ms = 0;    // skin + edges + distance transforms, all views
-  double search_ms = 0;  // PSO: rendering, comparison, penalties
-};
-
-/// Tracks a hand (and an object) through multiframes: the mode's cues, search, start and
-/// verdict run by the shared TrackingLoop (track/tracking_loop.h). Not thread-safe; uses
-/// `num_threads` workers internally.
-class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
+/// The hand-object mode of Tracker (track/tracker.h): a hand (and an object) through
+/// multiframes of calibrated colour views (MultiFrame: one view per camera, its colour, and with
+/// depth cues its depth). Without a pose a frame is the automatic start: the skin blob of every
+/// view triangulated to a palm position; open hands screened in orientations relative to two
+/// roughly orthogonal cameras (hand alone, skin + edges), the best refined (track/hand_search.h);
+/// then the object searched from a uniform population around the palm with the hand held, and
+/// everything refined jointly. A start with the hand's skin in fewer than two views gives no pose
+/// (TrackStatus::kNoHand). The result's parts: the hand, then the object when there is one, in
+/// the world frame; status kLost for the verdict (lost_skin_term), else kInitialized for a start.
+class HandObjectMode final : public TrackingMode {
  public:
   /// `object` empty = hand only. Throws std::invalid_argument for invalid options or cameras.
-  HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
-                    const HandObjectTrackerOptions& options, SkinModel skin_model = DefaultSkinModel(),
-                    int num_threads = 0);
+  HandObjectMode(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
+                 const HandObjectTrackerOptions& options, SkinModel skin_model = DefaultSkinModel(),
+                 int num_threads = 0);
   /// The same on a team shared with others (the multiframes read ahead on it, io/read_ahead.h).
-  HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
-                    const HandObjectTrackerOptions& options, SkinModel skin_model, std::shared_ptr<ThreadTeam> team);
+  HandObjectMode(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
+                 const HandObjectTrackerOptions& options, SkinModel skin_model, std::shared_ptr<ThreadTeam> team);
 
-  int num_params() const { return decoder_->num_params(); }
   const CompositeDecoder& decoder() const { return *decoder_; }
   const HandModel& hand_model() const { return hand_; }
   const std::optional<ObjectShape>& object_shape() const { return object_; }
+  const std::vector<Camera>& cameras() const { return cameras_; }
 
-  /// The pose to track from: num_params() values (hand, then object when there is one).
-  void SetPose(std::span<const double> params);
-  /// Empty before SetPose or Initialize.
-  const std::optional<std::vector<double>>& pose() const { return loop_.pose(); }
-  /// Finds the hand (and the object) from this multiframe alone and makes it the pose to track
-  /// from: the skin blob of every view triangulated to a palm position; open hands screened in
-  /// orientations relative to two roughly orthogonal cameras (hand alone, skin + edges), the
-  /// best refined (track/hand_search.h); then the object searched from a uniform population
-  /// around the palm with the hand held, and everything refined jointly. Throws
-  /// std::runtime_error when fewer than two views show skin.
-  HandObjectTrackResult Initialize(const std::vector<Image<Rgb8>>& colour,
-                                   const std::vector<Image<float>>& depth_mm = {});
-
-  /// Processes one multiframe: one colour image per camera, each of its camera's size, and with
-  /// depth cues one depth image (mm, 0 = none) per camera too. Throws std::invalid_argument on
-  /// a wrong count or size, std::logic_error before SetPose.
-  HandObjectTrackResult Track(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm = {});
-
-  /// The cues of view v over the window around `params` (exposed for tests and overlays);
-  /// `depth_mm` may be null (colour cues).
+  /// The cues of view v over the window `roi` (exposed for tests and overlays); `depth_mm` may
+  /// be null (colour cues).
   ViewCues ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm, const Roi& roi) const;
 
+  // TrackingMode.
+  int num_params() const override { return decoder_->num_params(); }
+  int reinit_after() const override { return options_.reinit_after; }
+  std::vector<LabelInfo> Labels() const override { return decoder_->Labels(); }
+  std::vector<Primitive> Primitives(std::span<const double> params) const override;
+  std::vector<double> CheckPose(std::span<const double> params) const override;  // clamped to the bounds
+  /// Throws std::invalid_argument on a wrong count of views or a view that does not match its
+  /// camera (or lacks depth with depth cues).
+  std::optional<TrackStatus> Begin(const MultiFrame& frame, std::int64_t index,
+                                   const std::optional<std::vector<double>>& pose) override;
+  void End(TrackingStep<TrackResult>& step, bool tracking, TrackingLoop<TrackResult>& loop) override;
+  TrackResult Empty(TrackStatus status) const override;
+  std::int64_t evaluations() const override;
+
  private:
-  // TrackingProblem, over the multiframe in colour_ and depth_.
+  // TrackingProblem, over the multiframe in frame_.
   void Observe(std::span<const double> pose) override;
-  HandObjectTrackResult Search(std::span<const double> pose) override;
-  std::optional<HandObjectTrackResult> Start(
-      std::span<const double> tracked) override;    // empty (start_error_ says why) when no start
-  void Rescore(HandObjectTrackResult*) override {}  // each E is on windows around its own fit
-  double Objective(const HandObjectTrackResult& fit) const override { return fit.terms.total; }
-  std::span<const double> ParamsOf(const HandObjectTrackResult& fit) const override { return fit.params; }
-  LoopVerdict Judge(HandObjectTrackResult* fit) override {  // Finish judged it
-    return fit->lost ? LoopVerdict::kDoubtful : LoopVerdict::kGood;
+  TrackResult Search(std::span<const double> pose) override;
+  std::optional<TrackResult> Start(std::span<const double> tracked) override;  // empty when no start
+  void Rescore(TrackResult*) override {}  // each E is on windows around its own fit
+  double Objective(const TrackResult& fit) const override { return fit.objective; }
+  std::span<const double> ParamsOf(const TrackResult& fit) const override { return fit.params; }
+  LoopVerdict Judge(TrackResult* fit) override {  // Finish judged it
+    return fit->lost() ? LoopVerdict::kDoubtful : LoopVerdict::kGood;
   }
 
   std::vector<double> Spreads() const;
-  // The automatic start's search on the current multiframe (Initialize without making it the
-  // pose). Throws std::runtime_error when fewer than two views show skin.
-  HandObjectTrackResult StartOrThrow();
+  // The automatic start's search on the current multiframe. Throws std::runtime_error when
+  // fewer than two views show skin.
+  TrackResult StartOrThrow();
   // W of Eq. 1, mm: self-penetration, and with an object's parameters after the hand's, its
   // penetration by the hand (model/penetration.h), from the hand's collision spheres as the
   // decoder computed them. Called from the team's threads.
   double Penetration(std::span<const double> params, std::span<const Sphere> spheres) const;
-  void CheckImages(const std::vector<Image<Rgb8>>& colour, const std::vector<Image<float>>& depth_mm) const;
-  // Sets `objective`'s observations: view v's cues over rois[v] (window and tile).
   // The views' cues in `rois` become the observations of `objective` and, when given, of
   // `coarse` (its views only).
   void ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective, EdgeSkinObjective* coarse = nullptr);
@@ -194,9 +180,8 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   std::vector<double> RunSwarm(EdgeSkinObjective& objective, const Bounds& bounds, std::span<const double> center,
                                std::span<const double> spread, int generations, int search, double* score,
                                EdgeSkinObjective* coarse = nullptr);
-  std::int64_t Evaluations() const;  // of every objective
-  // Terms, keypoints and object of result->params against the current observations.
-  void Finish(HandObjectTrackResult* result);
+  // Terms, verdict, parts (keypoints, object) of result->params against the current observations.
+  void Finish(TrackResult* result);
   // The ROI of view v around the projection of `params` (the model's primitives).
   Roi RoiAround(int v, std::span<const double> params) const;
 
@@ -211,15 +196,11 @@ class HandObjectTracker : private TrackingProblem<HandObjectTrackResult> {
   std::unique_ptr<EdgeSkinObjective> objective_;
   std::unique_ptr<EdgeSkinObjective> coarse_objective_;  // on coarse_views_ only; null when off
   std::vector<int> coarse_views_;
-  std::shared_ptr<const CompositeDecoder> hand_decoder_;  // the hand alone, for Initialize
+  std::shared_ptr<const CompositeDecoder> hand_decoder_;  // the hand alone, for the start
   std::unique_ptr<EdgeSkinObjective> hand_objective_;
   Bounds bounds_;
-  TrackingLoop<HandObjectTrackResult> loop_;
-  std::int64_t frame_ = 0;
-  // The multiframe being processed (set by Track and Initialize, for the TrackingProblem calls).
-  const std::vector<Image<Rgb8>>* colour_ = nullptr;
-  const std::vector<Image<float>>* depth_ = nullptr;
-  std::string start_error_;  // why the last Start gave none
+  std::int64_t frame_ = 0;                    // the tracker's frame index, for the seeds
+  const MultiFrame* frame_images_ = nullptr;  // the multiframe being tracked (set by Begin)
 };
 
 /// ObjectDecoder parameters (centre, quaternion w x y z, sizes) of a rigid pose and sizes.

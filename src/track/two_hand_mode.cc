@@ -1,7 +1,6 @@
-#include "mbtrack/track/two_hand_tracker.h"
+#include "mbtrack/track/two_hand_mode.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -13,8 +12,6 @@
 
 namespace mbtrack {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // Pixels around a tracked hand's silhouette that the skin blob's dilation (5 px) may cover.
 constexpr int kExplainedMarginPx = 7;
@@ -75,20 +72,19 @@ std::string TwoHandTrackerOptions::Validate() const {
   return {};
 }
 
-TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel right,
-                               const TwoHandTrackerOptions& options, int num_threads)
-    : TwoHandTracker(camera, std::move(left), std::move(right), options, std::make_shared<ThreadTeam>(num_threads)) {}
+TwoHandMode::TwoHandMode(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
+                         int num_threads)
+    : TwoHandMode(camera, std::move(left), std::move(right), options, std::make_shared<ThreadTeam>(num_threads)) {}
 
-TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel right,
-                               const TwoHandTrackerOptions& options, std::shared_ptr<ThreadTeam> team)
+TwoHandMode::TwoHandMode(const Camera& camera, HandModel left, HandModel right, const TwoHandTrackerOptions& options,
+                         std::shared_ptr<ThreadTeam> team)
     : camera_(camera), options_(options), team_(std::move(team)) {
-  if (!team_) throw std::invalid_argument("TwoHandTracker: no thread team");
+  if (!team_) throw std::invalid_argument("TwoHandMode: no thread team");
   if (auto msg = options_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (auto msg = camera_.Validate(); !msg.empty()) throw std::invalid_argument(msg);
-  loop_ = TrackingLoop<TwoHandFit>(options_.search.reinit_after);
   trend_ = ObjectiveTrend(options_.search.verdict.max_objective_jump);
   if (left.side() != Side::kLeft || right.side() != Side::kRight) {
-    throw std::invalid_argument("TwoHandTracker needs a left and a right hand model, in that order");
+    throw std::invalid_argument("two-hand tracking needs a left and a right hand model, in that order");
   }
   camera_.cam_from_world = Eigen::Isometry3d::Identity();  // poses live in the camera frame
   models_ = {left, right};
@@ -126,48 +122,51 @@ TwoHandTracker::TwoHandTracker(const Camera& camera, HandModel left, HandModel r
   if (options_.search.coarse_generations > 0) coarse_objective_ = make_objective();
 }
 
-TwoHandTracker::~TwoHandTracker() = default;
+TwoHandMode::~TwoHandMode() = default;
 
-std::int64_t TwoHandTracker::Evaluations() const {
+std::int64_t TwoHandMode::evaluations() const {
   return objective_->evaluations() + (coarse_objective_ ? coarse_objective_->evaluations() : 0);
 }
 
-void TwoHandTracker::SetPose(std::span<const double> params) {
+std::vector<double> TwoHandMode::CheckPose(std::span<const double> params) const {
   if (params.size() != kTwoHandParams) throw std::invalid_argument("SetPose: need 54 parameters (left, right)");
   for (double v : params) {
     if (!std::isfinite(v)) throw std::invalid_argument("SetPose: parameters must be finite");
   }
-  for (int h = 0; h < 2; ++h) {
-    std::array<double, kHandParams> p;
-    std::copy_n(params.begin() + h * kHandParams, kHandParams, p.begin());
-    NormalizeHandQuaternion(p);
-    poses_[h] = p;
-  }
-  SyncLoopPose();
+  std::vector<double> pose(params.begin(), params.end());
+  for (int h = 0; h < 2; ++h) NormalizeHandQuaternion(std::span<double>(pose).subspan(h * kHandParams, kHandParams));
+  return pose;
 }
 
-void TwoHandTracker::Reset() {
+std::vector<Primitive> TwoHandMode::Primitives(std::span<const double> params) const {
+  std::vector<Primitive> prims(decoder_->num_primitives());
+  decoder_->Decode(params, prims);
+  return prims;
+}
+
+void TwoHandMode::Reset() {
   poses_ = {};
-  loop_.Reset();
   trend_.Reset();
 }
 
-void TwoHandTracker::ResetHand(int hand) {
-  poses_.at(hand).reset();
-  SyncLoopPose();
-}
-
-void TwoHandTracker::SyncLoopPose() {
+void TwoHandMode::SyncLoopPose(TrackingLoop<TrackResult>& loop) const {
   if (!poses_[0] || !poses_[1]) {
-    loop_.SetPose(std::nullopt);
+    loop.SetPose(std::nullopt);
     return;
   }
   std::vector<double> p(kTwoHandParams);
   for (int h = 0; h < 2; ++h) std::copy(poses_[h]->begin(), poses_[h]->end(), p.begin() + h * kHandParams);
-  loop_.SetPose(std::move(p));
+  loop.SetPose(std::move(p));
 }
 
-void TwoHandTracker::SetObservation(const HandSegmentation& seg, const double box[4]) {
+TrackResult TwoHandMode::NewFit() const {
+  TrackResult fit;
+  fit.parts.resize(2);
+  for (int h = 0; h < 2; ++h) fit.parts[h].side = models_[h].side();
+  return fit;
+}
+
+void TwoHandMode::SetObservation(const HandSegmentation& seg, const double box[4]) {
   const Roi roi = SquareRoiAround(box[0], box[1], box[2], box[3], options_.search.roi_margin);
   const int t = options_.search.tile;
   tile_camera_ = ZoomToRoi(camera_, roi, t, t);
@@ -181,7 +180,7 @@ void TwoHandTracker::SetObservation(const HandSegmentation& seg, const double bo
       {ObservationTile::FromImages(ResampleNearest(seg.depth_mm, roi, c, c), ResampleNearest(seg.mask, roi, c, c))});
 }
 
-bool TwoHandTracker::HandsBox(const Params& p, int first_hand, int hands, double box[4]) const {
+bool TwoHandMode::HandsBox(const Params& p, int first_hand, int hands, double box[4]) const {
   std::vector<Primitive> prims(decoder_->num_primitives());
   decoder_->Decode(p, prims);
   // The hands' primitives are contiguous, left then right.
@@ -189,9 +188,9 @@ bool TwoHandTracker::HandsBox(const Params& p, int first_hand, int hands, double
                       camera_, box);
 }
 
-TwoHandTracker::Params TwoHandTracker::Search(const Params& center, const Bounds& bounds, double spread_scale,
-                                              int generations, int search, std::span<const bool> free_hands,
-                                              double* score, bool coarse) {
+TwoHandMode::Params TwoHandMode::Search(const Params& center, const Bounds& bounds, double spread_scale,
+                                        int generations, int search, std::span<const bool> free_hands, double* score,
+                                        bool coarse) {
   std::vector<double> spread = HandSpreads(options_.search, 2, spread_scale);
   for (int h = 0; h < 2; ++h) {
     if (!free_hands[h]) std::fill_n(spread.begin() + h * kHandParams, kHandParams, 0.0);
@@ -205,8 +204,8 @@ TwoHandTracker::Params TwoHandTracker::Search(const Params& center, const Bounds
   return p;
 }
 
-TwoHandTracker::Params TwoHandTracker::InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre,
-                                                      int search_base, double* score) {
+TwoHandMode::Params TwoHandMode::InitializeHand(int hand, const Params& others, const Eigen::Vector3d& centre,
+                                                int search_base, double* score) {
   Bounds bounds = decoder_->ParamBounds();
   FreezeHand(&bounds, 1 - hand, Hand(std::span<const double>(others), 1 - hand));
   const bool free_hands[2] = {hand == 0, hand == 1};
@@ -223,8 +222,7 @@ TwoHandTracker::Params TwoHandTracker::InitializeHand(int hand, const Params& ot
   return p;
 }
 
-void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackResult* result, const Params* tracked,
-                                    bool swap) {
+void TwoHandMode::InitializeBoth(const HandSegmentation& seg, TrackResult* result, const Params* tracked, bool swap) {
   SetObservation(seg, seg.box);
   // Two regions: one hand each; one merged region: its halves left and right of its centroid.
   const std::vector<MaskRegion> regions = LargestRegions(seg, camera_, 2);
@@ -285,12 +283,12 @@ void TwoHandTracker::InitializeBoth(const HandSegmentation& seg, TwoHandTrackRes
   }
   result->objective = best_score;
   for (int h = 0; h < 2; ++h) {
-    result->hands[h].status = TrackStatus::kInitialized;
-    std::copy_n(best.begin() + h * kHandParams, kHandParams, result->hands[h].params.begin());
+    result->parts[h].status = TrackStatus::kInitialized;
+    result->parts[h].params.assign(best.begin() + h * kHandParams, best.begin() + (h + 1) * kHandParams);
   }
 }
 
-void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandTrackResult* result) {
+void TwoHandMode::RecoverHand(int hand, const HandSegmentation& seg, TrackResult* result) {
   const int other = 1 - hand;
   Params p{};
   const auto parked = ParkedHandPose(models_[hand].side());
@@ -326,10 +324,10 @@ void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandT
     FreezeHand(&bounds, hand, parked);
     p = Search(p, bounds, 1.0, options_.search.generations, kRecoverSearch + kSecondHand, tracked_hand, &s);
     result->objective = s;
-    result->hands[hand].status = TrackStatus::kNoHand;
-    result->hands[other].status = TrackStatus::kTracked;
-    std::copy_n(p.begin() + other * kHandParams, kHandParams, result->hands[other].params.begin());
-    std::copy(parked.begin(), parked.end(), result->hands[hand].params.begin());
+    result->parts[hand].status = TrackStatus::kNoHand;
+    result->parts[other].status = TrackStatus::kTracked;
+    result->parts[other].params.assign(p.begin() + other * kHandParams, p.begin() + (other + 1) * kHandParams);
+    result->parts[hand].params.assign(parked.begin(), parked.end());
     return;
   }
   const Eigen::Vector3d centre = regions[0].centroid_mm;
@@ -343,18 +341,18 @@ void TwoHandTracker::RecoverHand(int hand, const HandSegmentation& seg, TwoHandT
   p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.generations, kRecoverSearch + kJointRefine, both, &s);
   result->objective = s;
   for (int h = 0; h < 2; ++h) {
-    result->hands[h].status = h == hand ? TrackStatus::kInitialized : TrackStatus::kTracked;
-    std::copy_n(p.begin() + h * kHandParams, kHandParams, result->hands[h].params.begin());
+    result->parts[h].status = h == hand ? TrackStatus::kInitialized : TrackStatus::kTracked;
+    result->parts[h].params.assign(p.begin() + h * kHandParams, p.begin() + (h + 1) * kHandParams);
   }
 }
 
-void TwoHandTracker::Verify(const Params& p, TwoHandTrackResult* result) {
+void TwoHandMode::Verify(std::span<const double> p, TrackResult* result) {
   std::vector<Primitive> prims(decoder_->num_primitives());
   decoder_->Decode(p, prims);
   result->quality = MeasureFit(RenderImages(prims, tile_camera_), tile_depth_mm_, tile_skin_, label_hand_, 2,
                                options_.search.objective.depth.clamp_mm);
   for (int h = 0; h < 2; ++h) {
-    TrackedHand& out = result->hands[h];
+    TrackedPart& out = result->parts[h];
     if (out.status == TrackStatus::kNoHand) continue;  // parked out of view: nothing to judge
     out.visible_pixels = result->quality.parts[h].visible_pixels;
     out.match = result->quality.parts[h].precision();
@@ -362,7 +360,7 @@ void TwoHandTracker::Verify(const Params& p, TwoHandTrackResult* result) {
   }
 }
 
-void TwoHandTracker::Observe(std::span<const double> pose) {
+void TwoHandMode::Observe(std::span<const double> pose) {
   Params previous;
   std::copy(pose.begin(), pose.end(), previous.begin());
   double box[4];
@@ -370,59 +368,64 @@ void TwoHandTracker::Observe(std::span<const double> pose) {
   SetObservation(seg_, box);
 }
 
-TwoHandFit TwoHandTracker::Search(std::span<const double> pose) {
-  TwoHandFit fit;
-  std::copy(pose.begin(), pose.end(), fit.params.begin());
+TrackResult TwoHandMode::Search(std::span<const double> pose) {
+  Params p;
+  std::copy(pose.begin(), pose.end(), p.begin());
   const bool both[2] = {true, true};
-  fit.params = Search(fit.params, decoder_->ParamBounds(), 1.0, options_.search.generations, kTrackSearch, both,
-                      &fit.result.objective, true);
+  TrackResult fit = NewFit();
+  p = Search(p, decoder_->ParamBounds(), 1.0, options_.search.generations, kTrackSearch, both, &fit.objective, true);
+  fit.params.assign(p.begin(), p.end());
   for (int h = 0; h < 2; ++h) {
-    fit.result.hands[h].status = TrackStatus::kTracked;
-    std::copy_n(fit.params.begin() + h * kHandParams, kHandParams, fit.result.hands[h].params.begin());
+    fit.parts[h].status = TrackStatus::kTracked;
+    fit.parts[h].params.assign(p.begin() + h * kHandParams, p.begin() + (h + 1) * kHandParams);
   }
   return fit;
 }
 
-std::optional<TwoHandFit> TwoHandTracker::Start(std::span<const double> tracked) {
-  TwoHandFit fit;
+std::optional<TrackResult> TwoHandMode::Start(std::span<const double> tracked) {
+  TrackResult fit = NewFit();
   if (!tracked.empty()) {
     // The fresh start keeps the tracked sides: a mirrored pair can explain a frame better than a
     // fresh start of the right sides (synthetic seed 4, frame 78: E 10.6 against 18.0, the pair
     // 130 mm off). The sides are decided again when both hands are lost.
     Params pair;
     std::copy(tracked.begin(), tracked.end(), pair.begin());
-    InitializeBoth(seg_, &fit.result, &pair, false);  // on the whole region's tile
+    InitializeBoth(seg_, &fit, &pair, false);  // on the whole region's tile
   } else if (!poses_[0] && !poses_[1]) {
-    InitializeBoth(seg_, &fit.result);
+    InitializeBoth(seg_, &fit);
   } else {
-    RecoverHand(poses_[0] ? 1 : 0, seg_, &fit.result);
+    RecoverHand(poses_[0] ? 1 : 0, seg_, &fit);
   }
-  for (int h = 0; h < 2; ++h) {
-    std::copy(fit.result.hands[h].params.begin(), fit.result.hands[h].params.end(),
-              fit.params.begin() + h * kHandParams);
-  }
+  for (const TrackedPart& part : fit.parts) fit.params.insert(fit.params.end(), part.params.begin(), part.params.end());
   return fit;
 }
 
-void TwoHandTracker::Rescore(TwoHandFit* tracked) {
-  std::vector<double> p(tracked->params.begin(), tracked->params.end());
-  objective_->Evaluate(p, std::span<double>(&tracked->result.objective, 1));
+void TwoHandMode::Rescore(TrackResult* tracked) {
+  objective_->Evaluate(tracked->params, std::span<double>(&tracked->objective, 1));
 }
 
-LoopVerdict TwoHandTracker::Judge(TwoHandFit* fit) {
-  Verify(fit->params, &fit->result);
-  if (JudgeFit(fit->result.quality, options_.search.verdict) == FitVerdict::kGood &&
-      !trend_.Jumped(fit->result.objective)) {
+LoopVerdict TwoHandMode::Judge(TrackResult* fit) {
+  Verify(fit->params, fit);
+  if (JudgeFit(fit->quality, options_.search.verdict) == FitVerdict::kGood && !trend_.Jumped(fit->objective)) {
     return LoopVerdict::kGood;
   }
-  for (const TrackedHand& h : fit->result.hands) {
+  for (const TrackedPart& h : fit->parts) {
     if (h.status == TrackStatus::kLost) return LoopVerdict::kPartLost;  // started again next frame
   }
   return LoopVerdict::kDoubtful;
 }
 
-TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
-  const std::int64_t evaluations_before = Evaluations();
+std::optional<TrackStatus> TwoHandMode::Begin(const MultiFrame& frame, std::int64_t index,
+                                              const std::optional<std::vector<double>>& pose) {
+  if (frame.views.size() != 1) {
+    throw std::invalid_argument("Track: two hands are tracked in one view, got " + std::to_string(frame.views.size()));
+  }
+  if (pose) {  // the loop tracks from the pair: both hands have that pose
+    for (int h = 0; h < 2; ++h) {
+      poses_[h].emplace();
+      std::copy_n(pose->begin() + h * kHandParams, kHandParams, poses_[h]->begin());
+    }
+  }
   std::vector<Eigen::Vector3d> previous;
   std::vector<WristPlane> wrists;
   for (int h = 0; h < 2; ++h) {
@@ -430,41 +433,28 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
     previous.emplace_back((*poses_[h])[0], (*poses_[h])[1], (*poses_[h])[2]);
     wrists.push_back(WristPlaneOf(models_[h], *poses_[h]));
   }
-  const auto t0 = Clock::now();
-  SegmentHand(frame.depth_mm, frame.skin.empty() ? nullptr : &frame.skin, camera_, previous,
-              options_.search.segmentation, wrists, &seg_);
-  const auto t1 = Clock::now();
-  const double segmentation_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  ++frame_;
-  if (seg_.valid_depth_pixels == 0 || !seg_.found(options_.search.segmentation)) {
-    TwoHandTrackResult result;
-    result.segmentation_ms = segmentation_ms;
-    result.status = seg_.valid_depth_pixels == 0 ? TrackStatus::kNoDepth : TrackStatus::kNoHand;
-    for (int h = 0; h < 2; ++h) {
-      result.hands[h].side = models_[h].side();
-      result.hands[h].status = result.status;
-    }
-    Reset();  // when the hands come back, start afresh
-    return result;
-  }
-  const bool tracking = loop_.pose().has_value();
-  TrackingStep<TwoHandFit> step = tracking ? loop_.Track(*this) : *loop_.Start(*this);
-  TwoHandTrackResult result = std::move(step.fit.result);
-  result.segmentation_ms = segmentation_ms;
-  for (int h = 0; h < 2; ++h) result.hands[h].side = models_[h].side();
+  const FrameView& view = frame.views[0];
+  SegmentHand(view.depth_mm, view.skin.empty() ? nullptr : &view.skin, camera_, previous, options_.search.segmentation,
+              wrists, &seg_);
+  frame_ = index + 1;
+  if (seg_.valid_depth_pixels == 0) return TrackStatus::kNoDepth;
+  if (!seg_.found(options_.search.segmentation)) return TrackStatus::kNoHand;
+  return std::nullopt;
+}
+
+void TwoHandMode::End(TrackingStep<TrackResult>& step, bool tracking, TrackingLoop<TrackResult>& loop) {
+  TrackResult& result = step.fit;
   // Both hands tracked by the search (the pair compared with a fresh start, or judged alone
   // with both verified): a good frame's E joins the trend.
   const bool tracked_both =
       tracking &&
       (step.started || step.kept ||
-       (result.hands[0].status == TrackStatus::kTracked && result.hands[1].status == TrackStatus::kTracked));
+       (result.parts[0].status == TrackStatus::kTracked && result.parts[1].status == TrackStatus::kTracked));
   if (step.good() && tracked_both) trend_.RecordGood(result.objective);
-  result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
-  result.evaluations = Evaluations() - evaluations_before;
   const bool fit_failed = result.objective > options_.search.lost_objective;
   bool any_lost = false, any_initialized = false;
   for (int h = 0; h < 2; ++h) {
-    TrackedHand& out = result.hands[h];
+    TrackedPart& out = result.parts[h];
     if (out.status == TrackStatus::kNoHand) continue;  // out of view; searched for again next frame
     out.has_pose = true;
     const auto kp = models_[h].Keypoints(out.params);
@@ -475,11 +465,18 @@ TwoHandTrackResult TwoHandTracker::Track(const HandFrame& frame) {
       any_lost = true;
       poses_[h].reset();
     } else {
-      poses_[h] = out.params;
+      poses_[h].emplace();
+      std::copy(out.params.begin(), out.params.end(), poses_[h]->begin());
     }
   }
-  SyncLoopPose();
+  SyncLoopPose(loop);
   result.status = any_lost ? TrackStatus::kLost : any_initialized ? TrackStatus::kInitialized : TrackStatus::kTracked;
+}
+
+TrackResult TwoHandMode::Empty(TrackStatus status) const {
+  TrackResult result = NewFit();
+  result.status = status;
+  for (TrackedPart& part : result.parts) part.status = status;
   return result;
 }
 

@@ -1,4 +1,4 @@
-#include "mbtrack/track/hand_object_tracker.h"
+#include "mbtrack/track/hand_object_mode.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,8 +10,8 @@
 #include "mbtrack/optimize/particle_swarm.h"
 #include "mbtrack/optimize/population.h"
 #include "mbtrack/render/tile_renderer.h"
+#include "mbtrack/track/hand_mode.h"
 #include "mbtrack/track/hand_search.h"
-#include "mbtrack/track/hand_tracker.h"
 
 namespace mbtrack {
 namespace {
@@ -130,14 +130,14 @@ std::vector<double> ObjectParams(const Eigen::Isometry3d& world_from_object, std
   return p;
 }
 
-HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
-                                     const HandObjectTrackerOptions& options, SkinModel skin_model, int num_threads)
-    : HandObjectTracker(std::move(cameras), std::move(hand), object, options, std::move(skin_model),
-                        std::make_shared<ThreadTeam>(num_threads)) {}
+HandObjectMode::HandObjectMode(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
+                               const HandObjectTrackerOptions& options, SkinModel skin_model, int num_threads)
+    : HandObjectMode(std::move(cameras), std::move(hand), object, options, std::move(skin_model),
+                     std::make_shared<ThreadTeam>(num_threads)) {}
 
-HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
-                                     const HandObjectTrackerOptions& options, SkinModel skin_model,
-                                     std::shared_ptr<ThreadTeam> team)
+HandObjectMode::HandObjectMode(std::vector<Camera> cameras, HandModel hand, std::optional<ObjectShape> object,
+                               const HandObjectTrackerOptions& options, SkinModel skin_model,
+                               std::shared_ptr<ThreadTeam> team)
     : cameras_(std::move(cameras)),
       hand_(std::move(hand)),
       object_(object),
@@ -145,7 +145,7 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
       skin_model_(std::move(skin_model)),
       team_(std::move(team)),
       penetration_(hand_) {
-  if (!team_) throw std::invalid_argument("HandObjectTracker: no thread team");
+  if (!team_) throw std::invalid_argument("HandObjectMode: no thread team");
   if (auto m = options_.Validate(); !m.empty()) throw std::invalid_argument(m);
   if (cameras_.empty()) throw std::invalid_argument("hand-object tracking needs at least one camera");
   for (size_t v = 0; v < cameras_.size(); ++v) {
@@ -167,10 +167,9 @@ HandObjectTracker::HandObjectTracker(std::vector<Camera> cameras, HandModel hand
   }
   hand_decoder_ = MakeDecoder(hand_, std::nullopt, options_);
   hand_objective_ = std::make_unique<EdgeSkinObjective>(hand_decoder_, team_.get(), objective, penalty);
-  loop_ = TrackingLoop<HandObjectTrackResult>(options_.reinit_after);
 }
 
-double HandObjectTracker::Penetration(std::span<const double> params, std::span<const Sphere> spheres) const {
+double HandObjectMode::Penetration(std::span<const double> params, std::span<const Sphere> spheres) const {
   const HandSpheres k = spheres.first<kHandCollisionSpheres>();  // the hand's (the object has none)
   double w = penetration_.SelfMm(k);
   if (object_ && static_cast<int>(params.size()) > kHandParams) {
@@ -179,7 +178,7 @@ double HandObjectTracker::Penetration(std::span<const double> params, std::span<
   return w;
 }
 
-void HandObjectTracker::SetPose(std::span<const double> params) {
+std::vector<double> HandObjectMode::CheckPose(std::span<const double> params) const {
   if (static_cast<int>(params.size()) != num_params()) {
     throw std::invalid_argument("SetPose: " + std::to_string(params.size()) + " parameters, the model has " +
                                 std::to_string(num_params()));
@@ -190,11 +189,16 @@ void HandObjectTracker::SetPose(std::span<const double> params) {
       throw std::invalid_argument("SetPose: parameter " + std::to_string(i) + " is not finite");
     pose[i] = std::clamp(pose[i], bounds_.lower[i], bounds_.upper[i]);
   }
-  loop_.Reset();
-  loop_.SetPose(std::move(pose));
+  return pose;
 }
 
-std::vector<double> HandObjectTracker::Spreads() const {
+std::vector<Primitive> HandObjectMode::Primitives(std::span<const double> params) const {
+  std::vector<Primitive> prims(decoder_->num_primitives());
+  decoder_->Decode(params, prims);
+  return prims;
+}
+
+std::vector<double> HandObjectMode::Spreads() const {
   const auto& o = options_;
   std::vector<double> s(num_params(), 0.0);
   for (int i = 0; i < 3; ++i) s[kHandPosition + i] = o.spread_position_mm;
@@ -208,7 +212,7 @@ std::vector<double> HandObjectTracker::Spreads() const {
   return s;
 }
 
-Roi HandObjectTracker::RoiAround(int v, std::span<const double> params) const {
+Roi HandObjectMode::RoiAround(int v, std::span<const double> params) const {
   const Camera& camera = cameras_[v];
   std::vector<Primitive> prims(decoder_->num_primitives());
   decoder_->Decode(params, prims);
@@ -221,8 +225,8 @@ Roi HandObjectTracker::RoiAround(int v, std::span<const double> params) const {
   return SquareRoiAround(box[0], box[1], box[2], box[3], options_.roi_margin);
 }
 
-ViewCues HandObjectTracker::ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm,
-                                        const Roi& roi) const {
+ViewCues HandObjectMode::ComputeCues(int v, const Image<Rgb8>& colour, const Image<float>* depth_mm,
+                                     const Roi& roi) const {
   const Camera& camera = cameras_[v];
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
   ViewCues cues;
@@ -246,41 +250,44 @@ ViewCues HandObjectTracker::ComputeCues(int v, const Image<Rgb8>& colour, const 
   return cues;
 }
 
-void HandObjectTracker::CheckImages(const std::vector<Image<Rgb8>>& colour,
-                                    const std::vector<Image<float>>& depth_mm) const {
-  if (colour.size() != cameras_.size()) {
-    throw std::invalid_argument("Track: " + std::to_string(colour.size()) + " images for " +
+std::optional<TrackStatus> HandObjectMode::Begin(const MultiFrame& frame, std::int64_t index,
+                                                 const std::optional<std::vector<double>>&) {
+  if (frame.views.size() != cameras_.size()) {
+    throw std::invalid_argument("Track: " + std::to_string(frame.views.size()) + " views for " +
                                 std::to_string(cameras_.size()) + " cameras");
   }
   const bool use_depth = options_.cues != HandObjectCues::kColor;
-  if (use_depth && depth_mm.size() != cameras_.size()) {
-    throw std::invalid_argument("Track: " + std::string(HandObjectCuesName(options_.cues)) +
-                                " cues need one depth image per camera, got " + std::to_string(depth_mm.size()));
-  }
-  for (size_t v = 0; v < colour.size(); ++v) {
+  for (size_t v = 0; v < frame.views.size(); ++v) {
     const Intrinsics& k = cameras_[v].intrinsics;
-    if (use_depth && (depth_mm[v].width() != k.width || depth_mm[v].height() != k.height)) {
+    const FrameView& view = frame.views[v];
+    if (use_depth && view.depth_mm.empty()) {
+      throw std::invalid_argument("Track: " + std::string(HandObjectCuesName(options_.cues)) +
+                                  " cues need a depth image in every view, view " + std::to_string(v) + " has none");
+    }
+    if (use_depth && (view.depth_mm.width() != k.width || view.depth_mm.height() != k.height)) {
       throw std::invalid_argument("Track: view " + std::to_string(v) + " depth image does not match its camera");
     }
-    if (colour[v].width() != k.width || colour[v].height() != k.height) {
+    if (view.colour.width() != k.width || view.colour.height() != k.height) {
       throw std::invalid_argument("Track: view " + std::to_string(v) + " image is " +
-                                  std::to_string(colour[v].width()) + "x" + std::to_string(colour[v].height()) +
+                                  std::to_string(view.colour.width()) + "x" + std::to_string(view.colour.height()) +
                                   ", its camera " + std::to_string(k.width) + "x" + std::to_string(k.height));
     }
   }
+  frame_images_ = &frame;
+  frame_ = index;
+  return std::nullopt;  // whether a hand is in view, the start decides
 }
 
-void HandObjectTracker::ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective,
-                                       EdgeSkinObjective* coarse) {
-  const std::vector<Image<Rgb8>>& colour = *colour_;
-  const std::vector<Image<float>>& depth_mm = *depth_;
+void HandObjectMode::ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObjective* objective,
+                                    EdgeSkinObjective* coarse) {
+  const std::vector<FrameView>& frame = frame_images_->views;
   const int views = static_cast<int>(cameras_.size());
   const bool use_depth = options_.cues != HandObjectCues::kColor;
   std::vector<Camera> tile_cameras(views);
   std::vector<EdgeSkinObservationTile> tiles(views);
   team_->ParallelFor(views, 1, [&](int begin, int end, int) {
     for (int v = begin; v < end; ++v) {
-      const ViewCues cues = ComputeCues(v, colour[v], use_depth ? &depth_mm[v] : nullptr, rois[v]);
+      const ViewCues cues = ComputeCues(v, frame[v].colour, use_depth ? &frame[v].depth_mm : nullptr, rois[v]);
       Roi local = rois[v];
       local.x0 -= cues.x0;
       local.y0 -= cues.y0;
@@ -301,9 +308,9 @@ void HandObjectTracker::ObserveWindows(const std::vector<Roi>& rois, EdgeSkinObj
   objective->SetObservations(std::move(tile_cameras), std::move(tiles));
 }
 
-std::vector<double> HandObjectTracker::RunSwarm(EdgeSkinObjective& objective, const Bounds& bounds,
-                                                std::span<const double> center, std::span<const double> spread,
-                                                int generations, int search, double* score, EdgeSkinObjective* coarse) {
+std::vector<double> HandObjectMode::RunSwarm(EdgeSkinObjective& objective, const Bounds& bounds,
+                                             std::span<const double> center, std::span<const double> spread,
+                                             int generations, int search, double* score, EdgeSkinObjective* coarse) {
   PsoOptions pso;
   pso.particles = options_.particles;
   pso.generations = generations;
@@ -327,83 +334,80 @@ std::vector<double> HandObjectTracker::RunSwarm(EdgeSkinObjective& objective, co
   return params;
 }
 
-std::int64_t HandObjectTracker::Evaluations() const {
+std::int64_t HandObjectMode::evaluations() const {
   return objective_->evaluations() + hand_objective_->evaluations() +
          (coarse_objective_ ? coarse_objective_->evaluations() : 0);
 }
 
-void HandObjectTracker::Finish(HandObjectTrackResult* result) {
+void HandObjectMode::Finish(TrackResult* result) {
   objective_->EvaluateTerms(result->params, std::span<EdgeSkinTerms>(&result->terms, 1));
+  result->objective = result->terms.total;
   result->view_skin.clear();
   for (const EdgeSkinSums& s : objective_->last_sums())
     result->view_skin.push_back(SkinTerm(s, options_.objective.epsilon));
-  result->lost = result->terms.skin / static_cast<double>(cameras_.size()) > options_.lost_skin_term;
-  result->keypoints_mm = hand_.Keypoints(std::span<const double>(result->params).first(kHandParams));
+  const bool lost = result->terms.skin / static_cast<double>(cameras_.size()) > options_.lost_skin_term;
+  result->status = lost ? TrackStatus::kLost : TrackStatus::kTracked;
+  const std::span<const double> params(result->params);
+  result->parts.assign(object_ ? 2 : 1, TrackedPart{});
+  TrackedPart& hand = result->parts[0];
+  hand.side = hand_.side();
+  hand.has_pose = true;
+  hand.params.assign(params.begin(), params.begin() + kHandParams);
+  hand.keypoints_mm = hand_.Keypoints(params.first(kHandParams));
   if (object_) {
-    result->object = ObjectGeometry::FromParams(*object_, std::span<const double>(result->params).subspan(kHandParams));
+    TrackedPart& object = result->parts[1];
+    object.kind = PartKind::kObject;
+    object.has_pose = true;
+    object.params.assign(params.begin() + kHandParams, params.end());
+    object.object = ObjectGeometry::FromParams(*object_, params.subspan(kHandParams));
   }
+  for (TrackedPart& part : result->parts) part.status = result->status;
 }
 
-void HandObjectTracker::Observe(std::span<const double> pose) {
+void HandObjectMode::Observe(std::span<const double> pose) {
   std::vector<Roi> rois(cameras_.size());
   for (size_t v = 0; v < cameras_.size(); ++v) rois[v] = RoiAround(static_cast<int>(v), pose);
   ObserveWindows(rois, objective_.get(), coarse_objective_.get());
 }
 
-HandObjectTrackResult HandObjectTracker::Search(std::span<const double> pose) {
-  HandObjectTrackResult result;
-  result.params = RunSwarm(*objective_, bounds_, pose, Spreads(), options_.generations, kTrackSearch,
-                           &result.terms.total, coarse_objective_.get());
+TrackResult HandObjectMode::Search(std::span<const double> pose) {
+  TrackResult result;
+  result.params = RunSwarm(*objective_, bounds_, pose, Spreads(), options_.generations, kTrackSearch, &result.objective,
+                           coarse_objective_.get());
   Finish(&result);
   return result;
 }
 
-std::optional<HandObjectTrackResult> HandObjectTracker::Start(std::span<const double>) {
+std::optional<TrackResult> HandObjectMode::Start(std::span<const double>) {
   try {
     return StartOrThrow();
-  } catch (const std::runtime_error& e) {  // the hand's skin in fewer than two views: no start
-    start_error_ = e.what();
+  } catch (const std::runtime_error&) {  // the hand's skin in fewer than two views: no start
     return std::nullopt;
   }
 }
 
-HandObjectTrackResult HandObjectTracker::Track(const std::vector<Image<Rgb8>>& colour,
-                                               const std::vector<Image<float>>& depth_mm) {
-  if (!loop_.pose()) throw std::logic_error("HandObjectTracker: SetPose or Initialize before Track");
-  CheckImages(colour, depth_mm);
-  colour_ = &colour, depth_ = &depth_mm;
-  const std::int64_t before = Evaluations();
-  TrackingStep<HandObjectTrackResult> step = loop_.Track(*this);
-  HandObjectTrackResult result = std::move(step.fit);
-  result.reinitialized = step.started;
-  result.evaluations = Evaluations() - before;
-  result.cues_ms = step.observe_ms;
-  result.search_ms = step.search_ms;
-  colour_ = nullptr, depth_ = nullptr;
-  ++frame_;
+void HandObjectMode::End(TrackingStep<TrackResult>& step, bool, TrackingLoop<TrackResult>&) {
+  TrackResult& result = step.fit;
+  if (step.started && !result.lost()) {
+    result.status = TrackStatus::kInitialized;
+    for (TrackedPart& part : result.parts) part.status = result.status;
+  }
+  frame_images_ = nullptr;
+}
+
+TrackResult HandObjectMode::Empty(TrackStatus status) const {
+  TrackResult result;
+  result.status = status;
+  result.parts.assign(object_ ? 2 : 1, TrackedPart{});
+  result.parts[0].side = hand_.side();
+  if (object_) result.parts[1].kind = PartKind::kObject;
+  for (TrackedPart& part : result.parts) part.status = status;
   return result;
 }
 
-HandObjectTrackResult HandObjectTracker::Initialize(const std::vector<Image<Rgb8>>& colour,
-                                                    const std::vector<Image<float>>& depth_mm) {
-  CheckImages(colour, depth_mm);
-  colour_ = &colour, depth_ = &depth_mm;
-  const std::int64_t before = Evaluations();
-  loop_.Reset();
-  std::optional<TrackingStep<HandObjectTrackResult>> step = loop_.Start(*this);
-  colour_ = nullptr, depth_ = nullptr;
-  if (!step) throw std::runtime_error(start_error_);
-  HandObjectTrackResult result = std::move(step->fit);
-  result.search_ms = step->search_ms;
-  result.reinitialized = true;
-  result.evaluations = Evaluations() - before;
-  ++frame_;
-  return result;
-}
-
-HandObjectTrackResult HandObjectTracker::StartOrThrow() {
-  const std::vector<Image<Rgb8>>& colour = *colour_;
-  HandObjectTrackResult result;
+TrackResult HandObjectMode::StartOrThrow() {
+  const std::vector<FrameView>& images = frame_images_->views;
+  TrackResult result;
   const int views = static_cast<int>(cameras_.size());
   // 1. The hand's skin blob in every view; its centroid's rays meet near the hand.
   SkinDetectorOptions blob = options_.skin;
@@ -414,7 +418,7 @@ HandObjectTrackResult HandObjectTracker::StartOrThrow() {
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   int seen_views = 0;
   for (int v = 0; v < views; ++v) {
-    const Image<std::uint8_t> skin = DetectSkin(skin_model_, colour[v], blob);
+    const Image<std::uint8_t> skin = DetectSkin(skin_model_, images[v].colour, blob);
     double sx = 0, sy = 0, n = 0, x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
     for (int y = 0; y < skin.height(); ++y) {
       for (int x = 0; x < skin.width(); ++x) {

@@ -1,4 +1,4 @@
-#include "mbtrack/track/hand_tracker.h"
+#include "mbtrack/track/hand_mode.h"
 
 #include <gtest/gtest.h>
 
@@ -36,34 +36,38 @@ std::array<double, kHandParams> MotionPose(int frame) {
   return p;
 }
 
-HandFrame RenderFrame(const HandModel& model, const Camera& camera, const std::array<double, kHandParams>& params) {
+MultiFrame RenderFrame(const HandModel& model, const Camera& camera, const std::array<double, kHandParams>& params) {
   std::vector<Primitive> prims(kHandPrimitives);
   HandDecoder(model).Decode(params, prims);
   RenderedImages img = RenderImages(prims, camera);
-  return {std::move(img.depth_mm), std::move(img.labels)};  // skin = the hand's silhouette
+  return DepthFrame(std::move(img.depth_mm), std::move(img.labels));  // skin = the hand's silhouette
 }
 
-double MeanKeypointError(const HandTrackResult& r, const HandModel& model,
-                         const std::array<double, kHandParams>& truth) {
+// The one-hand tracker.
+Tracker MakeHandTracker(const Camera& camera, HandModel model, const HandTrackerOptions& options, int threads = 0) {
+  return Tracker(std::make_unique<HandMode>(camera, std::move(model), options, threads));
+}
+
+double MeanKeypointError(const TrackResult& r, const HandModel& model, const std::array<double, kHandParams>& truth) {
   const auto kp = model.Keypoints(truth);
   double e = 0;
-  for (int i = 0; i < kHandKeypoints; ++i) e += (r.keypoints_mm[i] - kp[i]).norm();
+  for (int i = 0; i < kHandKeypoints; ++i) e += (r.parts[0].keypoints_mm[i] - kp[i]).norm();
   return e / kHandKeypoints;
 }
 
-TEST(HandTracker, TracksASyntheticSequenceFromGroundTruth) {
+TEST(HandMode, TracksASyntheticSequenceFromGroundTruth) {
   const HandModel model;
   Camera camera;
   HandTrackerOptions options;
-  HandTracker tracker(camera, model, options, 2);
+  Tracker tracker = MakeHandTracker(camera, model, options, 2);
   tracker.SetPose(MotionPose(0));
   double sum = 0;
   int n = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int f = 1; f <= 30; ++f) {
     const auto truth = MotionPose(f);
-    const HandTrackResult r = tracker.Track(RenderFrame(model, camera, truth));
-    ASSERT_TRUE(r.has_pose);
+    const TrackResult r = tracker.Track(RenderFrame(model, camera, truth));
+    ASSERT_TRUE(r.has_pose());
     EXPECT_EQ(r.status, TrackStatus::kTracked) << "frame " << f << " objective " << r.objective;
     sum += MeanKeypointError(r, model, truth);
     ++n;
@@ -75,19 +79,19 @@ TEST(HandTracker, TracksASyntheticSequenceFromGroundTruth) {
 
 // Coarse to fine: the first generations on a 32-pixel tile still track the motion, and every
 // search spends the coarse generations plus one rescoring batch on it.
-TEST(HandTracker, CoarseToFineTracksASyntheticSequence) {
+TEST(HandMode, CoarseToFineTracksASyntheticSequence) {
   const HandModel model;
   Camera camera;
   HandTrackerOptions options;
   options.coarse_generations = 10;
-  HandTracker tracker(camera, model, options, 2);
+  Tracker tracker = MakeHandTracker(camera, model, options, 2);
   tracker.SetPose(MotionPose(0));
   double sum = 0;
   const int frames = 20;
   for (int f = 1; f <= frames; ++f) {
     const auto truth = MotionPose(f);
-    const HandTrackResult r = tracker.Track(RenderFrame(model, camera, truth));
-    ASSERT_TRUE(r.has_pose);
+    const TrackResult r = tracker.Track(RenderFrame(model, camera, truth));
+    ASSERT_TRUE(r.has_pose());
     EXPECT_EQ(r.status, TrackStatus::kTracked) << "frame " << f;
     EXPECT_EQ(r.evaluations, options.particles * (options.generations + 1)) << "frame " << f;
     sum += MeanKeypointError(r, model, truth);
@@ -98,11 +102,11 @@ TEST(HandTracker, CoarseToFineTracksASyntheticSequence) {
 // A wrong start (the hand turned 180 degrees about the viewing axis, at the right place: the
 // fingers where the wrist is) is doubted by the verdict, compared with a fresh start within
 // `reinit_after` frames and replaced; the frames before are reported lost, not tracked.
-TEST(HandTracker, RecoversFromAWrongFit) {
+TEST(HandMode, RecoversFromAWrongFit) {
   const HandModel model;
   Camera camera;
   HandTrackerOptions options;
-  HandTracker tracker(camera, model, options, 2);
+  Tracker tracker = MakeHandTracker(camera, model, options, 2);
   auto wrong = MotionPose(0);
   const Eigen::Quaterniond q0(wrong[3], wrong[4], wrong[5], wrong[6]);
   const Eigen::Quaterniond turned = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()) * q0;
@@ -115,8 +119,8 @@ TEST(HandTracker, RecoversFromAWrongFit) {
   double error = 0;
   for (int f = 1; f <= 12; ++f) {
     const auto truth = MotionPose(f);
-    const HandTrackResult r = tracker.Track(RenderFrame(model, camera, truth));
-    ASSERT_TRUE(r.has_pose);
+    const TrackResult r = tracker.Track(RenderFrame(model, camera, truth));
+    ASSERT_TRUE(r.has_pose());
     error = MeanKeypointError(r, model, truth);
     if (recovered_at < 0 && r.status == TrackStatus::kInitialized) recovered_at = f;
     if (recovered_at < 0) {
@@ -131,21 +135,21 @@ TEST(HandTracker, RecoversFromAWrongFit) {
 }
 
 // --side auto: a left hand tracked with a tracker built for a right one.
-TEST(HandTracker, UnknownSideIsDecidedByTheStart) {
+TEST(HandMode, UnknownSideIsDecidedByTheStart) {
   const HandModel left(HandSpec::Default(), Side::kLeft);
   Camera camera;
   HandTrackerOptions options;
   options.side_auto = true;
-  HandTracker tracker(camera, HandModel(), options, 2);
+  Tracker tracker = MakeHandTracker(camera, HandModel(), options, 2);
   double error = 0;
   for (int f = 0; f < 6; ++f) {
     const auto truth = MotionPose(f);
-    const HandTrackResult r = tracker.Track(RenderFrame(left, camera, truth));
-    ASSERT_TRUE(r.has_pose);
-    EXPECT_EQ(r.side, Side::kLeft) << "frame " << f;
+    const TrackResult r = tracker.Track(RenderFrame(left, camera, truth));
+    ASSERT_TRUE(r.has_pose());
+    EXPECT_EQ(r.parts[0].side, Side::kLeft) << "frame " << f;
     error = MeanKeypointError(r, left, truth);
   }
-  EXPECT_EQ(tracker.model().side(), Side::kLeft);
+  EXPECT_EQ(tracker.mode_as<HandMode>().model().side(), Side::kLeft);
   EXPECT_LT(error, 10.0);
 }
 
@@ -157,7 +161,7 @@ namespace {
 
 // A hand 6% larger than the model with a 20% wider palm: calibrate_size finds its size from the
 // first verified frames, and the keypoints after it are closer to the truth than without it.
-TEST(HandTracker, CalibratesTheHandsSize) {
+TEST(HandMode, CalibratesTheHandsSize) {
   const HandSize truth_size{1.04, 1.2, 1.0};
   const HandModel truth_model(ResizeHandSpec(HandSpec::Default(), truth_size));
   Camera camera;
@@ -167,22 +171,22 @@ TEST(HandTracker, CalibratesTheHandsSize) {
     options.calibrate_size = calibrate == 1;
     options.size_calibration.frames = 4;
     options.size_calibration.spacing = 2;
-    HandTracker tracker(camera, HandModel(), options, 2);
+    Tracker tracker = MakeHandTracker(camera, HandModel(), options, 2);
     tracker.SetPose(MotionPose(0));
     int calibrated_at = -1;
     for (int f = 1; f <= 20; ++f) {
       const auto truth = MotionPose(f);
-      const HandTrackResult r = tracker.Track(RenderFrame(truth_model, camera, truth));
-      ASSERT_TRUE(r.has_pose);
+      const TrackResult r = tracker.Track(RenderFrame(truth_model, camera, truth));
+      ASSERT_TRUE(r.has_pose());
       if (r.size_calibrated) calibrated_at = f;
       if (f > 12) errors[calibrate] += MeanKeypointError(r, truth_model, truth) / 8;
     }
     if (!options.calibrate_size) {
-      EXPECT_FALSE(tracker.size_estimate());
+      EXPECT_FALSE(tracker.mode_as<HandMode>().size_estimate());
       continue;
     }
-    ASSERT_TRUE(tracker.size_estimate());
-    const HandSizeEstimate& e = *tracker.size_estimate();
+    ASSERT_TRUE(tracker.mode_as<HandMode>().size_estimate());
+    const HandSizeEstimate& e = *tracker.mode_as<HandMode>().size_estimate();
     std::printf("estimated size %.2f %.2f %.2f at frame %d (E %.2f -> %.2f)\n", e.size.scale, e.size.palm_width,
                 e.size.finger_length, calibrated_at, e.start_objective, e.objective);
     EXPECT_LE(calibrated_at, 12);  // verified frames, every other one
@@ -190,22 +194,22 @@ TEST(HandTracker, CalibratesTheHandsSize) {
     EXPECT_NEAR(e.size.palm_width, truth_size.palm_width, 0.11);
     EXPECT_NEAR(e.size.finger_length, truth_size.finger_length, 0.041);
     EXPECT_LT(e.objective, e.start_objective);
-    EXPECT_NEAR(tracker.model().scaled_spec().palm.half_width_mm,
+    EXPECT_NEAR(tracker.mode_as<HandMode>().model().scaled_spec().palm.half_width_mm,
                 HandSpec::Default().palm.half_width_mm * e.size.scale * e.size.palm_width, 1e-9);
   }
   std::printf("keypoint error, frames 13-20: %.2f mm without calibration, %.2f mm with\n", errors[0], errors[1]);
   EXPECT_LT(errors[1], errors[0]);
 }
 
-TEST(HandTracker, InitializesAutomaticallyThenTracks) {
+TEST(HandMode, InitializesAutomaticallyThenTracks) {
   const HandModel model;
   Camera camera;
-  HandTracker tracker(camera, model, HandTrackerOptions{}, 2);
+  Tracker tracker = MakeHandTracker(camera, model, HandTrackerOptions{}, 2);
   double last_error = 0;
   for (int f = 0; f < 10; ++f) {
     const auto truth = MotionPose(f);
-    const HandTrackResult r = tracker.Track(RenderFrame(model, camera, truth));
-    ASSERT_TRUE(r.has_pose);
+    const TrackResult r = tracker.Track(RenderFrame(model, camera, truth));
+    ASSERT_TRUE(r.has_pose());
     last_error = MeanKeypointError(r, model, truth);
     if (f == 0) {
       EXPECT_EQ(r.status, TrackStatus::kInitialized);
@@ -216,39 +220,39 @@ TEST(HandTracker, InitializesAutomaticallyThenTracks) {
   EXPECT_LT(last_error, 15.0);
 }
 
-TEST(HandTracker, ReportsEmptyFramesAndResumes) {
+TEST(HandMode, ReportsEmptyFramesAndResumes) {
   const HandModel model;
   Camera camera;
-  HandTracker tracker(camera, model, HandTrackerOptions{}, 1);
+  Tracker tracker = MakeHandTracker(camera, model, HandTrackerOptions{}, 1);
   tracker.SetPose(MotionPose(0));
-  HandFrame empty{Image<float>(640, 480, 0.0f), {}};
+  const MultiFrame empty = DepthFrame(Image<float>(640, 480, 0.0f));
   EXPECT_EQ(tracker.Track(empty).status, TrackStatus::kNoDepth);
-  HandFrame wall{Image<float>(640, 480, 0.0f), Image<std::uint8_t>(640, 480, 0)};
-  wall.depth_mm(10, 10) = 1500;  // depth, but no skin anywhere
+  MultiFrame wall = DepthFrame(Image<float>(640, 480, 0.0f), Image<std::uint8_t>(640, 480, 0));
+  wall.views[0].depth_mm(10, 10) = 1500;  // depth, but no skin anywhere
   EXPECT_EQ(tracker.Track(wall).status, TrackStatus::kNoHand);
   // The hand comes back: the tracker initializes again.
-  const HandTrackResult r = tracker.Track(RenderFrame(model, camera, MotionPose(1)));
+  const TrackResult r = tracker.Track(RenderFrame(model, camera, MotionPose(1)));
   EXPECT_EQ(r.status, TrackStatus::kInitialized);
-  HandFrame wrong{Image<float>(320, 240, 0.0f), {}};
+  const MultiFrame wrong = DepthFrame(Image<float>(320, 240, 0.0f));
   EXPECT_THROW(tracker.Track(wrong), std::invalid_argument);
 }
 
-TEST(HandTracker, SameSeedSameResultForAnyThreadCount) {
+TEST(HandMode, SameSeedSameResultForAnyThreadCount) {
   const HandModel model;
   Camera camera;
-  std::vector<std::array<double, kHandParams>> results;
+  std::vector<std::vector<double>> results;
   for (int threads : {1, 2}) {
-    HandTracker tracker(camera, model, HandTrackerOptions{}, threads);
+    Tracker tracker = MakeHandTracker(camera, model, HandTrackerOptions{}, threads);
     tracker.SetPose(MotionPose(0));
     results.push_back(tracker.Track(RenderFrame(model, camera, MotionPose(1))).params);
   }
   EXPECT_EQ(results[0], results[1]);
 }
 
-TEST(HandTracker, RejectsInvalidOptions) {
+TEST(HandMode, RejectsInvalidOptions) {
   HandTrackerOptions o;
   o.particles = 0;
-  EXPECT_THROW(HandTracker(Camera{}, HandModel{}, o), std::invalid_argument);
+  EXPECT_THROW(HandMode(Camera{}, HandModel{}, o), std::invalid_argument);
   o = {};
   o.tile = 1000;
   EXPECT_FALSE(o.Validate().empty());
@@ -271,11 +275,11 @@ namespace {
 
 // The observation resampled into a tile must line up with what the tile camera renders: the
 // tracker compares the two pixel by pixel.
-TEST(HandTracker, ResampledObservationLinesUpWithTheTileCamera) {
+TEST(HandMode, ResampledObservationLinesUpWithTheTileCamera) {
   const HandModel model;
   Camera camera;
   const auto pose = MotionPose(3);
-  const HandFrame full = RenderFrame(model, camera, pose);
+  const MultiFrame full = RenderFrame(model, camera, pose);
   // A 1:1 ROI whose tile pixel centres fall on image pixel centres (x0 = k - 0.5: tile pixel i is
   // image pixel k + i): resampling must reproduce the tile rendering exactly.
   std::vector<Primitive> prims(kHandPrimitives);
@@ -284,11 +288,11 @@ TEST(HandTracker, ResampledObservationLinesUpWithTheTileCamera) {
   ASSERT_TRUE(ProjectedBox(prims, camera, box));
   const Roi roi{std::round(0.5 * (box[0] + box[2])) - 30.5, std::round(0.5 * (box[1] + box[3])) - 30.5, 60, 60};
   const Camera tile_camera = ZoomToRoi(camera, roi, 60, 60);
-  const HandFrame tile = RenderFrame(model, tile_camera, pose);
-  const Image<float> resampled = ResampleNearest(full.depth_mm, roi, 60, 60);
+  const MultiFrame tile = RenderFrame(model, tile_camera, pose);
+  const Image<float> resampled = ResampleNearest(full.views[0].depth_mm, roi, 60, 60);
   int differ = 0, hand = 0;
   for (int i = 0; i < 60 * 60; ++i) {
-    const float a = resampled.pixels()[i], b = tile.depth_mm.pixels()[i];
+    const float a = resampled.pixels()[i], b = tile.views[0].depth_mm.pixels()[i];
     hand += b > 0;
     differ += std::abs(a - b) > 0.01f;
   }

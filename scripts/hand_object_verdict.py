@@ -14,7 +14,10 @@ it calls lost). Rules are chosen on the "choose" set and reported on the "report
 Writes OUT/frames.tsv (one row per frame: its features and label) and prints the rules' table.
 With --compare T1,T2 it instead tracks the same starts with re-initialization on (after 3 lost
 frames, the default) under each threshold of the mean skin term, and prints per case the mean
-and worst hand error and the frames called lost.
+and worst hand error and the frames called lost. With --flipped it tracks, instead of the moved
+starts, the true start and the hand turned in place (180 degrees about its own finger axis, palm
+and back swapped; and about its palm normal, upside down), and prints per start the frames
+still wrong after 30 frames and their features against the right frames'.
 """
 import argparse
 import json
@@ -56,14 +59,30 @@ def start_params(mbtrack_bin, folder, views, out):
         return json.loads(f.readline())["hands"][0]["params"]
 
 
-def track(folder, views, hand, obj, offset_mm, threads, reinit_after=0, lost_skin_term=None):
+def quat_mul(a, b):
+    """Hamilton product of quaternions (w, x, y, z)."""
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return [w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2]
+
+
+# The hand turned in place, in its own frame (+y wrist to middle finger, +z out of the palm).
+FLIPS = {"true": None, "palm-back": [0.0, 0.0, 1.0, 0.0], "upside-down": [0.0, 0.0, 0.0, 1.0]}
+
+
+def track(folder, views, hand, obj, offset_mm, threads, reinit_after=0, lost_skin_term=None, flip=None,
+          doubtful_skin_term=None):
     seq = mbtrack.read_multiview(folder, views=views)
     gt = groundtruth(folder)
     tracker = mbtrack.HandObjectTracker(seq.cameras, object=obj["type"], side=gt[0]["hands"][0]["side"],
-                                        threads=threads, reinit_after=reinit_after, lost_skin_term=lost_skin_term)
+                                        threads=threads, reinit_after=reinit_after, lost_skin_term=lost_skin_term,
+                                        doubtful_skin_term=doubtful_skin_term)
     hand = list(hand)
     for i in range(3):
         hand[i] += offset_mm[i]
+    if flip is not None:
+        hand[3:7] = quat_mul(hand[3:7], flip)
     world_from_object = np.array(obj["world_from_object"], dtype=float)
     world_from_object[:3, 3] += offset_mm
     tracker.set_pose(hand, world_from_object=world_from_object, size_mm=obj["size_mm"])
@@ -98,6 +117,9 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--compare", help="thresholds of the mean skin term to compare, e.g. 0.5,0.2")
     ap.add_argument("--cases", help="only the cases whose name contains one of these, e.g. synth,-4v")
+    ap.add_argument("--flipped", action="store_true", help="starts turned in place instead of moved")
+    ap.add_argument("--reinit-after", type=int, default=0, help="with --flipped: re-initialization (0 = off)")
+    ap.add_argument("--doubtful", type=float, help="with --flipped: the doubtful threshold of the mean skin term")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     cases = []  # (set, name, folder, views)
@@ -121,6 +143,9 @@ def main():
             offsets.append(d * u / np.linalg.norm(u))
     if args.compare:
         compare(args, cases, offsets, [float(t) for t in args.compare.split(",")])
+        return
+    if args.flipped:
+        flipped(args, cases)
         return
     frames = []
     for set_name, name, folder, views in cases:
@@ -150,6 +175,26 @@ def main():
             pct = lambda a, b: f"{100.0 * a / b:.1f}%" if b else "-"
             print(f"| {label} | {set_name} | {len(wrong)} | {det} ({pct(det, len(wrong))}) | {len(right)} | "
                   f"{fa} ({pct(fa, len(right))}) |")
+
+
+def flipped(args, cases):
+    """Starts turned in place: do they stay wrong, and what do the verdict's features say of them?"""
+    print("| set | case | start | last frame's error mm | wrong frames (> 30 mm) | their mean_skin | their mean_edge "
+          "| right frames' mean_skin (max) | right frames' mean_edge (max) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for set_name, name, folder, views in cases:
+        hand = start_params(args.mbtrack, folder, views, args.out)
+        obj = groundtruth(folder)[0]["objects"][0]
+        runs = {k: track(folder, views, hand, obj, np.zeros(3), args.threads, flip=q, reinit_after=args.reinit_after,
+                         doubtful_skin_term=args.doubtful) for k, q in FLIPS.items()}
+        right = [r for rows in runs.values() for r in rows if r["error_mm"] < RIGHT_MM]
+        for k, rows in runs.items():
+            wrong = [r for r in rows if r["error_mm"] > WRONG_MM]
+            rng = lambda xs: f"{min(xs):.3f}-{max(xs):.3f}" if xs else "-"
+            print(f"| {set_name} | {name} | {k} | {rows[-1]['error_mm']:.1f} | {len(wrong)} of {len(rows)} | "
+                  f"{rng([r['mean_skin'] for r in wrong])} | {rng([r['mean_edge'] for r in wrong])} | "
+                  f"{max([r['mean_skin'] for r in right], default=0):.3f} | "
+                  f"{max([r['mean_edge'] for r in right], default=0):.3f} |", flush=True)
 
 
 def compare(args, cases, offsets, thresholds):

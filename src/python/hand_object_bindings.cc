@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -78,8 +79,8 @@ std::vector<Image<float>> DepthsFromPython(const py::object& depths) {
 
 PyHandObjectTracker MakeTracker(const py::object& cameras, const py::object& object, const std::string& side,
                                 std::uint64_t seed, int threads, const std::string& cues, const py::object& hand_spec,
-                                int reinit_after, std::optional<double> lost_skin_term, int particles,
-                                int generations) {
+                                int reinit_after, std::optional<double> lost_skin_term,
+                                std::optional<double> doubtful_skin_term, int particles, int generations) {
   std::optional<ObjectShape> shape;
   if (!object.is_none()) {
     const std::string name = object.cast<std::string>();
@@ -90,6 +91,8 @@ PyHandObjectTracker MakeTracker(const py::object& cameras, const py::object& obj
   o.cues = ParseHandObjectCues(cues);
   o.reinit_after = reinit_after;
   if (lost_skin_term) o.lost_skin_term = *lost_skin_term;
+  // A lower lost threshold alone lowers the doubtful one with it.
+  o.doubtful_skin_term = doubtful_skin_term.value_or(std::min(o.doubtful_skin_term, o.lost_skin_term));
   o.particles = particles;
   o.generations = generations;
   const HandModel hand(HandSpecFromPython(hand_spec), ParseSideName(side, "side"));
@@ -280,15 +283,18 @@ void BindHandObject(py::module_& m) {
                                   "defaults of `mbtrack track` on a multi-view folder. Not thread-safe.")
       .def(py::init(&MakeTracker), "cameras"_a, "object"_a = "cuboid", "side"_a = "right", "seed"_a = 1,
            "threads"_a = 0, py::kw_only(), "cues"_a = "color", "hand_spec"_a = py::none(), "reinit_after"_a = 3,
-           "lost_skin_term"_a = py::none(), "particles"_a = HandObjectTrackerOptions{}.particles,
+           "lost_skin_term"_a = py::none(), "doubtful_skin_term"_a = py::none(),
+           "particles"_a = HandObjectTrackerOptions{}.particles,
            "generations"_a = HandObjectTrackerOptions{}.generations,
            "cameras: MultiViewSequence.cameras, a list of camera dicts, or the path of a cameras.json; "
            "object: 'ellipsoid', 'cuboid', 'cylinder', or None (the hand alone); side: 'right' or "
            "'left'; seed: the random seed (results depend on it only, not on threads); threads: 0 = "
            "all cores; cues: 'color' (the paper), 'depth' or 'both' (views with depth); hand_spec: "
            "None, a dict like a hand-spec JSON, or its path; reinit_after: lost frames in a row before "
-           "the automatic start replaces a lost fit (0 = never); lost_skin_term: the verdict's threshold on the "
-           "mean skin term over the views (None: the default); particles, generations: the PSO budget per "
+           "the automatic start replaces a doubtful fit that it explains better (0 = never); lost_skin_term, "
+           "doubtful_skin_term: the verdict's thresholds on the mean skin term over the views (lost: reported "
+           "'lost'; doubtful: compared with the automatic start; None: the defaults); particles, generations: the PSO "
+           "budget per "
            "frame (`track --particles --generations`; the paper's 64 x 40 by default). Raises ValueError for a "
            "bad value.")
       .def("set_pose", &SetPose, "hand_params"_a, "world_from_object"_a = py::none(), "size_mm"_a = py::none(),

@@ -107,6 +107,9 @@ std::string HandObjectTrackerOptions::Validate() const {
     if (!(s >= 0 && std::isfinite(s))) return "perturbation spreads must be finite and >= 0";
   }
   if (!(lost_skin_term > 0 && lost_skin_term <= 1)) return "lost skin term must be in (0, 1]";
+  if (!(doubtful_skin_term > 0 && doubtful_skin_term <= lost_skin_term)) {
+    return "doubtful skin term must be in (0, lost skin term]";
+  }
   if (reinit_after < 0) return "reinit_after must be >= 0";
   if (coarse_generations < 0 || coarse_generations >= generations)
     return "coarse generations must be in [0, generations)";
@@ -384,6 +387,11 @@ std::optional<TrackResult> HandObjectMode::Start(std::span<const double>) {
   } catch (const std::runtime_error&) {  // the hand's skin in fewer than two views: no start
     return std::nullopt;
   }
+}
+
+LoopVerdict HandObjectMode::Judge(TrackResult* fit) {
+  const double mean_skin = fit->terms.skin / static_cast<double>(cameras_.size());
+  return fit->lost() || mean_skin > options_.doubtful_skin_term ? LoopVerdict::kDoubtful : LoopVerdict::kGood;
 }
 
 void HandObjectMode::End(TrackingStep<TrackResult>& step, bool, TrackingLoop<TrackResult>&) {

@@ -86,6 +86,12 @@ struct HandObjectTrackerOptions {
   /// (hand off by more than 30 mm) mostly above (scripts/hand_object_verdict.py,
   /// docs/hand_object.md); 0.5, the earlier value, passed every wrong fit measured.
   double lost_skin_term = 0.2;
+  /// Below that, a solution whose mean skin term exceeds this is doubtful: still reported, but
+  /// compared with the automatic start when the re-initialization schedule says so (and trusted
+  /// while it beats it). A hand turned in place (palm for back, or upside down) overlaps the
+  /// skin at 0.13-0.31 while right fits stay below 0.11 (scripts/hand_object_verdict.py
+  /// --flipped, docs/hand_object.md). Equal to lost_skin_term: off.
+  double doubtful_skin_term = 0.12;
   /// Consecutive lost frames before a re-initialization (and between further ones while the fit
   /// stays lost); 0 = never re-initialize.
   int reinit_after = 3;
@@ -158,9 +164,7 @@ class HandObjectMode final : public TrackingMode {
   void Rescore(TrackResult*) override {}  // each E is on windows around its own fit
   double Objective(const TrackResult& fit) const override { return fit.objective; }
   std::span<const double> ParamsOf(const TrackResult& fit) const override { return fit.params; }
-  LoopVerdict Judge(TrackResult* fit) override {  // Finish judged it
-    return fit->lost() ? LoopVerdict::kDoubtful : LoopVerdict::kGood;
-  }
+  LoopVerdict Judge(TrackResult* fit) override;  // the mean skin term, which Finish computed
 
   std::vector<double> Spreads() const;
   // The automatic start's search on the current multiframe. Throws std::runtime_error when

@@ -381,15 +381,21 @@ TrackResult HandObjectMode::Search(std::span<const double> pose) {
   return result;
 }
 
-std::optional<TrackResult> HandObjectMode::Start(std::span<const double>) {
+std::optional<TrackResult> HandObjectMode::Start(std::span<const double> tracked) {
+  // Compared with a doubtful fit that is not lost, the start finds the hand again and keeps the
+  // tracked object: the object's own search is the start's least reliable step (on real 19 with
+  // 4 views a start that searched it anew won on E with the object 36 mm off).
+  std::span<const double> held;
+  if (object_ && !tracked.empty() && !judged_lost_) held = tracked.subspan(kHandParams);
   try {
-    return StartOrThrow();
+    return StartOrThrow(held);
   } catch (const std::runtime_error&) {  // the hand's skin in fewer than two views: no start
     return std::nullopt;
   }
 }
 
 LoopVerdict HandObjectMode::Judge(TrackResult* fit) {
+  judged_lost_ = fit->lost();
   const double mean_skin = fit->terms.skin / static_cast<double>(cameras_.size());
   return fit->lost() || mean_skin > options_.doubtful_skin_term ? LoopVerdict::kDoubtful : LoopVerdict::kGood;
 }
@@ -413,7 +419,7 @@ TrackResult HandObjectMode::Empty(TrackStatus status) const {
   return result;
 }
 
-TrackResult HandObjectMode::StartOrThrow() {
+TrackResult HandObjectMode::StartOrThrow(std::span<const double> object_held) {
   const std::vector<FrameView>& images = frame_images_->views;
   TrackResult result;
   const int views = static_cast<int>(cameras_.size());
@@ -495,8 +501,16 @@ TrackResult HandObjectMode::StartOrThrow() {
   std::vector<double> params = hand.params;
 
   // 3. The object: searched from a uniform population around the palm with the hand held,
-  // then everything together from there.
-  if (object_) {
+  // then everything together from there; or, when it is held, everything from the hand found
+  // and the object as it was.
+  if (object_ && !object_held.empty()) {
+    std::vector<double> joint = params;
+    joint.insert(joint.end(), object_held.begin(), object_held.end());
+    for (int v = 0; v < views; ++v) rois[v] = RoiAround(v, joint);
+    ObserveWindows(rois, objective_.get());
+    double score = 0;
+    params = RunSwarm(*objective_, bounds_, joint, Spreads(), options_.generations, kJointSearch, &score);
+  } else if (object_) {
     Bounds bounds = bounds_;
     FreezeHand(&bounds, 0, params);
     const Eigen::Vector3d centre(params[0], params[1], params[2]);

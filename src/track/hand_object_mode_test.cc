@@ -237,6 +237,34 @@ TEST(HandObjectMode, ALostFitIsReinitialized) {
   }
 }
 
+// A fit above the doubtful level but below the lost one is reported as it is, and compared with
+// the automatic start (a start's budget is spent on the frame); at the doubtful level equal to
+// the lost one (off) it is not. (A hand turned in place, palm for back, lies there on the shared
+// data: scripts/hand_object_verdict.py --flipped.)
+TEST(HandObjectMode, ADoubtfulFitIsComparedWithAFreshStart) {
+  const Scene s = MakeScene(4);
+  for (bool doubt : {true, false}) {
+    HandObjectTrackerOptions o = FastOptions();
+    o.reinit_after = 1;
+    o.doubtful_skin_term = doubt ? 0.01 : o.lost_skin_term;  // 0.01: every fit here is doubtful
+    TestTracker tracker(s.cameras, HandModel(), ObjectShape::kCuboid, o, DefaultSkinModel(), 2);
+    std::vector<Image<Rgb8>> images;
+    for (const Camera& c : s.cameras) images.push_back(Paint(tracker.decoder(), s.truth, c));
+    tracker.SetPose(s.truth);
+    const TrackResult r = tracker.Track(images);
+    EXPECT_FALSE(r.lost()) << "doubt " << doubt;
+    EXPECT_LT(MeanKeypointError(tracker.hand_model(), r.params, s.truth), 10.0);
+    if (doubt) {
+      EXPECT_GT(r.evaluations, 10 * (32 * 20 + 1));  // the search, then a whole start
+    } else {
+      EXPECT_EQ(r.evaluations, 32 * 20 + 1);
+    }
+  }
+  HandObjectTrackerOptions bad = FastOptions();
+  bad.doubtful_skin_term = bad.lost_skin_term + 0.1;
+  EXPECT_EQ(bad.Validate(), "doubtful skin term must be in (0, lost skin term]");
+}
+
 TEST(HandObjectMode, DepthCuesNeedDepthAndTrack) {
   const Scene s = MakeScene(2);
   HandObjectTrackerOptions o = FastOptions();

@@ -37,7 +37,7 @@ cp -r "$ho" "$far"
 perl -i -pe 'if ($. == 1) { s/"params":\[(-?[\d.eE+-]+)/"\"params\":[" . ($1 + 200)/e }' "$far/groundtruth.jsonl"
 out="$("$MBTRACK" track --input "$far" --out "$tmp/ho_far.jsonl" --init groundtruth --reinit-after 1 "${ho_fast[@]}" 2>&1)"
 kp="$("$MBTRACK" eval --poses "$tmp/ho_far.jsonl" --groundtruth "$ho/groundtruth.jsonl" 2>&1 | awk '/^mean_keypoint_error_mm:/ {print $2}')"
-if grep -qx "reinitialized: 1" <<<"$out" && head -1 "$tmp/ho_far.jsonl" | grep -q '"status":"reinitialized"' &&
+if grep -qx "reinitialized: [1-9]" <<<"$out" && head -1 "$tmp/ho_far.jsonl" | grep -q '"status":"reinitialized"' &&
    awk -v k="$kp" 'BEGIN {exit !(k != "" && k < 20)}'; then
   echo "ok   ho_reinit_lost ($kp mm)"; else echo "FAIL ho_reinit_lost ($kp mm): $out"; fail=1; fi
 # Without re-initialization the wrong fit stays on the wrong spot: the verdict calls every frame

@@ -167,9 +167,10 @@ class HandObjectMode final : public TrackingMode {
   LoopVerdict Judge(TrackResult* fit) override;  // the mean skin term, which Finish computed
 
   std::vector<double> Spreads() const;
-  // The automatic start's search on the current multiframe. Throws std::runtime_error when
-  // fewer than two views show skin.
-  TrackResult StartOrThrow();
+  // The automatic start's search on the current multiframe; with `object_held` (the object's
+  // parameters), the hand is found and refined with that object instead of a new one. Throws
+  // std::runtime_error when fewer than two views show skin.
+  TrackResult StartOrThrow(std::span<const double> object_held = {});
   // W of Eq. 1, mm: self-penetration, and with an object's parameters after the hand's, its
   // penetration by the hand (model/penetration.h), from the hand's collision spheres as the
   // decoder computed them. Called from the team's threads.
@@ -205,6 +206,7 @@ class HandObjectMode final : public TrackingMode {
   Bounds bounds_;
   std::int64_t frame_ = 0;                    // the tracker's frame index, for the seeds
   const MultiFrame* frame_images_ = nullptr;  // the multiframe being tracked (set by Begin)
+  bool judged_lost_ = false;                  // the last verdict (the fit a start is compared with)
 };
 
 /// ObjectDecoder parameters (centre, quaternion w x y z, sizes) of a rigid pose and sizes.

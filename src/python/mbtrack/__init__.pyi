@@ -139,6 +139,9 @@ class HandObjectTracker:
         hand_spec: HandSpecLike = None,
         reinit_after: int = 3,
         lost_skin_term: Optional[float] = None,
+        doubtful_skin_term: Optional[float] = None,
+        particles: int = 64,
+        generations: int = 40,
     ) -> None: ...
     def set_pose(
         self, hand_params: Any, world_from_object: Any = None, size_mm: Optional[list[float]] = None

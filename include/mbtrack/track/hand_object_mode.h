@@ -14,10 +14,11 @@
 //      (objective/edge_skin_objective.h) with W = max(self-penetration, hand-object
 //      penetration) of model/penetration.h;
 //   4. both quaternions normalised; the best particle is the frame's solution;
-//   5. the verdict (the skin term): a fit lost for `reinit_after` frames in a row is compared
-//      with the automatic start on the same multiframe and the lower E kept; while it stays
-//      lost the comparison comes less and less often (track/hand_search.h, ReinitSchedule, as
-//      the one-hand mode's).
+//   5. the verdict (the mean skin term): above lost_skin_term the fit is reported lost, above
+//      doubtful_skin_term it is doubtful; a fit doubtful for `reinit_after` frames in a row is
+//      compared with the automatic start on the same multiframe (the tracked object kept when
+//      the fit is not lost) and the lower E kept; while it stays doubtful the comparison comes
+//      less and less often (track/hand_search.h, ReinitSchedule, as the one-hand mode's).
 // All geometry is in the cameras' common world frame (mm).
 #pragma once
 
@@ -92,8 +93,8 @@ struct HandObjectTrackerOptions {
   /// skin at 0.13-0.31 while right fits stay below 0.11 (scripts/hand_object_verdict.py
   /// --flipped, docs/hand_object.md). Equal to lost_skin_term: off.
   double doubtful_skin_term = 0.12;
-  /// Consecutive lost frames before a re-initialization (and between further ones while the fit
-  /// stays lost); 0 = never re-initialize.
+  /// Consecutive doubtful frames before a re-initialization (and between further ones while the
+  /// fit stays doubtful); 0 = never re-initialize.
   int reinit_after = 3;
   HandObjectCues cues = HandObjectCues::kColor;
   EdgeSkinObjectiveOptions objective;  // with cues = depth, the edge weight is ignored (0)

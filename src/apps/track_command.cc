@@ -308,9 +308,9 @@ void RegisterTrackCommands(CLI::App* app) {
   track->add_option("--init-refine", o->tracker.init_refine, "Automatic start: best screened starts refined");
   track->add_option("--init-generations", o->tracker.init_generations,
                     "Automatic start: PSO generations per refined start");
-  track->add_option(
-      "--reinit-after", o->tracker.reinit_after,
-      "Unverified frames (hand in view; multi-view folders: doubtful frames, mean skin term above 0.12) before a re-initialization; 0 = never");
+  track->add_option("--reinit-after", o->tracker.reinit_after,
+                    "Unverified frames (hand in view; multi-view folders: doubtful frames, mean skin term above 0.12) "
+                    "before a re-initialization; 0 = never");
   track->add_option("--min-explained", o->tracker.verdict.min_explained,
                     "Verdict: least share of the observed hand pixels the fit must explain");
   track->add_option("--max-unexplained-core", o->tracker.verdict.max_unexplained_core,

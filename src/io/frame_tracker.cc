@@ -56,13 +56,7 @@ FrameTracker::~FrameTracker() = default;
 FrameTracker::FrameTracker(FrameTracker&&) noexcept = default;
 FrameTracker& FrameTracker::operator=(FrameTracker&&) noexcept = default;
 
-void FrameTracker::SetPose(std::span<const double> params) {
-  if (static_cast<int>(params.size()) != tracker_->num_params()) {
-    throw std::invalid_argument(options_.hands == 2 ? "a two-hand pose has 54 parameters"
-                                                    : "a one-hand pose has 27 parameters");
-  }
-  tracker_->SetPose(params);
-}
+void FrameTracker::SetPose(std::span<const double> params) { tracker_->SetPose(params); }
 
 std::vector<LabelInfo> FrameTracker::Labels() const { return tracker_->Labels(); }
 

@@ -1,6 +1,5 @@
 #include "mbtrack/track/hand_mode.h"
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -305,24 +304,22 @@ void HandMode::End(TrackingStep<TrackResult>& step, bool, TrackingLoop<TrackResu
   const auto kp = model().Keypoints(result.params);
   std::copy(kp.begin(), kp.end(), hand.keypoints_mm.begin());
   if (result.objective > options_.lost_objective) {
-    result.status = TrackStatus::kLost;
+    result.SetStatus(TrackStatus::kLost);
     loop.Reset();  // nothing to track from: the next frame starts afresh
     Reset();
   } else {
     if (result.size_calibrated) loop.SetPose(result.params);  // the refit at the new size replaces the fit
-    result.status = !result.verified ? TrackStatus::kLost
-                    : step.started   ? TrackStatus::kInitialized
-                                     : TrackStatus::kTracked;
+    result.SetStatus(!result.verified ? TrackStatus::kLost
+                     : step.started   ? TrackStatus::kInitialized
+                                      : TrackStatus::kTracked);
   }
-  hand.status = result.status;
 }
 
 TrackResult HandMode::Empty(TrackStatus status) const {
   TrackResult result;
-  result.status = status;
   result.parts.resize(1);
   result.parts[0].side = model().side();
-  result.parts[0].status = status;
+  result.SetStatus(status);
   return result;
 }
 

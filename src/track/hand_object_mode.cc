@@ -1,7 +1,6 @@
 #include "mbtrack/track/hand_object_mode.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -349,7 +348,6 @@ void HandObjectMode::Finish(TrackResult* result) {
   for (const EdgeSkinSums& s : objective_->last_sums())
     result->view_skin.push_back(SkinTerm(s, options_.objective.epsilon));
   const bool lost = result->terms.skin / static_cast<double>(cameras_.size()) > options_.lost_skin_term;
-  result->status = lost ? TrackStatus::kLost : TrackStatus::kTracked;
   const std::span<const double> params(result->params);
   result->parts.assign(object_ ? 2 : 1, TrackedPart{});
   TrackedPart& hand = result->parts[0];
@@ -364,7 +362,7 @@ void HandObjectMode::Finish(TrackResult* result) {
     object.params.assign(params.begin() + kHandParams, params.end());
     object.object = ObjectGeometry::FromParams(*object_, params.subspan(kHandParams));
   }
-  for (TrackedPart& part : result->parts) part.status = result->status;
+  result->SetStatus(lost ? TrackStatus::kLost : TrackStatus::kTracked);
 }
 
 void HandObjectMode::Observe(std::span<const double> pose) {
@@ -402,20 +400,16 @@ LoopVerdict HandObjectMode::Judge(TrackResult* fit) {
 
 void HandObjectMode::End(TrackingStep<TrackResult>& step, bool, TrackingLoop<TrackResult>&) {
   TrackResult& result = step.fit;
-  if (step.started && !result.lost()) {
-    result.status = TrackStatus::kInitialized;
-    for (TrackedPart& part : result.parts) part.status = result.status;
-  }
+  if (step.started && !result.lost()) result.SetStatus(TrackStatus::kInitialized);
   frame_images_ = nullptr;
 }
 
 TrackResult HandObjectMode::Empty(TrackStatus status) const {
   TrackResult result;
-  result.status = status;
   result.parts.assign(object_ ? 2 : 1, TrackedPart{});
   result.parts[0].side = hand_.side();
   if (object_) result.parts[1].kind = PartKind::kObject;
-  for (TrackedPart& part : result.parts) part.status = status;
+  result.SetStatus(status);
   return result;
 }
 

@@ -475,8 +475,7 @@ void TwoHandMode::End(TrackingStep<TrackResult>& step, bool tracking, TrackingLo
 
 TrackResult TwoHandMode::Empty(TrackStatus status) const {
   TrackResult result = NewFit();
-  result.status = status;
-  for (TrackedPart& part : result.parts) part.status = status;
+  result.SetStatus(status);
   return result;
 }
 

@@ -71,6 +71,11 @@ struct TrackResult {
     return false;
   }
   bool lost() const { return status == TrackStatus::kLost; }
+  /// The frame's status, and every part's (the modes whose parts share the frame's).
+  void SetStatus(TrackStatus s) {
+    status = s;
+    for (TrackedPart& p : parts) p.status = s;
+  }
 };
 
 }  // namespace mbtrack
